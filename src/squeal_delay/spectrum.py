@@ -1,0 +1,243 @@
+"""Characteristic roots of Eq. (2) by an independent route: spectral collocation plus Newton.
+
+This module knows nothing of the direct method; it is the second method that checks it.
+
+Eq. (1) as a first-order system ``y' = A0 y(t) + A1 y(t - tau)`` with ``y = (x, x')``,
+``A0 = [[0, 1], [-omega_n^2, -2 n]]`` and ``A1 = [[0, 0], [k_n, 0]]``, is a linear semigroup on the
+history segments ``phi(theta), -tau <= theta <= 0``. Its infinitesimal generator,
+``phi -> phi'`` with the domain condition ``phi'(0) = A0 phi(0) + A1 phi(-tau)``, has the
+characteristic roots as eigenvalues. Collocating it at the N + 1 Chebyshev points
+``theta_j = tau (cos(j pi / N) - 1) / 2`` (pseudospectral differentiation in the rows j >= 1, the
+domain condition in the row j = 0) gives a 2 (N + 1) square matrix whose rightmost eigenvalues
+converge spectrally to the rightmost roots (Breda, Maset and Vermiglio's method). Each eigenvalue
+is then refined by Newton's method on F(s) = s^2 + 2 n s + omega_n^2 - k_n exp(-tau s).
+
+Choice of N. Any root with Re s >= sigma satisfies |s^2 + 2 n s + omega_n^2| = |k_n| exp(-tau Re s)
+<= |k_n| exp(-tau sigma), so |s| <= R(sigma) = n + sqrt(n^2 + omega_n^2 + |k_n| exp(-tau sigma)).
+Resolving exp(s theta) over a segment of length tau for |s| <= R needs N to grow like tau R; the
+solver chooses N from that bound for the band it reports and enlarges it until the band
+Re s >= sigma_min of the returned roots is covered (see :func:`rightmost_roots`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from squeal_delay.model import ModeParameters, characteristic_derivative, characteristic_function
+
+__all__ = [
+    "MAX_COLLOCATION_POINTS",
+    "RefinedRoot",
+    "chebyshev_differentiation",
+    "collocation_matrix",
+    "collocation_size",
+    "newton_refine",
+    "rightmost_roots",
+    "unstable_root_count",
+    "root_radius_bound",
+]
+
+#: Largest collocation size accepted (the dense eigenproblem is 2 (N + 1) square).
+MAX_COLLOCATION_POINTS = 3000
+
+
+@dataclass(frozen=True)
+class RefinedRoot:
+    """A characteristic root after Newton refinement.
+
+    Attributes
+    ----------
+    value:
+        The root s, 1/s (complex).
+    residual:
+        Relative residual |F(s)| / (|s|^2 + 2 n |s| + omega_n^2 + |k_n exp(-tau s)|).
+    """
+
+    value: complex
+    residual: float
+
+    @property
+    def real(self) -> float:
+        """Growth rate Re s, 1/s."""
+        return self.value.real
+
+    @property
+    def imag(self) -> float:
+        """Im s, rad/s."""
+        return self.value.imag
+
+    @property
+    def freq_hz(self) -> float:
+        """|Im s| / (2 pi), Hz."""
+        return abs(self.value.imag) / (2.0 * math.pi)
+
+
+def chebyshev_differentiation(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Chebyshev points x_j = cos(j pi / N), j = 0..N, and the differentiation matrix on [-1, 1].
+
+    Off-diagonal entries (c_i / c_j) (-1)^(i+j) / (x_i - x_j) with c_0 = c_N = 2 and c_j = 1 otherwise;
+    each diagonal entry is minus the sum of its row's others, so constants differentiate to zero.
+    """
+    if order < 1:
+        raise ValueError(f"order must be >= 1, got {order}")
+    j = np.arange(order + 1)
+    x = np.cos(np.pi * j / order)
+    c = np.ones(order + 1)
+    c[0] = c[-1] = 2.0
+    c = c * (-1.0) ** j
+    dx = x[:, None] - x[None, :]
+    D = np.outer(c, 1.0 / c) / (dx + np.eye(order + 1))
+    D = D - np.diag(D.sum(axis=1))
+    return x, D
+
+
+def collocation_matrix(mode: ModeParameters, delay_s: float, order: int) -> np.ndarray:
+    """The 2 (N + 1) square collocation of the infinitesimal generator of Eq. (1) (see module doc)."""
+    if not delay_s > 0.0:
+        raise ValueError(f"delay_s must be > 0 for the collocation, got {delay_s!r}")
+    n = mode.damping_rate_1_s
+    wn2 = mode.natural_frequency_rad_s**2
+    a0 = np.array([[0.0, 1.0], [-wn2, -2.0 * n]])
+    a1 = np.array([[0.0, 0.0], [mode.coupling_per_s2, 0.0]])
+    _, D = chebyshev_differentiation(order)
+    M = np.kron(D * (2.0 / delay_s), np.eye(2))
+    M[0:2, :] = 0.0
+    M[0:2, 0:2] = a0
+    M[0:2, -2:] = a1
+    return M
+
+
+def root_radius_bound(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0) -> float:
+    """R(sigma): every root with Re s >= sigma has |s| <= R (1/s); see the module docstring."""
+    n = mode.damping_rate_1_s
+    wn2 = mode.natural_frequency_rad_s**2
+    gain = abs(mode.coupling_per_s2) * math.exp(-delay_s * sigma_1_s)
+    return n + math.sqrt(n * n + wn2 + gain)
+
+
+def collocation_size(mode: ModeParameters, delay_s: float, radius_1_s: float) -> int:
+    """Collocation order N resolving exp(s theta), |s| <= radius, on [-tau, 0]; grows like tau |s|."""
+    return int(math.ceil(1.2 * delay_s * radius_1_s)) + 24
+
+
+def newton_refine(s0, mode: ModeParameters, delay_s: float, max_iter: int = 60) -> RefinedRoot:
+    """Refine a root estimate s0 (1/s) by Newton's method on F(s, tau) of Eq. (2)."""
+    s = complex(s0)
+    for _ in range(max_iter):
+        if not (math.isfinite(s.real) and math.isfinite(s.imag)):
+            return RefinedRoot(s, math.inf)
+        f = complex(characteristic_function(s, delay_s, mode))
+        df = complex(characteristic_derivative(s, delay_s, mode))
+        if df == 0:
+            break
+        step = f / df
+        s -= step
+        if abs(step) <= 4.0 * np.finfo(float).eps * max(abs(s), 1.0):
+            break
+    return RefinedRoot(s, _relative_residual(s, mode, delay_s))
+
+
+def _relative_residual(s: complex, mode: ModeParameters, delay_s: float) -> float:
+    n = mode.damping_rate_1_s
+    wn2 = mode.natural_frequency_rad_s**2
+    with np.errstate(over="ignore", invalid="ignore"):
+        f = abs(complex(characteristic_function(s, delay_s, mode)))
+    if not math.isfinite(f):
+        return math.inf
+    scale = abs(s) ** 2 + 2.0 * n * abs(s) + wn2 + abs(mode.coupling_per_s2 * np.exp(-delay_s * s))
+    return f / scale
+
+
+def _delay_free_roots(mode: ModeParameters) -> list[RefinedRoot]:
+    n = mode.damping_rate_1_s
+    c = mode.natural_frequency_rad_s**2 - mode.coupling_per_s2
+    disc = complex(n * n - c)
+    r = np.sqrt(disc)
+    # The larger-magnitude root first, the other by Vieta, to avoid cancellation.
+    big = -n - r if abs(-n - r) >= abs(-n + r) else -n + r
+    small = c / big if big != 0 else complex(0.0)
+    return [RefinedRoot(complex(v), _relative_residual(complex(v), mode, 0.0)) for v in (big, small)]
+
+
+def _sorted(roots: list[RefinedRoot]) -> list[RefinedRoot]:
+    return sorted(roots, key=lambda r: (-r.real, -r.imag))
+
+
+def _collocated_roots(mode: ModeParameters, delay_s: float, order: int, count: int) -> list[RefinedRoot]:
+    eig = scipy.linalg.eigvals(collocation_matrix(mode, delay_s, order), overwrite_a=True, check_finite=False)
+    eig = eig[np.isfinite(eig)]
+    eig = eig[np.argsort(-eig.real)]
+    found: list[RefinedRoot] = []
+    with np.errstate(over="ignore", invalid="ignore"):
+        for e in eig:
+            if len(found) >= count:
+                kth = _sorted(found)[count - 1].real
+                if e.real < kth - 1e-3 * max(abs(e), 1.0):
+                    break  # every later eigenvalue lies further left
+            if e.imag < 0:
+                continue  # conjugates come from the upper half-plane
+            root = newton_refine(e, mode, delay_s)
+            # Keep a root only if Newton converged near the eigenvalue it started from.
+            if not (root.residual < 1e-10 and abs(root.value - e) <= 1e-3 * max(abs(e), 1.0) + 1e-6):
+                continue
+            value = root.value
+            if abs(value.imag) <= 1e-12 * max(abs(value), 1.0):
+                value = complex(value.real, 0.0)
+            if any(abs(value - r.value) <= 1e-9 * max(abs(value), 1.0) for r in found):
+                continue
+            found.append(RefinedRoot(value, root.residual))
+            if value.imag != 0.0:
+                found.append(RefinedRoot(value.conjugate(), root.residual))
+    return _sorted(found)
+
+
+def rightmost_roots(mode: ModeParameters, delay_s: float, count: int = 6) -> list[RefinedRoot]:
+    """The ``count`` rightmost characteristic roots of Eq. (2) at delay ``delay_s`` (s), refined.
+
+    Conjugate pairs are both listed (upper one first); sorted by decreasing real part. For
+    tau = 0 the two roots of the delay-free polynomial are returned.
+
+    The collocation size starts from the bound R(0) (so every root in Re s > 0 is resolved) and grows
+    until it also resolves R(sigma_min), sigma_min being the real part of the last returned root; thus
+    no root with Re s >= sigma_min is missed.
+    """
+    if count < 1:
+        raise ValueError(f"count must be >= 1, got {count}")
+    delay_s = float(delay_s)
+    if not (math.isfinite(delay_s) and delay_s >= 0.0):
+        raise ValueError(f"delay_s must be a finite number >= 0, got {delay_s!r}")
+    if delay_s == 0.0:
+        return _sorted(_delay_free_roots(mode))[:count]
+    order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + int(math.ceil(1.5 * count))
+    while True:
+        if order > MAX_COLLOCATION_POINTS:
+            raise ValueError(
+                f"delay_s * |s| is too large for the dense collocation (needs N = {order} > "
+                f"{MAX_COLLOCATION_POINTS} points); reduce the delay or the count"
+            )
+        roots = _collocated_roots(mode, delay_s, order, count)
+        if len(roots) < count:
+            order = int(order * 1.5) + 8
+            continue
+        sigma_min = roots[count - 1].real
+        needed = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, min(sigma_min, 0.0)))
+        if needed <= order:
+            return roots[:count]
+        order = needed + int(math.ceil(1.5 * count))
+
+
+def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
+    """Number of characteristic roots with Re s > tol_1_s, from the collocation (an independent count).
+
+    All of them lie in |s| <= R(0), which the collocation resolves, so none is missed.
+    """
+    roots = rightmost_roots(mode, delay_s, count=2)
+    k = 2
+    while all(r.real > tol_1_s for r in roots):
+        k *= 2
+        roots = rightmost_roots(mode, delay_s, count=k)
+    return sum(1 for r in roots if r.real > tol_1_s)
