@@ -149,7 +149,7 @@ def _relative_residual(s: complex, mode: ModeParameters, delay_s: float) -> floa
     if not math.isfinite(f):
         return math.inf
     scale = abs(s) ** 2 + 2.0 * n * abs(s) + wn2 + abs(mode.coupling_per_s2 * np.exp(-delay_s * s))
-    return f / scale
+    return float(f / scale)
 
 
 def _delay_free_roots(mode: ModeParameters) -> list[RefinedRoot]:

@@ -43,7 +43,7 @@ _EPS = np.finfo(float).eps
 #: Regimes of Eq. (1) as far as crossings of the imaginary axis go.
 REGIMES = {
     "two_frequencies": "two crossing frequencies (|k_n| < omega_n^2 and k_n^2 > 4 n^2 (omega_n^2 - n^2))",
-    "one_frequency": "one crossing frequency (|k_n| > omega_n^2)",
+    "one_frequency": "one crossing frequency (|k_n| >= omega_n^2)",
     "no_crossing": "no crossing frequency: stability does not depend on the delay",
     "double_root": "double-root boundary k_n^2 = 4 n^2 (omega_n^2 - n^2): roots touch the axis, none crosses",
 }
@@ -224,6 +224,8 @@ def _squared_frequencies(mode: ModeParameters) -> tuple[str, list[float]]:
         return "no_crossing", []
     # Vieta for the smaller root avoids the cancellation in a - root.
     w_minus = (wn2 - kn) * (wn2 + kn) / w_plus
+    if _is_zero_root(mode) or abs(kn + wn2) <= 4.0 * _EPS * wn2:
+        w_minus = 0.0  # |k_n| = omega_n^2: this root of the magnitude condition is omega = 0, not a crossing
     squares = [w for w in (w_minus, w_plus) if w > 0.0]
     regime = {2: "two_frequencies", 1: "one_frequency", 0: "no_crossing"}[len(squares)]
     return regime, squares
@@ -238,7 +240,7 @@ def _rekasius_T(omega: float, mode: ModeParameters) -> float:
     p = wn2 - w2 + kn  # imaginary part: T p = -2 n
     q = wn2 - w2 - kn  # real part:      q = 2 n omega^2 T
     if abs(p) >= abs(q):
-        return -2.0 * n / p
+        return -2.0 * n / p + 0.0  # + 0.0 turns -0.0 into 0.0
     if n == 0.0:
         return math.copysign(math.inf, q)
     return q / (2.0 * n * w2)

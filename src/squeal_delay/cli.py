@@ -1,0 +1,216 @@
+"""The ``squeal-delay`` command line: thin subcommands over the library.
+
+``squeal-delay stability``  crossings of the direct method (paper Sec. 2.2, Table 1)
+``squeal-delay roots``      rightmost characteristic roots by collocation + Newton (the independent check)
+
+A user's mistake (bad option value) ends with exit status 2 and a message naming the option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+
+from squeal_delay import __version__
+from squeal_delay.io import csv_text, json_text
+from squeal_delay.model import ModeParameters
+from squeal_delay.spectrum import rightmost_roots
+from squeal_delay.stability import REGIMES, analyse
+from squeal_delay.tables import (
+    ROOT_COLUMNS,
+    STABILITY_COLUMNS,
+    root_rows,
+    stability_rows,
+    stability_summary,
+    text_table,
+)
+
+__all__ = ["main", "build_parser"]
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _bounded(kind: str, unit: str):
+    def convert(text: str) -> float:
+        value = _number(text)
+        if kind == "positive" and not value > 0.0:
+            raise argparse.ArgumentTypeError(f"must be > 0 ({unit}), got {text!r}")
+        if kind == "nonnegative" and not value >= 0.0:
+            raise argparse.ArgumentTypeError(f"must be >= 0 ({unit}), got {text!r}")
+        return value
+
+    convert.__name__ = f"{kind} number"
+    return convert
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return value
+
+
+def _add_mode_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("mode (paper Eq. (1); n = zeta 2 pi f_n, k_n = coupling)")
+    group.add_argument(
+        "--natural-frequency-hz", required=True, type=_bounded("positive", "Hz"), metavar="F",
+        help="natural frequency f_n, Hz (> 0); the paper's example is 1500",
+    )
+    group.add_argument(
+        "--damping-ratio", required=True, type=_bounded("nonnegative", "dimensionless"), metavar="Z",
+        help="damping ratio zeta (>= 0); the paper's example is 0.005",
+    )
+    group.add_argument(
+        "--coupling", required=True, type=_number, metavar="K",
+        help="integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7",
+    )
+    parser.add_argument(
+        "--format", choices=("table", "csv", "json"), default="table",
+        help="output format (default: table, for people; csv and json carry full double precision)",
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="squeal-delay",
+        description="Friction squeal with a time delay (Chen et al., J. Sound Vib. 311 (2008) 516-536).",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser(
+        "stability",
+        help="crossings of the imaginary axis over the delay, by Olgac's direct method (Table 1)",
+        description="List the delays 0 < tau <= T at which a root pair crosses the imaginary axis, in "
+        "ascending tau, with the root tendency and the number of unstable roots on each side (Sec. 2.2).",
+    )
+    _add_mode_options(p)
+    p.add_argument("--tau-max", required=True, type=_bounded("positive", "s"), metavar="T",
+                   help="largest delay to analyse, s (> 0)")
+    p.set_defaults(handler=_run_stability)
+
+    p = sub.add_parser(
+        "roots",
+        help="rightmost characteristic roots at one delay (collocation + Newton)",
+        description="The N rightmost roots of s^2 + 2 n s + omega_n^2 = k_n exp(-tau s) (Eq. (2)), from a "
+        "Chebyshev collocation of the delay equation, each refined by Newton's method.",
+    )
+    _add_mode_options(p)
+    p.add_argument("--delay", required=True, type=_bounded("nonnegative", "s"), metavar="TAU",
+                   help="delay tau, s (>= 0)")
+    p.add_argument("--count", type=_count, default=6, metavar="N",
+                   help="number of roots, conjugates counted separately (>= 1, default 6)")
+    p.set_defaults(handler=_run_roots)
+    return parser
+
+
+def _mode(args) -> ModeParameters:
+    return ModeParameters(args.natural_frequency_hz, args.damping_ratio, args.coupling)
+
+
+def _run_stability(args) -> str:
+    analysis = analyse(_mode(args), args.tau_max)
+    rows = stability_rows(analysis)
+    if args.format == "csv":
+        return csv_text(STABILITY_COLUMNS, rows)
+    if args.format == "json":
+        return json_text(stability_summary(analysis))
+    mode = analysis.mode
+    lines = [
+        f"Mode: f_n = {mode.natural_frequency_hz:g} Hz (omega_n = {mode.natural_frequency_rad_s:.10g} rad/s), "
+        f"zeta = {mode.damping_ratio:g} (n = {mode.damping_rate_1_s:.10g} 1/s), k_n = {mode.coupling_per_s2:g} 1/s^2",
+        f"Regime: {REGIMES[analysis.regime]}",
+    ]
+    for f in analysis.frequencies:
+        lines.append(
+            f"Crossing frequency: omega = {f.omega_rad_s:.12g} rad/s ({f.freq_hz:.8g} Hz), "
+            f"T = {f.rekasius_T_s:.9g} s, RT = {f.root_tendency:+d}"
+        )
+    lines.append(
+        f"Unstable roots at tau = 0: {analysis.unstable_at_zero_delay}"
+        + (f" (just after tau = 0: {analysis.unstable_after_zero_delay})"
+           if analysis.unstable_after_zero_delay != analysis.unstable_at_zero_delay else "")
+    )
+    lines.append("")
+    if rows:
+        formats = {"tau_s": lambda v: f"{v:.9g}", "omega_rad_s": lambda v: f"{v:.10g}",
+                   "freq_hz": lambda v: f"{v:.8g}", "rekasius_T": lambda v: f"{v:.6g}",
+                   "root_tendency": lambda v: f"{v:+d}", "unstable_before": str, "unstable_after": str}
+        lines.append(text_table(STABILITY_COLUMNS, rows, formats).rstrip("\n"))
+    else:
+        lines.append(f"No crossing for 0 < tau <= {args.tau_max:g} s.")
+    lines += ["", analysis.describe_intervals()]
+    lines += [f"Note: {n}" for n in analysis.notes]
+    return "\n".join(lines) + "\n"
+
+
+def _run_roots(args) -> str:
+    mode = _mode(args)
+    roots = rightmost_roots(mode, args.delay, args.count)
+    rows = root_rows(roots)
+    if args.format == "csv":
+        return csv_text(ROOT_COLUMNS, rows)
+    if args.format == "json":
+        return json_text({
+            "mode": {"natural_frequency_hz": mode.natural_frequency_hz, "damping_ratio": mode.damping_ratio,
+                     "coupling_per_s2": mode.coupling_per_s2},
+            "delay_s": args.delay,
+            "roots": rows,
+        })
+    formats = {"real": lambda v: f"{v:.10g}", "imag": lambda v: f"{v:.12g}",
+               "freq_hz": lambda v: f"{v:.10g}", "residual": lambda v: f"{v:.1e}"}
+    head = (f"{len(rows)} rightmost roots at tau = {args.delay:g} s "
+            "(real, 1/s; imag, rad/s; residual relative to the size of the terms of Eq. (2))\n")
+    unstable = sum(1 for r in roots if r.real > 0)
+    return head + text_table(ROOT_COLUMNS, rows, formats) + f"Roots listed with Re s > 0: {unstable}\n"
+
+
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+
+def _join_negative_values(argv: list[str]) -> list[str]:
+    """Let ``--coupling -3e7`` mean ``--coupling=-3e7``.
+
+    argparse takes a token such as ``-3e7`` for an option, since its own test for negative numbers
+    does not know exponents; a number after an option that takes a value is joined to it here.
+    """
+    out: list[str] = []
+    for token in argv:
+        prev = out[-1] if out else ""
+        if _NEGATIVE_NUMBER.match(token) and prev.startswith("--") and "=" not in prev and prev in _VALUE_OPTIONS:
+            out[-1] = f"{prev}={token}"
+        else:
+            out.append(token)
+    return out
+
+
+_VALUE_OPTIONS = {"--natural-frequency-hz", "--damping-ratio", "--coupling", "--tau-max", "--delay", "--count"}
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse_args(_join_negative_values(argv))
+    try:
+        text = args.handler(args)
+    except ValueError as err:  # a limit of the method reached with valid-looking input
+        parser.exit(2, f"{parser.prog} {args.command}: error: {err}\n")
+    sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

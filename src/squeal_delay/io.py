@@ -1,0 +1,117 @@
+"""Deterministic, atomic writing of tables and text.
+
+Floats are written as Python's shortest round-trip representation (``repr``): full double
+precision, identical on every platform with IEEE doubles. Files are written to a temporary name
+beside the target and renamed into place, so a failed run never leaves a half-written output.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+
+__all__ = ["format_value", "csv_text", "write_text", "write_csv", "json_text", "write_json", "read_text", "redirect_output"]
+
+
+def format_value(value) -> str:
+    """One CSV cell: floats by ``repr`` (``inf``, ``-inf``, ``nan`` spelled so), None as empty."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if hasattr(value, "item"):  # numpy scalar
+        return format_value(value.item())
+    text = str(value)
+    if any(ch in text for ch in ',"\n\r'):
+        text = '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def csv_text(columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> str:
+    """CSV text with a header line and ``\\n`` line ends."""
+    lines = [",".join(columns)]
+    for row in rows:
+        lines.append(",".join(format_value(row.get(c)) for c in columns))
+    return "\n".join(lines) + "\n"
+
+
+def write_text(path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically (parent directories are created)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_csv(path, columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> Path:
+    """Write rows (mappings keyed by column) as CSV, atomically."""
+    return write_text(path, csv_text(columns, rows))
+
+
+def _jsonable(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return format_value(value)
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "item"):
+        return _jsonable(value.item())
+    return value
+
+
+def json_text(data) -> str:
+    """JSON with sorted keys, two-space indent and non-finite floats as the strings "inf", "-inf", "nan"."""
+    return json.dumps(_jsonable(data), indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+def write_json(path, data) -> Path:
+    """Write ``data`` as JSON (see :func:`json_text`), atomically."""
+    return write_text(path, json_text(data))
+
+
+@contextlib.contextmanager
+def redirect_output(log_path):
+    """Send stdout and stderr (and Python warnings) to ``log_path`` for the duration of the block."""
+    log_path = Path(log_path)
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(log_path, "w", encoding="utf-8") as log:
+        old_out, old_err = sys.stdout, sys.stderr
+        sys.stdout = sys.stderr = log
+        try:
+            yield log
+        except BaseException:
+            import traceback
+
+            traceback.print_exc(file=log)
+            raise
+        finally:
+            sys.stdout, sys.stderr = old_out, old_err
+
+
+def read_text(path) -> str:
+    """The text of ``path`` (UTF-8)."""
+    return Path(path).read_text(encoding="utf-8")
+
