@@ -66,19 +66,30 @@ def _count(text: str) -> int:
 def _add_mode_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("mode (paper Eq. (1); n = zeta 2 pi f_n, k_n = coupling)")
     group.add_argument(
-        "--natural-frequency-hz", required=True, type=_bounded("positive", "Hz"), metavar="F",
+        "--natural-frequency-hz",
+        required=True,
+        type=_bounded("positive", "Hz"),
+        metavar="F",
         help="natural frequency f_n, Hz (> 0); the paper's example is 1500",
     )
     group.add_argument(
-        "--damping-ratio", required=True, type=_bounded("nonnegative", "dimensionless"), metavar="Z",
+        "--damping-ratio",
+        required=True,
+        type=_bounded("nonnegative", "dimensionless"),
+        metavar="Z",
         help="damping ratio zeta (>= 0); the paper's example is 0.005",
     )
     group.add_argument(
-        "--coupling", required=True, type=_number, metavar="K",
+        "--coupling",
+        required=True,
+        type=_number,
+        metavar="K",
         help="integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7",
     )
     parser.add_argument(
-        "--format", choices=("table", "csv", "json"), default="table",
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
         help="output format (default: table, for people; csv and json carry full double precision)",
     )
 
@@ -98,8 +109,13 @@ def build_parser() -> argparse.ArgumentParser:
         "ascending tau, with the root tendency and the number of unstable roots on each side (Sec. 2.2).",
     )
     _add_mode_options(p)
-    p.add_argument("--tau-max", required=True, type=_bounded("positive", "s"), metavar="T",
-                   help="largest delay to analyse, s (> 0)")
+    p.add_argument(
+        "--tau-max",
+        required=True,
+        type=_bounded("positive", "s"),
+        metavar="T",
+        help="largest delay to analyse, s (> 0)",
+    )
     p.set_defaults(handler=_run_stability)
 
     p = sub.add_parser(
@@ -109,10 +125,16 @@ def build_parser() -> argparse.ArgumentParser:
         "Chebyshev collocation of the delay equation, each refined by Newton's method.",
     )
     _add_mode_options(p)
-    p.add_argument("--delay", required=True, type=_bounded("nonnegative", "s"), metavar="TAU",
-                   help="delay tau, s (>= 0)")
-    p.add_argument("--count", type=_count, default=6, metavar="N",
-                   help="number of roots, conjugates counted separately (>= 1, default 6)")
+    p.add_argument(
+        "--delay", required=True, type=_bounded("nonnegative", "s"), metavar="TAU", help="delay tau, s (>= 0)"
+    )
+    p.add_argument(
+        "--count",
+        type=_count,
+        default=6,
+        metavar="N",
+        help="number of roots, conjugates counted separately (>= 1, default 6)",
+    )
     p.set_defaults(handler=_run_roots)
     return parser
 
@@ -141,14 +163,23 @@ def _run_stability(args) -> str:
         )
     lines.append(
         f"Unstable roots at tau = 0: {analysis.unstable_at_zero_delay}"
-        + (f" (just after tau = 0: {analysis.unstable_after_zero_delay})"
-           if analysis.unstable_after_zero_delay != analysis.unstable_at_zero_delay else "")
+        + (
+            f" (just after tau = 0: {analysis.unstable_after_zero_delay})"
+            if analysis.unstable_after_zero_delay != analysis.unstable_at_zero_delay
+            else ""
+        )
     )
     lines.append("")
     if rows:
-        formats = {"tau_s": lambda v: f"{v:.9g}", "omega_rad_s": lambda v: f"{v:.10g}",
-                   "freq_hz": lambda v: f"{v:.8g}", "rekasius_T": lambda v: f"{v:.6g}",
-                   "root_tendency": lambda v: f"{v:+d}", "unstable_before": str, "unstable_after": str}
+        formats = {
+            "tau_s": lambda v: f"{v:.9g}",
+            "omega_rad_s": lambda v: f"{v:.10g}",
+            "freq_hz": lambda v: f"{v:.8g}",
+            "rekasius_T": lambda v: f"{v:.6g}",
+            "root_tendency": lambda v: f"{v:+d}",
+            "unstable_before": str,
+            "unstable_after": str,
+        }
         lines.append(text_table(STABILITY_COLUMNS, rows, formats).rstrip("\n"))
     else:
         lines.append(f"No crossing for 0 < tau <= {args.tau_max:g} s.")
@@ -164,16 +195,27 @@ def _run_roots(args) -> str:
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)
     if args.format == "json":
-        return json_text({
-            "mode": {"natural_frequency_hz": mode.natural_frequency_hz, "damping_ratio": mode.damping_ratio,
-                     "coupling_per_s2": mode.coupling_per_s2},
-            "delay_s": args.delay,
-            "roots": rows,
-        })
-    formats = {"real": lambda v: f"{v:.10g}", "imag": lambda v: f"{v:.12g}",
-               "freq_hz": lambda v: f"{v:.10g}", "residual": lambda v: f"{v:.1e}"}
-    head = (f"{len(rows)} rightmost roots at tau = {args.delay:g} s "
-            "(real, 1/s; imag, rad/s; residual relative to the size of the terms of Eq. (2))\n")
+        return json_text(
+            {
+                "mode": {
+                    "natural_frequency_hz": mode.natural_frequency_hz,
+                    "damping_ratio": mode.damping_ratio,
+                    "coupling_per_s2": mode.coupling_per_s2,
+                },
+                "delay_s": args.delay,
+                "roots": rows,
+            }
+        )
+    formats = {
+        "real": lambda v: f"{v:.10g}",
+        "imag": lambda v: f"{v:.12g}",
+        "freq_hz": lambda v: f"{v:.10g}",
+        "residual": lambda v: f"{v:.1e}",
+    }
+    head = (
+        f"{len(rows)} rightmost roots at tau = {args.delay:g} s "
+        "(real, 1/s; imag, rad/s; residual relative to the size of the terms of Eq. (2))\n"
+    )
     unstable = sum(1 for r in roots if r.real > 0)
     return head + text_table(ROOT_COLUMNS, rows, formats) + f"Roots listed with Re s > 0: {unstable}\n"
 

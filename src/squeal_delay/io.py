@@ -16,7 +16,17 @@ import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
-__all__ = ["format_value", "csv_text", "write_text", "write_csv", "json_text", "write_json", "read_text", "redirect_output"]
+__all__ = [
+    "atomic_path",
+    "format_value",
+    "csv_text",
+    "write_text",
+    "write_csv",
+    "json_text",
+    "write_json",
+    "read_text",
+    "redirect_output",
+]
 
 
 def format_value(value) -> str:
@@ -51,18 +61,33 @@ def csv_text(columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> st
 
 def write_text(path, text: str) -> Path:
     """Write ``text`` to ``path`` atomically (parent directories are created)."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8", newline="")
+    return Path(path)
+
+
+def _default_mode() -> int:
+    """The permission bits a plain open() would give a new file (0o666 less the umask)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+@contextlib.contextmanager
+def atomic_path(path, suffix: str = ".tmp"):
+    """Yield a temporary path beside ``path``; on success it is renamed to ``path``, on failure removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    os.chmod(tmp, _default_mode())
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-            handle.write(text)
+        yield Path(tmp)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
-    return path
 
 
 def write_csv(path, columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> Path:
@@ -114,4 +139,3 @@ def redirect_output(log_path):
 def read_text(path) -> str:
     """The text of ``path`` (UTF-8)."""
     return Path(path).read_text(encoding="utf-8")
-

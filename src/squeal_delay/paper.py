@@ -29,17 +29,40 @@ _TABLE1_FIELDS = ("row", "tau_s", "root_tendency", "unstable_count", "freq_hz", 
 _PAIR_FIELDS = ("pair", "omega_rad_s", "rekasius_T")
 
 TABLE1_COMPARISON_COLUMNS = (
-    "tau_s", "freq_hz", "rekasius_T", "root_tendency", "unstable_before", "unstable_after", "sequence_index",
-    "paper_row", "paper_tau_s", "paper_freq_hz", "paper_rekasius_T", "paper_root_tendency",
-    "paper_unstable_before", "paper_unstable_after",
-    "tau_match", "freq_match", "rekasius_T_match", "root_tendency_match",
-    "unstable_before_match", "unstable_after_match", "status", "note",
-)  # fmt: skip
+    "tau_s",
+    "freq_hz",
+    "rekasius_T",
+    "root_tendency",
+    "unstable_before",
+    "unstable_after",
+    "sequence_index",
+    "paper_row",
+    "paper_tau_s",
+    "paper_freq_hz",
+    "paper_rekasius_T",
+    "paper_root_tendency",
+    "paper_unstable_before",
+    "paper_unstable_after",
+    "tau_match",
+    "freq_match",
+    "rekasius_T_match",
+    "root_tendency_match",
+    "unstable_before_match",
+    "unstable_after_match",
+    "status",
+    "note",
+)
 
 PAIR_COMPARISON_COLUMNS = (
-    "pair", "omega_rad_s", "paper_omega_rad_s", "omega_match", "rekasius_T", "paper_rekasius_T",
-    "rekasius_T_match", "freq_hz",
-)  # fmt: skip
+    "pair",
+    "omega_rad_s",
+    "paper_omega_rad_s",
+    "omega_match",
+    "rekasius_T",
+    "paper_rekasius_T",
+    "rekasius_T_match",
+    "freq_hz",
+)
 
 
 @dataclass(frozen=True)
@@ -83,7 +106,10 @@ def _read_csv(path, fields: tuple[str, ...]) -> list[dict]:
 
 def read_table1(path) -> list[PrintedTableRow]:
     """Read the transcription of Table 1 (``data/paper/table1.csv``; columns in its README)."""
-    return [PrintedTableRow(int(r["row"]), *(r[f].strip() for f in _TABLE1_FIELDS[1:])) for r in _read_csv(path, _TABLE1_FIELDS)]
+    return [
+        PrintedTableRow(int(r["row"]), *(r[f].strip() for f in _TABLE1_FIELDS[1:]))
+        for r in _read_csv(path, _TABLE1_FIELDS)
+    ]
 
 
 def read_rekasius_pairs(path) -> list[dict]:
@@ -111,7 +137,9 @@ def compare_table1(analysis: StabilityAnalysis, printed: list[PrintedTableRow]) 
     with_tau = [r for r in printed if r.tau_s]
     matched: dict[int, PrintedTableRow] = {}
     for prow in with_tau:
-        candidates = [i for i, c in enumerate(crossings) if i not in matched and printed_match(c.delay_s, prow.tau_s) != "no"]
+        candidates = [
+            i for i, c in enumerate(crossings) if i not in matched and printed_match(c.delay_s, prow.tau_s) != "no"
+        ]
         if prow.freq_hz:
             candidates.sort(key=lambda i: printed_match(crossings[i].freq_hz, prow.freq_hz) == "no")
         if candidates:
@@ -122,14 +150,23 @@ def compare_table1(analysis: StabilityAnalysis, printed: list[PrintedTableRow]) 
     out = []
     for i, c in enumerate(crossings):
         row = {
-            "tau_s": c.delay_s, "freq_hz": c.freq_hz, "rekasius_T": c.rekasius_T_s, "root_tendency": c.root_tendency,
-            "unstable_before": c.unstable_before, "unstable_after": c.unstable_after, "sequence_index": c.sequence_index,
-        }  # fmt: skip
+            "tau_s": c.delay_s,
+            "freq_hz": c.freq_hz,
+            "rekasius_T": c.rekasius_T_s,
+            "root_tendency": c.root_tendency,
+            "unstable_before": c.unstable_before,
+            "unstable_after": c.unstable_after,
+            "sequence_index": c.sequence_index,
+        }
         prow = matched.get(i)
         if prow is None:
-            row.update(status="omitted_by_paper", note=(
-                f"not in the paper's table: an RT = {c.root_tendency:+d} crossing of the {c.freq_hz:.2f} Hz "
-                f"sequence (l = {c.sequence_index})"))  # fmt: skip
+            row.update(
+                status="omitted_by_paper",
+                note=(
+                    f"not in the paper's table: an RT = {c.root_tendency:+d} crossing of the {c.freq_hz:.2f} Hz "
+                    f"sequence (l = {c.sequence_index})"
+                ),
+            )
             out.append(row)
             continue
         after = next_count[prow.row]
@@ -146,27 +183,45 @@ def compare_table1(analysis: StabilityAnalysis, printed: list[PrintedTableRow]) 
         cut = [k.removesuffix("_match") for k, m in matches.items() if m == "truncated"]
         if cut:
             verb = "is" if len(cut) == 1 else "are"
-            notes.append(f"printed {' and '.join(cut)} {verb} the computed value cut to the printed digits, not rounded")
+            notes.append(
+                f"printed {' and '.join(cut)} {verb} the computed value cut to the printed digits, not rounded"
+            )
         wrong = [k.removesuffix("_match") for k, m in matches.items() if m == "no"]
         if wrong:
             earlier = [o for o in omitted if o.delay_s <= c.delay_s]
             text = "differs in " + ", ".join(wrong)
             if earlier and any(w.startswith("unstable") for w in wrong):
                 text += "; the paper's counts leave out the crossing(s) at " + ", ".join(
-                    f"{o.delay_s:.6g} s" for o in earlier)
+                    f"{o.delay_s:.6g} s" for o in earlier
+                )
             notes.append(text)
         row.update(
-            paper_row=prow.row, paper_tau_s=prow.tau_s, paper_freq_hz=prow.freq_hz, paper_rekasius_T=prow.rekasius_T,
-            paper_root_tendency=prow.root_tendency, paper_unstable_before=prow.unstable_count,
-            paper_unstable_after=after, status=status, note="; ".join(notes), **matches,
-        )  # fmt: skip
+            paper_row=prow.row,
+            paper_tau_s=prow.tau_s,
+            paper_freq_hz=prow.freq_hz,
+            paper_rekasius_T=prow.rekasius_T,
+            paper_root_tendency=prow.root_tendency,
+            paper_unstable_before=prow.unstable_count,
+            paper_unstable_after=after,
+            status=status,
+            note="; ".join(notes),
+            **matches,
+        )
         out.append(row)
     for prow in with_tau:
         if prow not in matched.values():
-            out.append({"paper_row": prow.row, "paper_tau_s": prow.tau_s, "paper_freq_hz": prow.freq_hz,
-                        "paper_rekasius_T": prow.rekasius_T, "paper_root_tendency": prow.root_tendency,
-                        "paper_unstable_before": prow.unstable_count, "status": "not_computed",
-                        "note": "no computed crossing reproduces this printed delay"})  # fmt: skip
+            out.append(
+                {
+                    "paper_row": prow.row,
+                    "paper_tau_s": prow.tau_s,
+                    "paper_freq_hz": prow.freq_hz,
+                    "paper_rekasius_T": prow.rekasius_T,
+                    "paper_root_tendency": prow.root_tendency,
+                    "paper_unstable_before": prow.unstable_count,
+                    "status": "not_computed",
+                    "note": "no computed crossing reproduces this printed delay",
+                }
+            )
     return out
 
 
@@ -176,14 +231,27 @@ def compare_rekasius_pairs(analysis: StabilityAnalysis, printed: list[dict]) -> 
     for p in printed:
         target = float(p["omega_rad_s"])
         if not analysis.frequencies:
-            out.append({"pair": int(p["pair"]), "paper_omega_rad_s": p["omega_rad_s"],
-                        "paper_rekasius_T": p["rekasius_T"], "omega_match": "no", "rekasius_T_match": "no"})
+            out.append(
+                {
+                    "pair": int(p["pair"]),
+                    "paper_omega_rad_s": p["omega_rad_s"],
+                    "paper_rekasius_T": p["rekasius_T"],
+                    "omega_match": "no",
+                    "rekasius_T_match": "no",
+                }
+            )
             continue
         f = min(analysis.frequencies, key=lambda f: abs(f.omega_rad_s - target))
-        out.append({
-            "pair": int(p["pair"]), "omega_rad_s": f.omega_rad_s, "paper_omega_rad_s": p["omega_rad_s"],
-            "omega_match": printed_match(f.omega_rad_s, p["omega_rad_s"]), "rekasius_T": f.rekasius_T_s,
-            "paper_rekasius_T": p["rekasius_T"], "rekasius_T_match": printed_match(f.rekasius_T_s, p["rekasius_T"]),
-            "freq_hz": f.freq_hz,
-        })  # fmt: skip
+        out.append(
+            {
+                "pair": int(p["pair"]),
+                "omega_rad_s": f.omega_rad_s,
+                "paper_omega_rad_s": p["omega_rad_s"],
+                "omega_match": printed_match(f.omega_rad_s, p["omega_rad_s"]),
+                "rekasius_T": f.rekasius_T_s,
+                "paper_rekasius_T": p["rekasius_T"],
+                "rekasius_T_match": printed_match(f.rekasius_T_s, p["rekasius_T"]),
+                "freq_hz": f.freq_hz,
+            }
+        )
     return out

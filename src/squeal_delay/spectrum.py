@@ -38,6 +38,7 @@ __all__ = [
     "newton_refine",
     "rightmost_roots",
     "unstable_root_count",
+    "roots_right_of",
     "root_radius_bound",
 ]
 
@@ -230,14 +231,20 @@ def rightmost_roots(mode: ModeParameters, delay_s: float, count: int = 6) -> lis
         order = needed + int(math.ceil(1.5 * count))
 
 
-def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
-    """Number of characteristic roots with Re s > tol_1_s, from the collocation (an independent count).
+def roots_right_of(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0) -> list[RefinedRoot]:
+    """Every characteristic root with Re s > sigma_1_s, and after them the next root to the left.
 
-    All of them lie in |s| <= R(0), which the collocation resolves, so none is missed.
+    So the list is never empty and its first entry is the rightmost root. For sigma_1_s >= 0 all the
+    roots sought lie in |s| <= R(0), which the collocation resolves, so none is missed.
     """
-    roots = rightmost_roots(mode, delay_s, count=2)
-    k = 2
-    while all(r.real > tol_1_s for r in roots):
-        k *= 2
-        roots = rightmost_roots(mode, delay_s, count=k)
-    return sum(1 for r in roots if r.real > tol_1_s)
+    count = 2
+    while True:
+        roots = rightmost_roots(mode, delay_s, count=count)
+        if roots[-1].real <= sigma_1_s or len(roots) < count:
+            return [r for r in roots if r.real > sigma_1_s] + [next(r for r in roots if r.real <= sigma_1_s)]
+        count *= 2
+
+
+def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
+    """Number of characteristic roots with Re s > tol_1_s, from the collocation (an independent count)."""
+    return len(roots_right_of(mode, delay_s, tol_1_s)) - 1

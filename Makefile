@@ -1,0 +1,51 @@
+# squeal-delay: the two commands a new machine needs are `make report` and `make test`.
+SHELL := /bin/bash
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+CORES ?= all
+export PATH := $(abspath $(BIN)):$(PATH)
+
+.PHONY: setup report test lint format check-repro lock clean
+
+setup: $(STAMP) ## create .venv with the pinned environment and install the package
+
+$(STAMP): envs/requirements.txt envs/constraints.txt pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] >= (3, 11) else "Python >= 3.11 is needed; set PYTHON=/path/to/python3.11")'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check pip==25.3 setuptools==80.9.0
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements.txt -c envs/constraints.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@touch $(STAMP)
+
+report: setup ## run the whole pipeline; the report is results/report/report.html
+	$(BIN)/snakemake --cores $(CORES)
+	@echo "Report: $(abspath results/report/report.html)"
+
+lint: setup ## ruff, snakefmt and snakemake --lint
+	$(BIN)/ruff check src tests workflow
+	$(BIN)/ruff format --check src tests workflow
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+	$(BIN)/snakemake --lint
+
+format: setup
+	$(BIN)/ruff check --fix src tests workflow
+	$(BIN)/ruff format src tests workflow
+	$(BIN)/snakefmt Snakefile workflow/rules
+
+test: setup lint ## lint, the test suite, then two clean pipeline builds compared byte for byte
+	$(BIN)/python -m pytest
+	$(BIN)/python tests/reproducibility_check.py
+
+check-repro: setup
+	$(BIN)/python tests/reproducibility_check.py
+
+lock: ## re-resolve envs/constraints.txt from envs/requirements.txt in a scratch venv
+	rm -rf .lock-venv && $(PYTHON) -m venv .lock-venv
+	.lock-venv/bin/python -m pip install --quiet pip==25.3 && .lock-venv/bin/python -m pip install --quiet -r envs/requirements.txt
+	{ sed -n '1,2p' envs/constraints.txt; .lock-venv/bin/python -m pip freeze --all | grep -viE '^(pip|setuptools|wheel)=='; } > envs/constraints.txt.new
+	mv envs/constraints.txt.new envs/constraints.txt && rm -rf .lock-venv
+
+clean: ## remove the generated results (keeps .venv)
+	rm -rf results/tables results/sweeps results/simulations results/figures results/notebooks results/report results/logs results/benchmarks .snakemake

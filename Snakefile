@@ -1,0 +1,21 @@
+# squeal-delay: reproduce and extend Chen, Liu, Jin, Zhou (2008),
+# "Stability analysis of a squealing vibration model with time delay", J. Sound Vib. 311, 516-536.
+#
+#   snakemake --cores all            everything, ending in results/report/report.html
+#   snakemake --cores 1 table1       one target (see README for the list)
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/stability.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.table1.input,
+        rules.fig_unstable_count.output,
+        "results/report/report.html",

@@ -1,0 +1,25 @@
+# Conda environment for `snakemake --sdm conda`: the same pins as envs/requirements.txt
+# (tests/test_envs.py checks that). After creating it, Snakemake runs
+# envs/squeal-delay.post-deploy.sh inside it, which installs this project's package.
+name: squeal-delay
+channels:
+  - conda-forge
+  - bioconda
+  - nodefaults
+dependencies:
+  - python=3.11
+  - pip
+  - setuptools>=69
+  - numpy=2.4.6
+  - scipy=1.17.1
+  - pandas=3.1.2
+  - matplotlib=3.11.2
+  - snakemake=9.27.1
+  - papermill=2.7.0
+  - nbconvert=7.18.0
+  - nbformat=5.11.1
+  - ipykernel=7.4.0
+  - pytest=9.2.0
+  - hypothesis=6.170.40
+  - ruff=0.17.7
+  - snakefmt=2.1.0

@@ -1,0 +1,144 @@
+"""Executing the parameterized notebooks (papermill) and assembling the HTML report (nbconvert).
+
+Executed notebooks are normalized so that two builds give identical files: papermill's times and
+paths and the execution timestamps are removed, and cell ids are numbered in order.
+The report is one HTML page with inline style and images as data URIs: it fetches nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import html
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from squeal_delay.io import json_text, write_text
+
+__all__ = ["normalize_notebook", "execute_notebook", "notebook_body_html", "build_report", "REPORT_CSS"]
+
+_VOLATILE_PAPERMILL_KEYS = ("start_time", "end_time", "duration", "input_path", "output_path", "environment_variables")
+
+
+def normalize_notebook(nb):
+    """Strip run-specific metadata (times, durations, paths) and number the cell ids; returns ``nb``."""
+    pm = nb.metadata.get("papermill", {})
+    for key in _VOLATILE_PAPERMILL_KEYS:
+        pm.pop(key, None)
+    for index, cell in enumerate(nb.cells):
+        cell["id"] = f"cell-{index:03d}"
+        cell.metadata.pop("execution", None)
+        cpm = cell.metadata.get("papermill")
+        if cpm is not None:
+            for key in ("start_time", "end_time", "duration", "exception", "status"):
+                cpm.pop(key, None)
+            if not cpm:
+                cell.metadata.pop("papermill")
+    return nb
+
+
+def execute_notebook(source, output, parameters: dict) -> Path:
+    """Run ``source`` with papermill, injecting ``parameters``; write the normalized result to ``output``.
+
+    The kernel is this interpreter's ``python3``. Nothing is left at ``output`` if execution fails.
+    """
+    import nbformat
+    import papermill
+
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    tmp = output.with_name(f".{output.name}.partial.ipynb")
+    # The kernel is started as `python`; make that this environment's interpreter.
+    os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+    try:
+        papermill.execute_notebook(
+            str(source),
+            str(tmp),
+            parameters=parameters,
+            kernel_name="python3",
+            progress_bar=False,
+            log_output=True,
+        )
+        nb = normalize_notebook(nbformat.read(tmp, as_version=4))
+        write_text(output, nbformat.writes(nb) + "\n")
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+    return output
+
+
+def notebook_body_html(path) -> str:
+    """The notebook's outputs and Markdown as an HTML fragment (code cells' input hidden)."""
+    import nbformat
+    from nbconvert import HTMLExporter
+
+    nb = nbformat.read(path, as_version=4)
+    exporter = HTMLExporter(
+        template_name="basic", exclude_input=True, exclude_input_prompt=True, exclude_output_prompt=True
+    )
+    body, _ = exporter.from_notebook_node(nb)
+    return body
+
+
+#: Inline style of the report (nothing is fetched).
+REPORT_CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; max-width: 62rem;
+       margin: 2rem auto; padding: 0 1rem; line-height: 1.45; color: #1d1d1f; }
+h1, h2, h3 { line-height: 1.2; }
+table { border-collapse: collapse; margin: 0.8rem 0; font-size: 0.85rem; }
+th, td { border: 1px solid #ccc; padding: 0.2rem 0.45rem; text-align: right; }
+th { background: #f3f3f3; }
+img { max-width: 100%; height: auto; }
+pre { background: #f7f7f7; padding: 0.6rem; overflow-x: auto; font-size: 0.8rem; }
+nav ul { columns: 2; }
+section.notebook { border-top: 2px solid #ddd; margin-top: 2rem; }
+.jp-OutputPrompt, .jp-InputPrompt, .prompt { display: none; }
+"""
+
+
+def build_report(notebooks: Sequence, output, title: str, config: dict) -> Path:
+    """Join the executed notebooks into one self-contained page at ``output``, ending with the config."""
+    sections = []
+    for path in notebooks:
+        name = Path(path).stem
+        sections.append(f'<section class="notebook" id="{html.escape(name)}">\n{notebook_body_html(path)}\n</section>')
+    versions = _versions()
+    page = "\n".join(
+        [
+            "<!DOCTYPE html>",
+            '<html lang="en">',
+            "<head>",
+            '<meta charset="utf-8">',
+            '<meta name="viewport" content="width=device-width, initial-scale=1">',
+            f"<title>{html.escape(title)}</title>",
+            f"<style>{REPORT_CSS}</style>",
+            "</head>",
+            "<body>",
+            f"<h1>{html.escape(title)}</h1>",
+            "<p>Reproduction and extension of G.X. Chen, Q.Y. Liu, X.S. Jin, Z.R. Zhou, <em>Stability analysis of a "
+            "squealing vibration model with time delay</em>, J. Sound Vib. 311 (2008) 516&ndash;536. Every number "
+            "below was computed by the pipeline from the configuration at the end of this page.</p>",
+            *sections,
+            '<section class="notebook" id="provenance"><h2>Configuration and software</h2>',
+            f"<pre>{html.escape(json_text(config))}</pre>",
+            "<table><tr><th>package</th><th>version</th></tr>"
+            + "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>" for k, v in versions.items())
+            + "</table></section>",
+            "</body>",
+            "</html>",
+        ]
+    )
+    return write_text(output, page + "\n")
+
+
+def _versions() -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": sys.version.split()[0]}
+    for name in ("squeal-delay", "numpy", "scipy", "pandas", "matplotlib", "snakemake", "papermill", "nbconvert"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = "not installed"
+    return out

@@ -1,0 +1,103 @@
+"""Build the whole pipeline twice in clean copies of the checkout and compare every output byte for byte.
+
+Run by `make test` (not collected by pytest). Fails (exit 1) if
+- a build fails,
+- `snakemake -n` after a build still has anything to do, or
+- any output under results/ (logs excepted) differs between the two builds.
+Prints the time of each full build: the README quotes it.
+"""
+
+from __future__ import annotations
+
+import filecmp
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+SKIP_DIRS = {"results/logs"}
+
+
+def checkout_files() -> list[str]:
+    """Files of the checkout as git sees them: tracked, plus untracked ones not ignored."""
+    out = subprocess.run(
+        ["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=ROOT, check=True, capture_output=True, text=True
+    ).stdout
+    return [f for f in out.split("\0") if f and (ROOT / f).is_file() and not f.startswith("results/")]
+
+
+def make_copy(dest: Path) -> None:
+    for rel in checkout_files():
+        target = dest / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / rel, target)
+
+
+def run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(cwd / "src"))  # the copy's library, not the installed one
+    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+
+
+def outputs(results: Path) -> dict[str, Path]:
+    found = {}
+    for path in sorted(results.rglob("*")):
+        rel = path.relative_to(results.parent).as_posix()
+        if path.is_file() and not any(rel.startswith(d + "/") for d in SKIP_DIRS):
+            found[rel] = path
+    return found
+
+
+def first_difference(a: Path, b: Path) -> str:
+    try:
+        la, lb = a.read_text().splitlines(), b.read_text().splitlines()
+    except UnicodeDecodeError:
+        return f"binary files differ ({a.stat().st_size} vs {b.stat().st_size} bytes)"
+    for i, (x, y) in enumerate(zip(la, lb), start=1):
+        if x != y:
+            return f"line {i}: {x[:120]!r} != {y[:120]!r}"
+    return f"lengths differ ({len(la)} vs {len(lb)} lines)"
+
+
+def main() -> int:
+    cores = os.environ.get("REPRO_CORES", "2")
+    builds = []
+    with tempfile.TemporaryDirectory(prefix="squeal-repro-") as tmp:
+        for k in (1, 2):
+            copy = Path(tmp) / f"build{k}"
+            make_copy(copy)
+            start = time.perf_counter()
+            proc = run([str(SNAKEMAKE), "--cores", cores, "--quiet"], copy)
+            elapsed = time.perf_counter() - start
+            if proc.returncode != 0:
+                print(proc.stdout[-3000:], proc.stderr[-3000:], sep="\n")
+                print(f"FAIL: build {k} failed")
+                return 1
+            print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores")
+            dry = run([str(SNAKEMAKE), "-n", "--cores", "1"], copy)
+            if dry.returncode != 0 or "Nothing to be done" not in dry.stdout + dry.stderr:
+                print(dry.stdout[-3000:], dry.stderr[-3000:], sep="\n")
+                print(f"FAIL: `snakemake -n` after build {k} still has jobs to run")
+                return 1
+            builds.append(outputs(copy / "results"))
+        first, second = builds
+        problems = []
+        for rel in sorted(set(first) | set(second)):
+            if rel not in first or rel not in second:
+                problems.append(f"{rel}: only in build {1 if rel in first else 2}")
+            elif not filecmp.cmp(first[rel], second[rel], shallow=False):
+                problems.append(f"{rel}: {first_difference(first[rel], second[rel])}")
+    if problems:
+        print("FAIL: the two builds differ:")
+        print("\n".join(f"  {p}" for p in problems))
+        return 1
+    print(f"reproducible: {len(first)} outputs identical byte for byte; `snakemake -n` has nothing to do")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

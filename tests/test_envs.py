@@ -1,0 +1,46 @@
+"""The pins of envs/requirements.txt, envs/constraints.txt and envs/squeal-delay.yaml agree."""
+
+import re
+from pathlib import Path
+
+import yaml
+
+ENVS = Path(__file__).resolve().parents[1] / "envs"
+
+
+def pip_pins(path):
+    pins = {}
+    for line in path.read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, _, version = line.partition("==")
+            assert version, f"{path.name}: '{line}' is not pinned with =="
+            pins[re.sub(r"[-_.]+", "-", name.lower())] = version
+    return pins
+
+
+def conda_pins():
+    env = yaml.safe_load((ENVS / "squeal-delay.yaml").read_text())
+    pins = {}
+    for dep in env["dependencies"]:
+        if isinstance(dep, str) and re.fullmatch(r"[A-Za-z0-9_.-]+=[0-9][^=<>]*", dep):
+            name, version = dep.split("=")
+            pins[name.lower()] = version
+    return pins
+
+
+def test_every_requirement_is_pinned_in_conda_with_the_same_version():
+    req = pip_pins(ENVS / "requirements.txt")
+    conda = conda_pins()
+    conda.pop("python")
+    assert conda == req
+
+
+def test_constraints_hold_the_same_direct_pins():
+    req = pip_pins(ENVS / "requirements.txt")
+    constraints = pip_pins(ENVS / "constraints.txt")
+    assert {k: constraints.get(k) for k in req} == req
+
+
+def test_conda_python_matches_the_supported_version():
+    assert conda_pins()["python"] == "3.11"

@@ -1,0 +1,83 @@
+"""The Snakemake workflow: config validation stops bad runs before any job, and the targets resolve."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    """A copy of what the workflow needs, so nothing is written into the checkout."""
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, tmp_path / name)
+    return tmp_path
+
+
+def snakemake(workdir, *args):
+    return subprocess.run([str(SNAKEMAKE), "--cores", "1", *args], cwd=workdir, capture_output=True, text=True)
+
+
+def write_config(workdir, overrides):
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for dotted, value in overrides.items():
+        *parents, key = dotted.split(".")
+        node = config
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[key] = value
+    path = workdir / "bad.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
+
+
+@pytest.mark.parametrize(
+    "overrides, expected",
+    [
+        ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "0 < value"]),
+        ({"mode.damping_ratio": -0.01}, ["mode.damping_ratio", "0 <= value"]),
+        ({"mode.coupling_per_s2": "3e7"}, ["mode.coupling_per_s2", "write 3.0e+7"]),
+        ({"stability.tau_max_s": "long"}, ["stability.tau_max_s", "not of type 'number'"]),
+        ({"stability.scan_points": 1}, ["stability.scan_points", "2..100000"]),
+        ({"mode.natural_frequency": 1500.0}, ["'natural_frequency'", "under 'mode'", "natural_frequency_hz"]),
+        ({"plots": {}}, ["'plots'", "allowed keys"]),
+    ],
+)
+def test_bad_config_stops_before_any_job(workdir, overrides, expected):
+    config = write_config(workdir, overrides)
+    proc = snakemake(workdir, "--configfile", str(config))
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    for fragment in expected:
+        assert fragment in message, message[-2000:]
+    assert not (workdir / "results").exists()
+
+
+def test_defaults_fill_a_partial_config(workdir):
+    (workdir / "config" / "config.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\n")
+    proc = snakemake(workdir, "-n", "table1")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+
+
+def test_table1_target_builds_only_what_it_needs(workdir):
+    proc = snakemake(workdir, "-n", "table1")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    jobs = proc.stdout + proc.stderr
+    assert "stability_table" in jobs and "table1_vs_paper" in jobs
+    assert "notebook_stability" not in jobs and "stability_scan" not in jobs
+
+
+def test_table1_target_runs(workdir):
+    proc = snakemake(workdir, "table1")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    header = (workdir / "results/tables/table1_stability.csv").read_text().splitlines()[0]
+    assert header == "tau_s,omega_rad_s,freq_hz,rekasius_T,root_tendency,unstable_before,unstable_after"
+    assert (workdir / "results/tables/table1_vs_paper.csv").exists()
+    assert not (workdir / "results/report").exists()
