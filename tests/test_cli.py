@@ -130,3 +130,12 @@ def test_console_script_is_installed():
     script = Path(sys.executable).parent / "squeal-delay"
     proc = subprocess.run([str(script), "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.startswith("squeal-delay ")
+
+
+def test_large_collocation_reports_progress():
+    proc = subprocess.run(
+        [sys.executable, "-m", "squeal_delay.cli", "roots", *PAPER_ARGS, "--delay", "0.05", "--count", "2"],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0 and "collocation eigenproblem" in proc.stderr

@@ -188,9 +188,19 @@ def _run_stability(args) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _report_collocation(order: int) -> None:
+    """Say on stderr when a collocation is large enough to take a noticeable time (about N >= 400)."""
+    if order >= 400:
+        print(
+            f"solving a {2 * (order + 1)}-square collocation eigenproblem (N = {order}) ...",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
 def _run_roots(args) -> str:
     mode = _mode(args)
-    roots = rightmost_roots(mode, args.delay, args.count)
+    roots = rightmost_roots(mode, args.delay, args.count, progress=_report_collocation)
     rows = root_rows(roots)
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)

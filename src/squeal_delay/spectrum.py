@@ -22,6 +22,7 @@ Re s >= sigma_min of the returned roots is covered (see :func:`rightmost_roots`)
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -196,7 +197,9 @@ def _collocated_roots(mode: ModeParameters, delay_s: float, order: int, count: i
     return _sorted(found)
 
 
-def rightmost_roots(mode: ModeParameters, delay_s: float, count: int = 6) -> list[RefinedRoot]:
+def rightmost_roots(
+    mode: ModeParameters, delay_s: float, count: int = 6, progress: Callable[[int], None] | None = None
+) -> list[RefinedRoot]:
     """The ``count`` rightmost characteristic roots of Eq. (2) at delay ``delay_s`` (s), refined.
 
     Conjugate pairs are both listed (upper one first); sorted by decreasing real part. For
@@ -204,7 +207,8 @@ def rightmost_roots(mode: ModeParameters, delay_s: float, count: int = 6) -> lis
 
     The collocation size starts from the bound R(0) (so every root in Re s > 0 is resolved) and grows
     until it also resolves R(sigma_min), sigma_min being the real part of the last returned root; thus
-    no root with Re s >= sigma_min is missed.
+    no root with Re s >= sigma_min is missed. ``progress``, if given, is called with the collocation
+    size N before each eigenvalue solve (for a command line's progress report).
     """
     if count < 1:
         raise ValueError(f"count must be >= 1, got {count}")
@@ -220,6 +224,8 @@ def rightmost_roots(mode: ModeParameters, delay_s: float, count: int = 6) -> lis
                 f"delay_s * |s| is too large for the dense collocation (needs N = {order} > "
                 f"{MAX_COLLOCATION_POINTS} points); reduce the delay or the count"
             )
+        if progress is not None:
+            progress(order)
         roots = _collocated_roots(mode, delay_s, order, count)
         if len(roots) < count:
             order = int(order * 1.5) + 8
