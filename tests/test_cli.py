@@ -70,52 +70,27 @@ def test_negative_coupling_is_read_as_a_number(capsys):
     assert json.loads(out)["mode"]["coupling_per_s2"] == -3e7
 
 
+def stability(**override):
+    """Arguments of `stability` for the paper's mode and tau_max = 1 ms, with some values replaced."""
+    values = {"--natural-frequency-hz": "1500", "--damping-ratio": "0.005", "--coupling": "3e7", "--tau-max": "0.001"}
+    values.update({f"--{k.replace('_', '-')}": v for k, v in override.items()})
+    return ["stability", *[item for pair in values.items() for item in pair]]
+
+
 @pytest.mark.parametrize(
     "args, option",
     [
-        (
-            [
-                "stability",
-                "--natural-frequency-hz",
-                "-1",
-                "--damping-ratio",
-                "0.005",
-                "--coupling",
-                "3e7",
-                "--tau-max",
-                "0.001",
-            ],
-            "--natural-frequency-hz",
-        ),
-        (
-            [
-                "stability",
-                "--natural-frequency-hz",
-                "0",
-                "--damping-ratio",
-                "0.005",
-                "--coupling",
-                "3e7",
-                "--tau-max",
-                "0.001",
-            ],
-            "--natural-frequency-hz",
-        ),
-        (
-            ["stability", *PAPER_ARGS[:2], "--damping-ratio", "-0.1", "--coupling", "3e7", "--tau-max", "0.001"],
-            "--damping-ratio",
-        ),
-        (
-            ["stability", *PAPER_ARGS[:2], "--damping-ratio", "nan", "--coupling", "3e7", "--tau-max", "0.001"],
-            "--damping-ratio",
-        ),
-        (["stability", *PAPER_ARGS[:4], "--coupling", "abc", "--tau-max", "0.001"], "--coupling"),
-        (["stability", *PAPER_ARGS, "--tau-max", "0"], "--tau-max"),
-        (["stability", *PAPER_ARGS, "--tau-max", "-1e-3"], "--tau-max"),
+        (stability(natural_frequency_hz="-1"), "--natural-frequency-hz"),
+        (stability(natural_frequency_hz="0"), "--natural-frequency-hz"),
+        (stability(damping_ratio="-0.1"), "--damping-ratio"),
+        (stability(damping_ratio="nan"), "--damping-ratio"),
+        (stability(coupling="abc"), "--coupling"),
+        (stability(tau_max="0"), "--tau-max"),
+        (stability(tau_max="-1e-3"), "--tau-max"),
+        (stability(format="xml"), "--format"),
         (["roots", *PAPER_ARGS, "--delay", "-0.001"], "--delay"),
         (["roots", *PAPER_ARGS, "--delay", "inf"], "--delay"),
         (["roots", *PAPER_ARGS, "--delay", "0.001", "--count", "0"], "--count"),
-        (["stability", *PAPER_ARGS, "--tau-max", "0.001", "--format", "xml"], "--format"),
         (["roots", *PAPER_ARGS, "--delay", "1.0"], "points"),  # beyond the collocation's size limit
     ],
 )
