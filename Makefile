@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 CORES ?= all
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: setup report test lint format check-repro lock clean
+.PHONY: setup report test lint format check-repro bench lock clean
 
 setup: $(STAMP) ## create .venv with the pinned environment and install the package
 
@@ -24,19 +24,22 @@ report: setup ## run the whole pipeline; the report is results/report/report.htm
 	@echo "Report: $(abspath results/report/report.html)"
 
 lint: setup ## ruff, snakefmt and snakemake --lint
-	$(BIN)/ruff check src tests workflow
-	$(BIN)/ruff format --check src tests workflow
+	$(BIN)/ruff check src tests workflow benchmarks
+	$(BIN)/ruff format --check src tests workflow benchmarks
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
 
 format: setup
-	$(BIN)/ruff check --fix src tests workflow
-	$(BIN)/ruff format src tests workflow
+	$(BIN)/ruff check --fix src tests workflow benchmarks
+	$(BIN)/ruff format src tests workflow benchmarks
 	$(BIN)/snakefmt Snakefile workflow/rules
 
 test: setup lint ## lint, the test suite, then two clean pipeline builds compared byte for byte
 	$(BIN)/python -m pytest
 	$(BIN)/python tests/reproducibility_check.py
+
+bench: setup ## benchmarks; figures under results/benchmarks/
+	$(BIN)/python benchmarks/bench_charts.py
 
 check-repro: setup
 	$(BIN)/python tests/reproducibility_check.py

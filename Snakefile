@@ -10,6 +10,7 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -18,4 +19,12 @@ rule all:
     input:
         rules.table1.input,
         rules.fig_unstable_count.output,
+        rules.fig07.output,
+        rules.fig08.output,
+        rules.fig09.output,
+        rules.fig10.output,
+        rules.fig14.output,
+        rules.chart_tau_coupling.output,
+        rules.chart_tau_frequency.output,
+        rules.sweep_all.input,
         "results/report/report.html",

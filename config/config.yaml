@@ -14,6 +14,38 @@ stability:
   tau_max_s: 0.0035         # crossings with 0 < tau <= tau_max_s go into Table 1
   scan_points: 351          # delays 0..tau_max_s at which the spectral check counts roots
 
+# Sensitivity sweeps (Sec. 3.2-3.4, Figs 7-10): one parameter swept, the others from `mode`.
+# The ranges contain the analytic boundaries (delay-independent stability, instability at tau = 0).
+sweeps:
+  natural_frequency:
+    start: 700.0            # Hz
+    stop: 3000.0
+    points: 2001
+    spacing: linear
+  damping_ratio:
+    start: 0.0005
+    stop: 0.25
+    points: 2001
+    spacing: log
+  coupling:
+    start: 5.0e+5           # 1/s^2
+    stop: 1.2e+8
+    points: 2001
+    spacing: log
+
+# Fig 14 (Sec. 4.1): the rightmost root followed over the delay between the first two crossings.
+onset_vs_delay:
+  start_s: 0.000292
+  stop_s: 0.00081
+  points: 519
+
+# Exact stability charts: unstable-root count over (tau, k_n) and (tau, f_n), axes from `sweeps`.
+charts:
+  tau_max_s: 0.004
+  tau_points: 1000
+  parameter_points: 1000
+  marked_delays_s: [0.000290, 0.000292, 0.0003, 0.00082]   # the delays simulated in Figs 12, 13, 16
+
 # The paper's printed values, transcribed (see data/paper/README.md).
 paper:
   table1: data/paper/table1.csv

@@ -14,6 +14,7 @@ dependencies:
   - scipy=1.17.1
   - pandas=3.1.2
   - matplotlib=3.11.2
+  - tqdm=4.70.1
   - snakemake=9.27.1
   - papermill=2.7.0
   - nbconvert=7.18.0

@@ -81,3 +81,66 @@ def test_table1_target_runs(workdir):
     assert header == "tau_s,omega_rad_s,freq_hz,rekasius_T,root_tendency,unstable_before,unstable_after"
     assert (workdir / "results/tables/table1_vs_paper.csv").exists()
     assert not (workdir / "results/report").exists()
+
+
+FIGURE_TARGETS = {
+    "fig07": {"sweep", "fig07"},
+    "fig08": {"sweep", "fig08"},
+    "fig09": {"sweep", "fig09"},
+    "fig10": {"sweep", "fig10"},
+    "fig14": {"onset_frequency_vs_delay", "stability_table", "fig14"},
+    "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
+    "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
+    "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
+}
+
+
+def planned_rules(output: str) -> set[str]:
+    """Rule names in the job table of a dry run."""
+    rules = set()
+    for line in output.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] not in ("total", "job") and ":" not in parts[0]:
+            rules.add(parts[0])
+    return rules
+
+
+@pytest.mark.parametrize("target", sorted(FIGURE_TARGETS))
+def test_each_figure_target_plans_just_what_it_needs(workdir, target):
+    proc = snakemake(workdir, "-n", target)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert planned_rules(proc.stdout + proc.stderr) == FIGURE_TARGETS[target]
+
+
+@pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency"])
+def test_a_figure_target_builds_alone_from_a_clean_tree(workdir, target):
+    proc = snakemake(workdir, target)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert (workdir / f"results/figures/{target}.png").stat().st_size > 10_000
+    assert not (workdir / "results/report").exists()
+
+
+def test_sweep_file_columns(workdir):
+    proc = snakemake(workdir, "results/sweeps/min_delay_vs_coupling.csv")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    lines = (workdir / "results/sweeps/min_delay_vs_coupling.csv").read_text().splitlines()
+    assert lines[0] == "coupling,min_delay_s,onset_freq_hz"
+    first, last = lines[1].split(","), lines[-1].split(",")
+    assert first[1:] == ["inf", ""]  # k_n = 5e5 lies below the no-crossing boundary
+    assert last[1:] == ["0.0", ""]  # k_n = 1.2e8 > omega_n^2: unstable at tau = 0
+    assert len(lines) == 2002
+
+
+@pytest.mark.parametrize(
+    "overrides, fragment",
+    [
+        ({"sweeps.coupling": {"start": 2.0, "stop": 1.0, "points": 10}}, "sweeps.coupling: start must be < stop"),
+        ({"sweeps.coupling": {"start": 0.0, "stop": 1.0, "points": 10, "spacing": "log"}}, "log spacing"),
+        ({"sweeps.coupling": {"start": 1.0, "stop": 2.0, "points": 10, "spacing": "cubic"}}, "sweeps.coupling.spacing"),
+        ({"onset_vs_delay.stop_s": 0.0001}, "onset_vs_delay: start_s must be < stop_s"),
+    ],
+)
+def test_bad_sweep_config_stops_before_any_job(workdir, overrides, fragment):
+    proc = snakemake(workdir, "--configfile", str(write_config(workdir, overrides)))
+    assert proc.returncode != 0 and fragment in proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()

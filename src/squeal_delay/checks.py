@@ -23,13 +23,14 @@ SCAN_COLUMNS = (
 )
 
 
-def stability_scan(mode: ModeParameters, tau_max_s: float, points: int) -> list[dict]:
+def stability_scan(mode: ModeParameters, tau_max_s: float, points: int, progress=None) -> list[dict]:
     """Count the roots in Re s > 0 at ``points`` delays evenly spaced on [0, tau_max_s], two ways.
 
     ``unstable_count_direct`` comes from the crossing table of the direct method (Sec. 2.2),
     ``unstable_count_spectral`` from the collocation roots refined by Newton; the rightmost refined
     root (growth rate, 1/s, and frequency, Hz) and the largest relative residual are reported too, as is
     the distance from each delay to the nearest crossing (where a count is most fragile).
+    ``progress``, if given, wraps the iteration over delays (e.g. ``tqdm.tqdm``) to report progress.
     """
     if points < 2:
         raise ValueError(f"points must be >= 2, got {points}")
@@ -38,7 +39,8 @@ def stability_scan(mode: ModeParameters, tau_max_s: float, points: int) -> list[
     crossing_delays = np.array([c.delay_s for c in analysis.crossings] or [np.inf])
     direct = analysis.unstable_count(delays)
     rows = []
-    for tau, count in zip(delays, direct):
+    pairs = zip(delays, direct)
+    for tau, count in progress(pairs, total=points) if progress else pairs:
         roots = roots_right_of(mode, float(tau), 0.0)
         spectral = len(roots) - 1
         rows.append(

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from squeal_delay.model import ModeParameters, characteristic_derivative, characteristic_function
+from squeal_delay.model import ModeParameters, characteristic_derivative, characteristic_function, root_velocity
 
 __all__ = [
     "MAX_COLLOCATION_POINTS",
@@ -40,6 +40,7 @@ __all__ = [
     "rightmost_roots",
     "unstable_root_count",
     "roots_right_of",
+    "continue_root",
     "root_radius_bound",
 ]
 
@@ -254,3 +255,25 @@ def roots_right_of(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0)
 def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
     """Number of characteristic roots with Re s > tol_1_s, from the collocation (an independent count)."""
     return len(roots_right_of(mode, delay_s, tol_1_s)) - 1
+
+
+def continue_root(mode: ModeParameters, s0: complex, delays_s) -> list[RefinedRoot]:
+    """Follow one characteristic root along a sequence of delays (s), by predictor-corrector continuation.
+
+    The root at ``delays_s[0]`` is refined from ``s0``; each next one is predicted with the root velocity
+    ds/dtau of Eq. (4) and corrected by Newton's method. A step whose correction moves the root by more
+    than a tenth of its distance to the prediction's start is refused (ValueError): the steps are too
+    coarse to be sure the same root is followed.
+    """
+    delays = np.asarray(delays_s, dtype=float)
+    if delays.ndim != 1 or len(delays) == 0 or np.any(np.diff(delays) <= 0):
+        raise ValueError("delays_s must be a non-empty increasing sequence")
+    roots = [newton_refine(s0, mode, float(delays[0]))]
+    for prev, tau in zip(delays[:-1], delays[1:]):
+        s_prev = roots[-1].value
+        step = complex(root_velocity(s_prev, float(prev), mode)) * (tau - prev)
+        root = newton_refine(s_prev + step, mode, float(tau))
+        if abs(root.value - (s_prev + step)) > 0.1 * abs(step) + 1e-9 * abs(s_prev):
+            raise ValueError(f"continuation step to tau = {tau!r} s is too coarse to follow the root reliably")
+        roots.append(root)
+    return roots

@@ -36,6 +36,12 @@ __all__ = [
     "unstable_roots_delay_free",
     "analyse",
     "minimum_destabilizing_delay",
+    "minimum_delay",
+    "unstable_count_grid",
+    "crossing_delay_curves",
+    "squared_crossing_frequencies",
+    "rekasius_T",
+    "first_delay",
 ]
 
 _EPS = np.finfo(float).eps
@@ -206,44 +212,72 @@ def _is_zero_root(mode: ModeParameters) -> bool:
     return abs(mode.coupling_per_s2 - wn2) <= 4.0 * _EPS * wn2
 
 
-def _squared_frequencies(mode: ModeParameters) -> tuple[str, list[float]]:
-    """Positive roots omega^2 of the magnitude condition |omega_n^2 - omega^2 + 2 i n omega| = |k_n|."""
-    n = mode.damping_rate_1_s
-    wn2 = mode.natural_frequency_rad_s**2
-    kn = mode.coupling_per_s2
+def squared_crossing_frequencies(omega_n_sq, damping_rate_1_s, coupling_per_s2):
+    """Positive roots omega^2 of |omega_n^2 - omega^2 + 2 i n omega| = |k_n|, elementwise over arrays.
+
+    ``omega^2 = omega_n^2 - 2 n^2 +- sqrt(k_n^2 - 4 n^2 (omega_n^2 - n^2))`` (Sec. 2.2 step 3), the smaller by
+    Vieta's product to avoid cancellation. Returns ``(w2_minus, w2_plus, double_root)``: the two squares
+    (rad^2/s^2, NaN where that crossing frequency does not exist) and a mask of the double-root boundary,
+    where the discriminant is zero to rounding and the roots touch the axis without crossing. At
+    |k_n| = omega_n^2 the smaller root is omega = 0, which is no crossing (for k_n = omega_n^2 it is the
+    root s = 0 present at every delay), and is dropped.
+    """
+    wn2, n, kn = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (omega_n_sq, damping_rate_1_s, coupling_per_s2))
+    )
     a = wn2 - 2.0 * n * n
     disc = kn * kn - 4.0 * n * n * (wn2 - n * n)
-    tol = 16.0 * _EPS * max(kn * kn, 4.0 * n * n * wn2, 4.0 * n**4)
-    if disc < -tol:
-        return "no_crossing", []
-    if abs(disc) <= tol:
+    tol = 16.0 * _EPS * np.maximum(np.maximum(kn * kn, 4.0 * n * n * wn2), 4.0 * n**4)
+    double = np.abs(disc) <= tol
+    crossing = disc > tol
+    w_plus = a + np.sqrt(np.where(crossing, disc, 0.0))
+    w_plus = np.where(crossing & (w_plus > 0.0), w_plus, np.nan)
+    with np.errstate(invalid="ignore"):
+        w_minus = (wn2 - kn) * (wn2 + kn) / w_plus
+        degenerate = np.abs(np.abs(kn) - wn2) <= 4.0 * _EPS * wn2
+        w_minus = np.where(degenerate | ~(w_minus > 0.0), np.nan, w_minus)
+    return w_minus, w_plus, double
+
+
+def rekasius_T(omega_rad_s, omega_n_sq, damping_rate_1_s, coupling_per_s2):
+    """T of Eq. (3) at s = i omega, elementwise, by whichever of its two equivalent forms is better conditioned.
+
+    The imaginary part of (3) gives ``T (omega_n^2 - omega^2 + k_n) = -2 n``, the real part
+    ``omega_n^2 - omega^2 - k_n = 2 n omega^2 T``. For n = 0 the result is 0 or +-inf (the latter where
+    exp(-i omega tau) = -1, reached by the substitution only in the limit).
+    """
+    w, wn2, n, kn = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (omega_rad_s, omega_n_sq, damping_rate_1_s, coupling_per_s2))
+    )
+    w2 = w * w
+    p = wn2 - w2 + kn
+    q = wn2 - w2 - kn
+    with np.errstate(divide="ignore", invalid="ignore"):
+        from_p = -2.0 * n / p + 0.0  # + 0.0 turns -0.0 into 0.0
+        from_q = np.where(n == 0.0, np.copysign(np.inf, q), q / (2.0 * n * w2))
+    return np.where(np.abs(p) >= np.abs(q), from_p, from_q)
+
+
+def first_delay(omega_rad_s, rekasius_T_s):
+    """The first tau_l >= 0 of the sequence tau_l = 2/omega [atan(omega T) + l pi] (s), elementwise."""
+    phase = 2.0 * np.arctan(np.asarray(omega_rad_s) * np.asarray(rekasius_T_s))
+    return np.where(phase >= 0.0, phase, phase + 2.0 * np.pi) / omega_rad_s
+
+
+def _squared_frequencies(mode: ModeParameters) -> tuple[str, list[float]]:
+    w_minus, w_plus, double = squared_crossing_frequencies(
+        mode.natural_frequency_rad_s**2, mode.damping_rate_1_s, mode.coupling_per_s2
+    )
+    if bool(double):
         return "double_root", []
-    root = math.sqrt(disc)
-    w_plus = a + root
-    if w_plus <= 0.0:
-        return "no_crossing", []
-    # Vieta for the smaller root avoids the cancellation in a - root.
-    w_minus = (wn2 - kn) * (wn2 + kn) / w_plus
-    if _is_zero_root(mode) or abs(kn + wn2) <= 4.0 * _EPS * wn2:
-        w_minus = 0.0  # |k_n| = omega_n^2: this root of the magnitude condition is omega = 0, not a crossing
-    squares = [w for w in (w_minus, w_plus) if w > 0.0]
+    squares = [float(w) for w in (w_minus, w_plus) if np.isfinite(w)]
     regime = {2: "two_frequencies", 1: "one_frequency", 0: "no_crossing"}[len(squares)]
     return regime, squares
 
 
 def _rekasius_T(omega: float, mode: ModeParameters) -> float:
-    """T from Eq. (3) at s = i omega, by whichever of its two equivalent forms is better conditioned."""
-    n = mode.damping_rate_1_s
     wn2 = mode.natural_frequency_rad_s**2
-    kn = mode.coupling_per_s2
-    w2 = omega * omega
-    p = wn2 - w2 + kn  # imaginary part: T p = -2 n
-    q = wn2 - w2 - kn  # real part:      q = 2 n omega^2 T
-    if abs(p) >= abs(q):
-        return -2.0 * n / p + 0.0  # + 0.0 turns -0.0 into 0.0
-    if n == 0.0:
-        return math.copysign(math.inf, q)
-    return q / (2.0 * n * w2)
+    return float(rekasius_T(omega, wn2, mode.damping_rate_1_s, mode.coupling_per_s2))
 
 
 def delay_sequence(omega_rad_s: float, rekasius_T_s: float, tau_max_s: float) -> tuple[np.ndarray, int]:
@@ -337,15 +371,91 @@ def analyse(mode: ModeParameters, tau_max_s: float) -> StabilityAnalysis:
 def minimum_destabilizing_delay(mode: ModeParameters) -> float:
     """The smallest delay tau* (s) with a root in Re s > 0; 0 if unstable at tau = 0+, inf if none.
 
-    Since no root lies in Re s > 0 before it, the first crossing is destabilizing (RT = +1), so
-    tau* is the first tau_l >= 0 over the frequencies with RT = +1 (Sec. 3.2-3.4, Table 1 row 1).
+    See :func:`minimum_delay` (this is its scalar form for one mode).
     """
-    regime, freqs = crossing_frequencies(mode)
-    if unstable_roots_delay_free(mode) > 0:
-        return 0.0
-    best = math.inf
-    for f in freqs:
-        if f.root_tendency > 0:
-            phase = f.phase_rad
-            best = min(best, (phase if phase >= 0.0 else phase + 2.0 * math.pi) / f.omega_rad_s)
-    return best
+    tau, _ = minimum_delay(mode.natural_frequency_hz, mode.damping_ratio, mode.coupling_per_s2)
+    return float(tau)
+
+
+def minimum_delay(natural_frequency_hz, damping_ratio, coupling_per_s2):
+    """Minimum destabilizing delay tau* (s) and onset frequency f* (Hz), elementwise over arrays (Sec. 3.2-3.4).
+
+    Closed form, no root solving: with no root in Re s > 0 before it, the first crossing must be
+    destabilizing, and by the invariance of the root tendency only the larger crossing frequency
+    omega_+ destabilizes; so tau* is the first tau_l >= 0 of omega_+ and f* = omega_+ / (2 pi).
+    tau* = 0 (f* NaN) where the model is unstable already at tau = 0 (k_n > omega_n^2);
+    tau* = inf (f* NaN) where no delay destabilizes it (no omega_+).
+    """
+    f, zeta, kn = np.broadcast_arrays(
+        *(np.asarray(v, dtype=float) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
+    )
+    wn = 2.0 * np.pi * f
+    wn2 = wn * wn
+    n = zeta * wn
+    _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
+    omega = np.sqrt(w_plus)
+    with np.errstate(invalid="ignore"):
+        tau = first_delay(omega, rekasius_T(omega, wn2, n, kn))
+    unstable_now = (kn > wn2) & (np.abs(kn - wn2) > 4.0 * _EPS * wn2)
+    exists = np.isfinite(omega)
+    tau = np.where(unstable_now, 0.0, np.where(exists, tau, np.inf))
+    onset = np.where(unstable_now | ~exists, np.nan, omega / (2.0 * np.pi))
+    return tau, onset
+
+
+def unstable_count_grid(delays_s, natural_frequency_hz, damping_ratio, coupling_per_s2):
+    """Roots in Re s > 0 on a grid: one row per parameter set (1-D arrays, broadcast), one column per delay.
+
+    Exact from the crossing sequences (Sec. 2.2 step 6), vectorized: the count is the delay-free count plus
+    twice the number of omega_+ crossings below tau, less twice the number of omega_- crossings below tau.
+    A delay exactly at a crossing gets the count of the interval before it.
+    """
+    tau = np.asarray(delays_s, dtype=float)[None, :]
+    f, zeta, kn = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
+    )
+    wn = 2.0 * np.pi * f
+    wn2 = wn * wn
+    n = zeta * wn
+    w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
+    count = (kn > wn2).astype(np.int64)[:, None] * np.ones_like(tau, dtype=np.int64)
+    for w2, sign in ((w_plus, 1), (w_minus, -1)):
+        omega = np.sqrt(w2)
+        with np.errstate(invalid="ignore"):
+            phase = 2.0 * np.arctan(omega * rekasius_T(omega, wn2, n, kn))
+        # first index l0: 1 for a negative phase; for phase 0 (n = 0) a stabilizing pair starts on the axis
+        # at tau = 0 and moves left, so it is not counted (as in analyse()).
+        l0 = np.where((phase < 0.0) | ((phase == 0.0) & (sign < 0)), 1, 0)
+        with np.errstate(invalid="ignore"):
+            x = (omega[:, None] * tau - phase[:, None]) / (2.0 * np.pi)
+            crossed = np.maximum(np.ceil(x) - l0[:, None], 0.0)
+        count += sign * 2 * np.where(np.isfinite(crossed), crossed, 0.0).astype(np.int64)
+    return count
+
+
+def crossing_delay_curves(natural_frequency_hz, damping_ratio, coupling_per_s2, tau_max_s: float):
+    """The crossing delays tau_l(p) over a parameter array, for drawing over a chart.
+
+    Returns a list of ``(root_tendency, l, delays)`` with ``delays`` an array over the parameters (NaN where
+    that crossing does not exist or lies beyond tau_max_s), for every l that appears below tau_max_s.
+    """
+    f, zeta, kn = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
+    )
+    wn = 2.0 * np.pi * f
+    wn2 = wn * wn
+    n = zeta * wn
+    w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
+    curves = []
+    for w2, rt in ((w_plus, 1), (w_minus, -1)):
+        omega = np.sqrt(w2)
+        with np.errstate(invalid="ignore"):
+            phase = 2.0 * np.arctan(omega * rekasius_T(omega, wn2, n, kn))
+            l_max = np.nanmax(np.floor((omega * tau_max_s - phase) / (2.0 * np.pi)), initial=-1)
+        for l in range(0, int(l_max) + 1):
+            with np.errstate(invalid="ignore"):
+                delays = (phase + 2.0 * np.pi * l) / omega
+            delays = np.where((delays > 0.0) & (delays <= tau_max_s), delays, np.nan)
+            if np.any(np.isfinite(delays)):
+                curves.append((rt, l, delays))
+    return curves

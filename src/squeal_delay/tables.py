@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from squeal_delay.spectrum import RefinedRoot
 from squeal_delay.stability import StabilityAnalysis
 
@@ -20,6 +22,7 @@ __all__ = [
     "stability_markdown",
     "stability_summary",
     "text_table",
+    "rows_from_columns",
 ]
 
 #: Columns of the crossing table (paper Table 1), in order.
@@ -95,6 +98,20 @@ def stability_summary(analysis: StabilityAnalysis) -> dict:
         "stable_intervals_s": [list(iv) for iv in analysis.stable_intervals()],
         "notes": list(analysis.notes),
     }
+
+
+def rows_from_columns(columns: dict) -> list[dict]:
+    """Rows (one mapping per index) from equal-length column arrays; NaN becomes an empty cell."""
+    names = list(columns)
+    arrays = [np.asarray(columns[k]) for k in names]
+    rows = []
+    for values in zip(*arrays):
+        row = {}
+        for name, v in zip(names, values):
+            v = v.item() if hasattr(v, "item") else v
+            row[name] = None if isinstance(v, float) and v != v else v
+        rows.append(row)
+    return rows
 
 
 def _fmt(value, digits: int = 6) -> str:

@@ -1,5 +1,8 @@
 # Helpers shared by the rules: config validation and the conda environment.
 
+import hashlib
+from pathlib import Path
+
 import jsonschema
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
@@ -43,9 +46,61 @@ def validate_config(config):
         raise
 
 
+def check_ranges(config):
+    """Constraints across keys, which the schema cannot state: start < stop, log spacing above 0."""
+    problems = []
+    for name, spec in config["sweeps"].items():
+        if not spec["start"] < spec["stop"]:
+            problems.append(f"sweeps.{name}: start must be < stop")
+        if spec.get("spacing") == "log" and not spec["start"] > 0:
+            problems.append(f"sweeps.{name}: log spacing needs start > 0")
+    onset = config["onset_vs_delay"]
+    if not onset["start_s"] < onset["stop_s"]:
+        problems.append("onset_vs_delay: start_s must be < stop_s")
+    if problems:
+        raise WorkflowError("Invalid configuration: " + "; ".join(problems))
+
+
 validate_config(config)
+check_ranges(config)
 
 
 def mode_params():
     """The mode of Eq. (1) from the config, as keyword arguments of ModeParameters."""
     return dict(config["mode"])
+
+
+SWEEPS = ["natural_frequency", "damping_ratio", "coupling"]
+CHARTS = {"tau_coupling": "coupling", "tau_frequency": "natural_frequency"}
+
+
+def sweep_spec(wildcards):
+    """The config of the sweep named by the wildcard ``parameter``."""
+    return dict(config["sweeps"][wildcards.parameter], parameter=wildcards.parameter)
+
+
+def chart_spec(wildcards):
+    """Axes of the chart named by the wildcard ``plane``: delays from `charts`, parameter from `sweeps`."""
+    parameter = CHARTS[wildcards.plane]
+    sweep = dict(config["sweeps"][parameter])
+    sweep.update(points=config["charts"]["parameter_points"], parameter=parameter)
+    charts = config["charts"]
+    return {
+        "sweep": sweep,
+        "tau_max_s": charts["tau_max_s"],
+        "tau_points": charts["tau_points"],
+    }
+
+
+def library_digest():
+    """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
+    library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).
+    """
+    digest = hashlib.sha256()
+    for path in sorted(Path(workflow.basedir, "src", "squeal_delay").rglob("*.py")):
+        digest.update(path.relative_to(workflow.basedir).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+LIBRARY = library_digest()

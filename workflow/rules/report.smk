@@ -16,6 +16,7 @@ rule notebook_stability:
     conda:
         CONDA_ENV
     params:
+        library=LIBRARY,
         parameters=lambda wildcards, input: {
             "table_csv": input.table,
             "vs_paper_csv": input.vs_paper,
@@ -31,9 +32,48 @@ rule notebook_stability:
         "../scripts/run_notebook.py"
 
 
+rule notebook_sensitivity:
+    input:
+        notebook="notebooks/sensitivity.ipynb",
+        sweeps=expand("results/sweeps/min_delay_vs_{parameter}.json", parameter=SWEEPS),
+        onset="results/sweeps/onset_frequency_vs_delay.json",
+        charts=expand("results/charts/chart_{plane}.json", plane=CHARTS),
+        figures=expand(
+            "results/figures/{name}.png",
+            name=[
+                "fig07",
+                "fig08",
+                "fig09",
+                "fig10",
+                "fig14",
+                "chart_tau_coupling",
+                "chart_tau_frequency",
+            ],
+        ),
+    output:
+        "results/notebooks/sensitivity.ipynb",
+    log:
+        "results/logs/notebook_sensitivity.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: {
+            "sweep_json": dict(zip(SWEEPS, input.sweeps)),
+            "onset_json": input.onset,
+            "chart_json": dict(zip(CHARTS, input.charts)),
+            "figures": {Path(f).stem: f for f in input.figures},
+        },
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
-        notebooks=["results/notebooks/stability.ipynb"],
+        notebooks=[
+            "results/notebooks/stability.ipynb",
+            "results/notebooks/sensitivity.ipynb",
+        ],
     output:
         "results/report/report.html",
     log:
@@ -41,6 +81,7 @@ rule report:
     conda:
         CONDA_ENV
     params:
+        library=LIBRARY,
         title=config["report"]["title"],
         config=config,
     script:

@@ -11,6 +11,7 @@ rule stability_table:
     conda:
         CONDA_ENV
     params:
+        library=LIBRARY,
         mode=mode_params(),
         tau_max_s=config["stability"]["tau_max_s"],
     script:
@@ -29,6 +30,7 @@ rule table1_vs_paper:
     conda:
         CONDA_ENV
     params:
+        library=LIBRARY,
         mode=mode_params(),
         tau_max_s=config["stability"]["tau_max_s"],
     script:
@@ -43,6 +45,7 @@ rule stability_scan:
     conda:
         CONDA_ENV
     params:
+        library=LIBRARY,
         mode=mode_params(),
         tau_max_s=config["stability"]["tau_max_s"],
         points=config["stability"]["scan_points"],
@@ -60,6 +63,8 @@ rule fig_unstable_count:
         "results/logs/fig_unstable_count.log",
     conda:
         CONDA_ENV
+    params:
+        library=LIBRARY,
     script:
         "../scripts/fig_unstable_count.py"
 

@@ -1,0 +1,183 @@
+# Paper Sec. 3.2-3.4 and 4.1: sweeps of the minimum destabilizing delay (Figs 7-10), the rightmost
+# root over the delay (Fig 14), and the exact two-parameter stability charts.
+
+
+wildcard_constraints:
+    parameter="|".join(SWEEPS),
+    plane="|".join(CHARTS),
+
+
+rule sweep:
+    output:
+        csv="results/sweeps/min_delay_vs_{parameter}.csv",
+        json="results/sweeps/min_delay_vs_{parameter}.json",
+    log:
+        "results/logs/sweep_{parameter}.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        spec=sweep_spec,
+    script:
+        "../scripts/sweep.py"
+
+
+rule onset_frequency_vs_delay:
+    output:
+        csv="results/sweeps/onset_frequency_vs_delay.csv",
+        json="results/sweeps/onset_frequency_vs_delay.json",
+    log:
+        "results/logs/onset_frequency_vs_delay.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        spec=config["onset_vs_delay"],
+    script:
+        "../scripts/onset_frequency_vs_delay.py"
+
+
+rule stability_chart:
+    output:
+        counts="results/charts/chart_{plane}.npy",
+        axes="results/charts/chart_{plane}.json",
+    log:
+        "results/logs/stability_chart_{plane}.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        spec=chart_spec,
+    script:
+        "../scripts/stability_chart.py"
+
+
+rule fig07:
+    input:
+        "results/sweeps/min_delay_vs_natural_frequency.csv",
+        "results/sweeps/min_delay_vs_natural_frequency.json",
+    output:
+        "results/figures/fig07.png",
+    log:
+        "results/logs/fig07.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        kind="min_delay",
+    script:
+        "../scripts/fig_sweep.py"
+
+
+rule fig08:
+    input:
+        "results/sweeps/min_delay_vs_natural_frequency.csv",
+        "results/sweeps/min_delay_vs_natural_frequency.json",
+    output:
+        "results/figures/fig08.png",
+    log:
+        "results/logs/fig08.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        kind="onset_frequency",
+    script:
+        "../scripts/fig_sweep.py"
+
+
+rule fig09:
+    input:
+        "results/sweeps/min_delay_vs_damping_ratio.csv",
+        "results/sweeps/min_delay_vs_damping_ratio.json",
+    output:
+        "results/figures/fig09.png",
+    log:
+        "results/logs/fig09.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        kind="min_delay",
+    script:
+        "../scripts/fig_sweep.py"
+
+
+rule fig10:
+    input:
+        "results/sweeps/min_delay_vs_coupling.csv",
+        "results/sweeps/min_delay_vs_coupling.json",
+    output:
+        "results/figures/fig10.png",
+    log:
+        "results/logs/fig10.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        kind="min_delay",
+    script:
+        "../scripts/fig_sweep.py"
+
+
+rule fig14:
+    input:
+        "results/sweeps/onset_frequency_vs_delay.csv",
+        "results/tables/table1_stability.csv",
+    output:
+        "results/figures/fig14.png",
+    log:
+        "results/logs/fig14.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+    script:
+        "../scripts/fig14.py"
+
+
+rule chart_tau_coupling:
+    input:
+        counts="results/charts/chart_tau_coupling.npy",
+        axes="results/charts/chart_tau_coupling.json",
+    output:
+        "results/figures/chart_tau_coupling.png",
+    log:
+        "results/logs/chart_tau_coupling.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        marked_delays_s=config["charts"]["marked_delays_s"],
+    script:
+        "../scripts/fig_chart.py"
+
+
+rule chart_tau_frequency:
+    input:
+        counts="results/charts/chart_tau_frequency.npy",
+        axes="results/charts/chart_tau_frequency.json",
+    output:
+        "results/figures/chart_tau_frequency.png",
+    log:
+        "results/logs/chart_tau_frequency.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        marked_delays_s=config["charts"]["marked_delays_s"],
+    script:
+        "../scripts/fig_chart.py"
+
+
+rule sweep_all:
+    input:
+        expand(
+            "results/sweeps/min_delay_vs_{parameter}.{ext}",
+            parameter=SWEEPS,
+            ext=["csv", "json"],
+        ),
+        rules.onset_frequency_vs_delay.output,

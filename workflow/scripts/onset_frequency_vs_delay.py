@@ -1,0 +1,20 @@
+"""Rule onset_frequency_vs_delay: the rightmost root followed over the delay (paper Sec. 4.1, Fig. 14)."""
+
+from squeal_delay.io import redirect_output, write_csv, write_json
+from squeal_delay.model import ModeParameters
+from squeal_delay.sensitivity import linear_fit, rightmost_root_along_delay
+from squeal_delay.tables import rows_from_columns
+
+with redirect_output(snakemake.log[0]):
+    p = snakemake.params.spec
+    data = rightmost_root_along_delay(ModeParameters(**snakemake.params.mode), p["start_s"], p["stop_s"], p["points"])
+    write_csv(snakemake.output.csv, ("delay_s", "freq_hz", "growth_rate_1_s"), rows_from_columns(data))
+    write_json(
+        snakemake.output.json,
+        {
+            "delay_s": [float(data["delay_s"][0]), float(data["delay_s"][-1])],
+            "freq_hz": [float(data["freq_hz"][0]), float(data["freq_hz"][-1])],
+            "max_growth_rate_1_s": float(data["growth_rate_1_s"].max()),
+            "linear_fit_freq_hz_vs_delay_s": linear_fit(data["delay_s"], data["freq_hz"]),
+        },
+    )
