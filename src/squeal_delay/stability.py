@@ -307,9 +307,7 @@ def crossing_frequencies(mode: ModeParameters) -> tuple[str, tuple[CrossingFrequ
     for w2 in squares:
         omega = math.sqrt(w2)
         T = _rekasius_T(omega, mode)
-        phase = 2.0 * math.atan(omega * T)
-        first_tau = (phase if phase >= 0.0 else phase + 2.0 * math.pi) / omega
-        pairs.append(CrossingFrequency(omega, T, root_tendency(omega, first_tau, mode)))
+        pairs.append(CrossingFrequency(omega, T, root_tendency(omega, float(first_delay(omega, T)), mode)))
     return regime, tuple(pairs)
 
 
@@ -377,6 +375,14 @@ def minimum_destabilizing_delay(mode: ModeParameters) -> float:
     return float(tau)
 
 
+def _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d: bool = False):
+    """(omega_n^2, n, k_n) as broadcast float arrays from the mode parameters of :class:`ModeParameters`."""
+    arrays = [np.asarray(v, dtype=float) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2)]
+    f, zeta, kn = np.broadcast_arrays(*(np.atleast_1d(a) if at_least_1d else a for a in arrays))
+    wn = 2.0 * np.pi * f
+    return wn * wn, zeta * wn, kn
+
+
 def minimum_delay(natural_frequency_hz, damping_ratio, coupling_per_s2):
     """Minimum destabilizing delay tau* (s) and onset frequency f* (Hz), elementwise over arrays (Sec. 3.2-3.4).
 
@@ -386,12 +392,7 @@ def minimum_delay(natural_frequency_hz, damping_ratio, coupling_per_s2):
     tau* = 0 (f* NaN) where the model is unstable already at tau = 0 (k_n > omega_n^2);
     tau* = inf (f* NaN) where no delay destabilizes it (no omega_+).
     """
-    f, zeta, kn = np.broadcast_arrays(
-        *(np.asarray(v, dtype=float) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
-    )
-    wn = 2.0 * np.pi * f
-    wn2 = wn * wn
-    n = zeta * wn
+    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2)
     _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     omega = np.sqrt(w_plus)
     with np.errstate(invalid="ignore"):
@@ -411,12 +412,7 @@ def unstable_count_grid(delays_s, natural_frequency_hz, damping_ratio, coupling_
     A delay exactly at a crossing gets the count of the interval before it.
     """
     tau = np.asarray(delays_s, dtype=float)[None, :]
-    f, zeta, kn = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
-    )
-    wn = 2.0 * np.pi * f
-    wn2 = wn * wn
-    n = zeta * wn
+    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d=True)
     w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     count = (kn > wn2).astype(np.int64)[:, None] * np.ones_like(tau, dtype=np.int64)
     for w2, sign in ((w_plus, 1), (w_minus, -1)):
@@ -439,12 +435,7 @@ def crossing_delay_curves(natural_frequency_hz, damping_ratio, coupling_per_s2, 
     Returns a list of ``(root_tendency, l, delays)`` with ``delays`` an array over the parameters (NaN where
     that crossing does not exist or lies beyond tau_max_s), for every l that appears below tau_max_s.
     """
-    f, zeta, kn = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(v, dtype=float)) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2))
-    )
-    wn = 2.0 * np.pi * f
-    wn2 = wn * wn
-    n = zeta * wn
+    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d=True)
     w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     curves = []
     for w2, rt in ((w_plus, 1), (w_minus, -1)):
