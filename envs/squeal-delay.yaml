@@ -15,6 +15,8 @@ dependencies:
   - pandas=3.1.2
   - matplotlib=3.11.2
   - tqdm=4.70.1
+  - numba=0.68.1
+  - pyarrow=26.0.1
   - snakemake=9.27.1
   - papermill=2.7.0
   - nbconvert=7.18.0

@@ -2,6 +2,7 @@
 
 ``squeal-delay stability``  crossings of the direct method (paper Sec. 2.2, Table 1)
 ``squeal-delay roots``      rightmost characteristic roots by collocation + Newton (the independent check)
+``squeal-delay simulate``   time response, linear or with contact separation (Sec. 4.1, 4.2)
 
 A user's mistake (bad option value) ends with exit status 2 and a message naming the option.
 """
@@ -12,10 +13,12 @@ import argparse
 import math
 import re
 import sys
+from pathlib import Path
 
 from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
+from squeal_delay.simulate import HISTORY_KINDS
 from squeal_delay.spectrum import rightmost_roots
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
@@ -63,7 +66,7 @@ def _count(text: str) -> int:
     return value
 
 
-def _add_mode_options(parser: argparse.ArgumentParser) -> None:
+def _add_mode_options(parser: argparse.ArgumentParser, with_format: bool = True) -> None:
     group = parser.add_argument_group("mode (paper Eq. (1); n = zeta 2 pi f_n, k_n = coupling)")
     group.add_argument(
         "--natural-frequency-hz",
@@ -86,6 +89,8 @@ def _add_mode_options(parser: argparse.ArgumentParser) -> None:
         metavar="K",
         help="integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7",
     )
+    if not with_format:
+        return
     parser.add_argument(
         "--format",
         choices=("table", "csv", "json"),
@@ -136,6 +141,54 @@ def build_parser() -> argparse.ArgumentParser:
         help="number of roots, conjugates counted separately (>= 1, default 6)",
     )
     p.set_defaults(handler=_run_roots)
+
+    p = sub.add_parser(
+        "simulate",
+        help="time response of Eq. (1), linear or with contact separation (Sec. 4.1, 4.2)",
+        description="Integrate Eq. (1) from rest with fixed-step RK4 and write t_s,x_m,v_m_s,a_m_s2 (plus "
+        "normal_force_N with contact separation) to a CSV or Parquet file, chosen by the file's ending.",
+    )
+    _add_mode_options(p, with_format=False)
+    delay = p.add_mutually_exclusive_group(required=True)
+    delay.add_argument("--delay", type=_bounded("positive", "s"), metavar="TAU", help="constant delay, s (>= dt)")
+    delay.add_argument(
+        "--delay-schedule",
+        metavar="T0:TAU0,T1:TAU1,...",
+        help="delay piecewise linear through (time, delay) knots in s, constant outside them",
+    )
+    p.add_argument(
+        "--duration", required=True, type=_bounded("positive", "s"), metavar="T", help="simulated time, s (> 0)"
+    )
+    p.add_argument(
+        "--dt",
+        type=_bounded("positive", "s"),
+        default=1e-5,
+        metavar="DT",
+        help="time step, s (> 0, <= every delay; default 1e-5 as the paper)",
+    )
+    p.add_argument(
+        "--history",
+        choices=tuple(HISTORY_KINDS),
+        default="hermite",
+        help="interpolation of the delayed state: hermite (4th order, default) or linear (Simulink)",
+    )
+    g = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps)")
+    g.add_argument("--impulse-amplitude", type=_number, default=100.0, metavar="A", help="m/s^2 (default 100)")
+    g.add_argument(
+        "--impulse-start", type=_bounded("nonnegative", "s"), default=0.01, metavar="S", help="s (>= 0, default 0.01)"
+    )
+    g.add_argument(
+        "--impulse-width", type=_bounded("positive", "s"), default=1e-4, metavar="W", help="s (> 0, default 1e-4)"
+    )
+    g = p.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
+    g.add_argument("--contact-separation", action="store_true", help="friction vanishes when the contact opens")
+    g.add_argument("--normal-force", type=_bounded("positive", "N"), metavar="N0", help="preload N0, N (> 0)")
+    g.add_argument(
+        "--friction-coefficient", type=_bounded("positive", "dimensionless"), metavar="MU", help="mu (> 0, default 0.3)"
+    )
+    g.add_argument("--modal-mass", type=_bounded("positive", "kg"), metavar="M", help="m, kg (> 0, default 0.1)")
+    p.add_argument("--out", required=True, metavar="FILE", help="output file, .csv or .parquet")
+    p.set_defaults(handler=_run_simulate)
     return parser
 
 
@@ -249,7 +302,79 @@ def _join_negative_values(argv: list[str]) -> list[str]:
     return out
 
 
-_VALUE_OPTIONS = {"--natural-frequency-hz", "--damping-ratio", "--coupling", "--tau-max", "--delay", "--count"}
+_VALUE_OPTIONS = {
+    "--natural-frequency-hz",
+    "--damping-ratio",
+    "--coupling",
+    "--tau-max",
+    "--delay",
+    "--count",
+    "--duration",
+    "--dt",
+    "--impulse-amplitude",
+    "--impulse-start",
+    "--impulse-width",
+    "--normal-force",
+    "--friction-coefficient",
+    "--modal-mass",
+}
+
+
+class UsageError(ValueError):
+    """A user's mistake found after parsing: (option, message)."""
+
+    def __init__(self, option: str, message: str):
+        super().__init__(f"argument {option}: {message}")
+
+
+def _run_simulate(args) -> str:
+    from tqdm import tqdm
+
+    from squeal_delay.io import TABLE_FORMATS, write_columns
+    from squeal_delay.simulate import ContactSeparation, Excitation, parse_delay_schedule, simulate
+
+    if Path(args.out).suffix.lower() not in TABLE_FORMATS:
+        raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
+    if not Path(args.out).resolve().parent.is_dir():
+        raise UsageError("--out", f"the folder of {args.out!r} does not exist")
+    contact_options = {
+        "--normal-force": args.normal_force,
+        "--friction-coefficient": args.friction_coefficient,
+        "--modal-mass": args.modal_mass,
+    }
+    if args.contact_separation:
+        if args.normal_force is None:
+            raise UsageError("--normal-force", "is required with --contact-separation")
+        contact = ContactSeparation(args.normal_force, args.friction_coefficient or 0.3, args.modal_mass or 0.1)
+    else:
+        given = [k for k, v in contact_options.items() if v is not None]
+        if given:
+            raise UsageError(given[0], "only applies with --contact-separation")
+        contact = None
+    if args.delay_schedule is not None:
+        try:
+            delay = parse_delay_schedule(args.delay_schedule)
+        except ValueError as err:
+            raise UsageError("--delay-schedule", str(err)) from None
+    else:
+        delay = args.delay
+    shortest = delay if isinstance(delay, float) else min(delay.delays_s)
+    if shortest < args.dt * (1 - 1e-12):
+        option = "--delay" if isinstance(delay, float) else "--delay-schedule"
+        raise UsageError(option, f"every delay must be >= --dt ({args.dt:g} s), got {shortest:g} s")
+    if args.duration < args.dt:
+        raise UsageError("--duration", f"must be at least one step --dt ({args.dt:g} s)")
+    steps = int(round(args.duration / args.dt))
+    if steps > 200_000_000:
+        raise UsageError("--duration", f"{steps} steps is more than 2e8; use a larger --dt or a shorter run")
+    excitation = Excitation(args.impulse_amplitude, args.impulse_start, args.impulse_width)
+    result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)
+    big = steps > 400_000
+    bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr)) if big else None
+    write_columns(args.out, result.columns(), progress=bar)
+    growing = not math.isfinite(float(abs(result.x_m).max()))
+    note = " (the response grew past the floating-point range: unbounded)" if growing else ""
+    return f"wrote {steps + 1} rows to {args.out}{note}\n"
 
 
 def main(argv=None) -> int:
@@ -258,7 +383,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(_join_negative_values(argv))
     try:
         text = args.handler(args)
-    except ValueError as err:  # a limit of the method reached with valid-looking input
+    except ValueError as err:  # a user's mistake found after parsing, or a limit of the method reached
         parser.exit(2, f"{parser.prog} {args.command}: error: {err}\n")
     sys.stdout.write(text)
     return 0

@@ -16,7 +16,12 @@ import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
+
 __all__ = [
+    "TABLE_FORMATS",
+    "write_columns",
+    "read_columns",
     "atomic_path",
     "format_value",
     "csv_text",
@@ -139,3 +144,45 @@ def redirect_output(log_path):
 def read_text(path) -> str:
     """The text of ``path`` (UTF-8)."""
     return Path(path).read_text(encoding="utf-8")
+
+
+#: File endings :func:`write_columns` knows.
+TABLE_FORMATS = (".csv", ".parquet")
+
+
+def write_columns(path, columns: Mapping[str, object], progress=None) -> Path:
+    """Write equal-length columns (arrays) as CSV or Parquet, chosen by the file ending, atomically.
+
+    CSV floats use the shortest round-trip form (as :func:`format_value`); Parquet is written by pyarrow
+    with zstd compression and no timestamps. ``progress``, if given, wraps the CSV's chunk loop
+    (e.g. ``tqdm``) for large outputs.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in TABLE_FORMATS:
+        raise ValueError(f"{path}: the file ending must be one of {', '.join(TABLE_FORMATS)}")
+    import pandas as pd
+
+    frame = pd.DataFrame({k: np.asarray(v) for k, v in columns.items()})
+    with atomic_path(path, suffix=suffix) as tmp:
+        if suffix == ".parquet":
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp, compression="zstd")
+        else:
+            chunk = 200_000
+            starts = range(0, max(len(frame), 1), chunk)
+            with open(tmp, "w", encoding="utf-8", newline="") as handle:
+                for k, i in enumerate(progress(starts) if progress else starts):
+                    frame.iloc[i : i + chunk].to_csv(handle, index=False, header=(k == 0), lineterminator="\n")
+    return path
+
+
+def read_columns(path) -> dict[str, np.ndarray]:
+    """Read a table written by :func:`write_columns` (CSV or Parquet) into column arrays."""
+    import pandas as pd
+
+    path = Path(path)
+    frame = pd.read_parquet(path) if path.suffix.lower() == ".parquet" else pd.read_csv(path)
+    return {c: frame[c].to_numpy() for c in frame.columns}

@@ -1,0 +1,453 @@
+"""Time-domain simulation of Eq. (1), linear and with contact separation (paper Sec. 4.1, 4.2).
+
+The paper integrates Eq. (1) in Simulink with the fixed-step ode4 solver (classical Runge-Kutta,
+dt = 1e-5 s), a Transport Delay block and an excitation made of two steps (Sec. 4.1, Fig. 11), then
+adds contact separation (Sec. 4.2.1, Fig. 15) and a delay that changes with time (Sec. 4.2.2, Fig. 18).
+This engine integrates
+
+    x'' + 2 n x' + omega_n^2 x = f(t) + p(t)
+
+with classical RK4 at a fixed step, the state (x, v = x') stored at every step. The delayed
+displacement x(t - tau(t)) is needed at every RK stage; it is interpolated from the stored history:
+
+* ``history="hermite"`` (default): cubic Hermite interpolation of x using the stored x and v on the
+  step that contains the delayed time. The interpolation error is O(dt^4), so the scheme keeps
+  fourth order.
+* ``history="linear"``: linear interpolation of x, as Simulink's Transport Delay block does with its
+  buffer of major-step inputs; the scheme is then second order. This reproduces the paper's set-up.
+
+History before t = 0 is zero, as is the state at t = 0. The feedback is ``f = k_n x(t - tau)`` for the
+linear model, and with contact separation
+
+    N(t) = max(N0 + kappa x(t), 0),  F(t) = mu N(t - tau),  f = (F - mu N0) / m = max(k_n x(t - tau), -mu N0 / m)
+
+with kappa = k_n m / mu (the model stated in the issue; the paper only says friction vanishes when the
+normal force unloads to zero). The excitation p is a rectangular acceleration pulse (two steps) or, for
+convergence studies, a smooth bump of the same amplitude, start and width.
+
+The stepping runs in one compiled (numba) call; nothing is done in Python per step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from squeal_delay.model import ModeParameters
+
+__all__ = [
+    "HISTORY_KINDS",
+    "Excitation",
+    "ContactSeparation",
+    "DelaySchedule",
+    "SimulationResult",
+    "simulate",
+    "simulate_ensemble",
+    "parse_delay_schedule",
+]
+
+HISTORY_KINDS = {"hermite": 0, "linear": 1}
+_SHAPES = {"rect": 0, "smooth": 1}
+
+
+@dataclass(frozen=True)
+class Excitation:
+    """An acceleration pulse p(t) (m/s^2): ``amplitude`` from ``start_s`` for ``width_s`` seconds.
+
+    ``shape="rect"`` is the paper's pair of steps (Sec. 4.1); the engine puts its edges on the step grid
+    (rounded to the nearest step), so give start and width as multiples of the step for exact timing;
+    ``shape="smooth"`` is the infinitely smooth bump ``amplitude * exp(1 - 1 / (1 - u^2))``,
+    u = 2 (t - start) / width - 1, for convergence studies.
+    """
+
+    amplitude_m_s2: float = 100.0
+    start_s: float = 0.01
+    width_s: float = 1e-4
+    shape: str = "rect"
+
+    def __post_init__(self) -> None:
+        for name in ("amplitude_m_s2", "start_s", "width_s"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
+        if self.start_s < 0:
+            raise ValueError(f"start_s must be >= 0, got {self.start_s!r}")
+        if not self.width_s > 0:
+            raise ValueError(f"width_s must be > 0, got {self.width_s!r}")
+        if self.shape not in _SHAPES:
+            raise ValueError(f"shape must be one of {', '.join(_SHAPES)}, got {self.shape!r}")
+
+
+@dataclass(frozen=True)
+class ContactSeparation:
+    """Contact separation (Sec. 4.2.1): preload ``normal_force_N``, friction coefficient, modal mass (kg).
+
+    The paper gives the preload (50 N in Fig. 16) but not mu or m; the pipeline's defaults
+    (mu = 0.3, m = 0.1 kg) are assumptions stated in the config and the report.
+    """
+
+    normal_force_N: float
+    friction_coefficient: float = 0.3
+    modal_mass_kg: float = 0.1
+
+    def __post_init__(self) -> None:
+        for name in ("normal_force_N", "friction_coefficient", "modal_mass_kg"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+    @property
+    def friction_floor_m_s2(self) -> float:
+        """The least varying friction per unit mass, -mu N0 / m (m/s^2): reached when the contact opens."""
+        return -self.friction_coefficient * self.normal_force_N / self.modal_mass_kg
+
+    def contact_stiffness_N_m(self, mode: ModeParameters) -> float:
+        """kappa = k_n m / mu (N/m), so that mu kappa / m = k_n."""
+        return mode.coupling_per_s2 * self.modal_mass_kg / self.friction_coefficient
+
+
+@dataclass(frozen=True)
+class DelaySchedule:
+    """A delay tau(t) (s) piecewise linear through knots (t_i, tau_i), constant outside them."""
+
+    times_s: tuple[float, ...]
+    delays_s: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.times_s, dtype=float)
+        d = np.asarray(self.delays_s, dtype=float)
+        if t.ndim != 1 or len(t) == 0 or len(t) != len(d):
+            raise ValueError("a delay schedule needs as many knot times as delays, at least one")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(d))):
+            raise ValueError("delay schedule knots must be finite")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("delay schedule knot times must increase strictly")
+        if np.any(d <= 0):
+            raise ValueError("delays must be > 0")
+        object.__setattr__(self, "times_s", tuple(float(v) for v in t))
+        object.__setattr__(self, "delays_s", tuple(float(v) for v in d))
+
+    @classmethod
+    def constant(cls, delay_s: float) -> DelaySchedule:
+        return cls((0.0,), (float(delay_s),))
+
+    def at(self, t_s):
+        """tau(t) in s (array-like t)."""
+        return np.interp(t_s, self.times_s, self.delays_s)
+
+    @property
+    def is_constant(self) -> bool:
+        return len(set(self.delays_s)) == 1
+
+
+def parse_delay_schedule(text: str) -> DelaySchedule:
+    """Parse ``"t0:tau0,t1:tau1,..."`` (seconds) into a :class:`DelaySchedule`."""
+    times, delays = [], []
+    for item in text.split(","):
+        parts = item.strip().split(":")
+        if len(parts) != 2:
+            raise ValueError(f"expected time:delay pairs separated by commas, got {item.strip()!r}")
+        try:
+            times.append(float(parts[0]))
+            delays.append(float(parts[1]))
+        except ValueError:
+            raise ValueError(f"not a number in {item.strip()!r}") from None
+    return DelaySchedule(tuple(times), tuple(delays))
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Dense output at every step. ``normal_force_N`` is None without contact separation."""
+
+    t_s: np.ndarray
+    x_m: np.ndarray
+    v_m_s: np.ndarray
+    a_m_s2: np.ndarray
+    normal_force_N: np.ndarray | None = None
+    settings: dict = field(default_factory=dict)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The output columns by name (``t_s, x_m, v_m_s, a_m_s2`` and ``normal_force_N`` if present)."""
+        out = {"t_s": self.t_s, "x_m": self.x_m, "v_m_s": self.v_m_s, "a_m_s2": self.a_m_s2}
+        if self.normal_force_N is not None:
+            out["normal_force_N"] = self.normal_force_N
+        return out
+
+
+# --- the compiled kernel ---------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True, inline="always")
+def _pulse(t, amp, start, width, shape):
+    if shape == 0:
+        return amp if (t >= start and t < start + width) else 0.0
+    u = 2.0 * (t - start) / width - 1.0
+    if u <= -1.0 or u >= 1.0:
+        return 0.0
+    return amp * math.exp(1.0 - 1.0 / (1.0 - u * u))
+
+
+@numba.njit(cache=True, inline="always")
+def _step_pulse(t, dt, amp, start, width, shape):
+    """The pulse at the stages of the step from t: (start, middle, end) values.
+
+    A rectangular pulse is held at its value at the middle of the step for all stages, so its edges fall on
+    the step grid (rounded to the nearest step) and each step integrates a constant force: no O(dt) error
+    from sampling a jump at a stage. A smooth pulse is sampled at the stage times.
+    """
+    if shape == 0:
+        p = _pulse(t + 0.5 * dt, amp, start, width, shape)
+        return p, p, p
+    return (
+        _pulse(t, amp, start, width, shape),
+        _pulse(t + 0.5 * dt, amp, start, width, shape),
+        _pulse(t + dt, amp, start, width, shape),
+    )
+
+
+@numba.njit(cache=True, inline="always")
+def _delay(t, knot_t, knot_d):
+    m = knot_t.shape[0]
+    if m == 1 or t <= knot_t[0]:
+        return knot_d[0]
+    if t >= knot_t[m - 1]:
+        return knot_d[m - 1]
+    lo = 0
+    hi = m - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if knot_t[mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    w = (t - knot_t[lo]) / (knot_t[hi] - knot_t[lo])
+    return knot_d[lo] + w * (knot_d[hi] - knot_d[lo])
+
+
+@numba.njit(cache=True, inline="always")
+def _delayed_x(pos, x, v, dt, known, kind):
+    """x at time pos * dt from the history x[0..known], v[0..known] (zero before t = 0)."""
+    if pos <= 0.0:
+        return 0.0
+    j = int(math.floor(pos))
+    if j >= known:  # only by rounding when tau is within an ulp of dt
+        return x[known]
+    th = pos - j
+    x0 = x[j]
+    x1 = x[j + 1]
+    if kind == 1:
+        return x0 + th * (x1 - x0)
+    om = 1.0 - th
+    return (
+        (1.0 + 2.0 * th) * om * om * x0
+        + th * om * om * dt * v[j]
+        + th * th * (3.0 - 2.0 * th) * x1
+        - th * th * om * dt * v[j + 1]
+    )
+
+
+@numba.njit(cache=True, inline="always")
+def _feedback(xd, kn, floor):
+    f = kn * xd
+    return f if f > floor else floor
+
+
+@numba.njit(cache=True)
+def _integrate(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, kind, amp, start, width, shape, x, v, a):
+    """RK4 over n_steps of Eq. (1) with delayed feedback; fills x, v, a (length n_steps + 1)."""
+    x[0] = 0.0
+    v[0] = 0.0
+    inv_dt = 1.0 / dt
+    f0 = _feedback(_delayed_x(-_delay(0.0, knot_t, knot_d) * inv_dt, x, v, dt, 0, kind), kn, floor)
+    for n in range(n_steps):
+        t = n * dt
+        th = t + 0.5 * dt
+        t1 = t + dt
+        fh = _feedback(_delayed_x((th - _delay(th, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind), kn, floor)
+        f1 = _feedback(_delayed_x((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind), kn, floor)
+        p0, ph, p1 = _step_pulse(t, dt, amp, start, width, shape)
+        xn = x[n]
+        vn = v[n]
+        k1x = vn
+        k1v = -two_n * vn - wn2 * xn + f0 + p0
+        a[n] = k1v
+        x2 = xn + 0.5 * dt * k1x
+        v2 = vn + 0.5 * dt * k1v
+        k2x = v2
+        k2v = -two_n * v2 - wn2 * x2 + fh + ph
+        x3 = xn + 0.5 * dt * k2x
+        v3 = vn + 0.5 * dt * k2v
+        k3x = v3
+        k3v = -two_n * v3 - wn2 * x3 + fh + ph
+        x4 = xn + dt * k3x
+        v4 = vn + dt * k3v
+        k4x = v4
+        k4v = -two_n * v4 - wn2 * x4 + f1 + p1
+        x[n + 1] = xn + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
+        v[n + 1] = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        # the delayed value at t_{n+1} is the same whether seen from this step's end or the next's start
+        f0 = f1
+    p_end = _step_pulse(n_steps * dt, dt, amp, start, width, shape)[0]
+    a[n_steps] = -two_n * v[n_steps] - wn2 * x[n_steps] + f0 + p_end
+
+
+@numba.njit(cache=True, parallel=True)
+def _integrate_many(n_steps, dt, wn2, two_n, kn, floor, delay, kind, amp, start, width, shape, x_out):
+    """Many trajectories with constant delays in one call (threads over trajectories); fills x_out."""
+    m = wn2.shape[0]
+    for i in numba.prange(m):
+        knot_t = np.zeros(1)
+        knot_d = np.full(1, delay[i])
+        v = np.empty(n_steps + 1)
+        a = np.empty(n_steps + 1)
+        _integrate(
+            n_steps,
+            dt,
+            wn2[i],
+            two_n[i],
+            kn[i],
+            floor[i],
+            knot_t,
+            knot_d,
+            kind,
+            amp[i],
+            start,
+            width,
+            shape,
+            x_out[i],
+            v,
+            a,
+        )
+
+
+# --- the Python API --------------------------------------------------------------------------------------
+
+
+def _check_step(dt_s: float, duration_s: float) -> int:
+    if not (math.isfinite(dt_s) and dt_s > 0):
+        raise ValueError(f"dt_s must be a finite number > 0, got {dt_s!r}")
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
+    steps = int(round(duration_s / dt_s))
+    if steps < 1:
+        raise ValueError(f"duration_s ({duration_s!r}) must be at least one step dt_s ({dt_s!r})")
+    return steps
+
+
+def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
+    shortest = min(schedule.delays_s)
+    if shortest < dt_s * (1.0 - 1e-12):
+        raise ValueError(
+            f"the delay ({shortest!r} s) must be at least the time step dt_s ({dt_s!r} s): a shorter delay would "
+            "need the state inside the step being computed; reduce dt_s"
+        )
+
+
+def simulate(
+    mode: ModeParameters,
+    delay: float | DelaySchedule,
+    duration_s: float,
+    dt_s: float = 1e-5,
+    history: str = "hermite",
+    excitation: Excitation | None = None,
+    contact: ContactSeparation | None = None,
+) -> SimulationResult:
+    """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
+
+    ``delay`` is a constant delay (s) or a :class:`DelaySchedule`; it must be >= ``dt_s`` throughout.
+    Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
+    """
+    steps = _check_step(dt_s, duration_s)
+    schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
+    _check_delay(schedule, dt_s)
+    if history not in HISTORY_KINDS:
+        raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
+    excitation = excitation or Excitation()
+    floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
+    x = np.empty(steps + 1)
+    v = np.empty(steps + 1)
+    a = np.empty(steps + 1)
+    _integrate(
+        steps,
+        float(dt_s),
+        mode.natural_frequency_rad_s**2,
+        2.0 * mode.damping_rate_1_s,
+        mode.coupling_per_s2,
+        floor,
+        np.asarray(schedule.times_s),
+        np.asarray(schedule.delays_s),
+        HISTORY_KINDS[history],
+        excitation.amplitude_m_s2,
+        excitation.start_s,
+        excitation.width_s,
+        _SHAPES[excitation.shape],
+        x,
+        v,
+        a,
+    )
+    t = np.arange(steps + 1) * dt_s
+    normal = None
+    if contact is not None:
+        normal = np.maximum(contact.normal_force_N + contact.contact_stiffness_N_m(mode) * x, 0.0)
+    settings = {"dt_s": dt_s, "history": history, "steps": steps}
+    return SimulationResult(t, x, v, a, normal, settings)
+
+
+def simulate_ensemble(
+    modes: list[ModeParameters],
+    delays_s,
+    duration_s: float,
+    dt_s: float = 1e-5,
+    history: str = "hermite",
+    excitation: Excitation | None = None,
+    normal_forces_N=None,
+    friction_coefficient: float = 0.3,
+    modal_mass_kg: float = 0.1,
+) -> np.ndarray:
+    """Displacements (m) of many runs in one compiled call: one row per (mode, delay[, preload]) triple.
+
+    ``delays_s`` (and ``normal_forces_N`` for contact separation, else None) are sequences as long as
+    ``modes``. The runs share duration, step, history kind and the excitation's start, width and shape.
+    Returns an array of shape (len(modes), steps + 1).
+    """
+    steps = _check_step(dt_s, duration_s)
+    delays = np.asarray(delays_s, dtype=float)
+    count = len(modes)
+    if delays.shape != (count,):
+        raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")
+    _check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
+    if history not in HISTORY_KINDS:
+        raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
+    excitation = excitation or Excitation()
+    if normal_forces_N is None:
+        floor = np.full(count, -np.inf)
+    else:
+        forces = np.asarray(normal_forces_N, dtype=float)
+        if forces.shape != (count,):
+            raise ValueError(f"normal_forces_N must have one preload per mode ({count}), got shape {forces.shape}")
+        floor = np.array(
+            [ContactSeparation(float(f), friction_coefficient, modal_mass_kg).friction_floor_m_s2 for f in forces]
+        )
+    wn2 = np.array([m.natural_frequency_rad_s**2 for m in modes])
+    two_n = np.array([2.0 * m.damping_rate_1_s for m in modes])
+    kn = np.array([m.coupling_per_s2 for m in modes])
+    amp = np.full(count, excitation.amplitude_m_s2)
+    out = np.empty((count, steps + 1))
+    _integrate_many(
+        steps,
+        float(dt_s),
+        wn2,
+        two_n,
+        kn,
+        floor,
+        delays,
+        HISTORY_KINDS[history],
+        amp,
+        excitation.start_s,
+        excitation.width_s,
+        _SHAPES[excitation.shape],
+        out,
+    )
+    return out

@@ -1,0 +1,207 @@
+"""The simulation engine (Sec. 4.1, 4.2) against an independent integrator, the roots, and the paper's cases."""
+
+import math
+
+import numpy as np
+import pytest
+
+from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.reference import method_of_steps
+from squeal_delay.simulate import (
+    ContactSeparation,
+    DelaySchedule,
+    Excitation,
+    parse_delay_schedule,
+    simulate,
+    simulate_ensemble,
+)
+from squeal_delay.spectrum import rightmost_roots
+from squeal_delay.timefreq import fit_damped_sinusoid
+
+SMOOTH = Excitation(100.0, 0.001, 0.002, "smooth")
+PULSE = Excitation(100.0, 0.005, 1e-4, "rect")
+
+
+def envelope(x, t, t0, t1):
+    m = (t >= t0) & (t < t1)
+    return np.max(np.abs(x[m]))
+
+
+# --- convergence against the method of steps ---------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def smooth_reference():
+    t = np.arange(0, 0.03 + 1e-12, 4e-5)
+    return t, method_of_steps(PAPER_MODE, 0.000293, t, SMOOTH)
+
+
+@pytest.mark.parametrize("history, order", [("hermite", 4.0), ("linear", 2.0)])
+def test_convergence_order(smooth_reference, history, order):
+    """Error against the independent reference falls as dt^4 (Hermite history) or dt^2 (linear);
+    tau = 0.293 ms is a multiple of none of the steps."""
+    t, ref = smooth_reference
+    steps = [4e-5, 2e-5, 1e-5, 5e-6]
+    errors = []
+    for dt in steps:
+        x = simulate(PAPER_MODE, 0.000293, 0.03, dt, history, SMOOTH).x_m[:: int(round(4e-5 / dt))]
+        errors.append(np.max(np.abs(x - ref)) / np.max(np.abs(ref)))
+    slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
+    assert abs(slope - order) <= 0.3, (errors, slope)
+
+
+@pytest.mark.parametrize("delay, tol", [(0.0003, 2e-3), (0.00082, 1e-4)])
+def test_rectangular_pulse_and_separation_agree_with_the_reference(delay, tol):
+    """At 0.82 ms the run stays linear (fourth order); at 0.3 ms the contact opens and the kink of the
+    friction law at N = 0 brings the order down (about 2.8 measured): the error still shrinks with dt."""
+    contact = ContactSeparation(50.0)
+    r = simulate(PAPER_MODE, delay, 0.06, 1e-5, "hermite", PULSE, contact)
+    ref = method_of_steps(PAPER_MODE, delay, r.t_s[::20], PULSE, contact)
+    error = np.max(np.abs(r.x_m[::20] - ref)) / np.max(np.abs(ref))
+    assert error <= tol
+    finer = simulate(PAPER_MODE, delay, 0.06, 5e-6, "hermite", PULSE, contact).x_m[::40]
+    assert np.max(np.abs(finer - ref)) / np.max(np.abs(ref)) < error / 4
+
+
+# --- against the characteristic roots (Sec. 4.1) ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize("delay, duration", [(0.0005, 0.06), (0.0003, 0.25)])
+def test_fitted_growth_and_frequency_equal_the_rightmost_root(delay, duration):
+    r = simulate(PAPER_MODE, delay, duration, excitation=PULSE)
+    late = r.t_s > duration - 0.03
+    sigma, freq = fit_damped_sinusoid(r.t_s[late], r.x_m[late])
+    root = rightmost_roots(PAPER_MODE, delay, 1)[0]
+    assert sigma == pytest.approx(root.real, rel=0.01)
+    assert freq == pytest.approx(root.freq_hz, rel=5e-4)
+
+
+@pytest.mark.parametrize("delay, grows", [(0.000290, False), (0.000292, True), (0.00082, False)])
+def test_paper_figs_12_13_stability(delay, grows):
+    r = simulate(PAPER_MODE, delay, 0.6, excitation=PULSE)
+    early = envelope(r.x_m, r.t_s, 0.05, 0.15)
+    late = envelope(r.x_m, r.t_s, 0.5, 0.6)
+    assert (late > 2 * early) if grows else (late < 0.5 * early)
+
+
+# --- contact separation (Sec. 4.2.1, Figs 15-17) -----------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def bounded():
+    return simulate(PAPER_MODE, 0.0003, 0.4, excitation=PULSE, contact=ContactSeparation(50.0))
+
+
+def test_separation_bounds_the_vibration(bounded):
+    r = bounded
+    a = envelope(r.x_m, r.t_s, 0.3, 0.35)
+    b = envelope(r.x_m, r.t_s, 0.35, 0.4)
+    assert b == pytest.approx(a, rel=1e-3)
+    assert a > 2 * envelope(r.x_m, r.t_s, 0.006, 0.01)  # it grew from the impulse response first
+    assert r.normal_force_N.min() == 0.0 and r.normal_force_N.max() > 50.0
+
+
+def test_bounded_vibration_is_asymmetric(bounded):
+    """Sec. 5.1: positive and negative peaks differ."""
+    late = bounded.t_s > 0.3
+    top, bottom = bounded.x_m[late].max(), -bounded.x_m[late].min()
+    assert abs(top - bottom) > 0.05 * max(top, bottom)
+
+
+def test_limit_cycle_amplitude_is_proportional_to_the_preload():
+    """The model is piecewise linear and homogeneous: scaling N0 and the impulse scales x exactly; with
+    the impulse fixed, the limit cycle (an attractor) still scales with N0 (Fig. 17's rise is linear)."""
+    base = simulate(PAPER_MODE, 0.0003, 0.3, excitation=PULSE, contact=ContactSeparation(50.0))
+    scaled = simulate(
+        PAPER_MODE, 0.0003, 0.3, excitation=Excitation(200.0, 0.005, 1e-4), contact=ContactSeparation(100.0)
+    )
+    np.testing.assert_allclose(scaled.x_m, 2 * base.x_m, rtol=1e-9, atol=1e-22)
+    amplitudes = []
+    for n0 in (20.0, 50.0, 150.0):
+        r = simulate(PAPER_MODE, 0.0003, 0.5, excitation=PULSE, contact=ContactSeparation(n0))
+        amplitudes.append(envelope(r.x_m, r.t_s, 0.45, 0.5))
+    np.testing.assert_allclose(np.array(amplitudes) / np.array([20.0, 50.0, 150.0]), amplitudes[1] / 50.0, rtol=1e-3)
+
+
+def test_unbounded_growth_is_not_clipped():
+    """Far above the threshold separation cannot bound the vibration; the run shows it growing."""
+    r = simulate(PAPER_MODE, 0.0005, 0.1, excitation=PULSE, contact=ContactSeparation(50.0))
+    assert envelope(r.x_m, r.t_s, 0.09, 0.1) > 100 * envelope(r.x_m, r.t_s, 0.04, 0.05)
+
+
+# --- delays, ensembles, inputs ----------------------------------------------------------------------------------
+
+
+def test_constant_schedule_equals_constant_delay():
+    a = simulate(PAPER_MODE, 0.0003, 0.05, excitation=PULSE)
+    b = simulate(PAPER_MODE, DelaySchedule((0.0, 1.0), (0.0003, 0.0003)), 0.05, excitation=PULSE)
+    np.testing.assert_array_equal(a.x_m, b.x_m)
+
+
+def test_changing_delay_matches_until_it_changes_and_converges_after():
+    sched = parse_delay_schedule("0:0.0003,0.03:0.0003,0.06:0.00028")
+    const = simulate(PAPER_MODE, 0.0003, 0.08, excitation=PULSE)
+    runs = [
+        simulate(PAPER_MODE, sched, 0.08, dt, excitation=Excitation(100.0, 0.005, 1e-4, "smooth")).x_m
+        for dt in (1e-5, 5e-6, 2.5e-6)
+    ]
+    early = simulate(PAPER_MODE, sched, 0.08, excitation=PULSE)
+    k = int(0.03 / 1e-5)
+    np.testing.assert_array_equal(early.x_m[: k + 1], const.x_m[: k + 1])
+    e1 = np.max(np.abs(runs[0] - runs[1][::2]))
+    e2 = np.max(np.abs(runs[1][::2] - runs[2][::4]))
+    assert 10 < e1 / e2 < 24  # fourth order: 16
+
+
+def test_schedule_interpolates_between_knots():
+    sched = parse_delay_schedule("0.2:0.0003, 0.4:0.00028")
+    np.testing.assert_allclose(sched.at([0.0, 0.2, 0.3, 0.4, 1.0]), [0.0003, 0.0003, 0.00029, 0.00028, 0.00028])
+
+
+def test_ensemble_equals_single_runs():
+    modes = [PAPER_MODE, ModeParameters(1600.0, 0.01, 2e7), ModeParameters(1500.0, 0.005, 5e7)]
+    delays = [0.0003, 0.0004, 0.00029]
+    many = simulate_ensemble(modes, delays, 0.05, excitation=PULSE, normal_forces_N=[50.0, 20.0, 80.0])
+    for row, mode, tau, n0 in zip(many, modes, delays, [50.0, 20.0, 80.0]):
+        np.testing.assert_array_equal(
+            row, simulate(mode, tau, 0.05, excitation=PULSE, contact=ContactSeparation(n0)).x_m
+        )
+
+
+def test_acceleration_output_is_the_equation_of_motion():
+    """a = -2 n v - omega_n^2 x + k_n x(t - tau) + p(t) at every step; tau = 30 dt, so x(t - tau) is a sample."""
+    r = simulate(PAPER_MODE, 0.0003, 0.05, excitation=PULSE)
+    n, wn2 = PAPER_MODE.damping_rate_1_s, PAPER_MODE.natural_frequency_rad_s**2
+    delayed = np.concatenate([np.zeros(30), r.x_m[:-30]])
+    pulse = np.where((r.t_s + 5e-6 >= 0.005) & (r.t_s + 5e-6 < 0.0051), 100.0, 0.0)
+    expected = -2 * n * r.v_m_s - wn2 * r.x_m + 3e7 * delayed + pulse
+    np.testing.assert_allclose(r.a_m_s2, expected, rtol=1e-9, atol=1e-9 * np.max(np.abs(expected)))
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(delay=5e-6), "at least the time step"),
+        (dict(delay=DelaySchedule((0.0, 0.1), (0.0003, 1e-6))), "at least the time step"),
+        (dict(duration_s=0.0), "duration_s"),
+        (dict(dt_s=-1.0), "dt_s"),
+        (dict(history="cubic"), "history"),
+    ],
+)
+def test_bad_simulation_input(kwargs, match):
+    args = dict(mode=PAPER_MODE, delay=0.0003, duration_s=0.01) | kwargs
+    with pytest.raises(ValueError, match=match):
+        simulate(**args)
+
+
+@pytest.mark.parametrize("text", ["0:0.0003,0.1", "a:b", "0.1:0.0003,0.0:0.0003", "0:-1"])
+def test_bad_schedule_text(text):
+    with pytest.raises(ValueError):
+        parse_delay_schedule(text)
+
+
+def test_contact_constants():
+    c = ContactSeparation(50.0, 0.3, 0.1)
+    assert c.friction_floor_m_s2 == pytest.approx(-150.0)
+    assert c.contact_stiffness_N_m(PAPER_MODE) == pytest.approx(1e7)  # inside the paper's 1e6-1e8 N/m
+    assert math.isclose(c.friction_coefficient * c.contact_stiffness_N_m(PAPER_MODE) / c.modal_mass_kg, 3e7)
