@@ -11,6 +11,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/simulation.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -27,4 +28,8 @@ rule all:
         rules.chart_tau_coupling.output,
         rules.chart_tau_frequency.output,
         rules.sweep_all.input,
+        rules.fig12.output,
+        rules.fig13.output,
+        rules.fig16.output,
+        rules.fig17.output,
         "results/report/report.html",

@@ -46,6 +46,38 @@ charts:
   parameter_points: 1000
   marked_delays_s: [0.000290, 0.000292, 0.0003, 0.00082]   # the delays simulated in Figs 12, 13, 16
 
+# Simulations (Sec. 4.1, 4.2.1). The paper uses Simulink's ode4 (RK4) at dt = 1e-5 s.
+simulation:
+  dt_s: 1.0e-5
+  history: hermite          # hermite (4th order) or linear (Simulink's ode4 + Transport Delay, 2nd order)
+  # ASSUMPTION: the paper makes its impulse from two steps (Sec. 4.1) without giving their size or timing.
+  excitation:
+    amplitude_m_s2: 100.0
+    start_s: 0.01
+    width_s: 1.0e-4
+  linear:                   # Figs 12, 13 and the frequency table
+    duration_s: 0.6
+    unstable_delays_s: [0.000292]          # Fig 12
+    stable_delays_s: [0.000290, 0.00082]   # Fig 13
+    table_delays_s: {start: 0.000292, stop: 0.00081, points: 12}
+    table_duration_s: 0.3
+    fit_window_s: 0.1       # the last 0.1 s of each run is fitted (the transient has decayed)
+  # ASSUMPTION: the paper gives the preload (50 N, Fig 16) but neither the friction coefficient nor the
+  # modal mass; mu = 0.3 and m = 0.1 kg put the contact stiffness kappa = k_n m / mu = 1e7 N/m inside the
+  # 1e6-1e8 N/m range the paper cites (Sec. 3.1).
+  contact:
+    delay_s: 0.0003
+    normal_force_N: 50.0
+    friction_coefficient: 0.3
+    modal_mass_kg: 0.1
+    duration_s: 0.4
+  preload:                  # Fig 17: amplitude against preload
+    start_N: 10.0
+    stop_N: 200.0
+    points: 20
+    duration_s: 0.5
+    settle_s: 0.3
+
 # The paper's printed values, transcribed (see data/paper/README.md).
 paper:
   table1: data/paper/table1.csv

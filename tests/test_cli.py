@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from squeal_delay.cli import main
@@ -114,3 +115,63 @@ def test_large_collocation_reports_progress():
         text=True,
     )
     assert proc.returncode == 0 and "collocation eigenproblem" in proc.stderr
+
+
+SIM = ["simulate", *PAPER_ARGS, "--duration", "0.05"]
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_simulate_writes_the_columns(tmp_path, suffix):
+    from squeal_delay.io import read_columns
+    from squeal_delay.model import PAPER_MODE
+    from squeal_delay.simulate import ContactSeparation, Excitation, simulate
+
+    out = tmp_path / f"run{suffix}"
+    assert main([*SIM, "--delay", "0.0003", "--contact-separation", "--normal-force", "50", "--out", str(out)]) == 0
+    data = read_columns(out)
+    assert list(data) == ["t_s", "x_m", "v_m_s", "a_m_s2", "normal_force_N"]
+    expected = simulate(PAPER_MODE, 0.0003, 0.05, excitation=Excitation(), contact=ContactSeparation(50.0))
+    np.testing.assert_array_equal(data["x_m"], expected.x_m)  # the text round-trips every double
+    assert len(data["t_s"]) == 5001
+
+
+def test_simulate_linear_history_and_schedule(tmp_path):
+    from squeal_delay.io import read_columns
+
+    out = tmp_path / "run.csv"
+    args = [*SIM, "--delay-schedule", "0:0.0003,0.02:0.0003,0.04:0.00029", "--history", "linear", "--out", str(out)]
+    assert main(args) == 0
+    assert list(read_columns(out)) == ["t_s", "x_m", "v_m_s", "a_m_s2"]
+
+
+@pytest.mark.parametrize(
+    "extra, option",
+    [
+        (["--delay", "0.000001"], "--delay"),
+        (["--delay", "0.0003", "--dt", "0"], "--dt"),
+        (["--delay-schedule", "0:0.0003,x"], "--delay-schedule"),
+        (["--delay-schedule", "0:0.0003,0.1:0.000001"], "--delay-schedule"),
+        (["--delay", "0.0003", "--normal-force", "50"], "--normal-force"),
+        (["--delay", "0.0003", "--contact-separation"], "--normal-force"),
+        (["--delay", "0.0003", "--contact-separation", "--normal-force", "-5"], "--normal-force"),
+        (["--delay", "0.0003", "--history", "cubic"], "--history"),
+        (["--delay", "0.0003", "--impulse-width", "0"], "--impulse-width"),
+    ],
+)
+def test_simulate_bad_input(tmp_path, extra, option):
+    out = tmp_path / "run.csv"
+    proc = subprocess.run(
+        [sys.executable, "-m", "squeal_delay.cli", *SIM, *extra, "--out", str(out)], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and option in proc.stderr and "Traceback" not in proc.stderr
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", ["run.txt", "missing/run.csv"])
+def test_simulate_bad_output_path(tmp_path, name):
+    proc = subprocess.run(
+        [sys.executable, "-m", "squeal_delay.cli", *SIM, "--delay", "0.0003", "--out", str(tmp_path / name)],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2 and "--out" in proc.stderr

@@ -3,6 +3,7 @@
 import json
 import os
 
+import numpy as np
 import pytest
 
 from squeal_delay.io import csv_text, format_value, json_text, write_text
@@ -12,6 +13,7 @@ def test_floats_round_trip_at_full_precision():
     for x in (0.1, 1 / 3, 2.0**-1074, 1.7976931348623157e308, -1.5710244253973892e-06):
         assert float(format_value(x)) == x
     assert format_value(float("inf")) == "inf" and format_value(None) == ""
+    assert format_value(np.float64(0.25)) == "0.25" and format_value(np.int64(3)) == "3"
     assert format_value(True) == "true" and format_value('a,"b"') == '"a,""b"""'
 
 

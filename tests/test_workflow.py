@@ -88,7 +88,11 @@ FIGURE_TARGETS = {
     "fig08": {"sweep", "fig08"},
     "fig09": {"sweep", "fig09"},
     "fig10": {"sweep", "fig10"},
-    "fig14": {"onset_frequency_vs_delay", "stability_table", "fig14"},
+    "fig14": {"onset_frequency_vs_delay", "stability_table", "sim_vs_roots", "fig14"},
+    "fig12": {"simulate_linear", "fig12"},
+    "fig13": {"simulate_linear", "fig13"},
+    "fig16": {"simulate_contact", "fig16"},
+    "fig17": {"amplitude_vs_preload", "fig17"},
     "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
     "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
@@ -112,7 +116,7 @@ def test_each_figure_target_plans_just_what_it_needs(workdir, target):
     assert planned_rules(proc.stdout + proc.stderr) == FIGURE_TARGETS[target]
 
 
-@pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency"])
+@pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency", "fig16"])
 def test_a_figure_target_builds_alone_from_a_clean_tree(workdir, target):
     proc = snakemake(workdir, target)
     assert proc.returncode == 0, proc.stderr[-2000:]

@@ -47,7 +47,7 @@ def format_value(value) -> str:
             return "nan"
         if math.isinf(value):
             return "inf" if value > 0 else "-inf"
-        return repr(value)
+        return repr(float(value))  # float() also turns a numpy float64 (a float subclass) into a plain float
     if hasattr(value, "item"):  # numpy scalar
         return format_value(value.item())
     text = str(value)

@@ -86,7 +86,7 @@ REPORT_CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; max-width: 62rem;
        margin: 2rem auto; padding: 0 1rem; line-height: 1.45; color: #1d1d1f; }
 h1, h2, h3 { line-height: 1.2; }
-table { border-collapse: collapse; margin: 0.8rem 0; font-size: 0.85rem; }
+table { border-collapse: collapse; margin: 0.8rem 0; font-size: 0.85rem; display: block; overflow-x: auto; }
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.45rem; text-align: right; }
 th { background: #f3f3f3; }
 img { max-width: 100%; height: auto; }

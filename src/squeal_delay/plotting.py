@@ -13,7 +13,17 @@ import pandas as pd  # noqa: E402
 
 from squeal_delay.io import atomic_path  # noqa: E402
 
-__all__ = ["STYLE", "save_figure", "plot_unstable_count", "plot_sweep", "plot_onset_frequency", "plot_chart"]
+__all__ = [
+    "STYLE",
+    "save_figure",
+    "plot_unstable_count",
+    "plot_sweep",
+    "plot_onset_frequency",
+    "plot_chart",
+    "plot_runs",
+    "plot_contact_run",
+    "plot_amplitude_vs_preload",
+]
 
 #: rcParams applied to every figure of the project.
 STYLE = {
@@ -137,11 +147,12 @@ def plot_sweep(csv_path, json_path, kind: str):
     return fig
 
 
-def plot_onset_frequency(csv_path, table_csv):
+def plot_onset_frequency(csv_path, table_csv, sim_csv=None):
     """Fig. 14: frequency (Hz) and growth rate (1/s) of the rightmost root over the delay, with the crossing
-    frequencies of Table 1 at the ends."""
+    frequencies of Table 1 at the ends and, if given, the simulated frequencies and growth rates over it."""
     data = pd.read_csv(csv_path)
     table = pd.read_csv(table_csv)
+    sim = pd.read_csv(sim_csv) if sim_csv is not None else None
     with plt.rc_context(STYLE):
         fig, (ax_f, ax_g) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0))
         tau_ms = data["delay_s"] * 1e3
@@ -149,9 +160,16 @@ def plot_onset_frequency(csv_path, table_csv):
         for freq in sorted(set(table["freq_hz"].round(6))):
             ax_f.axhline(freq, color="0.6", ls=":", lw=0.8)
             ax_f.annotate(f"{freq:.2f} Hz", (tau_ms.iloc[-1], freq), fontsize=7, ha="right", va="bottom")
+        if sim is not None:
+            ax_f.plot(
+                sim["delay_s"] * 1e3, sim["psd_freq_hz"], "o", ms=4, mfc="none", color="C1", label="simulated, PSD peak"
+            )
+            ax_f.plot(sim["delay_s"] * 1e3, sim["fitted_freq_hz"], "x", ms=4, color="C3", label="simulated, fit")
         ax_f.set_ylabel("frequency (Hz)")
         ax_f.legend(loc="upper right")
         ax_g.plot(tau_ms, data["growth_rate_1_s"], color="C2")
+        if sim is not None:
+            ax_g.plot(sim["delay_s"] * 1e3, sim["fitted_growth_rate_1_s"], "x", ms=4, color="C3")
         ax_g.axhline(0.0, color="k", lw=0.8)
         ax_g.set_ylabel("growth rate Re s (1/s)")
         ax_g.set_xlabel("delay tau (ms)")
@@ -211,5 +229,81 @@ def plot_chart(counts_npy, axes_json, marked_delays_s=()):
         ax.set_ylim(values[0], values[-1])
         ax.legend(loc="lower right", fontsize=7, frameon=True)
         ax.set_title("Exact stability chart: crossing curves red (RT = +1) and blue (RT = -1)")
+        fig.tight_layout()
+    return fig
+
+
+def _tau_label(path) -> str:
+    stem = Path(path).stem
+    return stem.split("_tau", 1)[1].split("_", 1)[0] if "_tau" in stem else stem
+
+
+def plot_runs(parquet_paths, title: str):
+    """Figs 12, 13: displacement (um) over time of linear runs, one panel per run."""
+    from squeal_delay.io import read_columns
+
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(
+            len(parquet_paths), 1, sharex=True, squeeze=False, figsize=(7.0, 2.2 + 1.6 * len(parquet_paths))
+        )
+        for ax, path in zip(axes[:, 0], parquet_paths):
+            data = read_columns(path)
+            ax.plot(data["t_s"], data["x_m"] * 1e6, lw=0.5, color="C0")
+            ax.set_ylabel("x (um)")
+            ax.set_title(f"tau = {_tau_label(path)} s", fontsize=9)
+        axes[-1, 0].set_xlabel("time (s)")
+        fig.suptitle(title)
+        fig.tight_layout()
+    return fig
+
+
+def plot_contact_run(parquet_path, contact: dict):
+    """Fig. 16: the response with contact separation (a) and the net normal force (b)."""
+    from squeal_delay.io import read_columns
+
+    data = read_columns(parquet_path)
+    with plt.rc_context(STYLE):
+        fig, (ax_x, ax_n) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0))
+        ax_x.plot(data["t_s"], data["x_m"] * 1e6, lw=0.5, color="C0")
+        ax_x.set_ylabel("x (um)")
+        ax_x.set_title("(a) displacement", fontsize=9)
+        ax_n.plot(data["t_s"], data["normal_force_N"], lw=0.5, color="C1")
+        ax_n.axhline(0.0, color="k", lw=0.6)
+        ax_n.set_ylabel("net normal force N (N)")
+        ax_n.set_xlabel("time (s)")
+        ax_n.set_title("(b) net normal force: friction vanishes while N = 0", fontsize=9)
+        fig.suptitle(
+            f"Fig. 16: contact separation, tau = {_tau_label(parquet_path)} s, N0 = "
+            f"{contact['normal_force_N']:g} N (mu = {contact['friction_coefficient']:g}, "
+            f"m = {contact['modal_mass_kg']:g} kg assumed)"
+        )
+        fig.tight_layout()
+    return fig
+
+
+def plot_amplitude_vs_preload(csv_path, contact: dict):
+    """Fig. 17: the largest displacement of the limit cycle against the preload, with the line through 0."""
+    import numpy as np
+
+    data = pd.read_csv(csv_path)
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        n0 = data["normal_force_N"]
+        ax.plot(n0, data["max_amplitude_m"] * 1e6, "o", ms=4, color="C0", label="simulated (largest |x|)")
+        slope = float(np.median(data["amplitude_per_force_m_N"]))
+        ax.plot(
+            [0, n0.max()],
+            [0, slope * n0.max() * 1e6],
+            color="0.4",
+            lw=0.8,
+            ls="--",
+            label=f"proportional: {slope * 1e6:.4g} um per N",
+        )
+        ax.set_xlabel("preload N0 (N)")
+        ax.set_ylabel("maximum amplitude (um)")
+        ax.set_xlim(left=0)
+        ax.set_ylim(bottom=0)
+        ax.legend(loc="upper left")
+        ax.set_title(f"Fig. 17: amplitude against preload, tau = {contact['delay_s']:g} s")
         fig.tight_layout()
     return fig

@@ -92,6 +92,17 @@ def chart_spec(wildcards):
     }
 
 
+def linear_runs(delays):
+    """Paths of the linear runs at these delays (s)."""
+    return [f"results/simulations/linear_tau{float(d):g}.parquet" for d in delays]
+
+
+def contact_run():
+    """Path of the contact-separation run of Fig 16."""
+    c = config["simulation"]["contact"]
+    return f"results/simulations/contact_tau{float(c['delay_s']):g}_N{float(c['normal_force_N']):g}.parquet"
+
+
 def library_digest():
     """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
     library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).

@@ -68,11 +68,40 @@ rule notebook_sensitivity:
         "../scripts/run_notebook.py"
 
 
+rule notebook_simulation:
+    input:
+        notebook="notebooks/simulation.ipynb",
+        summary="results/tables/simulation_summary.json",
+        sim_vs_roots="results/tables/sim_vs_roots.csv",
+        amplitudes="results/tables/amplitude_vs_preload.csv",
+        figures=expand(
+            "results/figures/{name}.png",
+            name=["fig12", "fig13", "fig14", "fig16", "fig17"],
+        ),
+    output:
+        "results/notebooks/simulation.ipynb",
+    log:
+        "results/logs/notebook_simulation.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: {
+            "summary_json": input.summary,
+            "sim_vs_roots_csv": input.sim_vs_roots,
+            "amplitude_csv": input.amplitudes,
+            "figures": {Path(f).stem: f for f in input.figures},
+        },
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
         notebooks=[
             "results/notebooks/stability.ipynb",
             "results/notebooks/sensitivity.ipynb",
+            "results/notebooks/simulation.ipynb",
         ],
     output:
         "results/report/report.html",

@@ -127,6 +127,7 @@ rule fig14:
     input:
         "results/sweeps/onset_frequency_vs_delay.csv",
         "results/tables/table1_stability.csv",
+        "results/tables/sim_vs_roots.csv",
     output:
         "results/figures/fig14.png",
     log:

@@ -129,6 +129,67 @@ properties:
         items: {type: number, minimum: 0}
         default: [0.000290, 0.000292, 0.0003, 0.00082]
         description: delays marked at the paper's mode on the charts, a list of numbers >= 0
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dt_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.001
+        default: 1.0e-5
+        description: time step in s, 0 < value <= 1e-3 (and <= every delay)
+      history:
+        enum: [hermite, linear]
+        default: hermite
+        description: interpolation of the delayed state, hermite or linear
+      excitation:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          amplitude_m_s2: {type: number, default: 100.0, description: "pulse amplitude in m/s^2"}
+          start_s: {type: number, minimum: 0, default: 0.01, description: "pulse start in s, >= 0"}
+          width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "pulse width in s, > 0"}
+      linear:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.6, description: "run length in s, 0 < value <= 100"}
+          unstable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000292], description: "delays of Fig 12 in s"}
+          stable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000290, 0.00082], description: "delays of Fig 13 in s"}
+          table_delays_s:
+            type: object
+            additionalProperties: false
+            default: {start: 0.000292, stop: 0.00081, points: 12}
+            properties:
+              start: {type: number, exclusiveMinimum: 0, description: "first delay in s"}
+              stop: {type: number, exclusiveMinimum: 0, description: "last delay in s"}
+              points: {type: integer, minimum: 1, maximum: 10000, description: "number of delays 1..10000"}
+          table_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.3, description: "run length in s, 0 < value <= 100"}
+          fit_window_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "fitted tail of each run in s"}
+      contact:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          delay_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay of Fig 16 in s"}
+          normal_force_N: {type: number, exclusiveMinimum: 0, default: 50.0, description: "preload N0 in N, > 0"}
+          friction_coefficient: {type: number, exclusiveMinimum: 0, default: 0.3, description: "friction coefficient, > 0 (assumed)"}
+          modal_mass_kg: {type: number, exclusiveMinimum: 0, default: 0.1, description: "modal mass in kg, > 0 (assumed)"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.4, description: "run length in s, 0 < value <= 100"}
+      preload:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          start_N: {type: number, exclusiveMinimum: 0, default: 10.0, description: "smallest preload in N"}
+          stop_N: {type: number, exclusiveMinimum: 0, default: 200.0, description: "largest preload in N"}
+          points: {type: integer, minimum: 2, maximum: 10000, default: 20, description: "number of preloads 2..10000"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5, description: "run length in s, 0 < value <= 100"}
+          settle_s: {type: number, minimum: 0, default: 0.3, description: "time after which the amplitude is read, s"}
   paper:
     type: object
     additionalProperties: false

@@ -1,0 +1,157 @@
+# Paper Sec. 4.1 and 4.2.1: linear runs (Figs 12, 13), simulated against the roots (Fig 14 overlay),
+# contact separation (Fig 16) and the amplitude against the preload (Fig 17).
+
+
+wildcard_constraints:
+    delay="[0-9.e-]+",
+    force="[0-9.e+]+",
+
+
+rule simulate_linear:
+    output:
+        "results/simulations/linear_tau{delay}.parquet",
+    log:
+        "results/logs/simulate_linear_tau{delay}.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+        duration_s=config["simulation"]["linear"]["duration_s"],
+        contact=None,
+    script:
+        "../scripts/simulate_run.py"
+
+
+rule simulate_contact:
+    output:
+        "results/simulations/contact_tau{delay}_N{force}.parquet",
+    log:
+        "results/logs/simulate_contact_tau{delay}_N{force}.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+        duration_s=config["simulation"]["contact"]["duration_s"],
+        contact=config["simulation"]["contact"],
+    script:
+        "../scripts/simulate_run.py"
+
+
+rule sim_vs_roots:
+    output:
+        "results/tables/sim_vs_roots.csv",
+    log:
+        "results/logs/sim_vs_roots.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+    script:
+        "../scripts/sim_vs_roots.py"
+
+
+rule amplitude_vs_preload:
+    output:
+        "results/tables/amplitude_vs_preload.csv",
+    log:
+        "results/logs/amplitude_vs_preload.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+    script:
+        "../scripts/amplitude_vs_preload.py"
+
+
+rule fig12:
+    input:
+        linear_runs(config["simulation"]["linear"]["unstable_delays_s"]),
+    output:
+        "results/figures/fig12.png",
+    log:
+        "results/logs/fig12.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        title="Fig. 12: unstable vibration (linear model)",
+    script:
+        "../scripts/fig_runs.py"
+
+
+rule fig13:
+    input:
+        linear_runs(config["simulation"]["linear"]["stable_delays_s"]),
+    output:
+        "results/figures/fig13.png",
+    log:
+        "results/logs/fig13.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        title="Fig. 13: stable vibration (linear model)",
+    script:
+        "../scripts/fig_runs.py"
+
+
+rule fig16:
+    input:
+        contact_run(),
+    output:
+        "results/figures/fig16.png",
+    log:
+        "results/logs/fig16.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        contact=config["simulation"]["contact"],
+    script:
+        "../scripts/fig16.py"
+
+
+rule fig17:
+    input:
+        "results/tables/amplitude_vs_preload.csv",
+    output:
+        "results/figures/fig17.png",
+    log:
+        "results/logs/fig17.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        contact=config["simulation"]["contact"],
+    script:
+        "../scripts/fig17.py"
+
+
+rule simulation_summary:
+    input:
+        linear=linear_runs(
+            config["simulation"]["linear"]["unstable_delays_s"]
+            + config["simulation"]["linear"]["stable_delays_s"]
+        ),
+        contact=contact_run(),
+        amplitudes="results/tables/amplitude_vs_preload.csv",
+    output:
+        "results/tables/simulation_summary.json",
+    log:
+        "results/logs/simulation_summary.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+    script:
+        "../scripts/simulation_summary.py"

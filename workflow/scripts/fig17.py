@@ -1,0 +1,7 @@
+"""Rule fig17: the limit-cycle amplitude against the preload (paper Fig. 17)."""
+
+from squeal_delay.io import redirect_output
+from squeal_delay.plotting import plot_amplitude_vs_preload, save_figure
+
+with redirect_output(snakemake.log[0]):
+    save_figure(plot_amplitude_vs_preload(snakemake.input[0], snakemake.params.contact), snakemake.output[0])
