@@ -38,8 +38,10 @@ test: setup lint ## lint, the test suite, then two clean pipeline builds compare
 	$(BIN)/python -m pytest
 	$(BIN)/python tests/reproducibility_check.py
 
-bench: setup ## benchmarks; figures under results/benchmarks/
+bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench.txt); results/benchmarks/
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements-bench.txt -c envs/constraints.txt
 	$(BIN)/python benchmarks/bench_charts.py
+	$(BIN)/python benchmarks/bench_engine.py
 
 check-repro: setup
 	$(BIN)/python tests/reproducibility_check.py

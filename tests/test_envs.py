@@ -44,3 +44,11 @@ def test_constraints_hold_the_same_direct_pins():
 
 def test_conda_python_matches_the_supported_version():
     assert conda_pins()["python"] == "3.11"
+
+
+def test_benchmark_extra_matches_its_pins():
+    import tomllib
+
+    extra = tomllib.loads((ENVS.parent / "pyproject.toml").read_text())["project"]["optional-dependencies"]["bench"]
+    pins = {re.sub(r"[-_.]+", "-", e.split("==")[0].lower()): e.split("==")[1] for e in extra}
+    assert pins == pip_pins(ENVS / "requirements-bench.txt")
