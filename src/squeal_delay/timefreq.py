@@ -1,17 +1,67 @@
-"""Frequency and growth of signals (paper Sec. 5; Sec. 4.1 for the fitted growth of a linear run).
+"""Frequency, growth and time-frequency metrics of signals (paper Sec. 5; Sec. 4.1 for fits of linear runs).
 
-This module will hold the time-frequency analysis of Sec. 5; for now it has the estimators the
-simulation checks need: a damped-sinusoid fit and the frequency of the power spectral density peak.
+Estimators
+----------
+* :func:`spectrogram` - short-time power spectra by ``scipy.signal.ShortTimeFFT`` (Hann window), and
+  :func:`ridge` - the peak frequency of each frame, refined by a parabola through the log power of the
+  peak bin and its neighbours.
+* :func:`hilbert_frequency` - band-pass (zero-phase Butterworth) then the analytic signal: the envelope
+  is its magnitude, the instantaneous frequency the derivative of its unwrapped phase over 2 pi.
+* :func:`zero_crossing_frequency` - one frequency per cycle from the upward zero crossings of the
+  band-passed signal (linear interpolation between samples).
+
+Metrics (:func:`tf_metrics`; the definitions are also in docs/timefrequency.md)
+------------------------------------------------------------------------------
+With A(t) the smoothed Hilbert envelope and f(t) the Hilbert instantaneous frequency of the band-passed
+signal (band f_c (1 +- 0.25), f_c the median spectrogram ridge over the frames within 6 dB of the loudest):
+
+* noise floor eta: the 10th percentile of A; a sample is *active* when A > 10 eta.
+* bounded level A_b: the median of A over the samples with A >= 0.7 max A.
+* plateau: the longest stretch with A >= 0.8 A_b (gaps under 5 ms closed).
+* growth window: the last stretch before the plateau with max(10 eta, 0.05 A_b) <= A <= 0.5 A_b, at least
+  5 ms long (the lower bound keeps the noise, whose frequencies centre on the band, from biasing f).
+* ``t_bounded_s``: where the least-squares line through ln A on the growth window reaches ln A_b.
+* the frequency over a window is the slope of a least-squares line through the unwrapped phase of the
+  analytic signal, over 2 pi: the window's mean instantaneous frequency, robust to the heavy tails that noise
+  gives the pointwise instantaneous frequency where the level is low.
+* ``f_grow_hz``: the frequency over the growth window.
+* ``f_bounded_hz``: the frequency over the middle 80% of the plateau.
+* ``drop_rel``: (f_grow - f_bounded) / f_grow.
+* fade window: the first stretch after the plateau with max(10 eta, 0.1 A_b) <= A <= 0.5 A_b, at least 5 ms
+  long; ``f_fade_hz``: the frequency over it.
+* ``asymmetry``: over the middle 80% of the plateau, the median positive peak over the median negative
+  peak of each cycle, both measured from the quiet baseline (the median of the signal where it is not
+  active), on the signal low-passed at 3.5 f_c (which keeps the waveform's harmonics, not the broadband
+  noise).
+
+A metric the signal does not show is None, with the reason in ``reasons``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import signal
+from scipy.ndimage import uniform_filter1d
 
-__all__ = ["fit_damped_sinusoid", "psd_peak_frequency"]
+__all__ = [
+    "METRIC_KEYS",
+    "fit_damped_sinusoid",
+    "psd_peak_frequency",
+    "Spectrogram",
+    "spectrogram",
+    "ridge",
+    "bandpass",
+    "hilbert_frequency",
+    "zero_crossing_frequency",
+    "TFMetrics",
+    "tf_metrics",
+]
+
+#: The metric names, in the order the CLI and the tables give them.
+METRIC_KEYS = ("f_grow_hz", "f_bounded_hz", "drop_rel", "t_bounded_s", "f_fade_hz", "asymmetry")
 
 
 def fit_damped_sinusoid(t_s, x) -> tuple[float, float]:
@@ -54,6 +104,214 @@ def psd_peak_frequency(t_s, x, resolution_hz: float = 0.1, min_hz: float = 20.0)
     f, p = signal.periodogram(x - x.mean(), fs=fs, window="hann", nfft=nfft, detrend=False)
     lo = max(int(np.searchsorted(f, min_hz)), 1)
     k = int(np.argmax(p[lo:-1])) + lo
-    a, b, c = np.log(p[k - 1 : k + 2] + 1e-300)
-    shift = 0.5 * (a - c) / (a - 2 * b + c) if (a - 2 * b + c) != 0 else 0.0
-    return float(f[k] + shift * (f[1] - f[0]))
+    return float(f[k] + _parabola_offset(p[k - 1 : k + 2]) * (f[1] - f[0]))
+
+
+def _parabola_offset(three) -> float:
+    """Offset (in bins, within +-0.5) of the vertex of the parabola through log power at bins -1, 0, +1."""
+    a, b, c = np.log(np.asarray(three, dtype=float) + 1e-300)
+    den = a - 2.0 * b + c
+    return float(np.clip(0.5 * (a - c) / den, -0.5, 0.5)) if den < 0 else 0.0
+
+
+# --- spectrograms --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Spectrogram:
+    """Power spectral density (unit^2/Hz) over time: ``power[i, j]`` at frequency ``f_hz[i]``, time ``t_s[j]``."""
+
+    t_s: np.ndarray
+    f_hz: np.ndarray
+    power: np.ndarray
+
+
+def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_pad: int = 4) -> Spectrogram:
+    """Short-time PSD by ``scipy.signal.ShortTimeFFT`` with a Hann window of ``window_s`` seconds, every ``hop_s``.
+
+    The FFT is zero-padded ``zero_pad`` times (finer bins for the ridge; the resolution stays 1/window_s).
+    Only frames that lie wholly inside the signal are kept.
+    """
+    x = np.asarray(x, dtype=float)
+    n = int(round(window_s * sampling_rate_hz))
+    hop = max(int(round(hop_s * sampling_rate_hz)), 1)
+    if n < 8 or n > len(x):
+        raise ValueError(f"the window ({window_s} s = {n} samples) must be between 8 samples and the signal length")
+    sft = signal.ShortTimeFFT(
+        signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
+    )
+    power = sft.spectrogram(x)
+    first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]
+    t = sft.t(len(x))[first:last]
+    return Spectrogram(t, sft.f, power[:, first:last])
+
+
+def ridge(spec: Spectrogram, f_min_hz: float = 0.0, f_max_hz: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
+    """Peak frequency (Hz, parabola-refined) and its power, frame by frame, within [f_min_hz, f_max_hz]."""
+    band = np.nonzero((spec.f_hz >= f_min_hz) & (spec.f_hz <= f_max_hz))[0]
+    lo, hi = max(band[0], 1), min(band[-1], len(spec.f_hz) - 2)
+    sub = spec.power[lo : hi + 1]
+    k = np.argmax(sub, axis=0) + lo
+    df = spec.f_hz[1] - spec.f_hz[0]
+    cols = np.arange(spec.power.shape[1])
+    offsets = np.array([_parabola_offset(spec.power[kk - 1 : kk + 2, j]) for kk, j in zip(k, cols)])
+    return spec.f_hz[k] + offsets * df, spec.power[k, cols]
+
+
+# --- instantaneous frequency -------------------------------------------------------------------------------
+
+
+def bandpass(x, sampling_rate_hz: float, f_lo_hz: float, f_hi_hz: float, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth band-pass (second-order sections, forward and backward).
+
+    The ends are padded by odd extension over 20 ms (or the whole signal if shorter), which continues an
+    oscillation smoothly and keeps the filter's start-up transient off the ends of the record.
+    """
+    x = np.asarray(x, dtype=float)
+    sos = signal.butter(order, [f_lo_hz, f_hi_hz], btype="bandpass", fs=sampling_rate_hz, output="sos")
+    return signal.sosfiltfilt(sos, x, padtype="odd", padlen=min(len(x) - 1, int(0.02 * sampling_rate_hz)))
+
+
+def hilbert_frequency(x_band, sampling_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """Envelope and instantaneous frequency (Hz) of a band-passed signal, from its analytic signal."""
+    z = signal.hilbert(np.asarray(x_band, dtype=float))
+    phase = np.unwrap(np.angle(z))
+    return np.abs(z), np.gradient(phase) * sampling_rate_hz / (2.0 * np.pi)
+
+
+def zero_crossing_frequency(x_band, sampling_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """One frequency per cycle (Hz) at the middle of each cycle (s), from upward zero crossings."""
+    x = np.asarray(x_band, dtype=float)
+    k = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
+    t_cross = (k + x[k] / (x[k] - x[k + 1])) / sampling_rate_hz
+    period = np.diff(t_cross)
+    return 0.5 * (t_cross[:-1] + t_cross[1:]), 1.0 / period
+
+
+# --- the metrics -------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TFMetrics:
+    """The metrics of one signal (see the module docstring); None where the signal does not show one."""
+
+    values: dict
+    reasons: dict = field(default_factory=dict)
+    details: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        """JSON-ready: every metric key, and ``reasons`` for the ones that are null."""
+        out = {k: self.values.get(k) for k in METRIC_KEYS}
+        out["reasons"] = {k: v for k, v in self.reasons.items() if out.get(k) is None}
+        return out
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(start, stop) index pairs of the True runs of ``mask`` (stop exclusive)."""
+    padded = np.concatenate([[False], mask, [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def _close_gaps(mask: np.ndarray, max_gap: int) -> np.ndarray:
+    out = mask.copy()
+    runs = _runs(mask)
+    for (_, stop), (start, _) in zip(runs[:-1], runs[1:]):
+        if start - stop <= max_gap:
+            out[stop:start] = True
+    return out
+
+
+def tf_metrics(
+    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, band_rel: float = 0.25
+) -> TFMetrics:
+    """The time-frequency metrics of a squeal burst (module docstring); ``x`` sampled at ``sampling_rate_hz``."""
+    x = np.asarray(x, dtype=float)
+    fs = float(sampling_rate_hz)
+    values: dict = {}
+    reasons: dict = {}
+    spec = spectrogram(x, fs, window_s, hop_s)
+    f_ridge, p_ridge = ridge(spec, 20.0, 0.45 * fs)
+    loud = p_ridge >= 0.25 * np.max(p_ridge)
+    f_c = float(np.median(f_ridge[loud]))
+    band = bandpass(x, fs, f_c * (1 - band_rel), f_c * (1 + band_rel))
+    analytic = signal.hilbert(band)
+    env = np.abs(analytic)
+    phase = np.unwrap(np.angle(analytic))
+    cycles = max(int(round(2.0 * fs / f_c)), 1)
+    env = uniform_filter1d(env, cycles, mode="nearest")
+    edge = int(round(0.005 * fs))  # filter and transform edge effects
+    env[:edge] = env[-edge:] = np.nan
+    t = np.arange(len(x)) / fs
+
+    def window_freq(sl: slice) -> float:
+        return float(np.polyfit(t[sl], phase[sl], 1)[0] / (2.0 * np.pi))
+
+    eta = float(np.nanquantile(env, 0.10))
+    a_max = float(np.nanmax(env))
+    a_b = float(np.nanmedian(env[env >= 0.7 * a_max]))
+    min_len = int(round(0.005 * fs))
+    details = {"center_freq_hz": f_c, "noise_floor": eta, "bounded_level": a_b}
+
+    if a_b < 30.0 * eta:
+        for k in METRIC_KEYS:
+            reasons[k] = "no burst: the loudest level is less than 30 times the noise floor"
+        return TFMetrics(values, reasons, details)
+
+    plateau_runs = _runs(_close_gaps(np.nan_to_num(env) >= 0.8 * a_b, min_len))
+    p0, p1 = max(plateau_runs, key=lambda r: r[1] - r[0])
+    details["plateau_s"] = [float(t[p0]), float(t[p1 - 1])]
+    tenth = max((p1 - p0) // 10, 1)
+    change = float(np.nanmean(env[p1 - tenth : p1]) / np.nanmean(env[p0 : p0 + tenth]))
+    if not (1 / 1.15 <= change <= 1.15):
+        why = "no plateau: at its loudest the level is still " + ("rising" if change > 1 else "falling")
+        for k in ("f_bounded_hz", "drop_rel", "t_bounded_s", "asymmetry", "f_fade_hz"):
+            reasons[k] = why
+        values["f_grow_hz"] = window_freq(slice(p0, p1))
+        return TFMetrics(values, reasons, details)
+    mid = slice(p0 + (p1 - p0) // 10, p1 - (p1 - p0) // 10)
+    values["f_bounded_hz"] = window_freq(mid)
+
+    lo, hi = max(10.0 * eta, 0.05 * a_b), 0.5 * a_b
+    rising = [r for r in _runs((env >= lo) & (env <= hi)) if r[1] <= p0 and r[1] - r[0] >= min_len]
+    grow = rising[-1] if rising else None
+    if grow is not None:
+        g = slice(*grow)
+        slope, intercept = np.polyfit(t[g], np.log(env[g]), 1)
+        if slope > 0:
+            values["t_bounded_s"] = float((math.log(a_b) - intercept) / slope)
+            values["f_grow_hz"] = window_freq(g)
+            details["growth_rate_1_s"] = float(slope)
+            details["growth_window_s"] = [float(t[g.start]), float(t[g.stop - 1])]
+        else:
+            grow = None
+    if grow is None:
+        reasons["f_grow_hz"] = reasons["t_bounded_s"] = reasons["drop_rel"] = (
+            "no growth: no stretch of at least 5 ms rising to half the bounded level from above the noise"
+        )
+    else:
+        values["drop_rel"] = (values["f_grow_hz"] - values["f_bounded_hz"]) / values["f_grow_hz"]
+
+    fade_lo = max(10.0 * eta, 0.1 * a_b)
+    falling = [r for r in _runs((env >= fade_lo) & (env <= hi)) if r[0] >= p1 and r[1] - r[0] >= min_len]
+    if falling:
+        fwin = slice(*falling[0])
+        values["f_fade_hz"] = window_freq(fwin)
+        details["fade_window_s"] = [float(t[fwin.start]), float(t[fwin.stop - 1])]
+    else:
+        reasons["f_fade_hz"] = "no fade: after the plateau the level does not spend 5 ms between 0.5x and 0.1x of it"
+
+    quiet = np.nan_to_num(env, nan=np.inf) < 3.0 * eta
+    baseline = float(np.median(x[quiet])) if quiet.any() else float(np.median(x))
+    sos = signal.butter(4, min(3.5 * f_c, 0.45 * fs), btype="lowpass", fs=fs, output="sos")
+    smooth = signal.sosfiltfilt(sos, x) - baseline
+    k = np.nonzero((band[:-1] < 0) & (band[1:] >= 0))[0]
+    k = k[(k >= mid.start) & (k < mid.stop)]
+    if len(k) >= 3:
+        tops = [smooth[a:b].max() for a, b in zip(k[:-1], k[1:])]
+        bottoms = [-smooth[a:b].min() for a, b in zip(k[:-1], k[1:])]
+        values["asymmetry"] = float(np.median(tops) / np.median(bottoms))
+    else:
+        reasons["asymmetry"] = "the plateau holds fewer than three cycles"
+    details["baseline"] = baseline
+    return TFMetrics(values, reasons, details)

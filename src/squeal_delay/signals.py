@@ -1,0 +1,221 @@
+"""Measured signals (paper Sec. 5): reading and validating a user's file, and closed-form squeal bursts.
+
+Reading: :func:`read_signal` takes CSV (a time column and a value column), WAV, or NPY (with a sampling
+rate), and rejects a bad file with a :class:`SignalError` naming the file and the problem.
+
+Synthesis: :func:`burst_signal` makes an amplitude- and frequency-modulated burst from a closed-form
+description (:class:`BurstSpec`) with its true envelope and instantaneous frequency. It shares nothing
+with the delay model; the estimators of :mod:`squeal_delay.timefreq` are tested on it, and the bundled
+stand-in for the paper's measured signal (data/test_signal/) is made by it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["SignalError", "Signal", "read_signal", "BurstSpec", "burst_signal"]
+
+
+class SignalError(ValueError):
+    """A signal file that cannot be analysed; the message names the file and the problem."""
+
+
+@dataclass(frozen=True)
+class Signal:
+    """Samples ``values`` at ``sampling_rate_hz`` (uniform), from ``path``."""
+
+    values: np.ndarray
+    sampling_rate_hz: float
+    path: str
+
+    @property
+    def t_s(self) -> np.ndarray:
+        return np.arange(len(self.values)) / self.sampling_rate_hz
+
+    @property
+    def duration_s(self) -> float:
+        return len(self.values) / self.sampling_rate_hz
+
+
+def _fail(path, problem: str):
+    raise SignalError(f"{path}: {problem}")
+
+
+def read_signal(
+    path,
+    sampling_rate_hz: float | None = None,
+    column: str | None = None,
+    time_column: str = "t_s",
+    min_duration_s: float = 0.0,
+) -> Signal:
+    """Read a signal from CSV, WAV or NPY and check it.
+
+    CSV: a header line; the time column (``time_column``, default ``t_s``, else the first column) must increase
+    evenly, and gives the sampling rate unless ``sampling_rate_hz`` is given; the value column is ``column``
+    or the first column that is not time. WAV: the rate is the file's; the first channel, or ``column`` as a
+    channel number. NPY: a 1-D array; ``sampling_rate_hz`` is required.
+    Every value must be finite, and the signal at least ``min_duration_s`` long.
+    """
+    path = Path(path)
+    if not path.is_file():
+        _fail(path, "file not found")
+    if path.stat().st_size == 0:
+        _fail(path, "the file is empty")
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        values, rate = _read_csv(path, sampling_rate_hz, column, time_column)
+    elif suffix == ".wav":
+        values, rate = _read_wav(path, sampling_rate_hz, column)
+    elif suffix == ".npy":
+        values, rate = _read_npy(path, sampling_rate_hz)
+    else:
+        _fail(path, f"unknown file type {suffix!r}; use .csv, .wav or .npy")
+    if len(values) < 2:
+        _fail(path, "fewer than two samples")
+    bad = ~np.isfinite(values)
+    if bad.any():
+        _fail(path, f"{int(bad.sum())} value(s) are NaN or infinite (the first at sample {int(np.argmax(bad))})")
+    if not (rate is not None and math.isfinite(rate) and rate > 0):
+        _fail(path, "no valid sampling rate (give one, > 0 Hz)")
+    duration = len(values) / rate
+    if duration < min_duration_s:
+        _fail(path, f"{duration:.6g} s long, shorter than one analysis window ({min_duration_s:g} s)")
+    return Signal(values.astype(float), float(rate), str(path))
+
+
+def _read_csv(path, rate, column, time_column):
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as err:
+        _fail(path, f"not readable as CSV ({err.__class__.__name__})")
+    if frame.empty:
+        _fail(path, "no data rows")
+    tcol = time_column if time_column in frame.columns else frame.columns[0]
+    others = [c for c in frame.columns if c != tcol]
+    if column is not None and column not in frame.columns:
+        _fail(path, f"no column {column!r}; the columns are {', '.join(map(str, frame.columns))}")
+    vcol = column or (others[0] if others else None)
+    if vcol is None:
+        _fail(path, "needs a time column and a value column")
+    try:
+        t = frame[tcol].to_numpy(dtype=float)
+        values = frame[vcol].to_numpy(dtype=float)
+    except (ValueError, TypeError):
+        _fail(path, f"columns {tcol!r} and {vcol!r} must hold numbers")
+    if not np.all(np.isfinite(t)):
+        _fail(path, f"the time column {tcol!r} has NaN or infinite values")
+    dt = np.diff(t)
+    if len(dt) and not np.all(dt > 0):
+        _fail(path, f"the time column {tcol!r} is not increasing (first at row {int(np.argmax(~(dt > 0))) + 1})")
+    if len(dt) and not np.allclose(dt, dt.mean(), rtol=1e-3, atol=0):
+        _fail(path, f"the time column {tcol!r} is unevenly spaced (steps from {dt.min():.6g} to {dt.max():.6g} s)")
+    if rate is None and len(dt):
+        rate = 1.0 / float(dt.mean())
+    return values, rate
+
+
+def _read_wav(path, rate, column):
+    from scipy.io import wavfile
+
+    try:
+        file_rate, data = wavfile.read(path)
+    except ValueError as err:
+        _fail(path, f"not a readable WAV file ({err})")
+    data = np.asarray(data)
+    if data.ndim == 2:
+        channel = int(column) if column is not None and str(column).isdigit() else 0
+        if channel >= data.shape[1]:
+            _fail(path, f"no channel {channel}; the file has {data.shape[1]}")
+        data = data[:, channel]
+    if np.issubdtype(data.dtype, np.integer):
+        data = data / float(np.iinfo(data.dtype).max)
+    return data.astype(float), float(rate or file_rate)
+
+
+def _read_npy(path, rate):
+    try:
+        data = np.load(path, allow_pickle=False)
+    except ValueError as err:
+        _fail(path, f"not a readable NPY file ({err})")
+    if data.ndim != 1:
+        _fail(path, f"expected a 1-D array, found shape {data.shape}")
+    if rate is None:
+        _fail(path, "an NPY file carries no sampling rate: give one")
+    return data.astype(float), rate
+
+
+@dataclass(frozen=True)
+class BurstSpec:
+    """Closed-form description of a squeal burst (units: s, Hz, and the signal's unit, e.g. m/s^2).
+
+    Envelope (of the fundamental): ``A_b exp(growth (t - t_bounded))`` before ``t_bounded``, ``A_b`` until
+    ``t_fade``, then ``A_b exp(-decay (t - t_fade))``. Frequency: ``f_grow`` while growing, falling to
+    ``f_bounded`` over ``drop_time_s`` (a tanh step centred at t_bounded), then while fading returning
+    towards ``f_grow`` as ``f_bounded + (f_grow - f_bounded) (1 - A / A_b)``. Waveform
+    ``A (cos phi + harmonic cos 2 phi) + offset + noise``: positive and negative peaks are
+    ``1 + harmonic`` and ``1 - harmonic`` times A. Noise: white Gaussian, its standard deviation set by
+    ``snr_db`` against the bounded fundamental's RMS ``A_b / sqrt 2``, scaled over time by
+    ``noise_shape`` (a reciprocating rig's sliding speed, see :func:`burst_signal`).
+    """
+
+    sampling_rate_hz: float = 25600.0
+    duration_s: float = 1.0
+    t_bounded_s: float = 0.35
+    t_fade_s: float = 0.65
+    growth_1_s: float = 60.0
+    decay_1_s: float = 25.0
+    f_grow_hz: float = 1730.0
+    f_bounded_hz: float = 1690.0
+    drop_time_s: float = 0.002
+    amplitude: float = 20.0
+    harmonic: float = 0.12
+    offset: float = 0.05
+    snr_db: float = 30.0
+    reciprocating_hz: float = 0.0
+    seed: int = 20080516
+
+    def truth(self) -> dict:
+        """The metrics this burst has by construction (as :func:`squeal_delay.timefreq.tf_metrics` defines them,
+        except f_fade, which depends on the window: see :func:`burst_signal`'s true frequency)."""
+        return {
+            "f_grow_hz": self.f_grow_hz,
+            "f_bounded_hz": self.f_bounded_hz,
+            "drop_rel": (self.f_grow_hz - self.f_bounded_hz) / self.f_grow_hz,
+            "t_bounded_s": self.t_bounded_s,
+            "asymmetry": (1 + self.harmonic) / (1 - self.harmonic),
+        }
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def burst_signal(spec: BurstSpec) -> dict[str, np.ndarray]:
+    """Samples of the burst: ``t_s``, ``value``, ``true_envelope``, ``true_freq_hz`` (see :class:`BurstSpec`).
+
+    With ``reciprocating_hz`` > 0 the noise follows the sliding speed of a reciprocating rig,
+    ``0.3 + 0.7 |cos(2 pi f_r t)|``; otherwise it is stationary. The noise is seeded (numpy PCG64).
+    """
+    if spec.harmonic >= 0.25:
+        raise ValueError("harmonic must be < 0.25 (the peaks are then exactly 1 +- harmonic)")
+    fs = spec.sampling_rate_hz
+    t = np.arange(int(round(spec.duration_s * fs))) / fs
+    a_b = spec.amplitude
+    env = np.where(t < spec.t_bounded_s, a_b * np.exp(spec.growth_1_s * (t - spec.t_bounded_s)), a_b)
+    env = np.where(t >= spec.t_fade_s, a_b * np.exp(-spec.decay_1_s * (t - spec.t_fade_s)), env)
+    step = 0.5 * (1 + np.tanh((t - spec.t_bounded_s) / (0.5 * spec.drop_time_s)))
+    freq = spec.f_grow_hz + (spec.f_bounded_hz - spec.f_grow_hz) * step
+    fading = t >= spec.t_fade_s
+    freq = np.where(fading, spec.f_bounded_hz + (spec.f_grow_hz - spec.f_bounded_hz) * (1 - env / a_b), freq)
+    phase = 2 * np.pi * np.concatenate([[0.0], np.cumsum(0.5 * (freq[1:] + freq[:-1]) / fs)])
+    clean = env * (np.cos(phase) + spec.harmonic * np.cos(2 * phase))
+    rng = np.random.default_rng(spec.seed)
+    sigma = (a_b / math.sqrt(2)) / 10 ** (spec.snr_db / 20)
+    shape = 0.3 + 0.7 * np.abs(np.cos(2 * np.pi * spec.reciprocating_hz * t)) if spec.reciprocating_hz > 0 else 1.0
+    value = clean + spec.offset + sigma * shape * rng.standard_normal(len(t))
+    return {"t_s": t, "value": value, "true_envelope": env, "true_freq_hz": freq}
