@@ -175,3 +175,22 @@ def test_simulate_bad_output_path(tmp_path, name):
         text=True,
     )
     assert proc.returncode == 2 and "--out" in proc.stderr
+
+
+def test_tf_metrics_json_keys(capsys):
+    path = Path(__file__).resolve().parents[1] / "data/test_signal/test_signal.csv"
+    out = run(["tf-metrics", str(path), "--column", "accel_m_s2", "--format", "json"], capsys)
+    data = json.loads(out)
+    assert {"f_grow_hz", "f_bounded_hz", "drop_rel", "t_bounded_s", "f_fade_hz", "asymmetry"} <= set(data)
+    assert data["f_bounded_hz"] == pytest.approx(1690.0, rel=2e-3)
+
+
+@pytest.mark.parametrize("content, problem", [("", "empty"), ("t_s,x\n0,1\n0.1,nan\n", "NaN")])
+def test_tf_metrics_bad_file_exits_2(tmp_path, content, problem):
+    path = tmp_path / "s.csv"
+    path.write_text(content)
+    proc = subprocess.run(
+        [sys.executable, "-m", "squeal_delay.cli", "tf-metrics", str(path)], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and str(path) in proc.stderr and problem in proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -3,6 +3,7 @@
 ``squeal-delay stability``  crossings of the direct method (paper Sec. 2.2, Table 1)
 ``squeal-delay roots``      rightmost characteristic roots by collocation + Newton (the independent check)
 ``squeal-delay simulate``   time response, linear or with contact separation (Sec. 4.1, 4.2)
+``squeal-delay tf-metrics`` time-frequency metrics of a signal file (Sec. 5)
 
 A user's mistake (bad option value) ends with exit status 2 and a message naming the option.
 """
@@ -189,6 +190,31 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--modal-mass", type=_bounded("positive", "kg"), metavar="M", help="m, kg (> 0, default 0.1)")
     p.add_argument("--out", required=True, metavar="FILE", help="output file, .csv or .parquet")
     p.set_defaults(handler=_run_simulate)
+
+    p = sub.add_parser(
+        "tf-metrics",
+        help="time-frequency metrics of a squeal signal file (Sec. 5)",
+        description="Frequency while growing, while bounded, the relative drop, the bounding time, the frequency "
+        "while fading and the peak asymmetry of a signal in a CSV (time and value columns), WAV or NPY file. "
+        "A metric the signal does not show is null, with the reason.",
+    )
+    p.add_argument("file", metavar="FILE", help="the signal: .csv, .wav or .npy")
+    p.add_argument(
+        "--sampling-rate-hz",
+        type=_bounded("positive", "Hz"),
+        metavar="FS",
+        help="sampling rate, Hz (> 0); needed for .npy, else read from the file",
+    )
+    p.add_argument("--column", metavar="NAME", help="CSV value column (default: the first that is not t_s)")
+    p.add_argument(
+        "--window-s",
+        type=_bounded("positive", "s"),
+        default=0.05,
+        metavar="W",
+        help="spectrogram window, s (> 0, default 0.05)",
+    )
+    p.add_argument("--format", choices=("table", "json"), default="table", help="output format (default: table)")
+    p.set_defaults(handler=_run_tf_metrics)
     return parser
 
 
@@ -375,6 +401,33 @@ def _run_simulate(args) -> str:
     growing = not math.isfinite(float(abs(result.x_m).max()))
     note = " (the response grew past the floating-point range: unbounded)" if growing else ""
     return f"wrote {steps + 1} rows to {args.out}{note}\n"
+
+
+def _run_tf_metrics(args) -> str:
+    from squeal_delay.signals import SignalError, read_signal
+    from squeal_delay.timefreq import METRIC_KEYS, tf_metrics
+
+    try:
+        sig = read_signal(args.file, args.sampling_rate_hz, args.column, min_duration_s=2 * args.window_s)
+    except SignalError as err:
+        raise UsageError("FILE", str(err)) from None
+    metrics = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=args.window_s).as_dict()
+    if args.format == "json":
+        return json_text(metrics)
+    units = {
+        "f_grow_hz": "Hz",
+        "f_bounded_hz": "Hz",
+        "drop_rel": "",
+        "t_bounded_s": "s",
+        "f_fade_hz": "Hz",
+        "asymmetry": "",
+    }
+    lines = [f"{sig.path}: {len(sig.values)} samples at {sig.sampling_rate_hz:g} Hz"]
+    for key in METRIC_KEYS:
+        value = metrics[key]
+        shown = f"{value:.6g} {units[key]}".rstrip() if value is not None else f"- ({metrics['reasons'][key]})"
+        lines.append(f"  {key:13s} {shown}")
+    return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:

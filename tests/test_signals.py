@@ -1,0 +1,92 @@
+"""Reading a user's signal file (clear errors for bad files) and the bundled stand-in signal."""
+
+import filecmp
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.io import wavfile
+
+from squeal_delay.signals import BurstSpec, SignalError, burst_signal, read_signal
+
+ROOT = Path(__file__).resolve().parents[1]
+STANDIN = ROOT / "data" / "test_signal"
+
+
+def write_csv(path, t, x, names=("t_s", "accel_m_s2")):
+    path.write_text(",".join(names) + "\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, x)))
+    return path
+
+
+def text(path, content):
+    path.write_text(content)
+    return path
+
+
+def test_csv_gives_the_rate_from_its_time_column(tmp_path):
+    t = np.arange(100) / 1000.0
+    s = read_signal(write_csv(tmp_path / "s.csv", t, np.sin(t)))
+    assert s.sampling_rate_hz == pytest.approx(1000.0) and len(s.values) == 100
+
+
+def test_wav_and_npy(tmp_path):
+    x = (np.sin(np.arange(800) * 0.3) * 20000).astype(np.int16)
+    wavfile.write(tmp_path / "s.wav", 8000, x)
+    s = read_signal(tmp_path / "s.wav")
+    assert s.sampling_rate_hz == 8000 and np.allclose(s.values, x / 32767)
+    np.save(tmp_path / "s.npy", x.astype(float))
+    assert read_signal(tmp_path / "s.npy", sampling_rate_hz=8000).duration_s == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize(
+    "make, problem",
+    [
+        (lambda d: d / "missing.csv", "file not found"),
+        (lambda d: text(d / "empty.csv", ""), "empty"),
+        (lambda d: write_csv(d / "nan.csv", np.arange(10) / 100, [0.0] * 9 + [float("nan")]), "NaN or infinite"),
+        (lambda d: write_csv(d / "inf.csv", np.arange(10) / 100, [0.0] * 9 + [float("inf")]), "NaN or infinite"),
+        (lambda d: write_csv(d / "back.csv", [0.0, 0.01, 0.005, 0.02], [0.0] * 4), "not increasing"),
+        (lambda d: write_csv(d / "uneven.csv", [0.0, 0.01, 0.02, 0.05], [0.0] * 4), "unevenly spaced"),
+        (lambda d: write_csv(d / "short.csv", np.arange(10) / 1000, [0.0] * 10), "shorter than one analysis window"),
+        (lambda d: (np.save(d / "r.npy", np.zeros(10)), d / "r.npy")[1], "sampling rate"),
+        (lambda d: (np.save(d / "m.npy", np.zeros((3, 3))), d / "m.npy")[1], "1-D"),
+        (lambda d: text(d / "x.txt", "1\n"), "unknown file type"),
+        (lambda d: text(d / "bad.wav", "RIFFnonsense"), "WAV"),
+    ],
+)
+def test_bad_files_are_named_with_the_problem(tmp_path, make, problem):
+    path = make(tmp_path)
+    with pytest.raises(SignalError) as err:
+        read_signal(path, min_duration_s=0.05)
+    assert str(path) in str(err.value) and problem in str(err.value)
+
+
+def test_unknown_column_is_named(tmp_path):
+    path = write_csv(tmp_path / "s.csv", np.arange(100) / 1000, np.zeros(100))
+    with pytest.raises(SignalError, match="no column 'force'"):
+        read_signal(path, column="force")
+
+
+def test_the_generator_reproduces_the_committed_stand_in(tmp_path):
+    subprocess.run([sys.executable, str(STANDIN / "make_test_signal.py"), str(tmp_path)], check=True)
+    for name in ("test_signal.csv", "test_signal.json"):
+        assert filecmp.cmp(tmp_path / name, STANDIN / name, shallow=False), name
+
+
+def test_the_stand_in_has_its_stated_features():
+    s = read_signal(STANDIN / "test_signal.csv", column="accel_m_s2")
+    assert s.sampling_rate_hz == pytest.approx(25600.0) and s.duration_s == pytest.approx(1.0)
+    truth = read_signal(STANDIN / "test_signal.csv", column="true_envelope_m_s2").values
+    assert truth.max() == pytest.approx(20.0)
+    quiet = s.values[: int(0.1 * s.sampling_rate_hz)]
+    assert abs(np.median(quiet) - 0.05) < 0.02  # the sensor offset
+
+
+def test_burst_peaks_are_one_plus_and_minus_the_harmonic():
+    spec = BurstSpec(snr_db=300.0, offset=0.0, harmonic=0.1)
+    d = burst_signal(spec)
+    plateau = (d["t_s"] > 0.4) & (d["t_s"] < 0.6)
+    assert d["value"][plateau].max() == pytest.approx(22.0, rel=1e-4)
+    assert -d["value"][plateau].min() == pytest.approx(18.0, rel=1e-4)
