@@ -12,6 +12,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/simulation.smk"
+include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -32,4 +33,11 @@ rule all:
         rules.fig13.output,
         rules.fig16.output,
         rules.fig17.output,
+        rules.fig19.output,
+        rules.fig20.output,
+        rules.fig_delay_rising.output,
+        rules.fig21.output,
+        rules.fig22.output,
+        rules.fig23.output,
+        rules.tf_comparison.output,
         "results/report/report.html",

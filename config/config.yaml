@@ -78,6 +78,39 @@ simulation:
     duration_s: 0.5
     settle_s: 0.3
 
+# Sec. 4.2.2 (Figs 18-20): the delay changes with time, with contact separation (constants of `simulation.contact`).
+disappearance:
+  excitation_start_s: 0.05
+  tau_initial_s: 0.0003
+  ramp_start_s: 0.2
+  ramp_rate_s_per_s: -1.0e-4   # tau falls 0.1 ms per second: it crosses 0.000291 s at about 0.29 s
+  tau_final_s: 0.00028
+  duration_s: 0.8
+  bounded_window_s: [0.15, 0.2]          # where the bounded level is read
+  fade_thresholds_rel: [0.1, 0.01, 0.001] # envelope levels (of the bounded level) the prediction is timed at
+  # the paper's other possibility: the delay rises through the threshold and squeal starts
+  rising:
+    tau_initial_s: 0.00028
+    ramp_start_s: 0.2
+    ramp_rate_s_per_s: 1.0e-4
+    tau_final_s: 0.0003
+    duration_s: 1.0
+
+# Time-frequency analysis (Sec. 5, Figs 21-23).
+timefreq:
+  window_s: 0.2        # Hann window of the figures' spectrograms: 5 Hz resolution near 1.7 kHz
+  hop_s: 0.005
+  metrics_window_s: 0.05   # spectrogram window the metrics use to find the band
+  detail_halfwidth_s: 0.05 # the detail panels span the bounding time +- this
+  # The measured signal the simulation is compared with. The paper's (Fig 21) is not public: by default the
+  # bundled stand-in (see data/test_signal/README.md). Point `path` at your own CSV (time and value columns),
+  # WAV, or NPY (then give sampling_rate_hz).
+  signal:
+    path: data/test_signal/test_signal.csv
+    column: accel_m_s2
+    sampling_rate_hz: null
+    label: "stand-in test signal (synthetic, not the paper's measurement)"
+
 # The paper's printed values, transcribed (see data/paper/README.md).
 paper:
   table1: data/paper/table1.csv

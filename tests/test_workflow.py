@@ -93,6 +93,12 @@ FIGURE_TARGETS = {
     "fig13": {"simulate_linear", "fig13"},
     "fig16": {"simulate_contact", "fig16"},
     "fig17": {"amplitude_vs_preload", "fig17"},
+    "fig19": {"fig19"},
+    "fig20": {"simulate_disappearance", "disappearance_prediction", "fig20"},
+    "fig_delay_rising": {"simulate_delay_rising", "fig_delay_rising"},
+    "fig21": {"fig21"},
+    "fig22": {"simulate_disappearance", "tf_metrics_simulation", "fig22"},
+    "fig23": {"tf_metrics_signal", "fig23"},
     "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
     "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
@@ -116,7 +122,7 @@ def test_each_figure_target_plans_just_what_it_needs(workdir, target):
     assert planned_rules(proc.stdout + proc.stderr) == FIGURE_TARGETS[target]
 
 
-@pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency", "fig16"])
+@pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency", "fig16", "fig23"])
 def test_a_figure_target_builds_alone_from_a_clean_tree(workdir, target):
     proc = snakemake(workdir, target)
     assert proc.returncode == 0, proc.stderr[-2000:]
@@ -147,4 +153,19 @@ def test_sweep_file_columns(workdir):
 def test_bad_sweep_config_stops_before_any_job(workdir, overrides, fragment):
     proc = snakemake(workdir, "--configfile", str(write_config(workdir, overrides)))
     assert proc.returncode != 0 and fragment in proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()
+
+
+@pytest.mark.parametrize(
+    "content, problem",
+    [(None, "file not found"), ("t_s,v\n0,1\n0.001,nan\n", "NaN"), ("t_s,v\n0,1\n0.001,2\n", "shorter")],
+)
+def test_a_bad_signal_file_stops_before_any_job(workdir, content, problem):
+    path = workdir / "my_signal.csv"
+    if content is not None:
+        path.write_text(content)
+    config = write_config(workdir, {"timefreq.signal.path": str(path), "timefreq.signal.column": "v"})
+    proc = snakemake(workdir, "--configfile", str(config))
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "my_signal.csv" in message and problem in message
     assert not (workdir / "results").exists()

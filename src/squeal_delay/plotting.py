@@ -23,6 +23,11 @@ __all__ = [
     "plot_runs",
     "plot_contact_run",
     "plot_amplitude_vs_preload",
+    "plot_delay_schedules",
+    "plot_disappearance",
+    "plot_delay_rising",
+    "plot_signal",
+    "plot_timefreq",
 ]
 
 #: rcParams applied to every figure of the project.
@@ -305,5 +310,147 @@ def plot_amplitude_vs_preload(csv_path, contact: dict):
         ax.set_ylim(bottom=0)
         ax.legend(loc="upper left")
         ax.set_title(f"Fig. 17: amplitude against preload, tau = {contact['delay_s']:g} s")
+        fig.tight_layout()
+    return fig
+
+
+def plot_delay_schedules(falling: dict, rising: dict, threshold_s: float):
+    """Fig. 19: tau(t) falling through the threshold (the paper's case) and rising through it (the reverse)."""
+    import numpy as np
+
+    from squeal_delay.simulations import ramp_schedule
+
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        for sc, style, label in (
+            (falling, "-", "falling (Fig. 19; squeal disappears)"),
+            (rising, "--", "rising (reverse case; squeal starts)"),
+        ):
+            sched = ramp_schedule(sc["tau_initial_s"], sc["ramp_start_s"], sc["ramp_rate_s_per_s"], sc["tau_final_s"])
+            t = np.linspace(0.0, sc["duration_s"], 801)
+            ax.plot(t, sched.at(t) * 1e3, style, label=label)
+        ax.axhline(threshold_s * 1e3, color="C3", lw=0.8, ls=":", label=f"threshold tau* = {threshold_s * 1e3:.5f} ms")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("delay tau (ms)")
+        ax.legend(loc="best")
+        ax.set_title("Fig. 19: the delay changing with time")
+        fig.tight_layout()
+    return fig
+
+
+def plot_disappearance(run_parquet, envelopes_parquet, summary_json):
+    """Fig. 20: acceleration of the disappearance run (a); envelope against the frozen-delay prediction (b)."""
+    import json
+
+    from squeal_delay.io import read_columns
+
+    run = read_columns(run_parquet)
+    env = read_columns(envelopes_parquet)
+    summary = json.loads(Path(summary_json).read_text())
+    with plt.rc_context(STYLE):
+        fig, (ax_a, ax_e) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.2))
+        ax_a.plot(run["t_s"], run["a_m_s2"], lw=0.4, color="C0")
+        ax_a.set_ylabel("acceleration (m/s^2)")
+        ax_a.set_title("(a) acceleration", fontsize=9)
+        ax_e.semilogy(env["t_s"], env["simulated_envelope_m"] * 1e6, color="C0", lw=1.0, label="simulated envelope")
+        ax_e.semilogy(
+            env["t_s"], env["predicted_envelope_m"] * 1e6, color="C3", lw=1.0, ls="--", label="frozen-delay prediction"
+        )
+        for ax in (ax_a, ax_e):
+            ax.axvline(summary["threshold_crossed_at_s"], color="0.5", lw=0.8, ls=":")
+        ax_e.set_ylim(bottom=max(1e-6 * summary["bounded_level_m"] * 1e6, 1e-12))
+        ax_e.set_ylabel("displacement envelope (um)")
+        ax_e.set_xlabel("time (s)")
+        ax_e.legend(loc="lower left")
+        ax_e.set_title(f"(b) envelope; dotted: tau crosses {summary['threshold_delay_s'] * 1e3:.5f} ms", fontsize=9)
+        fig.suptitle("Fig. 20: squeal disappearing as the delay falls (contact separation)")
+        fig.tight_layout()
+    return fig
+
+
+def plot_delay_rising(run_parquet):
+    """The reverse case of Sec. 4.2.2: displacement and delay as tau rises through the threshold."""
+    from squeal_delay.io import read_columns
+
+    run = read_columns(run_parquet)
+    with plt.rc_context(STYLE):
+        fig, (ax_x, ax_t) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 4.6), height_ratios=(2, 1))
+        ax_x.plot(run["t_s"], run["a_m_s2"], lw=0.4, color="C0")
+        ax_x.set_ylabel("acceleration (m/s^2)")
+        ax_t.plot(run["t_s"], run["delay_s"] * 1e3, color="C1")
+        ax_t.set_ylabel("tau (ms)")
+        ax_t.set_xlabel("time (s)")
+        fig.suptitle("Reverse case: the delay rises through the threshold and squeal starts")
+        fig.tight_layout()
+    return fig
+
+
+def plot_signal(sig, label: str):
+    """Fig. 21: a measured signal over time (by default the bundled stand-in, labelled as such)."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        ax.plot(sig.t_s, sig.values, lw=0.3, color="C0")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("signal")
+        ax.set_title(f"Fig. 21: {label}", fontsize=9)
+        fig.tight_layout()
+    return fig
+
+
+def plot_timefreq(
+    values, sampling_rate_hz: float, metrics: dict, window_s: float, hop_s: float, detail_halfwidth_s: float, label: str
+):
+    """Figs 22, 23: (a) spectrogram with its ridge; (b) instantaneous frequency (Hilbert, zero crossings) around
+    the bounding time, with the metrics drawn in."""
+    import numpy as np
+
+    from squeal_delay.timefreq import bandpass, hilbert_frequency, ridge, spectrogram, zero_crossing_frequency
+
+    fs = sampling_rate_hz
+    f_c = metrics["details"]["center_freq_hz"]
+    spec = spectrogram(values, fs, window_s, hop_s)
+    f_lo, f_hi = 0.85 * f_c, 1.15 * f_c
+    f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
+    band = bandpass(values, fs, 0.75 * f_c, 1.25 * f_c)
+    env, f_inst = hilbert_frequency(band, fs)
+    tz, fz = zero_crossing_frequency(band, fs)
+    t = np.arange(len(values)) / fs
+    t_b = metrics.get("t_bounded_s") or float(t[np.argmax(env)])
+    with plt.rc_context(STYLE):
+        fig, (ax_s, ax_d) = plt.subplots(2, 1, figsize=(7.0, 6.0))
+        sel = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
+        power_db = 10 * np.log10(spec.power[sel] + 1e-30)
+        top = power_db.max()
+        ax_s.pcolormesh(
+            spec.t_s,
+            spec.f_hz[sel],
+            power_db,
+            vmin=top - 60,
+            vmax=top,
+            shading="nearest",
+            cmap="magma",
+            rasterized=True,
+        )
+        loud = p_ridge >= 1e-4 * p_ridge.max()
+        ax_s.plot(spec.t_s[loud], f_ridge[loud], ".", ms=1.5, color="C2", label="ridge")
+        ax_s.set_ylabel("frequency (Hz)")
+        ax_s.set_xlabel("time (s)")
+        ax_s.set_title(f"(a) spectrogram, {window_s * 1e3:g} ms Hann window (60 dB shown)", fontsize=9)
+        ax_s.legend(loc="upper right", fontsize=7)
+        near = (t >= t_b - detail_halfwidth_s) & (t <= t_b + detail_halfwidth_s) & (env > 0.05 * env.max())
+        ax_d.plot(t[near], f_inst[near], lw=0.6, color="C0", label="Hilbert")
+        keepz = (tz >= t_b - detail_halfwidth_s) & (tz <= t_b + detail_halfwidth_s)
+        keepz &= np.interp(tz, t, env) > 0.05 * env.max()
+        ax_d.plot(tz[keepz], fz[keepz], ".", ms=2, color="C1", label="zero crossings")
+        for key, color in (("f_grow_hz", "C2"), ("f_bounded_hz", "C3")):
+            if metrics.get(key) is not None:
+                ax_d.axhline(metrics[key], color=color, lw=0.8, ls="--", label=f"{key} = {metrics[key]:.1f}")
+        if metrics.get("t_bounded_s") is not None:
+            ax_d.axvline(metrics["t_bounded_s"], color="k", lw=0.8, ls=":", label="t_bounded")
+        ax_d.set_xlabel("time (s)")
+        ax_d.set_ylabel("instantaneous frequency (Hz)")
+        ax_d.set_title("(b) detail around the bounding time", fontsize=9)
+        ax_d.legend(loc="best", fontsize=7)
+        fig.suptitle(label, fontsize=10)
         fig.tight_layout()
     return fig

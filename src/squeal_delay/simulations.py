@@ -5,6 +5,8 @@ Each function returns plain arrays or rows; the pipeline's rule scripts write th
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from squeal_delay.model import ModeParameters
@@ -22,6 +24,10 @@ __all__ = [
     "linear_run_summary",
     "contact_run_summary",
     "proportionality",
+    "PREDICTION_COLUMNS",
+    "ramp_schedule",
+    "cycle_envelope",
+    "frozen_delay_prediction",
 ]
 
 SIM_VS_ROOTS_COLUMNS = (
@@ -180,3 +186,97 @@ def proportionality(forces_N, amplitudes_m) -> dict:
     a = np.asarray(amplitudes_m, dtype=float)
     slope = float(np.sum(f * a) / np.sum(f * f))
     return {"slope_m_per_N": slope, "max_relative_departure": float(np.max(np.abs(a / (slope * f) - 1.0)))}
+
+
+# --- Sec. 4.2.2: squeal disappearance under a changing delay ----------------------------------------------
+
+
+def ramp_schedule(tau_initial_s: float, ramp_start_s: float, rate_s_per_s: float, tau_final_s: float):
+    """tau(t): ``tau_initial_s`` until ``ramp_start_s``, then a ramp at ``rate_s_per_s`` to ``tau_final_s``, held.
+
+    The rate's sign must lead from the initial to the final delay (Fig. 19's ramp is falling).
+    """
+    from squeal_delay.simulate import DelaySchedule
+
+    if rate_s_per_s == 0 or (tau_final_s - tau_initial_s) / rate_s_per_s <= 0:
+        raise ValueError("the ramp rate must be nonzero and lead from tau_initial_s to tau_final_s")
+    end = ramp_start_s + (tau_final_s - tau_initial_s) / rate_s_per_s
+    return DelaySchedule((0.0, ramp_start_s, end), (tau_initial_s, tau_initial_s, tau_final_s))
+
+
+def cycle_envelope(t_s, x, period_s: float) -> np.ndarray:
+    """Peak |x| over a sliding window of one period (centred): the envelope of a vibration at that period."""
+    from scipy.ndimage import maximum_filter1d
+
+    dt = float(t_s[1] - t_s[0])
+    return maximum_filter1d(np.abs(np.asarray(x)), size=max(int(round(period_s / dt)), 1), mode="nearest")
+
+
+PREDICTION_COLUMNS = (
+    "threshold_rel",
+    "threshold_m",
+    "t_simulated_s",
+    "t_predicted_s",
+    "difference_s",
+    "delay_at_simulated_s",
+)
+
+
+def frozen_delay_prediction(
+    mode: ModeParameters,
+    schedule,
+    t_s,
+    x,
+    normal_force_N,
+    thresholds_rel,
+    bounded_window_s: tuple[float, float],
+    tau_samples: int = 120,
+) -> dict:
+    """Predict the fading envelope from the growth rate of the rightmost root at the current delay.
+
+    Once the contact no longer opens (after the last instant with N = 0, and not before the envelope's peak) the
+    model is linear, and with a slowly
+    changing delay its envelope follows A(t) = A(t_lin) exp(int_{t_lin}^t sigma(tau(s)) ds), sigma(tau) the
+    rightmost root's real part (the frozen-delay approximation). For each threshold r (relative to the bounded
+    level, the median envelope over ``bounded_window_s``) the first time the simulated and the predicted
+    envelopes fall below r A_bounded are compared.
+    """
+    t = np.asarray(t_s)
+    x = np.asarray(x)
+    root0 = rightmost_roots(mode, float(schedule.at(t[0])), 1)[0]
+    period = 1.0 / root0.freq_hz
+    env = cycle_envelope(t, x, period)
+    win = (t >= bounded_window_s[0]) & (t < bounded_window_s[1])
+    a_bounded = float(np.median(env[win]))
+    opened = np.nonzero(np.asarray(normal_force_N) == 0.0)[0]
+    # start where the model has become linear for good, and not before the envelope's peak (the excitation)
+    i_lin = max(int(opened[-1]) + 1 if len(opened) else 0, int(np.argmax(env)))
+    taus = np.linspace(min(schedule.delays_s), max(schedule.delays_s), tau_samples)
+    sigma_of_tau = np.array([rightmost_roots(mode, float(tau), 1)[0].real for tau in taus])
+    tt = t[i_lin:]
+    sigma = np.interp(schedule.at(tt), taus, sigma_of_tau)
+    log_pred = math.log(env[i_lin]) + np.concatenate([[0.0], np.cumsum(0.5 * (sigma[1:] + sigma[:-1]) * np.diff(tt))])
+    rows = []
+    for r in thresholds_rel:
+        level = r * a_bounded
+        below_sim = np.nonzero(env[i_lin:] < level)[0]
+        below_pred = np.nonzero(log_pred < math.log(level))[0]
+        t_sim = float(tt[below_sim[0]]) if len(below_sim) else None
+        t_pred = float(tt[below_pred[0]]) if len(below_pred) else None
+        rows.append(
+            {
+                "threshold_rel": float(r),
+                "threshold_m": level,
+                "t_simulated_s": t_sim,
+                "t_predicted_s": t_pred,
+                "difference_s": (t_pred - t_sim) if (t_sim is not None and t_pred is not None) else None,
+                "delay_at_simulated_s": float(schedule.at(t_sim)) if t_sim is not None else None,
+            }
+        )
+    return {
+        "rows": rows,
+        "bounded_level_m": a_bounded,
+        "linear_from_s": float(t[i_lin]),
+        "predicted_envelope": (tt, np.exp(log_pred)),
+        "simulated_envelope": (t, env),
+    }

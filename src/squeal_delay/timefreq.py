@@ -58,6 +58,8 @@ __all__ = [
     "zero_crossing_frequency",
     "TFMetrics",
     "tf_metrics",
+    "COMPARISON_COLUMNS",
+    "compare_metrics",
 ]
 
 #: The metric names, in the order the CLI and the tables give them.
@@ -301,7 +303,7 @@ def tf_metrics(
     else:
         reasons["f_fade_hz"] = "no fade: after the plateau the level does not spend 5 ms between 0.5x and 0.1x of it"
 
-    quiet = np.nan_to_num(env, nan=np.inf) < 3.0 * eta
+    quiet = np.nan_to_num(env, nan=np.inf) < max(3.0 * eta, 0.01 * a_b)
     baseline = float(np.median(x[quiet])) if quiet.any() else float(np.median(x))
     sos = signal.butter(4, min(3.5 * f_c, 0.45 * fs), btype="lowpass", fs=fs, output="sos")
     smooth = signal.sosfiltfilt(sos, x) - baseline
@@ -315,3 +317,30 @@ def tf_metrics(
         reasons["asymmetry"] = "the plateau holds fewer than three cycles"
     details["baseline"] = baseline
     return TFMetrics(values, reasons, details)
+
+
+#: Columns of :func:`compare_metrics`'s rows.
+COMPARISON_COLUMNS = ("metric", "simulation", "signal", "difference", "note")
+
+
+def compare_metrics(simulation: dict, measured: dict) -> list[dict]:
+    """One row per metric: the simulation's value, the measured signal's, their difference (signal minus
+    simulation), and why a value is missing."""
+    rows = []
+    for key in METRIC_KEYS:
+        a, b = simulation.get(key), measured.get(key)
+        notes = [
+            f"{who}: {d['reasons'][key]}"
+            for who, d, v in (("simulation", simulation, a), ("signal", measured, b))
+            if v is None and key in d.get("reasons", {})
+        ]
+        rows.append(
+            {
+                "metric": key,
+                "simulation": a,
+                "signal": b,
+                "difference": (b - a) if (a is not None and b is not None) else None,
+                "note": "; ".join(notes),
+            }
+        )
+    return rows

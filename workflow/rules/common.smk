@@ -103,6 +103,55 @@ def contact_run():
     return f"results/simulations/contact_tau{float(c['delay_s']):g}_N{float(c['normal_force_N']):g}.parquet"
 
 
+def disappearance_scenario():
+    """The falling-delay run of Sec. 4.2.2 (Figs 19, 20)."""
+    d = config["disappearance"]
+    keys = (
+        "tau_initial_s",
+        "ramp_start_s",
+        "ramp_rate_s_per_s",
+        "tau_final_s",
+        "duration_s",
+    )
+    return dict(
+        {k: d[k] for k in keys},
+        excitation_start_s=d["excitation_start_s"],
+        bounded_window_s=d["bounded_window_s"],
+        fade_thresholds_rel=d["fade_thresholds_rel"],
+    )
+
+
+def rising_scenario():
+    """The reverse case: the delay rises through the threshold."""
+    d = config["disappearance"]
+    return dict(d["rising"], excitation_start_s=d["excitation_start_s"])
+
+
+def check_signal_file(config):
+    """Read the configured measured signal now, so a bad file stops the run before any job."""
+    try:
+        from squeal_delay.signals import SignalError, read_signal
+    except (
+        ImportError
+    ):  # e.g. --sdm conda without the package here: the rules check it instead
+        return
+    s = config["timefreq"]["signal"]
+    try:
+        read_signal(
+            s["path"],
+            s["sampling_rate_hz"],
+            s["column"],
+            min_duration_s=2 * config["timefreq"]["metrics_window_s"],
+        )
+    except SignalError as err:
+        raise WorkflowError(
+            f"Invalid configuration: timefreq.signal.path: {err}"
+        ) from None
+
+
+check_signal_file(config)
+
+
 def library_digest():
     """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
     library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).

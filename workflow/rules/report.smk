@@ -96,12 +96,46 @@ rule notebook_simulation:
         "../scripts/run_notebook.py"
 
 
+rule notebook_timefrequency:
+    input:
+        notebook="notebooks/timefrequency.ipynb",
+        prediction_json="results/tables/disappearance_prediction.json",
+        prediction_csv="results/tables/disappearance_prediction.csv",
+        comparison="results/tables/tf_comparison.csv",
+        msim="results/tables/tf_metrics_simulation.json",
+        msig="results/tables/tf_metrics_signal.json",
+        figures=expand(
+            "results/figures/{name}.png",
+            name=["fig19", "fig20", "fig_delay_rising", "fig21", "fig22", "fig23"],
+        ),
+    output:
+        "results/notebooks/timefrequency.ipynb",
+    log:
+        "results/logs/notebook_timefrequency.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: {
+            "prediction_json": input.prediction_json,
+            "prediction_csv": input.prediction_csv,
+            "comparison_csv": input.comparison,
+            "metrics_simulation_json": input.msim,
+            "metrics_signal_json": input.msig,
+            "signal_label": config["timefreq"]["signal"]["label"],
+            "figures": {Path(f).stem: f for f in input.figures},
+        },
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
         notebooks=[
             "results/notebooks/stability.ipynb",
             "results/notebooks/sensitivity.ipynb",
             "results/notebooks/simulation.ipynb",
+            "results/notebooks/timefrequency.ipynb",
         ],
     output:
         "results/report/report.html",

@@ -190,6 +190,47 @@ properties:
           points: {type: integer, minimum: 2, maximum: 10000, default: 20, description: "number of preloads 2..10000"}
           duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5, description: "run length in s, 0 < value <= 100"}
           settle_s: {type: number, minimum: 0, default: 0.3, description: "time after which the amplitude is read, s"}
+  disappearance:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      excitation_start_s: {type: number, minimum: 0, default: 0.05, description: "impulse time in s, >= 0"}
+      tau_initial_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay before the ramp in s, > 0"}
+      ramp_start_s: {type: number, minimum: 0, default: 0.2, description: "ramp start in s, >= 0"}
+      ramp_rate_s_per_s: {type: number, default: -1.0e-4, description: "ramp rate in s/s, nonzero, towards tau_final_s"}
+      tau_final_s: {type: number, exclusiveMinimum: 0, default: 0.00028, description: "delay after the ramp in s, > 0"}
+      duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.8, description: "run length in s, 0 < value <= 100"}
+      bounded_window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.15, 0.2], description: "[start, end] in s where the bounded level is read"}
+      fade_thresholds_rel: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, default: [0.1, 0.01, 0.001], description: "levels between 0 and 1 of the bounded envelope"}
+      rising:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          tau_initial_s: {type: number, exclusiveMinimum: 0, default: 0.00028, description: "delay before the ramp in s, > 0"}
+          ramp_start_s: {type: number, minimum: 0, default: 0.2, description: "ramp start in s, >= 0"}
+          ramp_rate_s_per_s: {type: number, default: 1.0e-4, description: "ramp rate in s/s, nonzero"}
+          tau_final_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay after the ramp in s, > 0"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "run length in s, 0 < value <= 100"}
+  timefreq:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      window_s: {type: number, exclusiveMinimum: 0, default: 0.2, description: "spectrogram window of the figures in s, > 0"}
+      hop_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "spectrogram hop in s, > 0"}
+      metrics_window_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "spectrogram window of the metrics in s, > 0"}
+      detail_halfwidth_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "half-width of the detail panels in s, > 0"}
+      signal:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          path: {type: string, default: data/test_signal/test_signal.csv, description: "a .csv, .wav or .npy file"}
+          column: {type: [string, "null"], default: accel_m_s2, description: "CSV value column (null: the first that is not time)"}
+          sampling_rate_hz: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "sampling rate in Hz (needed for .npy)"}
+          label: {type: string, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal"}
   paper:
     type: object
     additionalProperties: false

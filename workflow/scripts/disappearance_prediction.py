@@ -1,0 +1,42 @@
+"""Rule disappearance_prediction: the fading envelope predicted from the frozen-delay growth rate (Sec. 4.2.2)."""
+
+import numpy as np
+
+from squeal_delay.io import read_columns, redirect_output, write_columns, write_csv, write_json
+from squeal_delay.model import ModeParameters
+from squeal_delay.simulations import PREDICTION_COLUMNS, frozen_delay_prediction, ramp_schedule
+from squeal_delay.stability import minimum_destabilizing_delay
+
+with redirect_output(snakemake.log[0]):
+    sc = snakemake.params.scenario
+    mode = ModeParameters(**snakemake.params.mode)
+    schedule = ramp_schedule(sc["tau_initial_s"], sc["ramp_start_s"], sc["ramp_rate_s_per_s"], sc["tau_final_s"])
+    run = read_columns(snakemake.input[0])
+    p = frozen_delay_prediction(
+        mode,
+        schedule,
+        run["t_s"],
+        run["x_m"],
+        run["normal_force_N"],
+        sc["fade_thresholds_rel"],
+        tuple(sc["bounded_window_s"]),
+    )
+    write_csv(snakemake.output.table, PREDICTION_COLUMNS, p["rows"])
+    threshold = minimum_destabilizing_delay(mode)
+    crossing = float(schedule.times_s[1] + (threshold - sc["tau_initial_s"]) / sc["ramp_rate_s_per_s"])
+    write_json(
+        snakemake.output.summary,
+        {
+            "threshold_delay_s": threshold,
+            "threshold_crossed_at_s": crossing,
+            "bounded_level_m": p["bounded_level_m"],
+            "contact_last_opens_at_s": p["linear_from_s"],
+            "rows": p["rows"],
+        },
+    )
+    t_pred, a_pred = p["predicted_envelope"]
+    t_sim, a_sim = p["simulated_envelope"]
+    predicted = np.interp(t_sim, t_pred, a_pred, left=np.nan)  # NaN before the contact last opens
+    write_columns(
+        snakemake.output.envelopes, {"t_s": t_sim, "simulated_envelope_m": a_sim, "predicted_envelope_m": predicted}
+    )

@@ -1,0 +1,12 @@
+"""Rule tf_comparison: each metric for the simulation and for the measured (stand-in) signal, and the difference."""
+
+import json
+from pathlib import Path
+
+from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.timefreq import COMPARISON_COLUMNS, compare_metrics
+
+with redirect_output(snakemake.log[0]):
+    sim = json.loads(Path(snakemake.input.simulation).read_text())
+    sig = json.loads(Path(snakemake.input.signal).read_text())
+    write_csv(snakemake.output[0], COMPARISON_COLUMNS, compare_metrics(sim, sig))
