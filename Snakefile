@@ -13,6 +13,7 @@ include: "workflow/rules/stability.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/simulation.smk"
 include: "workflow/rules/timefreq.smk"
+include: "workflow/rules/maps.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -40,4 +41,6 @@ rule all:
         rules.fig22.output,
         rules.fig23.output,
         rules.tf_comparison.output,
+        rules.map_amplitude.output,
+        rules.map_frequency.output,
         "results/report/report.html",

@@ -111,6 +111,26 @@ timefreq:
     sampling_rate_hz: null
     label: "stand-in test signal (synthetic, not the paper's measurement)"
 
+# Squeal propensity maps: contact-separation runs over (tau, k_n), in shards (one Snakemake job each).
+maps:
+  parameter: coupling        # the second axis: coupling (k_n) or normal_force (N0)
+  start: 5.0e+5
+  stop: 1.2e+8
+  points: 200
+  spacing: log
+  tau_min_s: 1.0e-5
+  tau_max_s: 0.0012
+  tau_points: 200
+  min_duration_s: 0.1        # run length per cell from its growth rate, clipped to [min, max]
+  max_duration_s: 3.0
+  bound_factor: 100.0        # unbounded once |x| passes 100 x the amplitude at which the contact opens
+  window_s: 0.005            # settled when the peak |x| of four such windows agree within tol
+  tol: 1.0e-3
+  shards: 4
+  threads_per_shard: 2
+  mem_mb_per_shard: 2000
+  runtime_min_per_shard: 30
+
 # The paper's printed values, transcribed (see data/paper/README.md).
 paper:
   table1: data/paper/table1.csv

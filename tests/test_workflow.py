@@ -99,6 +99,8 @@ FIGURE_TARGETS = {
     "fig21": {"fig21"},
     "fig22": {"simulate_disappearance", "tf_metrics_simulation", "fig22"},
     "fig23": {"tf_metrics_signal", "fig23"},
+    "map_amplitude": {"map_shard", "map_gather", "map_amplitude"},
+    "map_frequency": {"map_shard", "map_gather", "map_frequency"},
     "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
     "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
@@ -169,3 +171,10 @@ def test_a_bad_signal_file_stops_before_any_job(workdir, content, problem):
     message = proc.stdout + proc.stderr
     assert proc.returncode != 0 and "my_signal.csv" in message and problem in message
     assert not (workdir / "results").exists()
+
+
+def test_the_map_is_split_into_the_configured_shards(workdir):
+    config = write_config(workdir, {"maps.shards": 7})
+    proc = snakemake(workdir, "map_amplitude", "-n", "--quiet", "rules", "--configfile", str(config))
+    lines = [line.split() for line in (proc.stdout + proc.stderr).splitlines()]
+    assert ["map_shard", "7"] in lines

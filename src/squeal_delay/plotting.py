@@ -28,6 +28,7 @@ __all__ = [
     "plot_delay_rising",
     "plot_signal",
     "plot_timefreq",
+    "plot_map",
 ]
 
 #: rcParams applied to every figure of the project.
@@ -452,5 +453,57 @@ def plot_timefreq(
         ax_d.set_title("(b) detail around the bounding time", fontsize=9)
         ax_d.legend(loc="best", fontsize=7)
         fig.suptitle(label, fontsize=10)
+        fig.tight_layout()
+    return fig
+
+
+def plot_map(parquet_path, quantity: str, mode: dict, maps: dict):
+    """A propensity map: ``quantity`` (amplitude_m or freq_hz) of the bounded cells over (delay, parameter);
+    unbounded cells dark grey, not settled light grey, stable white; the exact crossing curves at k_n (solid)
+    and at k_n / 2 (dashed: the describing-function edge of the bounded band) drawn over it."""
+    import numpy as np
+    from matplotlib.colors import LogNorm
+
+    from squeal_delay.io import read_columns
+    from squeal_delay.maps import map_axes, map_spec_from_config
+    from squeal_delay.stability import crossing_delay_curves
+
+    data = read_columns(parquet_path)
+    spec = map_spec_from_config(maps, 1e-5)
+    values, delays = map_axes(spec)
+    shape = (spec.points, spec.tau_points)
+    status = np.asarray(data["status"]).reshape(shape)
+    q = np.asarray(data[quantity], dtype=float).reshape(shape)
+    q = np.where(status == "bounded", q, np.nan)
+    cat = np.select([status == "unbounded", status == "not settled"], [2.0, 1.0], np.nan)
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.0, 5.0))
+        ax.pcolormesh(delays * 1e3, values, cat, cmap="Greys", vmin=0, vmax=3, shading="nearest", rasterized=True)
+        if quantity == "amplitude_m":
+            mesh = ax.pcolormesh(
+                delays * 1e3, values, q * 1e6, norm=LogNorm(), cmap="viridis", shading="nearest", rasterized=True
+            )
+            label = "limit-cycle peak amplitude (um)"
+        else:
+            mesh = ax.pcolormesh(delays * 1e3, values, q, cmap="plasma", shading="nearest", rasterized=True)
+            label = "frequency while bounded (Hz)"
+        fig.colorbar(mesh, ax=ax).set_label(label)
+        if maps["parameter"] == "coupling":
+            for factor, ls in ((1.0, "-"), (0.5, "--")):
+                for rt, _, d in crossing_delay_curves(
+                    mode["natural_frequency_hz"], mode["damping_ratio"], values * factor, spec.tau_max_s
+                ):
+                    ax.plot(d * 1e3, values, color="C3" if rt > 0 else "C0", lw=0.7, ls=ls)
+            ax.set_ylabel("integrated coefficient k_n (1/s^2)")
+            ax.axhline(mode["coupling_per_s2"], color="k", lw=0.6, ls=":")
+        else:
+            ax.set_ylabel("preload N0 (N)")
+        ax.set_yscale("log" if spec.spacing == "log" else "linear")
+        ax.set_xlabel("delay tau (ms)")
+        ax.set_title(
+            "Propensity map: white stable, light grey not settled, dark grey unbounded\n"
+            "crossing curves at k_n (solid) and k_n/2 (dashed)",
+            fontsize=9,
+        )
         fig.tight_layout()
     return fig

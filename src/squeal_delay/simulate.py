@@ -47,6 +47,8 @@ __all__ = [
     "simulate",
     "simulate_ensemble",
     "parse_delay_schedule",
+    "STATUS",
+    "simulate_summaries",
 ]
 
 HISTORY_KINDS = {"hermite": 0, "linear": 1}
@@ -451,3 +453,217 @@ def simulate_ensemble(
         out,
     )
     return out
+
+
+# --- the summary ensemble: many long runs, statistics only (for propensity maps) ---------------------------
+
+#: Status codes of :func:`simulate_summaries`.
+STATUS = {0: "not simulated", 1: "bounded", 2: "unbounded", 3: "decayed", 4: "not settled"}
+
+
+@numba.njit(cache=True, inline="always")
+def _ring_delayed_x(pos, x, v, dt, known, m):
+    """Hermite-interpolated x at time pos * dt from a ring buffer of length m holding steps known-m+1..known."""
+    if pos <= 0.0:
+        return 0.0
+    j = int(math.floor(pos))
+    if j >= known:
+        return x[known % m]
+    th = pos - j
+    om = 1.0 - th
+    a = j % m
+    b = (j + 1) % m
+    return (
+        (1.0 + 2.0 * th) * om * om * x[a]
+        + th * om * om * dt * v[a]
+        + th * th * (3.0 - 2.0 * th) * x[b]
+        - th * th * om * dt * v[b]
+    )
+
+
+@numba.njit(cache=True)
+def _summary_run(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, x_bound, tol, out):
+    """One run with a constant delay and contact separation, stopped once settled, unbounded or decayed.
+
+    Fills out = [status, amplitude, frequency, asymmetry, t_bounded, t_end]; see :func:`simulate_summaries`.
+    """
+    q = delay / dt
+    m = int(math.ceil(q)) + 4
+    x = np.zeros(m)
+    v = np.zeros(m)
+    n_windows = max_steps // window + 1
+    amps = np.zeros(n_windows)
+    inv_dt = 1.0 / dt
+    f0 = 0.0
+    xn = 0.0
+    vn = 0.0
+    wmax = 0.0
+    wmin = 0.0
+    last_max = 0.0
+    last_min = 0.0
+    n_cross = 0
+    t_first = 0.0
+    t_last = 0.0
+    c_first = 0.0
+    c_last = 0.0
+    c_n = 0
+    k = 0
+    status = 4
+    peak_ever = 0.0
+    n = 0
+    while n < max_steps:
+        t = n * dt
+        th = t + 0.5 * dt
+        t1 = t + dt
+        fh = _feedback(_ring_delayed_x((th - delay) * inv_dt, x, v, dt, n, m), kn, floor)
+        f1 = _feedback(_ring_delayed_x((t1 - delay) * inv_dt, x, v, dt, n, m), kn, floor)
+        p0, ph, p1 = _step_pulse(t, dt, amp, start, width, 0)
+        k1x = vn
+        k1v = -two_n * vn - wn2 * xn + f0 + p0
+        x2 = xn + 0.5 * dt * k1x
+        v2 = vn + 0.5 * dt * k1v
+        k2v = -two_n * v2 - wn2 * x2 + fh + ph
+        x3 = xn + 0.5 * dt * v2
+        v3 = vn + 0.5 * dt * k2v
+        k3v = -two_n * v3 - wn2 * x3 + fh + ph
+        x4 = xn + dt * v3
+        v4 = vn + dt * k3v
+        k4v = -two_n * v4 - wn2 * x4 + f1 + p1
+        xnew = xn + dt / 6.0 * (k1x + 2.0 * v2 + 2.0 * v3 + v4)
+        vnew = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        if xn < 0.0 and xnew >= 0.0:  # an upward zero crossing, timed by linear interpolation
+            tc = t + dt * (-xn) / (xnew - xn)
+            if n_cross == 0:
+                t_first = tc
+            t_last = tc
+            n_cross += 1
+        n += 1
+        x[n % m] = xnew
+        v[n % m] = vnew
+        xn = xnew
+        vn = vnew
+        f0 = f1
+        if xn > wmax:
+            wmax = xn
+        if xn < wmin:
+            wmin = xn
+        a_now = max(wmax, -wmin)
+        if a_now > peak_ever:
+            peak_ever = a_now
+        if not (abs(xn) <= x_bound):  # also catches NaN
+            status = 2
+            break
+        if n % window == 0:
+            amps[k] = a_now
+            last_max, last_min = wmax, wmin
+            c_first, c_last, c_n = t_first, t_last, n_cross
+            k += 1
+            wmax = 0.0
+            wmin = 0.0
+            n_cross = 0
+            if n * dt > start + width + 2.0 * delay and k >= 5:
+                a4, a3, a2, a1 = amps[k - 1], amps[k - 2], amps[k - 3], amps[k - 4]
+                if a4 < 1e-9 * peak_ever:
+                    status = 3
+                    break
+                if a4 > 0.0 and abs(a4 - a3) <= tol * a4 and abs(a3 - a2) <= tol * a4 and abs(a2 - a1) <= tol * a4:
+                    status = 1
+                    break
+    out[5] = n * dt
+    out[0] = status
+    if status == 1 or status == 4:
+        final = max(last_max, -last_min)
+        out[1] = final
+        out[2] = (c_n - 1) / (c_last - c_first) if c_n >= 2 and c_last > c_first else np.nan
+        out[3] = last_max / -last_min if last_min < 0.0 else np.nan
+        tb = np.nan
+        for i in range(k):
+            if amps[i] >= 0.9 * final:
+                tb = (i + 1) * window * dt
+                break
+        out[4] = tb
+    else:
+        out[1] = peak_ever
+        out[2] = np.nan
+        out[3] = np.nan
+        out[4] = np.nan
+
+
+@numba.njit(cache=True, parallel=True)
+def _summaries(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, x_bound, tol, out):
+    for i in numba.prange(wn2.shape[0]):
+        if max_steps[i] > 0:
+            _summary_run(
+                max_steps[i],
+                dt,
+                wn2[i],
+                two_n[i],
+                kn[i],
+                floor[i],
+                delay[i],
+                amp[i],
+                start,
+                width,
+                window,
+                x_bound[i],
+                tol,
+                out[i],
+            )
+        else:
+            out[i, 0] = 0
+            out[i, 1:] = np.nan
+
+
+def simulate_summaries(
+    wn2,
+    two_n,
+    kn,
+    floor,
+    delays_s,
+    durations_s,
+    dt_s: float,
+    excitation: Excitation,
+    x_bound_m,
+    window_s: float = 0.005,
+    tol: float = 1e-3,
+) -> dict[str, np.ndarray]:
+    """Many contact-separation runs (rectangular pulse, Hermite history) in one compiled call, statistics only.
+
+    Per run: the rates (``wn2`` = omega_n^2, ``two_n`` = 2 n, ``kn``), the friction floor -mu N0/m (m/s^2), the
+    delay (s), the longest duration (s; 0 = do not simulate) and the bound |x| <= ``x_bound_m`` past which it is
+    unbounded. A run stops as soon as the peak |x| of four successive windows of ``window_s`` agree within
+    ``tol`` (bounded), |x| passes the bound (unbounded) or the level falls below 1e-9 of its peak (decayed).
+
+    Returns arrays: ``status`` (codes in :data:`STATUS`), ``amplitude_m`` (peak |x| of the last window; for
+    unbounded or decayed runs the largest |x| seen), ``freq_hz`` (upward zero crossings over the last window),
+    ``asymmetry`` (largest positive over largest negative x in the last window), ``t_bounded_s`` (end of the first
+    window reaching 90% of the final amplitude), ``t_end_s`` (simulated time).
+    """
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in (wn2, two_n, kn, floor, delays_s, durations_s, x_bound_m)]
+    wn2, two_n, kn, floor, delays, durations, bound = arrays
+    if np.any(delays[durations > 0] < dt_s * (1 - 1e-12)):
+        raise ValueError(f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)")
+    max_steps = np.round(durations / dt_s).astype(np.int64)
+    window = max(int(round(window_s / dt_s)), 1)
+    out = np.zeros((len(wn2), 6))
+    amp = np.full(len(wn2), excitation.amplitude_m_s2)
+    _summaries(
+        max_steps,
+        float(dt_s),
+        wn2,
+        two_n,
+        kn,
+        floor,
+        delays,
+        amp,
+        excitation.start_s,
+        excitation.width_s,
+        window,
+        bound,
+        tol,
+        out,
+    )
+    names = ("status", "amplitude_m", "freq_hz", "asymmetry", "t_bounded_s", "t_end_s")
+    result = {name: out[:, i] for i, name in enumerate(names)}
+    result["status"] = out[:, 0].astype(np.int64)
+    return result

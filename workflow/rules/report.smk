@@ -129,6 +129,29 @@ rule notebook_timefrequency:
         "../scripts/run_notebook.py"
 
 
+rule notebook_maps:
+    input:
+        notebook="notebooks/maps.ipynb",
+        summary="results/maps/propensity_map.json",
+        figures=expand(
+            "results/figures/{name}.png", name=["map_amplitude", "map_frequency"]
+        ),
+    output:
+        "results/notebooks/maps.ipynb",
+    log:
+        "results/logs/notebook_maps.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: {
+            "summary_json": input.summary,
+            "figures": {Path(f).stem: f for f in input.figures},
+        },
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
         notebooks=[
@@ -136,6 +159,7 @@ rule report:
             "results/notebooks/sensitivity.ipynb",
             "results/notebooks/simulation.ipynb",
             "results/notebooks/timefrequency.ipynb",
+            "results/notebooks/maps.ipynb",
         ],
     output:
         "results/report/report.html",

@@ -231,6 +231,28 @@ properties:
           column: {type: [string, "null"], default: accel_m_s2, description: "CSV value column (null: the first that is not time)"}
           sampling_rate_hz: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "sampling rate in Hz (needed for .npy)"}
           label: {type: string, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal"}
+  maps:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      parameter: {enum: [coupling, normal_force], default: coupling, description: "second map axis: coupling or normal_force"}
+      start: {type: number, exclusiveMinimum: 0, default: 5.0e+5, description: "first parameter value, > 0"}
+      stop: {type: number, exclusiveMinimum: 0, default: 1.2e+8, description: "last parameter value, > start"}
+      points: {type: integer, minimum: 2, maximum: 5000, default: 200, description: "parameter values, 2..5000"}
+      spacing: {enum: [linear, log], default: log, description: "linear or log"}
+      tau_min_s: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "smallest delay in s, >= dt_s"}
+      tau_max_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.0012, description: "largest delay in s, <= 0.1"}
+      tau_points: {type: integer, minimum: 2, maximum: 5000, default: 200, description: "delays, 2..5000"}
+      min_duration_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "shortest run in s, > 0"}
+      max_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 3.0, description: "longest run in s, <= 100"}
+      bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded past this multiple of the opening amplitude, > 1"}
+      window_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "settling window in s, > 0"}
+      tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-3, description: "settling tolerance, 0..1"}
+      shards: {type: integer, minimum: 1, maximum: 100000, default: 4, description: "number of shard jobs, >= 1"}
+      threads_per_shard: {type: integer, minimum: 1, maximum: 1024, default: 2, description: "threads per shard job"}
+      mem_mb_per_shard: {type: integer, minimum: 100, default: 2000, description: "memory per shard job in MB"}
+      runtime_min_per_shard: {type: integer, minimum: 1, default: 30, description: "runtime per shard job in minutes"}
   paper:
     type: object
     additionalProperties: false

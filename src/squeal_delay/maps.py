@@ -1,0 +1,292 @@
+"""Squeal propensity maps: limit-cycle amplitude and frequency over (delay, parameter) from nonlinear runs.
+
+The exact charts (:func:`squeal_delay.stability.unstable_count_grid`) say where squeal can start; these maps
+run the contact-separation model (Sec. 4.2.1) in every unstable cell and record how it ends: bounded on a
+limit cycle (its peak amplitude, frequency, asymmetry and the time to get there), or unbounded.
+
+Cells are numbered row-major: row i is the i-th parameter value, column j the j-th delay. A shard is a
+contiguous range of cell numbers, so the joined map does not depend on how it was split.
+
+Run length. Each unstable cell gets the growth rate sigma of its rightmost root (root continuation along the
+delay, vectorized over the rows, from every destabilizing crossing), and may run for
+``t_pulse + 3 (ln(x_bound / x_pulse) + 5) / sigma`` seconds (three times the linear time to the bound: the
+growth slows once the contact opens), clipped to [min_duration_s, max_duration_s]: long
+enough for the slowest growth to reach the bound or settle. Runs stop early once settled or unbounded.
+
+Describing-function prediction. With y = x(t - tau) = A sin(theta), the one-sided friction law
+``g(y) = max(k_n y, -mu N0 / m)`` has the describing function
+``N(A) = k_n [1/2 + (2 alpha + sin 2 alpha) / (2 pi)]``, alpha = asin(c / A), c = mu N0 / (m k_n), for A > c
+(and k_n for A <= c): the effective coupling falls from k_n to k_n / 2 as the amplitude grows. A cell
+unstable at k_n can therefore settle on a limit cycle only if the same model with coupling k_n / 2 is stable
+there; where k_n / 2 is still unstable, separation cannot bound the vibration (the "predicted" column).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeal_delay.model import ModeParameters
+from squeal_delay.sensitivity import SweepSpec, sweep_values
+from squeal_delay.simulate import STATUS, ContactSeparation, Excitation, simulate_summaries
+from squeal_delay.stability import rekasius_T, squared_crossing_frequencies, unstable_count_grid
+
+__all__ = [
+    "MAP_PARAMETERS",
+    "MAP_COLUMNS",
+    "MapSpec",
+    "describing_function",
+    "map_axes",
+    "cell_count",
+    "shard_range",
+    "rightmost_growth_rates",
+    "map_cells",
+    "map_spec_from_config",
+    "gather_shards",
+    "map_summary",
+]
+
+#: Second map axis -> column name.
+MAP_PARAMETERS = {"coupling": "coupling_per_s2", "normal_force": "normal_force_N"}
+
+MAP_COLUMNS = (
+    "cell",
+    "delay_s",
+    "parameter_value",
+    "unstable_roots",
+    "unstable_roots_half_coupling",
+    "predicted",
+    "growth_rate_1_s",
+    "max_duration_s",
+    "status",
+    "amplitude_m",
+    "freq_hz",
+    "asymmetry",
+    "t_bounded_s",
+    "t_end_s",
+)
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """A propensity map: delays (s) 0..tau_max_s against ``parameter`` values, and the run settings."""
+
+    parameter: str = "coupling"
+    start: float = 5e5
+    stop: float = 1.2e8
+    points: int = 200
+    spacing: str = "log"
+    tau_min_s: float = 1e-5
+    tau_max_s: float = 0.0012
+    tau_points: int = 200
+    dt_s: float = 1e-5
+    min_duration_s: float = 0.1
+    max_duration_s: float = 3.0
+    bound_factor: float = 100.0
+    window_s: float = 0.005
+    tol: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if self.parameter not in MAP_PARAMETERS:
+            raise ValueError(f"parameter must be one of {', '.join(MAP_PARAMETERS)}, got {self.parameter!r}")
+        if not (0 < self.tau_min_s < self.tau_max_s):
+            raise ValueError("need 0 < tau_min_s < tau_max_s")
+        if self.tau_min_s < self.dt_s:
+            raise ValueError(f"tau_min_s ({self.tau_min_s}) must be at least dt_s ({self.dt_s})")
+
+
+def describing_function(amplitude_m, coupling_per_s2: float, floor_m_s2: float):
+    """Effective coupling N(A) (1/s^2) of g(y) = max(k_n y, floor) for y = A sin(theta) (module docstring)."""
+    a = np.asarray(amplitude_m, dtype=float)
+    c = -floor_m_s2 / coupling_per_s2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        alpha = np.arcsin(np.clip(c / a, -1.0, 1.0))
+    return np.where(a <= c, coupling_per_s2, coupling_per_s2 * (0.5 + (2 * alpha + np.sin(2 * alpha)) / (2 * np.pi)))
+
+
+def map_axes(spec: MapSpec) -> tuple[np.ndarray, np.ndarray]:
+    """(parameter values, delays) of the map."""
+    values = sweep_values(SweepSpec("coupling", spec.start, spec.stop, spec.points, spec.spacing))
+    return values, np.linspace(spec.tau_min_s, spec.tau_max_s, spec.tau_points)
+
+
+def cell_count(spec: MapSpec) -> int:
+    return spec.points * spec.tau_points
+
+
+def shard_range(spec: MapSpec, shard: int, shards: int) -> range:
+    """Cell numbers of shard ``shard`` (0-based) of ``shards``: contiguous and balanced."""
+    if not (shards >= 1 and 0 <= shard < shards):
+        raise ValueError(f"need 0 <= shard < shards, got shard {shard} of {shards}")
+    n = cell_count(spec)
+    return range(shard * n // shards, (shard + 1) * n // shards)
+
+
+def _mode_rows(spec: MapSpec, base: ModeParameters, contact: ContactSeparation, values):
+    """Per-row (omega_n^2, n, k_n, preload) for the map's parameter values."""
+    wn2 = np.full(len(values), base.natural_frequency_rad_s**2)
+    n = np.full(len(values), base.damping_rate_1_s)
+    if spec.parameter == "coupling":
+        kn = np.asarray(values, dtype=float)
+        force = np.full(len(values), contact.normal_force_N)
+    else:
+        kn = np.full(len(values), base.coupling_per_s2)
+        force = np.asarray(values, dtype=float)
+    return wn2, n, kn, force
+
+
+def rightmost_growth_rates(wn2, n, kn, delays) -> np.ndarray:
+    """Re of the rightmost root on the grid (rows x delays), where the exact count says it is unstable; else NaN.
+
+    Roots are followed along the delay by Newton's method from each destabilizing crossing (i omega_+ at
+    tau_l) and, where k_n > omega_n^2, from the positive real root of the delay-free polynomial; vectorized
+    over the rows. Every unstable root entered the right half-plane one of these ways, so none is missed.
+    """
+    rows, cols = len(wn2), len(delays)
+    counts = unstable_count_grid(delays, np.sqrt(wn2) / (2 * np.pi), n / np.sqrt(wn2), kn)
+    _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
+    omega = np.sqrt(w_plus)
+    with np.errstate(invalid="ignore"):
+        phase = 2.0 * np.arctan(omega * rekasius_T(omega, wn2, n, kn))
+    tracks: list[np.ndarray] = []
+    real_root = np.where(kn > wn2, -n + np.sqrt(np.maximum(n * n - wn2 + kn, 0.0)), np.nan) + 0j
+    if np.any(np.isfinite(real_root)):
+        tracks.append(real_root)
+    sigma = np.full((rows, cols), np.nan)
+    started = np.zeros(rows, dtype=np.int64)  # crossings of omega_+ started so far per row
+    for j, tau in enumerate(delays):
+        # start a track at each omega_+ crossing below this delay that has not been started yet
+        with np.errstate(invalid="ignore"):
+            due = np.where(np.isfinite(omega), np.ceil((omega * tau - phase) / (2 * np.pi)), 0)
+        due = np.maximum(due - np.where(phase < 0, 1, 0), 0).astype(np.int64)
+        while np.any(due > started):
+            new = np.where(due > started, 1j * omega, np.nan)
+            tracks.append(new.astype(complex))
+            started = started + (due > started)
+        best = np.full(rows, -np.inf)
+        for k, s in enumerate(tracks):
+            ok = np.isfinite(s)
+            if not ok.any():
+                continue
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                for _ in range(8):  # Newton on F(s) = s^2 + 2 n s + wn2 - kn exp(-tau s)
+                    e = np.exp(-tau * s)
+                    f = s * s + 2 * n * s + wn2 - kn * e
+                    df = 2 * s + 2 * n + kn * tau * e
+                    s = np.where(ok, s - f / df, s)
+            tracks[k] = s
+            best = np.where(ok & (s.real > best), s.real, best)
+        sigma[:, j] = np.where(counts[:, j] > 0, best, np.nan)
+    return sigma
+
+
+def map_cells(
+    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, cells: range
+) -> dict[str, np.ndarray]:
+    """Simulate the given cells (a shard) and return the map's columns (:data:`MAP_COLUMNS`) for them."""
+    values, delays = map_axes(spec)
+    wn2, n, kn, force = _mode_rows(spec, base, contact, values)
+    idx = np.asarray(cells, dtype=np.int64)
+    i, j = idx // spec.tau_points, idx % spec.tau_points
+    rows = np.unique(i)
+    counts = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows])
+    half = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows] / 2)
+    sig = rightmost_growth_rates(wn2[rows], n[rows], kn[rows], delays)
+    r = np.searchsorted(rows, i)
+    count, count_half, sigma = counts[r, j], half[r, j], sig[r, j]
+    predicted = np.where(count == 0, "stable", np.where(count_half == 0, "bounded", "unbounded"))
+    floors = -contact.friction_coefficient * force[i] / contact.modal_mass_kg
+    kappa = kn[i] * contact.modal_mass_kg / contact.friction_coefficient
+    x_sep = force[i] / np.abs(kappa)  # amplitude at which the contact opens
+    x_bound = spec.bound_factor * x_sep
+    x_pulse = abs(excitation.amplitude_m_s2) * excitation.width_s / np.sqrt(wn2[i])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # three times the linear e-folding count to the bound: the growth slows once the contact opens
+        wanted = excitation.start_s + excitation.width_s + 3.0 * (np.log(x_bound / x_pulse) + 5.0) / sigma
+    duration = np.where(
+        count > 0,
+        np.clip(np.nan_to_num(wanted, nan=spec.max_duration_s), spec.min_duration_s, spec.max_duration_s),
+        0.0,
+    )
+    result = simulate_summaries(
+        wn2[i], 2 * n[i], kn[i], floors, delays[j], duration, spec.dt_s, excitation, x_bound, spec.window_s, spec.tol
+    )
+    return {
+        "cell": idx,
+        "delay_s": delays[j],
+        "parameter_value": values[i],
+        "unstable_roots": count,
+        "unstable_roots_half_coupling": count_half,
+        "predicted": predicted,
+        "growth_rate_1_s": sigma,
+        "max_duration_s": duration,
+        "status": np.array([STATUS[int(s)] for s in result["status"]]),
+        "amplitude_m": result["amplitude_m"],
+        "freq_hz": result["freq_hz"],
+        "asymmetry": result["asymmetry"],
+        "t_bounded_s": result["t_bounded_s"],
+        "t_end_s": result["t_end_s"],
+    }
+
+
+def map_spec_from_config(maps: dict, dt_s: float) -> MapSpec:
+    """A :class:`MapSpec` from the config's ``maps`` section and the simulation step."""
+    keys = (
+        "parameter",
+        "start",
+        "stop",
+        "points",
+        "spacing",
+        "tau_min_s",
+        "tau_max_s",
+        "tau_points",
+        "min_duration_s",
+        "max_duration_s",
+        "bound_factor",
+        "window_s",
+        "tol",
+    )
+    return MapSpec(**{k: maps[k] for k in keys}, dt_s=dt_s)
+
+
+def gather_shards(paths) -> dict[str, np.ndarray]:
+    """Join shard tables into one, ordered by cell; every cell must appear exactly once."""
+    from squeal_delay.io import read_columns
+
+    parts = [read_columns(p) for p in paths]
+    columns = {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}
+    order = np.argsort(columns["cell"], kind="stable")
+    columns = {k: v[order] for k, v in columns.items()}
+    if not np.array_equal(columns["cell"], np.arange(len(columns["cell"]))):
+        raise ValueError("the shards do not cover the map's cells exactly once")
+    return columns
+
+
+def map_summary(columns: dict) -> dict:
+    """Counts per status, and how the describing-function prediction fares against the simulations."""
+    status, predicted = columns["status"], columns["predicted"]
+    simulated = status != "not simulated"
+    decided = simulated & np.isin(status, ["bounded", "unbounded"])
+    agree = decided & (predicted == status)
+    out = {
+        "cells": int(len(status)),
+        "status": {str(k): int(v) for k, v in zip(*np.unique(status, return_counts=True))},
+        "predicted": {str(k): int(v) for k, v in zip(*np.unique(predicted, return_counts=True))},
+        "describing_function_agreement": {
+            "cells_bounded_or_unbounded": int(decided.sum()),
+            "agree": int(agree.sum()),
+            "fraction": float(agree.sum() / decided.sum()) if decided.any() else None,
+            "predicted_bounded_simulated_bounded": int(
+                (decided & (predicted == "bounded") & (status == "bounded")).sum()
+            ),
+            "predicted_bounded_simulated_unbounded": int(
+                (decided & (predicted == "bounded") & (status == "unbounded")).sum()
+            ),
+            "predicted_unbounded_simulated_bounded": int(
+                (decided & (predicted == "unbounded") & (status == "bounded")).sum()
+            ),
+        },
+        "simulated_time_s": float(np.nansum(columns["t_end_s"])),
+    }
+    return out

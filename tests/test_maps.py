@@ -1,0 +1,147 @@
+"""Propensity maps: the summary runs, the growth rates, the describing function, shards and their join."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from squeal_delay.io import write_columns
+from squeal_delay.maps import (
+    MapSpec,
+    describing_function,
+    gather_shards,
+    map_axes,
+    map_cells,
+    rightmost_growth_rates,
+    shard_range,
+)
+from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.simulate import ContactSeparation, Excitation, simulate, simulate_summaries
+from squeal_delay.spectrum import rightmost_roots
+
+PULSE = Excitation(100.0, 0.01, 1e-4)
+CONTACT = ContactSeparation(50.0)
+SMALL = MapSpec(points=12, tau_points=15, tau_max_s=0.0011, max_duration_s=1.5)
+
+
+def test_describing_function_against_a_numerical_fourier_coefficient():
+    kn, floor = 3e7, -150.0
+    c = -floor / kn
+    for amplitude in (0.5 * c, c, 1.5 * c, 4 * c, 100 * c):
+
+        def g(th, a=amplitude):
+            return max(kn * a * np.sin(th), floor) * np.sin(th)
+
+        numeric = quad(g, 0, 2 * np.pi, points=[np.pi, 2 * np.pi], limit=200)[0] / (np.pi * amplitude)
+        assert describing_function(amplitude, kn, floor) == pytest.approx(numeric, rel=1e-8)
+    assert describing_function(1e9 * c, kn, floor) == pytest.approx(kn / 2, rel=1e-6)
+
+
+def test_growth_rates_equal_the_spectral_rightmost_root():
+    values, delays = map_axes(SMALL)
+    wn2 = np.full(len(values), PAPER_MODE.natural_frequency_rad_s**2)
+    n = np.full(len(values), PAPER_MODE.damping_rate_1_s)
+    sigma = rightmost_growth_rates(wn2, n, values, delays)
+    checked = 0
+    for i in range(len(values)):
+        for j in range(0, len(delays), 3):
+            if np.isfinite(sigma[i, j]):
+                ref = rightmost_roots(ModeParameters(1500.0, 0.005, float(values[i])), float(delays[j]), 1)[0].real
+                assert sigma[i, j] == pytest.approx(ref, rel=1e-8, abs=1e-6)
+                checked += 1
+    assert checked > 20
+
+
+def test_summary_run_agrees_with_the_full_engine():
+    mode = PAPER_MODE
+    r = simulate_summaries(
+        [mode.natural_frequency_rad_s**2],
+        [2 * mode.damping_rate_1_s],
+        [3e7],
+        [CONTACT.friction_floor_m_s2],
+        [0.0003],
+        [1.0],
+        1e-5,
+        PULSE,
+        [5e-4],
+    )
+    full = simulate(mode, 0.0003, 0.5, excitation=PULSE, contact=CONTACT)
+    late = full.t_s > 0.45
+    assert r["status"][0] == 1  # bounded
+    assert r["amplitude_m"][0] == pytest.approx(np.abs(full.x_m[late]).max(), rel=2e-3)
+    assert r["asymmetry"][0] == pytest.approx(full.x_m[late].max() / -full.x_m[late].min(), rel=2e-3)
+    zc = np.nonzero((full.x_m[late][:-1] < 0) & (full.x_m[late][1:] >= 0))[0]
+    assert r["freq_hz"][0] == pytest.approx((len(zc) - 1) / ((zc[-1] - zc[0]) * 1e-5), rel=1e-3)
+
+
+def test_cells_the_exact_chart_calls_stable_decay():
+    out = map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, range(SMALL.points * SMALL.tau_points))
+    stable = np.nonzero(out["unstable_roots"] == 0)[0][::4]
+    wn2 = PAPER_MODE.natural_frequency_rad_s**2
+    r = simulate_summaries(
+        np.full(len(stable), wn2),
+        np.full(len(stable), 2 * PAPER_MODE.damping_rate_1_s),
+        out["parameter_value"][stable],
+        np.full(len(stable), CONTACT.friction_floor_m_s2),
+        out["delay_s"][stable],
+        np.full(len(stable), 1.5),
+        1e-5,
+        PULSE,
+        np.full(len(stable), 1.0),
+    )
+    assert len(stable) > 5
+    for k in np.nonzero(r["status"] != 3)[0]:  # slow decay near a boundary: check the trend on the full engine
+        mode = ModeParameters(1500.0, 0.005, float(out["parameter_value"][stable[k]]))
+        run = simulate(mode, float(out["delay_s"][stable[k]]), 1.5, excitation=PULSE, contact=CONTACT)
+        early = np.abs(run.x_m[(run.t_s > 0.1) & (run.t_s < 0.2)]).max()
+        late = np.abs(run.x_m[run.t_s > 1.4]).max()
+        assert late < early, (mode, out["delay_s"][stable[k]])
+
+
+def test_unstable_cells_end_bounded_unbounded_or_flagged():
+    out = map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, range(SMALL.points * SMALL.tau_points))
+    unstable = out["unstable_roots"] > 0
+    assert set(out["status"][unstable]) <= {"bounded", "unbounded", "not settled"}
+    assert set(out["status"][~unstable]) == {"not simulated"}
+    # where the half-coupling model is still unstable, separation never bounds the vibration
+    assert not np.any((out["predicted"] == "unbounded") & (out["status"] == "bounded"))
+
+
+def test_the_joined_map_does_not_depend_on_the_shard_count(tmp_path):
+    joined = []
+    for shards in (1, 3, 7):
+        paths = []
+        for s in range(shards):
+            path = tmp_path / f"{shards}_{s}.parquet"
+            write_columns(path, map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, shard_range(SMALL, s, shards)))
+            paths.append(path)
+        joined.append(gather_shards(paths))
+    for other in joined[1:]:
+        for key in joined[0]:
+            np.testing.assert_array_equal(other[key], joined[0][key])
+
+
+def test_amplitude_scales_with_the_preload():
+    spec = MapSpec(
+        parameter="normal_force",
+        start=20.0,
+        stop=160.0,
+        points=4,
+        spacing="log",
+        tau_min_s=0.000295,
+        tau_max_s=0.000305,
+        tau_points=3,
+    )
+    out = map_cells(spec, PAPER_MODE, CONTACT, PULSE, range(12))
+    bounded = out["status"] == "bounded"
+    assert bounded.all()
+    per_newton = out["amplitude_m"] / out["parameter_value"]
+    for j in range(3):
+        column = per_newton[j::3]
+        np.testing.assert_allclose(column, column[0], rtol=3e-3)
+
+
+def test_shard_ranges_cover_every_cell_once():
+    cells = [c for s in range(5) for c in shard_range(SMALL, s, 5)]
+    assert cells == list(range(SMALL.points * SMALL.tau_points))
+    with pytest.raises(ValueError):
+        shard_range(SMALL, 5, 5)

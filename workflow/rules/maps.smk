@@ -1,0 +1,78 @@
+# Squeal propensity maps: nonlinear runs over (tau, parameter), one job per shard, then gathered.
+
+
+rule map_shard:
+    output:
+        "results/maps/shards/shard_{shard}.parquet",
+    log:
+        "results/logs/map_shard_{shard}.log",
+    conda:
+        CONDA_ENV
+    threads: config["maps"]["threads_per_shard"]
+    resources:
+        mem_mb=config["maps"]["mem_mb_per_shard"],
+        runtime=config["maps"]["runtime_min_per_shard"],
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        sim=config["simulation"],
+        maps=config["maps"],
+        shard=lambda wildcards: int(wildcards.shard),
+    script:
+        "../scripts/map_shard.py"
+
+
+rule map_gather:
+    input:
+        expand(
+            "results/maps/shards/shard_{shard}.parquet",
+            shard=range(config["maps"]["shards"]),
+        ),
+    output:
+        table="results/maps/propensity_map.parquet",
+        summary="results/maps/propensity_map.json",
+    log:
+        "results/logs/map_gather.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        maps=config["maps"],
+    script:
+        "../scripts/map_gather.py"
+
+
+rule map_amplitude:
+    input:
+        "results/maps/propensity_map.parquet",
+    output:
+        "results/figures/map_amplitude.png",
+    log:
+        "results/logs/map_amplitude.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        maps=config["maps"],
+        quantity="amplitude_m",
+    script:
+        "../scripts/fig_map.py"
+
+
+rule map_frequency:
+    input:
+        "results/maps/propensity_map.parquet",
+    output:
+        "results/figures/map_frequency.png",
+    log:
+        "results/logs/map_frequency.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        mode=mode_params(),
+        maps=config["maps"],
+        quantity="freq_hz",
+    script:
+        "../scripts/fig_map.py"

@@ -1,0 +1,9 @@
+"""Rule map_gather: join the shards (ordered by cell) into one map, and summarize it."""
+
+from squeal_delay.io import redirect_output, write_columns, write_json
+from squeal_delay.maps import gather_shards, map_summary
+
+with redirect_output(snakemake.log[0]):
+    columns = gather_shards(list(snakemake.input))
+    write_columns(snakemake.output.table, columns)
+    write_json(snakemake.output.summary, map_summary(columns))
