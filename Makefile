@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 CORES ?= all
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: setup report test lint format check-repro bench lock clean
+.PHONY: setup report test test-slurm lint format check-repro bench lock clean
 
 setup: $(STAMP) ## create .venv with the pinned environment and install the package
 
@@ -42,6 +42,10 @@ bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements-bench.txt -c envs/constraints.txt
 	$(BIN)/python benchmarks/bench_charts.py
 	$(BIN)/python benchmarks/bench_engine.py
+
+test-slurm: setup ## the map through a single-node SLURM cluster started (and stopped) here; needs root
+	tests/slurm/cluster.sh start
+	SQUEAL_SLURM_CLUSTER=1 $(BIN)/python -m pytest -m slurm -v tests/test_slurm.py; status=$$?; tests/slurm/cluster.sh stop; exit $$status
 
 check-repro: setup
 	$(BIN)/python tests/reproducibility_check.py

@@ -18,6 +18,7 @@ dependencies:
   - numba=0.68.1
   - pyarrow=26.0.1
   - snakemake=9.27.1
+  - snakemake-executor-plugin-slurm=2.8.0
   - papermill=2.7.0
   - nbconvert=7.18.0
   - nbformat=5.11.1

@@ -1,0 +1,120 @@
+"""The propensity map through a real SLURM cluster (single node, started by tests/slurm/cluster.sh).
+
+Marked ``slurm`` and skipped unless SQUEAL_SLURM_CLUSTER=1: `make test-slurm` starts the cluster, runs these
+tests and stops it (.ci/run does this after `make test`).
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = [
+    pytest.mark.slurm,
+    pytest.mark.skipif(os.environ.get("SQUEAL_SLURM_CLUSTER") != "1", reason="needs the SLURM test cluster"),
+]
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+SMALL = "maps: {points: 16, tau_points: 16, shards: 3, threads_per_shard: 1, mem_mb_per_shard: 500}\n"
+# big enough that a shard job runs for a few seconds, so that it can be killed mid-run
+LARGER = "maps: {points: 100, tau_points: 100, shards: 4, threads_per_shard: 1, mem_mb_per_shard: 500}\n"
+SLURM_ARGS = [
+    "--profile",
+    "profiles/slurm",
+    "--default-resources",
+    "slurm_partition=local",
+    "mem_mb=500",
+    "runtime=10",
+    "--slurm-init-seconds-before-status-checks",
+    "1",
+    "--seconds-between-status-checks",
+    "1",
+    "--latency-wait",
+    "5",
+]
+
+
+def copy_tree(dest: Path, config: str) -> Path:
+    dest.mkdir(parents=True)
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, dest / name)
+    (dest / "run.yaml").write_text(config)
+    return dest
+
+
+def snakemake(cwd: Path, *args, **kwargs):
+    env = dict(os.environ, PATH=f"{SNAKEMAKE.parent}{os.pathsep}{os.environ['PATH']}")
+    return subprocess.run(
+        [str(SNAKEMAKE), "map_gather", "--configfile", "run.yaml", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        **kwargs,
+    )
+
+
+def test_the_map_through_slurm_equals_the_local_map(tmp_path):
+    local = copy_tree(tmp_path / "local", SMALL)
+    proc = snakemake(local, "--cores", "2")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    cluster = copy_tree(tmp_path / "slurm", SMALL)
+    proc = snakemake(cluster, *SLURM_ARGS, timeout=600)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    assert "slurm" in (proc.stdout + proc.stderr).lower()
+    for name in ("propensity_map.parquet", "propensity_map.json"):
+        assert (cluster / "results/maps" / name).read_bytes() == (local / "results/maps" / name).read_bytes(), name
+
+
+def _running_shard_job() -> str | None:
+    # the executor names jobs by run and puts the rule into the comment (%k)
+    out = subprocess.run(["squeue", "-h", "-t", "R", "-o", "%i %k"], capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        job, name = line.split(maxsplit=1)
+        if "map_shard" in name:
+            return job
+    return None
+
+
+def test_a_killed_shard_job_is_rerun_alone_and_nothing_is_half_written(tmp_path):
+    work = copy_tree(tmp_path / "kill", LARGER)
+    env = dict(os.environ, PATH=f"{SNAKEMAKE.parent}{os.pathsep}{os.environ['PATH']}")
+    run = subprocess.Popen(
+        [str(SNAKEMAKE), "map_gather", "--configfile", "run.yaml", *SLURM_ARGS],
+        cwd=work,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    killed = None
+    deadline = time.time() + 120
+    while killed is None and time.time() < deadline and run.poll() is None:
+        killed = _running_shard_job()
+        time.sleep(0.2)
+    assert killed is not None, "no shard job was seen running"
+    subprocess.run(["scancel", killed], check=True)
+    output, _ = run.communicate(timeout=600)
+    assert run.returncode != 0, output[-3000:]
+    shards = sorted((work / "results/maps/shards").glob("shard_*.parquet"))
+    assert len(shards) < 4  # the killed shard left no output...
+    assert not list((work / "results/maps/shards").glob(".*"))  # ...and no half-written temporary file
+    done = {p.name: p.read_bytes() for p in shards}
+    proc = snakemake(work, *SLURM_ARGS, timeout=600)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    text = proc.stdout + proc.stderr
+    reran = text.count("rule map_shard:")
+    assert reran == 4 - len(done), text[-3000:]  # only the missing shards ran again
+    for name, content in done.items():  # what was already there is untouched
+        assert (work / "results/maps/shards" / name).read_bytes() == content
+    local = copy_tree(tmp_path / "kill_local", LARGER)
+    assert snakemake(local, "--cores", "2").returncode == 0
+    assert (work / "results/maps/propensity_map.parquet").read_bytes() == (
+        local / "results/maps/propensity_map.parquet"
+    ).read_bytes()
