@@ -39,7 +39,10 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
-def best_time(fn, repeats: int) -> float:
+def best_time(fn, repeats: int, warm_up: bool = False) -> float:
+    """The shortest of ``repeats`` timed calls of ``fn`` (after one untimed call if ``warm_up``)."""
+    if warm_up:
+        fn()
     times = []
     for _ in range(repeats):
         start = time.perf_counter()

@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_charts import cpu_model  # noqa: E402
+from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.model import PAPER_MODE, ModeParameters  # noqa: E402
@@ -40,13 +40,7 @@ KN = PAPER_MODE.coupling_per_s2
 
 
 def best(fn, repeats=5):
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    return best_time(fn, repeats, warm_up=True)
 
 
 def error(x, ref):
