@@ -14,6 +14,7 @@ include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/simulation.smk"
 include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/scorecard.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -43,4 +44,5 @@ rule all:
         rules.tf_comparison.output,
         rules.map_amplitude.output,
         rules.map_frequency.output,
+        rules.scorecard.output,
         "results/report/report.html",

@@ -152,9 +152,27 @@ rule notebook_maps:
         "../scripts/run_notebook.py"
 
 
+rule notebook_scorecard:
+    input:
+        notebook="notebooks/scorecard.ipynb",
+        scorecard="results/tables/scorecard.csv",
+    output:
+        "results/notebooks/scorecard.ipynb",
+    log:
+        "results/logs/notebook_scorecard.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: {"scorecard_csv": input.scorecard},
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
         notebooks=[
+            "results/notebooks/scorecard.ipynb",
             "results/notebooks/stability.ipynb",
             "results/notebooks/sensitivity.ipynb",
             "results/notebooks/simulation.ipynb",
