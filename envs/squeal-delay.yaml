@@ -27,3 +27,4 @@ dependencies:
   - hypothesis=6.170.40
   - ruff=0.17.7
   - snakefmt=2.1.0
+  - playwright=1.65.3

@@ -63,6 +63,19 @@ def first_difference(a: Path, b: Path) -> str:
     return f"lengths differ ({len(la)} vs {len(lb)} lines)"
 
 
+def browser_check(copy: Path) -> list[str]:
+    """Open the clean build's report in headless Chromium (tests/report_browser.py); keep its first screen."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    from report_browser import check_report, chromium_path
+
+    if chromium_path() is None:
+        if os.environ.get("CI"):
+            return ["chromium is not installed (.ci/run installs Debian's chromium package)"]
+        print("browser check skipped: no chromium on this machine (apt-get install chromium)")
+        return []
+    return check_report(copy / "results/report/report.html", ROOT / "results/report/first_screen.png")
+
+
 def main() -> int:
     cores = os.environ.get("REPRO_CORES", "2")
     builds = []
@@ -84,6 +97,8 @@ def main() -> int:
                 print(f"FAIL: `snakemake -n` after build {k} still has jobs to run")
                 return 1
             builds.append(outputs(copy / "results"))
+            if k == 1:
+                browser_problems = browser_check(copy)
         first, second = builds
         problems = []
         for rel in sorted(set(first) | set(second)):
@@ -91,6 +106,10 @@ def main() -> int:
                 problems.append(f"{rel}: only in build {1 if rel in first else 2}")
             elif not filecmp.cmp(first[rel], second[rel], shallow=False):
                 problems.append(f"{rel}: {first_difference(first[rel], second[rel])}")
+    if browser_problems:
+        print("FAIL: the report does not pass the browser check:")
+        print("\n".join(f"  {p}" for p in browser_problems))
+        return 1
     if problems:
         print("FAIL: the two builds differ:")
         print("\n".join(f"  {p}" for p in problems))
