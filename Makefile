@@ -21,7 +21,8 @@ $(STAMP): envs/requirements.txt envs/constraints.txt pyproject.toml
 
 report: setup ## run the whole pipeline; the report is results/report/report.html
 	$(BIN)/snakemake --cores $(CORES)
-	@echo "Report: $(abspath results/report/report.html)"
+	$(BIN)/snakemake --report results/report/provenance.html
+	@echo "Report: $(abspath results/report/report.html) (provenance: results/report/provenance.html)"
 
 lint: setup ## ruff, snakefmt and snakemake --lint
 	$(BIN)/ruff check src tests workflow benchmarks

@@ -99,6 +99,10 @@ def main() -> int:
             builds.append(outputs(copy / "results"))
             if k == 1:
                 browser_problems = browser_check(copy)
+                sys.path.insert(0, str(ROOT / "tests"))
+                from golden_check import compare
+
+                golden_problems, worst = compare(copy / "results")
         first, second = builds
         problems = []
         for rel in sorted(set(first) | set(second)):
@@ -106,6 +110,14 @@ def main() -> int:
                 problems.append(f"{rel}: only in build {1 if rel in first else 2}")
             elif not filecmp.cmp(first[rel], second[rel], shallow=False):
                 problems.append(f"{rel}: {first_difference(first[rel], second[rel])}")
+    if golden_problems:
+        print("FAIL: outputs moved from tests/golden/ (numbers beyond a relative 1e-6, or other content):")
+        print("\n".join(f"  {p}" for p in golden_problems))
+        return 1
+    print(
+        f"golden: every numeric output within a relative 1e-6 of tests/golden/ "
+        f"(largest change {worst.get('rel', 0.0):.1e})"
+    )
     if browser_problems:
         print("FAIL: the report does not pass the browser check:")
         print("\n".join(f"  {p}" for p in browser_problems))
