@@ -29,7 +29,6 @@ __all__ = [
     "write_csv",
     "json_text",
     "write_json",
-    "read_text",
     "redirect_output",
 ]
 
@@ -139,11 +138,6 @@ def redirect_output(log_path):
             raise
         finally:
             sys.stdout, sys.stderr = old_out, old_err
-
-
-def read_text(path) -> str:
-    """The text of ``path`` (UTF-8)."""
-    return Path(path).read_text(encoding="utf-8")
 
 
 #: File endings :func:`write_columns` knows.
