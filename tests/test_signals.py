@@ -90,3 +90,14 @@ def test_burst_peaks_are_one_plus_and_minus_the_harmonic():
     plateau = (d["t_s"] > 0.4) & (d["t_s"] < 0.6)
     assert d["value"][plateau].max() == pytest.approx(22.0, rel=1e-4)
     assert -d["value"][plateau].min() == pytest.approx(18.0, rel=1e-4)
+
+
+def test_a_pipeline_parquet_table_reads_by_column(tmp_path):
+    from squeal_delay.io import write_columns
+
+    t = np.arange(200) / 1000.0
+    write_columns(tmp_path / "run.parquet", {"t_s": t, "a_m_s2": np.sin(t)})
+    s = read_signal(tmp_path / "run.parquet", column="a_m_s2")
+    assert s.sampling_rate_hz == pytest.approx(1000.0) and np.allclose(s.values, np.sin(t))
+    with pytest.raises(SignalError, match="no column 'x'"):
+        read_signal(tmp_path / "run.parquet", column="x")

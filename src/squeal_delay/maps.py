@@ -136,15 +136,17 @@ def _mode_rows(spec: MapSpec, base: ModeParameters, contact: ContactSeparation, 
     return wn2, n, kn, force
 
 
-def rightmost_growth_rates(wn2, n, kn, delays) -> np.ndarray:
+def rightmost_growth_rates(wn2, n, kn, delays, counts=None) -> np.ndarray:
     """Re of the rightmost root on the grid (rows x delays), where the exact count says it is unstable; else NaN.
 
     Roots are followed along the delay by Newton's method from each destabilizing crossing (i omega_+ at
     tau_l) and, where k_n > omega_n^2, from the positive real root of the delay-free polynomial; vectorized
     over the rows. Every unstable root entered the right half-plane one of these ways, so none is missed.
+    ``counts`` (the exact unstable-root counts on the grid) is computed unless given.
     """
     rows, cols = len(wn2), len(delays)
-    counts = unstable_count_grid(delays, np.sqrt(wn2) / (2 * np.pi), n / np.sqrt(wn2), kn)
+    if counts is None:
+        counts = unstable_count_grid(delays, np.sqrt(wn2) / (2 * np.pi), n / np.sqrt(wn2), kn)
     _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     omega = np.sqrt(w_plus)
     with np.errstate(invalid="ignore"):
@@ -192,7 +194,7 @@ def map_cells(
     rows = np.unique(i)
     counts = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows])
     half = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows] / 2)
-    sig = rightmost_growth_rates(wn2[rows], n[rows], kn[rows], delays)
+    sig = rightmost_growth_rates(wn2[rows], n[rows], kn[rows], delays, counts)
     r = np.searchsorted(rows, i)
     count, count_half, sigma = counts[r, j], half[r, j], sig[r, j]
     predicted = np.where(count == 0, "stable", np.where(count_half == 0, "bounded", "unbounded"))

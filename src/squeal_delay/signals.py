@@ -52,7 +52,7 @@ def read_signal(
     time_column: str = "t_s",
     min_duration_s: float = 0.0,
 ) -> Signal:
-    """Read a signal from CSV, WAV or NPY and check it.
+    """Read a signal from CSV, WAV, NPY or Parquet (a pipeline table; ``column`` names the values) and check it.
 
     CSV: a header line; the time column (``time_column``, default ``t_s``, else the first column) must increase
     evenly, and gives the sampling rate unless ``sampling_rate_hz`` is given; the value column is ``column``
@@ -72,8 +72,10 @@ def read_signal(
         values, rate = _read_wav(path, sampling_rate_hz, column)
     elif suffix == ".npy":
         values, rate = _read_npy(path, sampling_rate_hz)
+    elif suffix == ".parquet":
+        values, rate = _read_parquet(path, sampling_rate_hz, column, time_column)
     else:
-        _fail(path, f"unknown file type {suffix!r}; use .csv, .wav or .npy")
+        _fail(path, f"unknown file type {suffix!r}; use .csv, .wav, .npy or .parquet")
     if len(values) < 2:
         _fail(path, "fewer than two samples")
     bad = ~np.isfinite(values)
@@ -118,6 +120,22 @@ def _read_csv(path, rate, column, time_column):
     if rate is None and len(dt):
         rate = 1.0 / float(dt.mean())
     return values, rate
+
+
+def _read_parquet(path, rate, column, time_column):
+    """A table written by the pipeline (e.g. a simulation: t_s and a value column)."""
+    from squeal_delay.io import read_columns
+
+    try:
+        data = read_columns(path)
+    except Exception as err:  # pyarrow raises several kinds for a damaged file
+        _fail(path, f"not a readable Parquet file ({err.__class__.__name__})")
+    if column is None or column not in data:
+        _fail(path, f"no column {column!r}; the columns are {', '.join(data)}")
+    t = data.get(time_column)
+    if rate is None and t is not None and len(t) > 1:
+        rate = 1.0 / float(t[1] - t[0])
+    return np.asarray(data[column], dtype=float), rate
 
 
 def _read_wav(path, rate, column):

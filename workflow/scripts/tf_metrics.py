@@ -7,13 +7,8 @@ from squeal_delay.timefreq import tf_metrics
 with redirect_output(snakemake.log[0]):
     p = snakemake.params
     path = snakemake.input[0]
-    if path.endswith(".parquet"):
-        from squeal_delay.io import read_columns
-
-        run = read_columns(path)
-        values, rate = run[p.column], 1.0 / float(run["t_s"][1] - run["t_s"][0])
-    else:
-        sig = read_signal(path, p.sampling_rate_hz, p.column, min_duration_s=2 * p.window_s)
-        values, rate = sig.values, sig.sampling_rate_hz
-    m = tf_metrics(values, rate, window_s=p.window_s)
-    write_json(snakemake.output[0], dict(m.as_dict(), details=m.details, sampling_rate_hz=rate, source=path))
+    sig = read_signal(path, p.sampling_rate_hz, p.column, min_duration_s=2 * p.window_s)
+    m = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=p.window_s)
+    write_json(
+        snakemake.output[0], dict(m.as_dict(), details=m.details, sampling_rate_hz=sig.sampling_rate_hz, source=path)
+    )
