@@ -229,24 +229,32 @@ def _delay(t, knot_t, knot_d):
 
 
 @numba.njit(cache=True, inline="always")
-def _delayed_x(pos, x, v, dt, known, kind):
-    """x at time pos * dt from the history x[0..known], v[0..known] (zero before t = 0)."""
+def _delayed_x(pos, x, v, dt, known, kind, mask):
+    """x at time pos * dt from the stored history (zero before t = 0), steps 0..known stored.
+
+    The history is read at index ``j & mask``: ``mask = -1`` for a full array (index j itself), ``2**k - 1``
+    for a ring buffer of length 2**k holding the latest steps. ``kind`` 0 is cubic Hermite interpolation from
+    x and v on the step that holds the delayed time (O(dt^4)); 1 is linear interpolation of x (Simulink's
+    Transport Delay, O(dt^2)).
+    """
     if pos <= 0.0:
         return 0.0
     j = int(math.floor(pos))
     if j >= known:  # only by rounding when tau is within an ulp of dt
-        return x[known]
+        return x[known & mask]
     th = pos - j
-    x0 = x[j]
-    x1 = x[j + 1]
+    a = j & mask
+    b = (j + 1) & mask
+    x0 = x[a]
+    x1 = x[b]
     if kind == 1:
         return x0 + th * (x1 - x0)
     om = 1.0 - th
     return (
         (1.0 + 2.0 * th) * om * om * x0
-        + th * om * om * dt * v[j]
+        + th * om * om * dt * v[a]
         + th * th * (3.0 - 2.0 * th) * x1
-        - th * th * om * dt * v[j + 1]
+        - th * th * om * dt * v[b]
     )
 
 
@@ -256,39 +264,41 @@ def _feedback(xd, kn, floor):
     return f if f > floor else floor
 
 
+@numba.njit(cache=True, inline="always")
+def _rk4_step(xn, vn, dt, wn2, two_n, f0, fh, f1, p0, ph, p1):
+    """One classical RK4 step of x'' = -2n x' - omega_n^2 x + f + p, the delayed feedback f and the pulse p
+    given at the step's start (f0, p0), middle (fh, ph) and end (f1, p1). Returns (x, v) at the step's end and
+    the acceleration at its start."""
+    k1v = -two_n * vn - wn2 * xn + f0 + p0
+    x2 = xn + 0.5 * dt * vn
+    v2 = vn + 0.5 * dt * k1v
+    k2v = -two_n * v2 - wn2 * x2 + fh + ph
+    x3 = xn + 0.5 * dt * v2
+    v3 = vn + 0.5 * dt * k2v
+    k3v = -two_n * v3 - wn2 * x3 + fh + ph
+    x4 = xn + dt * v3
+    v4 = vn + dt * k3v
+    k4v = -two_n * v4 - wn2 * x4 + f1 + p1
+    x_new = xn + dt / 6.0 * (vn + 2.0 * v2 + 2.0 * v3 + v4)
+    v_new = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+    return x_new, v_new, k1v
+
+
 @numba.njit(cache=True)
 def _integrate(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, kind, amp, start, width, shape, x, v, a):
     """RK4 over n_steps of Eq. (1) with delayed feedback; fills x, v, a (length n_steps + 1)."""
     x[0] = 0.0
     v[0] = 0.0
     inv_dt = 1.0 / dt
-    f0 = _feedback(_delayed_x(-_delay(0.0, knot_t, knot_d) * inv_dt, x, v, dt, 0, kind), kn, floor)
+    f0 = _feedback(_delayed_x(-_delay(0.0, knot_t, knot_d) * inv_dt, x, v, dt, 0, kind, -1), kn, floor)
     for n in range(n_steps):
         t = n * dt
         th = t + 0.5 * dt
         t1 = t + dt
-        fh = _feedback(_delayed_x((th - _delay(th, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind), kn, floor)
-        f1 = _feedback(_delayed_x((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind), kn, floor)
+        fh = _feedback(_delayed_x((th - _delay(th, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind, -1), kn, floor)
+        f1 = _feedback(_delayed_x((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind, -1), kn, floor)
         p0, ph, p1 = _step_pulse(t, dt, amp, start, width, shape)
-        xn = x[n]
-        vn = v[n]
-        k1x = vn
-        k1v = -two_n * vn - wn2 * xn + f0 + p0
-        a[n] = k1v
-        x2 = xn + 0.5 * dt * k1x
-        v2 = vn + 0.5 * dt * k1v
-        k2x = v2
-        k2v = -two_n * v2 - wn2 * x2 + fh + ph
-        x3 = xn + 0.5 * dt * k2x
-        v3 = vn + 0.5 * dt * k2v
-        k3x = v3
-        k3v = -two_n * v3 - wn2 * x3 + fh + ph
-        x4 = xn + dt * k3x
-        v4 = vn + dt * k3v
-        k4x = v4
-        k4v = -two_n * v4 - wn2 * x4 + f1 + p1
-        x[n + 1] = xn + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
-        v[n + 1] = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        x[n + 1], v[n + 1], a[n] = _rk4_step(x[n], v[n], dt, wn2, two_n, f0, fh, f1, p0, ph, p1)
         # the delayed value at t_{n+1} is the same whether seen from this step's end or the next's start
         f0 = f1
     p_end = _step_pulse(n_steps * dt, dt, amp, start, width, shape)[0]
@@ -461,36 +471,18 @@ def simulate_ensemble(
 STATUS = {0: "not simulated", 1: "bounded", 2: "unbounded", 3: "decayed", 4: "not settled"}
 
 
-@numba.njit(cache=True, inline="always")
-def _ring_delayed_x(pos, x, v, dt, known, m):
-    """Hermite-interpolated x at time pos * dt from a ring buffer of length m holding steps known-m+1..known."""
-    if pos <= 0.0:
-        return 0.0
-    j = int(math.floor(pos))
-    if j >= known:
-        return x[known % m]
-    th = pos - j
-    om = 1.0 - th
-    a = j % m
-    b = (j + 1) % m
-    return (
-        (1.0 + 2.0 * th) * om * om * x[a]
-        + th * om * om * dt * v[a]
-        + th * th * (3.0 - 2.0 * th) * x[b]
-        - th * th * om * dt * v[b]
-    )
-
-
 @numba.njit(cache=True)
 def _summary_run(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, x_bound, tol, out):
     """One run with a constant delay and contact separation, stopped once settled, unbounded or decayed.
 
     Fills out = [status, amplitude, frequency, asymmetry, t_bounded, t_end]; see :func:`simulate_summaries`.
     """
-    q = delay / dt
-    m = int(math.ceil(q)) + 4
-    x = np.zeros(m)
-    v = np.zeros(m)
+    ring = 1  # a ring buffer of 2**k steps, at least the delay plus a margin: index & (ring - 1)
+    while ring < int(math.ceil(delay / dt)) + 4:
+        ring *= 2
+    mask = ring - 1
+    x = np.zeros(ring)
+    v = np.zeros(ring)
     n_windows = max_steps // window + 1
     amps = np.zeros(n_windows)
     inv_dt = 1.0 / dt
@@ -515,22 +507,10 @@ def _summary_run(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width,
         t = n * dt
         th = t + 0.5 * dt
         t1 = t + dt
-        fh = _feedback(_ring_delayed_x((th - delay) * inv_dt, x, v, dt, n, m), kn, floor)
-        f1 = _feedback(_ring_delayed_x((t1 - delay) * inv_dt, x, v, dt, n, m), kn, floor)
+        fh = _feedback(_delayed_x((th - delay) * inv_dt, x, v, dt, n, 0, mask), kn, floor)
+        f1 = _feedback(_delayed_x((t1 - delay) * inv_dt, x, v, dt, n, 0, mask), kn, floor)
         p0, ph, p1 = _step_pulse(t, dt, amp, start, width, 0)
-        k1x = vn
-        k1v = -two_n * vn - wn2 * xn + f0 + p0
-        x2 = xn + 0.5 * dt * k1x
-        v2 = vn + 0.5 * dt * k1v
-        k2v = -two_n * v2 - wn2 * x2 + fh + ph
-        x3 = xn + 0.5 * dt * v2
-        v3 = vn + 0.5 * dt * k2v
-        k3v = -two_n * v3 - wn2 * x3 + fh + ph
-        x4 = xn + dt * v3
-        v4 = vn + dt * k3v
-        k4v = -two_n * v4 - wn2 * x4 + f1 + p1
-        xnew = xn + dt / 6.0 * (k1x + 2.0 * v2 + 2.0 * v3 + v4)
-        vnew = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        xnew, vnew, _ = _rk4_step(xn, vn, dt, wn2, two_n, f0, fh, f1, p0, ph, p1)
         if xn < 0.0 and xnew >= 0.0:  # an upward zero crossing, timed by linear interpolation
             tc = t + dt * (-xn) / (xnew - xn)
             if n_cross == 0:
@@ -538,8 +518,8 @@ def _summary_run(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width,
             t_last = tc
             n_cross += 1
         n += 1
-        x[n % m] = xnew
-        v[n % m] = vnew
+        x[n & mask] = xnew
+        v[n & mask] = vnew
         xn = xnew
         vn = vnew
         f0 = f1
