@@ -3,6 +3,9 @@
 #
 #   snakemake --cores all            everything, ending in results/report/report.html
 #   snakemake --cores 1 table1       one target (see README for the list)
+#
+# The config is validated against workflow/schemas/config.schema.yaml (the only source of defaults) and
+# turned into typed specs once, in workflow/rules/common.smk, before any job starts.
 
 
 configfile: "config/config.yaml"
@@ -11,7 +14,9 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/modes.smk"
 include: "workflow/rules/simulation.smk"
+include: "workflow/rules/disappearance.smk"
 include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/maps.smk"
 include: "workflow/rules/scorecard.smk"
@@ -31,6 +36,7 @@ rule all:
         rules.chart_tau_coupling.output,
         rules.chart_tau_frequency.output,
         rules.sweep_all.input,
+        rules.modes.input,
         rules.fig12.output,
         rules.fig13.output,
         rules.fig16.output,

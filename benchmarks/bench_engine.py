@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.model import PAPER_MODE, ModeParameters  # noqa: E402
+from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters  # noqa: E402
 from squeal_delay.simulate import Excitation, simulate, simulate_ensemble  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
@@ -156,7 +156,8 @@ def main() -> int:
 
     modes = [ModeParameters(1500.0, 0.005, k) for k in np.linspace(2e7, 4e7, 64)]
     delays = np.full(64, TAU)
-    one_call = best(lambda: simulate_ensemble(modes, delays, 0.2, DT, "hermite", BUMP), 3)
+    rates = ModeArrays.of(*modes)
+    one_call = best(lambda: simulate_ensemble(rates, delays, 0.2, DT, "hermite", BUMP), 3)
     one_by_one = best(lambda: [simulate(m, TAU, 0.2, DT, "hermite", BUMP) for m in modes], 3)
     result = {
         "machine": {

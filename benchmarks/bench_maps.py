@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numba
@@ -26,19 +27,22 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_charts import cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.maps import MapSpec, map_cells  # noqa: E402
-from squeal_delay.model import PAPER_MODE  # noqa: E402
+from squeal_delay.maps import map_cells  # noqa: E402
+from squeal_delay.model import PAPER_MODE, ModeArrays  # noqa: E402
 from squeal_delay.plotting import STYLE, plt, save_figure  # noqa: E402
-from squeal_delay.simulate import ContactSeparation, Excitation, simulate_summaries  # noqa: E402
+from squeal_delay.simulate import simulate_summaries  # noqa: E402
+from squeal_delay.specs import default_specs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "benchmarks"
-PULSE = Excitation(100.0, 0.01, 1e-4)
-CONTACT = ContactSeparation(50.0)
+DEFAULTS = default_specs()  # the schema's defaults: the paper's set-up and the pipeline's assumptions
+PULSE = DEFAULTS.simulation.excitation
+CONTACT = DEFAULTS.simulation.contact.contact
+MAP = DEFAULTS.maps.map
 
 
 def unstable_cells(count: int):
-    spec = MapSpec(points=40, tau_points=40)
+    spec = replace(MAP, points=40, tau_points=40)
     out = map_cells(spec, PAPER_MODE, CONTACT, PULSE, range(0))  # warm-up compile on no cells
     out = map_cells(spec, PAPER_MODE, CONTACT, PULSE, range(1600))
     pick = np.nonzero(out["unstable_roots"] > 0)[0][:count]
@@ -49,30 +53,33 @@ def main() -> int:
     numba.set_num_threads(1)
     cells = unstable_cells(400)
     n = len(cells["delay_s"])
-    wn2 = np.full(n, PAPER_MODE.natural_frequency_rad_s**2)
-    two_n = np.full(n, 2 * PAPER_MODE.damping_rate_1_s)
     kn = cells["parameter_value"]
+    modes = ModeArrays.from_parameters(PAPER_MODE.natural_frequency_hz, PAPER_MODE.damping_ratio, kn)
     floor = np.full(n, CONTACT.friction_floor_m_s2)
     bound = 100 * CONTACT.normal_force_N / (kn * CONTACT.modal_mass_kg / CONTACT.friction_coefficient)
-    args = (wn2, two_n, kn, floor, cells["delay_s"], cells["max_duration_s"], 1e-5, PULSE, bound)
-    simulate_summaries(*[a[:2] if isinstance(a, np.ndarray) else a for a in args])
+    arrays = (floor, cells["delay_s"], cells["max_duration_s"])
+
+    def run(index):
+        return simulate_summaries(modes[index], *(a[index] for a in arrays), 1e-5, PULSE, bound[index])
+
+    run(slice(0, 2))  # compile
     start = time.perf_counter()
-    simulate_summaries(*args)
+    run(slice(None))
     ensemble_s = time.perf_counter() - start
     start = time.perf_counter()
     for i in range(n):
-        simulate_summaries(*[a[i : i + 1] if isinstance(a, np.ndarray) else a for a in args])
+        run(slice(i, i + 1))
     single_s = time.perf_counter() - start
 
     growth = []
     for side in (10, 20, 40, 80):
-        spec = MapSpec(points=side, tau_points=side)
+        spec = replace(MAP, points=side, tau_points=side)
         start = time.perf_counter()
         map_cells(spec, PAPER_MODE, CONTACT, PULSE, range(side * side))
         growth.append({"cells": side * side, "seconds": time.perf_counter() - start})
     lengths = []
     for longest in (0.5, 1.0, 2.0, 4.0):
-        spec = MapSpec(points=40, tau_points=40, max_duration_s=longest)
+        spec = replace(MAP, points=40, tau_points=40, max_duration_s=longest)
         start = time.perf_counter()
         map_cells(spec, PAPER_MODE, CONTACT, PULSE, range(1600))
         lengths.append({"max_duration_s": longest, "seconds": time.perf_counter() - start})

@@ -17,6 +17,8 @@ dependencies:
   - tqdm=4.70.1
   - numba=0.68.1
   - pyarrow=26.0.1
+  - pyyaml=6.0.4
+  - jsonschema=4.26.0
   - snakemake=9.27.1
   - snakemake-executor-plugin-slurm=2.8.0
   - papermill=2.7.0

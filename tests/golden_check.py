@@ -17,7 +17,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
-PATTERNS = ("tables/*.csv", "tables/*.json", "sweeps/*.csv", "sweeps/*.json", "charts/*.json", "maps/*.json")
+PATTERNS = (
+    "tables/*.csv",
+    "tables/*.json",
+    "sweeps/*.csv",
+    "sweeps/*.json",
+    "charts/*.json",
+    "maps/*.json",
+    "modes/*.csv",
+    "modes/*/*.csv",
+    "modes/*/*.json",
+)
 REL, ABS = 1e-6, 1e-12
 
 

@@ -130,7 +130,11 @@ def test_simulate_writes_the_columns(tmp_path, suffix):
     assert main([*SIM, "--delay", "0.0003", "--contact-separation", "--normal-force", "50", "--out", str(out)]) == 0
     data = read_columns(out)
     assert list(data) == ["t_s", "x_m", "v_m_s", "a_m_s2", "normal_force_N"]
-    expected = simulate(PAPER_MODE, 0.0003, 0.05, excitation=Excitation(), contact=ContactSeparation(50.0))
+    # the CLI's defaults are the pipeline's assumptions of config/config.yaml: a 100 m/s^2 pulse from 0.01 s for
+    # 0.1 ms, mu = 0.3, m = 0.1 kg, dt = 1e-5 s, Hermite history
+    expected = simulate(
+        PAPER_MODE, 0.0003, 0.05, 1e-5, "hermite", Excitation(100.0, 0.01, 1e-4), ContactSeparation(50.0, 0.3, 0.1)
+    )
     np.testing.assert_array_equal(data["x_m"], expected.x_m)  # the text round-trips every double
     assert len(data["t_s"]) == 5001
 

@@ -1,12 +1,13 @@
 """Propensity maps: the summary runs, the growth rates, the describing function, shards and their join."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
 
 from squeal_delay.io import write_columns
 from squeal_delay.maps import (
-    MapSpec,
     describing_function,
     gather_shards,
     map_axes,
@@ -14,13 +15,15 @@ from squeal_delay.maps import (
     rightmost_growth_rates,
     shard_range,
 )
-from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.simulate import ContactSeparation, Excitation, simulate, simulate_summaries
+from squeal_delay.specs import default_specs
 from squeal_delay.spectrum import rightmost_roots
 
 PULSE = Excitation(100.0, 0.01, 1e-4)
-CONTACT = ContactSeparation(50.0)
-SMALL = MapSpec(points=12, tau_points=15, tau_max_s=0.0011, max_duration_s=1.5)
+CONTACT = ContactSeparation(50.0, 0.3, 0.1)
+DEFAULT_MAP = default_specs().maps.map  # the schema's defaults
+SMALL = replace(DEFAULT_MAP, points=12, tau_points=15, tau_max_s=0.0011, max_duration_s=1.5)
 
 
 def test_describing_function_against_a_numerical_fourier_coefficient():
@@ -38,9 +41,7 @@ def test_describing_function_against_a_numerical_fourier_coefficient():
 
 def test_growth_rates_equal_the_spectral_rightmost_root():
     values, delays = map_axes(SMALL)
-    wn2 = np.full(len(values), PAPER_MODE.natural_frequency_rad_s**2)
-    n = np.full(len(values), PAPER_MODE.damping_rate_1_s)
-    sigma = rightmost_growth_rates(wn2, n, values, delays)
+    sigma = rightmost_growth_rates(ModeArrays.from_parameters(1500.0, 0.005, values), delays)
     checked = 0
     for i in range(len(values)):
         for j in range(0, len(delays), 3):
@@ -54,9 +55,7 @@ def test_growth_rates_equal_the_spectral_rightmost_root():
 def test_summary_run_agrees_with_the_full_engine():
     mode = PAPER_MODE
     r = simulate_summaries(
-        [mode.natural_frequency_rad_s**2],
-        [2 * mode.damping_rate_1_s],
-        [3e7],
+        ModeArrays.of(mode),
         [CONTACT.friction_floor_m_s2],
         [0.0003],
         [1.0],
@@ -64,7 +63,7 @@ def test_summary_run_agrees_with_the_full_engine():
         PULSE,
         [5e-4],
     )
-    full = simulate(mode, 0.0003, 0.5, excitation=PULSE, contact=CONTACT)
+    full = simulate(mode, 0.0003, 0.5, dt_s=1e-5, history="hermite", excitation=PULSE, contact=CONTACT)
     late = full.t_s > 0.45
     assert r["status"][0] == 1  # bounded
     assert r["amplitude_m"][0] == pytest.approx(np.abs(full.x_m[late]).max(), rel=2e-3)
@@ -76,11 +75,8 @@ def test_summary_run_agrees_with_the_full_engine():
 def test_cells_the_exact_chart_calls_stable_decay():
     out = map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, range(SMALL.points * SMALL.tau_points))
     stable = np.nonzero(out["unstable_roots"] == 0)[0][::4]
-    wn2 = PAPER_MODE.natural_frequency_rad_s**2
     r = simulate_summaries(
-        np.full(len(stable), wn2),
-        np.full(len(stable), 2 * PAPER_MODE.damping_rate_1_s),
-        out["parameter_value"][stable],
+        ModeArrays.from_parameters(1500.0, 0.005, out["parameter_value"][stable]),
         np.full(len(stable), CONTACT.friction_floor_m_s2),
         out["delay_s"][stable],
         np.full(len(stable), 1.5),
@@ -91,7 +87,9 @@ def test_cells_the_exact_chart_calls_stable_decay():
     assert len(stable) > 5
     for k in np.nonzero(r["status"] != 3)[0]:  # slow decay near a boundary: check the trend on the full engine
         mode = ModeParameters(1500.0, 0.005, float(out["parameter_value"][stable[k]]))
-        run = simulate(mode, float(out["delay_s"][stable[k]]), 1.5, excitation=PULSE, contact=CONTACT)
+        run = simulate(
+            mode, float(out["delay_s"][stable[k]]), 1.5, dt_s=1e-5, history="hermite", excitation=PULSE, contact=CONTACT
+        )
         early = np.abs(run.x_m[(run.t_s > 0.1) & (run.t_s < 0.2)]).max()
         late = np.abs(run.x_m[run.t_s > 1.4]).max()
         assert late < early, (mode, out["delay_s"][stable[k]])
@@ -121,7 +119,8 @@ def test_the_joined_map_does_not_depend_on_the_shard_count(tmp_path):
 
 
 def test_amplitude_scales_with_the_preload():
-    spec = MapSpec(
+    spec = replace(
+        DEFAULT_MAP,
         parameter="normal_force",
         start=20.0,
         stop=160.0,

@@ -116,6 +116,9 @@ def test_a_changed_value_changes_the_status(results):
 
 
 def test_unknown_evaluator_is_named(results, tmp_path):
-    claims = [{"claim_id": "x", "location": "l", "claim": "c", "paper_value": "1", "evaluator": "nope", "link": "s"}]
+    claims = [
+        {"claim_id": "x", "location": "l", "claim": "c", "paper_value": "1", "evaluator": "nope", "link": "s"}
+        | {"depends_on_mode": "yes"}
+    ]
     with pytest.raises(ValueError, match="claim x: unknown evaluator 'nope'"):
         evaluate_claims(claims, results)

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.sensitivity import (
     SweepSpec,
     boundaries,
@@ -217,14 +217,14 @@ def test_chart_cells_agree_with_spectral_counts(parameter, spec):
 def test_chart_rows_equal_the_scalar_direct_method():
     taus = np.linspace(0, 0.004, 1000)
     kn = np.geomspace(5e5, 1.2e8, 37)
-    grid = unstable_count_grid(taus, 1500.0, 0.005, kn)
+    grid = unstable_count_grid(taus, ModeArrays.from_parameters(1500.0, 0.005, kn))
     for row, k in zip(grid, kn):
         np.testing.assert_array_equal(row, analyse(ModeParameters(1500.0, 0.005, float(k)), 0.004).unstable_count(taus))
 
 
 def test_crossing_curves_are_crossings():
     kn = np.geomspace(1e6, 1e8, 9)
-    for rt, _, delays in crossing_delay_curves(1500.0, 0.005, kn, 0.004):
+    for rt, _, delays in crossing_delay_curves(ModeArrays.from_parameters(1500.0, 0.005, kn), 0.004):
         for k, tau in zip(kn, delays):
             if np.isfinite(tau):
                 assert any(

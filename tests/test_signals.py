@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.io import wavfile
 
@@ -70,9 +71,15 @@ def test_unknown_column_is_named(tmp_path):
 
 
 def test_the_generator_reproduces_the_committed_stand_in(tmp_path):
+    """Same card byte for byte; same samples to 1e-12 relative. numpy's SIMD exp and sin differ by processor in
+    the last bit (an AMD EPYC and an Intel Xeon give values one ulp apart), so the CSV text may differ there."""
     subprocess.run([sys.executable, str(STANDIN / "make_test_signal.py"), str(tmp_path)], check=True)
-    for name in ("test_signal.csv", "test_signal.json"):
-        assert filecmp.cmp(tmp_path / name, STANDIN / name, shallow=False), name
+    assert filecmp.cmp(tmp_path / "test_signal.json", STANDIN / "test_signal.json", shallow=False)
+    made = pd.read_csv(tmp_path / "test_signal.csv")
+    committed = pd.read_csv(STANDIN / "test_signal.csv")
+    assert list(made.columns) == list(committed.columns) and len(made) == len(committed)
+    for column in committed.columns:
+        np.testing.assert_allclose(made[column], committed[column], rtol=1e-12, atol=0, err_msg=column)
 
 
 def test_the_stand_in_has_its_stated_features():

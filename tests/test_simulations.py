@@ -4,18 +4,20 @@ import numpy as np
 import pytest
 
 from squeal_delay.model import PAPER_MODE
-from squeal_delay.simulate import ContactSeparation, Excitation, simulate
-from squeal_delay.simulations import cycle_envelope, frozen_delay_prediction, ramp_schedule
+from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, simulate
+from squeal_delay.simulations import cycle_envelope, frozen_delay_prediction
 from squeal_delay.stability import minimum_destabilizing_delay
 
 EXCITE = Excitation(100.0, 0.05, 1e-4)
-CONTACT = ContactSeparation(50.0)
+CONTACT = ContactSeparation(50.0, 0.3, 0.1)
 
 
 @pytest.fixture(scope="module")
 def falling():
-    schedule = ramp_schedule(0.0003, 0.2, -1e-4, 0.00028)
-    return schedule, simulate(PAPER_MODE, schedule, 0.8, excitation=EXCITE, contact=CONTACT)
+    schedule = DelaySchedule.ramp(0.0003, 0.2, -1e-4, 0.00028)
+    return schedule, simulate(
+        PAPER_MODE, schedule, 0.8, dt_s=1e-5, history="hermite", excitation=EXCITE, contact=CONTACT
+    )
 
 
 def test_squeal_vanishes_once_the_delay_falls_below_the_threshold(falling):
@@ -39,16 +41,24 @@ def test_frozen_delay_prediction_times_the_fade(falling):
 def test_the_prediction_holds_for_a_constant_stable_delay():
     """With a constant delay below the threshold the envelope decays at the rightmost root's rate (the
     other roots' share of the impulse response dies out within the first milliseconds)."""
-    schedule = ramp_schedule(0.00028, 10.0, 1e-6, 0.000281)  # effectively constant over the run
-    r = simulate(PAPER_MODE, schedule, 0.3, excitation=Excitation(100.0, 0.01, 1e-4), contact=CONTACT)
+    schedule = DelaySchedule.ramp(0.00028, 10.0, 1e-6, 0.000281)  # effectively constant over the run
+    r = simulate(
+        PAPER_MODE,
+        schedule,
+        0.3,
+        dt_s=1e-5,
+        history="hermite",
+        excitation=Excitation(100.0, 0.01, 1e-4),
+        contact=CONTACT,
+    )
     p = frozen_delay_prediction(PAPER_MODE, schedule, r.t_s, r.x_m, r.normal_force_N, [0.1, 0.01], (0.011, 0.02))
     for row in p["rows"]:
         assert abs(row["difference_s"]) < 2e-3
 
 
 def test_squeal_starts_when_the_delay_rises_through_the_threshold():
-    schedule = ramp_schedule(0.00028, 0.2, 1e-4, 0.0003)
-    r = simulate(PAPER_MODE, schedule, 1.0, excitation=EXCITE, contact=CONTACT)
+    schedule = DelaySchedule.ramp(0.00028, 0.2, 1e-4, 0.0003)
+    r = simulate(PAPER_MODE, schedule, 1.0, dt_s=1e-5, history="hermite", excitation=EXCITE, contact=CONTACT)
     env = cycle_envelope(r.t_s, r.x_m, 1 / 1727.0)
     threshold = minimum_destabilizing_delay(PAPER_MODE)
     t_cross = 0.2 + (threshold - 0.00028) / 1e-4
@@ -61,4 +71,4 @@ def test_squeal_starts_when_the_delay_rises_through_the_threshold():
 @pytest.mark.parametrize("rate, final", [(0.0, 0.00028), (1e-4, 0.00028), (-1e-4, 0.0004)])
 def test_bad_ramp(rate, final):
     with pytest.raises(ValueError, match="ramp rate"):
-        ramp_schedule(0.0003, 0.2, rate, final)
+        DelaySchedule.ramp(0.0003, 0.2, rate, final)

@@ -1,5 +1,6 @@
 """The Snakemake workflow: config validation stops bad runs before any job, and the targets resolve."""
 
+import json
 import shutil
 import subprocess
 import sys
@@ -43,7 +44,7 @@ def write_config(workdir, overrides):
     [
         ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "0 < value"]),
         ({"mode.damping_ratio": -0.01}, ["mode.damping_ratio", "0 <= value"]),
-        ({"mode.coupling_per_s2": "3e7"}, ["mode.coupling_per_s2", "write 3.0e+7"]),
+        ({"mode.coupling_per_s2": "fast"}, ["mode.coupling_per_s2", "'fast' is not of type 'number'"]),
         ({"stability.tau_max_s": "long"}, ["stability.tau_max_s", "not of type 'number'"]),
         ({"stability.scan_points": 1}, ["stability.scan_points", "2..100000"]),
         ({"mode.natural_frequency": 1500.0}, ["'natural_frequency'", "under 'mode'", "natural_frequency_hz"]),
@@ -58,6 +59,16 @@ def test_bad_config_stops_before_any_job(workdir, overrides, expected):
     for fragment in expected:
         assert fragment in message, message[-2000:]
     assert not (workdir / "results").exists()
+
+
+def test_a_number_yaml_reads_as_text_is_taken_as_the_number(workdir):
+    """YAML 1.1 reads 3e7 (no decimal point) as text; the schema says number, so it is read as 3e7."""
+    config = workdir / "mine.yaml"
+    config.write_text("mode:\n  coupling_per_s2: 4e7\n")
+    proc = snakemake(workdir, "table1", "--configfile", str(config))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    summary = json.loads((workdir / "results/tables/table1_stability.json").read_text())
+    assert summary["mode"]["coupling_per_s2"] == 4e7
 
 
 def test_defaults_fill_a_partial_config(workdir):
@@ -146,10 +157,10 @@ def test_sweep_file_columns(workdir):
 @pytest.mark.parametrize(
     "overrides, fragment",
     [
-        ({"sweeps.coupling": {"start": 2.0, "stop": 1.0, "points": 10}}, "sweeps.coupling: start must be < stop"),
+        ({"sweeps.coupling": {"start": 2.0, "stop": 1.0, "points": 10}}, "'sweeps.coupling': start must be < stop"),
         ({"sweeps.coupling": {"start": 0.0, "stop": 1.0, "points": 10, "spacing": "log"}}, "log spacing"),
         ({"sweeps.coupling": {"start": 1.0, "stop": 2.0, "points": 10, "spacing": "cubic"}}, "sweeps.coupling.spacing"),
-        ({"onset_vs_delay.stop_s": 0.0001}, "onset_vs_delay: start_s must be < stop_s"),
+        ({"onset_vs_delay.stop_s": 0.0001}, "'onset_vs_delay': start_s must be < stop_s"),
     ],
 )
 def test_bad_sweep_config_stops_before_any_job(workdir, overrides, fragment):
@@ -178,3 +189,97 @@ def test_the_map_is_split_into_the_configured_shards(workdir):
     proc = snakemake(workdir, "map_amplitude", "-n", "--quiet", "rules", "--configfile", str(config))
     lines = [line.split() for line in (proc.stdout + proc.stderr).splitlines()]
     assert ["map_shard", "7"] in lines
+
+
+# --- overrides on the command line (README: "Your own parameters") -------------------------------------------
+
+README_OVERRIDE = "mode={natural_frequency_hz: 1800.0, damping_ratio: 0.01, coupling_per_s2: 5.0e+7}"
+
+
+def test_the_readme_override_builds_table1_for_that_mode(workdir):
+    """Snakemake hands --config values over as text; they are read by the schema's types. The table built for
+    the overridden mode equals the library's for that mode, and the scorecard's paper claims become N/A."""
+    from squeal_delay.model import ModeParameters
+    from squeal_delay.stability import analyse
+
+    proc = snakemake(workdir, "table1", "--config", README_OVERRIDE)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = (workdir / "results/tables/table1_stability.csv").read_text().splitlines()
+    expected = analyse(ModeParameters(1800.0, 0.01, 5e7), 0.0035).crossings
+    assert len(lines) - 1 == len(expected) > 0
+    for line, crossing in zip(lines[1:], expected):
+        tau, omega, _, _, rt, before, after = line.split(",")
+        assert float(tau) == crossing.delay_s and float(omega) == crossing.omega_rad_s
+        assert (int(rt), int(before), int(after)) == (
+            crossing.root_tendency,
+            crossing.unstable_before,
+            crossing.unstable_after,
+        )
+
+
+def test_nested_and_list_overrides_are_typed(workdir):
+    proc = snakemake(
+        workdir,
+        "-n",
+        "fig12",
+        "--config",
+        "simulation={linear: {unstable_delays_s: [0.0003, 0.00031]}, dt_s: 1.0e-5}",
+        "stability={scan_points: 11}",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    assert "linear_tau0.0003.parquet" in out and "linear_tau0.00031.parquet" in out
+
+
+def test_a_wrong_override_names_the_key_without_the_old_hint(workdir):
+    proc = snakemake(workdir, "-n", "table1", "--config", "mode={natural_frequency_hz: fast}")
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "mode.natural_frequency_hz" in message and "'fast' is not of type 'number'" in message
+    assert "write 3.0e+7" not in message
+
+
+def test_an_override_out_of_range_names_the_key(workdir):
+    proc = snakemake(workdir, "-n", "table1", "--config", "stability={tau_max_s: -1}")
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "stability.tau_max_s" in message and "0 < value <= 1" in message
+
+
+# --- the mode sheet ----------------------------------------------------------------------------------------------
+
+SHEET_HEADER = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\tlabel\n"
+
+
+def test_the_modes_target_builds_every_mode(workdir):
+    sheet = workdir / "brake.tsv"
+    sheet.write_text(SHEET_HEADER + "m1\t2100.0\t0.004\t4.0e+7\tfirst\nm2\t900.0\t0.02\t1.0e+6\tsecond\n")
+    proc = snakemake(workdir, "modes", "--config", f"mode_sheet={sheet}")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = (workdir / "results/modes/propensity.csv").read_text().splitlines()
+    assert table[0] == (
+        "mode,label,natural_frequency_hz,damping_ratio,coupling_per_s2,regime,min_delay_s,onset_freq_hz,"
+        "unstable_at_zero_delay"
+    )
+    assert [row.split(",")[0] for row in table[1:]] == ["m1", "m2"]
+    assert table[2].split(",")[5:] == ["delay_independent", "inf", "", "false"]
+    for mode in ("m1", "m2"):
+        assert (workdir / f"results/modes/{mode}/chart.png").stat().st_size > 10_000
+        header = (workdir / f"results/modes/{mode}/stability.csv").read_text().splitlines()[0]
+        assert header == "tau_s,omega_rad_s,freq_hz,rekasius_T,root_tendency,unstable_before,unstable_after"
+    assert not (workdir / "results/report").exists()
+
+
+def test_a_per_mode_file_is_a_target_of_its_own(workdir):
+    proc = snakemake(workdir, "-n", "results/modes/paper/chart.png")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert planned_rules(proc.stdout + proc.stderr) == {"mode_chart_data", "mode_chart"}
+
+
+def test_a_bad_mode_sheet_stops_before_any_job(workdir):
+    sheet = workdir / "brake.tsv"
+    sheet.write_text(SHEET_HEADER + "m1\t2100.0\t-0.1\t4.0e+7\t\n")
+    proc = snakemake(workdir, "--config", f"mode_sheet={sheet}")
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "brake.tsv" in message and "row 1" in message and "'damping_ratio'" in message
+    assert not (workdir / "results").exists()

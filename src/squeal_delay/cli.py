@@ -4,6 +4,9 @@
 ``squeal-delay roots``      rightmost characteristic roots by collocation + Newton (the independent check)
 ``squeal-delay simulate``   time response, linear or with contact separation (Sec. 4.1, 4.2)
 ``squeal-delay tf-metrics`` time-frequency metrics of a signal file (Sec. 5)
+``squeal-delay propensity`` regime, tau* and onset frequency of every mode of a mode sheet (Sec. 3.2-3.4)
+
+Defaults are the config schema's (``squeal_delay/schemas/config.schema.yaml``), the pipeline's only source.
 
 A user's mistake (bad option value) ends with exit status 2 and a message naming the option.
 """
@@ -20,6 +23,7 @@ from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
 from squeal_delay.simulate import HISTORY_KINDS
+from squeal_delay.specs import schema_default
 from squeal_delay.spectrum import rightmost_roots
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
@@ -160,34 +164,49 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--duration", required=True, type=_bounded("positive", "s"), metavar="T", help="simulated time, s (> 0)"
     )
+    dt = schema_default("simulation.dt_s")
     p.add_argument(
         "--dt",
         type=_bounded("positive", "s"),
-        default=1e-5,
+        default=dt,
         metavar="DT",
-        help="time step, s (> 0, <= every delay; default 1e-5 as the paper)",
+        help=f"time step, s (> 0, <= every delay; default {dt:g} as the paper)",
     )
+    history = schema_default("simulation.history")
     p.add_argument(
         "--history",
         choices=tuple(HISTORY_KINDS),
-        default="hermite",
-        help="interpolation of the delayed state: hermite (4th order, default) or linear (Simulink)",
+        default=history,
+        help=f"interpolation of the delayed state: hermite (4th order) or linear (Simulink); default {history}",
     )
-    g = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps)")
-    g.add_argument("--impulse-amplitude", type=_number, default=100.0, metavar="A", help="m/s^2 (default 100)")
+    amp, start, width = (schema_default(f"simulation.excitation.{k}") for k in ("amplitude_m_s2", "start_s", "width_s"))
+    g = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps; assumed sizes)")
+    g.add_argument("--impulse-amplitude", type=_number, default=amp, metavar="A", help=f"m/s^2 (default {amp:g})")
     g.add_argument(
-        "--impulse-start", type=_bounded("nonnegative", "s"), default=0.01, metavar="S", help="s (>= 0, default 0.01)"
+        "--impulse-start",
+        type=_bounded("nonnegative", "s"),
+        default=start,
+        metavar="S",
+        help=f"s (>= 0, default {start:g})",
     )
     g.add_argument(
-        "--impulse-width", type=_bounded("positive", "s"), default=1e-4, metavar="W", help="s (> 0, default 1e-4)"
+        "--impulse-width",
+        type=_bounded("positive", "s"),
+        default=width,
+        metavar="W",
+        help=f"s (> 0, default {width:g})",
     )
+    mu, mass = (schema_default(f"simulation.contact.{k}") for k in ("friction_coefficient", "modal_mass_kg"))
     g = p.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
     g.add_argument("--contact-separation", action="store_true", help="friction vanishes when the contact opens")
     g.add_argument("--normal-force", type=_bounded("positive", "N"), metavar="N0", help="preload N0, N (> 0)")
     g.add_argument(
-        "--friction-coefficient", type=_bounded("positive", "dimensionless"), metavar="MU", help="mu (> 0, default 0.3)"
+        "--friction-coefficient",
+        type=_bounded("positive", "dimensionless"),
+        metavar="MU",
+        help=f"mu (> 0, default {mu:g})",
     )
-    g.add_argument("--modal-mass", type=_bounded("positive", "kg"), metavar="M", help="m, kg (> 0, default 0.1)")
+    g.add_argument("--modal-mass", type=_bounded("positive", "kg"), metavar="M", help=f"m, kg (> 0, default {mass:g})")
     p.add_argument("--out", required=True, metavar="FILE", help="output file, .csv or .parquet")
     p.set_defaults(handler=_run_simulate)
 
@@ -206,15 +225,33 @@ def build_parser() -> argparse.ArgumentParser:
         help="sampling rate, Hz (> 0); needed for .npy, else read from the file",
     )
     p.add_argument("--column", metavar="NAME", help="CSV value column (default: the first that is not t_s)")
+    window = schema_default("timefreq.metrics_window_s")
     p.add_argument(
         "--window-s",
         type=_bounded("positive", "s"),
-        default=0.05,
+        default=window,
         metavar="W",
-        help="spectrogram window, s (> 0, default 0.05)",
+        help=f"spectrogram window, s (> 0, default {window:g})",
     )
     p.add_argument("--format", choices=("table", "json"), default="table", help="output format (default: table)")
     p.set_defaults(handler=_run_tf_metrics)
+
+    p = sub.add_parser(
+        "propensity",
+        help="which mode of a mode sheet squeals first as the delay grows, and at what pitch",
+        description="For every mode of a tab-separated mode sheet (columns mode, natural_frequency_hz, "
+        "damping_ratio, coupling_per_s2 and optionally label), the regime, the minimum destabilizing delay tau* "
+        "(0: unstable at tau = 0; inf: no delay destabilizes it) and the onset frequency, by the closed form of "
+        "the direct method. Rows keep the sheet's order; the table format adds each mode's rank by tau*.",
+    )
+    p.add_argument("sheet", metavar="SHEET.tsv", help="the mode sheet")
+    p.add_argument(
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
+        help="output format (default: table; csv and json carry full double precision)",
+    )
+    p.set_defaults(handler=_run_propensity)
     return parser
 
 
@@ -371,7 +408,13 @@ def _run_simulate(args) -> str:
     if args.contact_separation:
         if args.normal_force is None:
             raise UsageError("--normal-force", "is required with --contact-separation")
-        contact = ContactSeparation(args.normal_force, args.friction_coefficient or 0.3, args.modal_mass or 0.1)
+        mu = args.friction_coefficient
+        mass = args.modal_mass
+        contact = ContactSeparation(
+            args.normal_force,
+            schema_default("simulation.contact.friction_coefficient") if mu is None else mu,
+            schema_default("simulation.contact.modal_mass_kg") if mass is None else mass,
+        )
     else:
         given = [k for k, v in contact_options.items() if v is not None]
         if given:
@@ -428,6 +471,55 @@ def _run_tf_metrics(args) -> str:
         shown = f"{value:.6g} {units[key]}".rstrip() if value is not None else f"- ({metrics['reasons'][key]})"
         lines.append(f"  {key:13s} {shown}")
     return "\n".join(lines) + "\n"
+
+
+def _run_propensity(args) -> str:
+    from squeal_delay.modesheet import (
+        PROPENSITY_COLUMNS,
+        ModeSheetError,
+        propensity_ranking,
+        propensity_table,
+        read_mode_sheet,
+    )
+    from squeal_delay.tables import rows_from_columns
+
+    try:
+        sheet = read_mode_sheet(args.sheet)
+    except ModeSheetError as err:
+        raise UsageError("SHEET.tsv", str(err)) from None
+    table = propensity_table(sheet)
+    rows = rows_from_columns(table)
+    if args.format == "csv":
+        return csv_text(PROPENSITY_COLUMNS, rows)
+    if args.format == "json":
+        return json_text({"sheet": str(args.sheet), "modes": rows})
+    rank = {int(i): k + 1 for k, i in enumerate(propensity_ranking(table))}
+    for i, row in enumerate(rows):
+        row["rank"] = rank[i]
+    columns = (
+        "rank",
+        "mode",
+        "natural_frequency_hz",
+        "damping_ratio",
+        "coupling_per_s2",
+        "regime",
+        "min_delay_s",
+        "onset_freq_hz",
+    )
+    formats = {
+        "rank": str,
+        "mode": str,
+        "regime": str,
+        "natural_frequency_hz": lambda v: f"{v:g}",
+        "damping_ratio": lambda v: f"{v:g}",
+        "coupling_per_s2": lambda v: f"{v:g}",
+        "min_delay_s": lambda v: "inf" if v == math.inf else f"{v:.8g}",
+        "onset_freq_hz": lambda v: f"{v:.8g}",
+    }
+    shown = rows if len(rows) <= 200 else [r for r in rows if r["rank"] <= 200]
+    head = f"{args.sheet}: {len(rows)} modes; rank 1 squeals first as the delay grows (min_delay_s = tau*)\n"
+    tail = "" if shown is rows else f"(the 200 first by tau* of {len(rows)}; --format csv gives all)\n"
+    return head + text_table(columns, shown, formats) + tail
 
 
 def main(argv=None) -> int:

@@ -27,10 +27,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeal_delay.model import ModeParameters
-from squeal_delay.sensitivity import SweepSpec, sweep_values
+from squeal_delay.model import ModeArrays, ModeParameters
+from squeal_delay.sensitivity import spaced_values
 from squeal_delay.simulate import STATUS, ContactSeparation, Excitation, simulate_summaries
-from squeal_delay.stability import rekasius_T, squared_crossing_frequencies, unstable_count_grid
+from squeal_delay.stability import (
+    crossing_delay_curves,
+    rekasius_T,
+    squared_crossing_frequencies,
+    unstable_count_grid,
+)
 
 __all__ = [
     "MAP_PARAMETERS",
@@ -42,7 +47,7 @@ __all__ = [
     "shard_range",
     "rightmost_growth_rates",
     "map_cells",
-    "map_spec_from_config",
+    "map_crossing_curves",
     "gather_shards",
     "map_summary",
 ]
@@ -70,26 +75,32 @@ MAP_COLUMNS = (
 
 @dataclass(frozen=True)
 class MapSpec:
-    """A propensity map: delays (s) 0..tau_max_s against ``parameter`` values, and the run settings."""
+    """A propensity map: delays tau_min_s..tau_max_s (s) against ``parameter`` values, and the run settings.
 
-    parameter: str = "coupling"
-    start: float = 5e5
-    stop: float = 1.2e8
-    points: int = 200
-    spacing: str = "log"
-    tau_min_s: float = 1e-5
-    tau_max_s: float = 0.0012
-    tau_points: int = 200
-    dt_s: float = 1e-5
-    min_duration_s: float = 0.1
-    max_duration_s: float = 3.0
-    bound_factor: float = 100.0
-    window_s: float = 0.005
-    tol: float = 1e-3
+    The fields are the config's ``maps`` keys (see its schema for their meaning and defaults) and the step
+    ``dt_s`` of ``simulation``.
+    """
+
+    parameter: str
+    start: float
+    stop: float
+    points: int
+    spacing: str
+    tau_min_s: float
+    tau_max_s: float
+    tau_points: int
+    dt_s: float
+    min_duration_s: float
+    max_duration_s: float
+    bound_factor: float
+    window_s: float
+    tol: float
 
     def __post_init__(self) -> None:
         if self.parameter not in MAP_PARAMETERS:
             raise ValueError(f"parameter must be one of {', '.join(MAP_PARAMETERS)}, got {self.parameter!r}")
+        if not self.start < self.stop:
+            raise ValueError(f"need start < stop, got {self.start!r}, {self.stop!r}")
         if not (0 < self.tau_min_s < self.tau_max_s):
             raise ValueError("need 0 < tau_min_s < tau_max_s")
         if self.tau_min_s < self.dt_s:
@@ -107,7 +118,7 @@ def describing_function(amplitude_m, coupling_per_s2: float, floor_m_s2: float):
 
 def map_axes(spec: MapSpec) -> tuple[np.ndarray, np.ndarray]:
     """(parameter values, delays) of the map."""
-    values = sweep_values(SweepSpec("coupling", spec.start, spec.stop, spec.points, spec.spacing))
+    values = spaced_values(spec.start, spec.stop, spec.points, spec.spacing)
     return values, np.linspace(spec.tau_min_s, spec.tau_max_s, spec.tau_points)
 
 
@@ -123,30 +134,31 @@ def shard_range(spec: MapSpec, shard: int, shards: int) -> range:
     return range(shard * n // shards, (shard + 1) * n // shards)
 
 
-def _mode_rows(spec: MapSpec, base: ModeParameters, contact: ContactSeparation, values):
-    """Per-row (omega_n^2, n, k_n, preload) for the map's parameter values."""
-    wn2 = np.full(len(values), base.natural_frequency_rad_s**2)
-    n = np.full(len(values), base.damping_rate_1_s)
+def _map_rows(spec: MapSpec, base: ModeParameters, contact: ContactSeparation, values):
+    """The map's rows: their modes and preloads (N) for the parameter values."""
+    rows = len(values)
+    base_rates = ModeArrays.of(base)
     if spec.parameter == "coupling":
-        kn = np.asarray(values, dtype=float)
-        force = np.full(len(values), contact.normal_force_N)
+        modes = ModeArrays(base_rates.omega_n_sq, base_rates.damping_rate_1_s, np.asarray(values, dtype=float))
+        force = np.full(rows, contact.normal_force_N)
     else:
-        kn = np.full(len(values), base.coupling_per_s2)
+        modes = ModeArrays(base_rates.omega_n_sq, base_rates.damping_rate_1_s, np.full(rows, base.coupling_per_s2))
         force = np.asarray(values, dtype=float)
-    return wn2, n, kn, force
+    return modes, force
 
 
-def rightmost_growth_rates(wn2, n, kn, delays, counts=None) -> np.ndarray:
-    """Re of the rightmost root on the grid (rows x delays), where the exact count says it is unstable; else NaN.
+def rightmost_growth_rates(modes: ModeArrays, delays, counts=None) -> np.ndarray:
+    """Re of the rightmost root on the grid (modes x delays), where the exact count says it is unstable; else NaN.
 
     Roots are followed along the delay by Newton's method from each destabilizing crossing (i omega_+ at
     tau_l) and, where k_n > omega_n^2, from the positive real root of the delay-free polynomial; vectorized
-    over the rows. Every unstable root entered the right half-plane one of these ways, so none is missed.
+    over the modes (1-D). Every unstable root entered the right half-plane one of these ways, so none is missed.
     ``counts`` (the exact unstable-root counts on the grid) is computed unless given.
     """
+    wn2, n, kn = modes.omega_n_sq, modes.damping_rate_1_s, modes.coupling_per_s2
     rows, cols = len(wn2), len(delays)
     if counts is None:
-        counts = unstable_count_grid(delays, np.sqrt(wn2) / (2 * np.pi), n / np.sqrt(wn2), kn)
+        counts = unstable_count_grid(delays, modes)
     _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     omega = np.sqrt(w_plus)
     with np.errstate(invalid="ignore"):
@@ -188,21 +200,23 @@ def map_cells(
 ) -> dict[str, np.ndarray]:
     """Simulate the given cells (a shard) and return the map's columns (:data:`MAP_COLUMNS`) for them."""
     values, delays = map_axes(spec)
-    wn2, n, kn, force = _mode_rows(spec, base, contact, values)
+    modes, force = _map_rows(spec, base, contact, values)
     idx = np.asarray(cells, dtype=np.int64)
     i, j = idx // spec.tau_points, idx % spec.tau_points
     rows = np.unique(i)
-    counts = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows])
-    half = unstable_count_grid(delays, np.sqrt(wn2[rows]) / (2 * np.pi), n[rows] / np.sqrt(wn2[rows]), kn[rows] / 2)
-    sig = rightmost_growth_rates(wn2[rows], n[rows], kn[rows], delays, counts)
+    counts = unstable_count_grid(delays, modes[rows])
+    half = unstable_count_grid(delays, modes[rows].with_coupling(modes.coupling_per_s2[rows] / 2))
+    sig = rightmost_growth_rates(modes[rows], delays, counts)
     r = np.searchsorted(rows, i)
     count, count_half, sigma = counts[r, j], half[r, j], sig[r, j]
     predicted = np.where(count == 0, "stable", np.where(count_half == 0, "bounded", "unbounded"))
+    cell_modes = modes[i]
+    kn = cell_modes.coupling_per_s2
     floors = -contact.friction_coefficient * force[i] / contact.modal_mass_kg
-    kappa = kn[i] * contact.modal_mass_kg / contact.friction_coefficient
+    kappa = kn * contact.modal_mass_kg / contact.friction_coefficient
     x_sep = force[i] / np.abs(kappa)  # amplitude at which the contact opens
     x_bound = spec.bound_factor * x_sep
-    x_pulse = abs(excitation.amplitude_m_s2) * excitation.width_s / np.sqrt(wn2[i])
+    x_pulse = abs(excitation.amplitude_m_s2) * excitation.width_s / np.sqrt(cell_modes.omega_n_sq)
     with np.errstate(divide="ignore", invalid="ignore"):
         # three times the linear e-folding count to the bound: the growth slows once the contact opens
         wanted = excitation.start_s + excitation.width_s + 3.0 * (np.log(x_bound / x_pulse) + 5.0) / sigma
@@ -212,7 +226,7 @@ def map_cells(
         0.0,
     )
     result = simulate_summaries(
-        wn2[i], 2 * n[i], kn[i], floors, delays[j], duration, spec.dt_s, excitation, x_bound, spec.window_s, spec.tol
+        cell_modes, floors, delays[j], duration, spec.dt_s, excitation, x_bound, spec.window_s, spec.tol
     )
     return {
         "cell": idx,
@@ -232,24 +246,21 @@ def map_cells(
     }
 
 
-def map_spec_from_config(maps: dict, dt_s: float) -> MapSpec:
-    """A :class:`MapSpec` from the config's ``maps`` section and the simulation step."""
-    keys = (
-        "parameter",
-        "start",
-        "stop",
-        "points",
-        "spacing",
-        "tau_min_s",
-        "tau_max_s",
-        "tau_points",
-        "min_duration_s",
-        "max_duration_s",
-        "bound_factor",
-        "window_s",
-        "tol",
-    )
-    return MapSpec(**{k: maps[k] for k in keys}, dt_s=dt_s)
+def map_crossing_curves(spec: MapSpec, base: ModeParameters) -> list[tuple[float, int, int, np.ndarray]]:
+    """Crossing curves to draw over a coupling map: ``(factor, root_tendency, l, delays)`` over the map's k_n
+    values, at k_n (factor 1) and at k_n / 2 (factor 0.5, the describing function's edge of the bounded band).
+    Empty for a preload map, whose stability does not depend on the preload."""
+    if spec.parameter != "coupling":
+        return []
+    values, _ = map_axes(spec)
+    modes = ModeArrays.of(base)
+    out = []
+    for factor in (1.0, 0.5):
+        rows = ModeArrays(
+            np.full(len(values), modes.omega_n_sq[0]), np.full(len(values), modes.damping_rate_1_s[0]), values * factor
+        )
+        out += [(factor, rt, l, d) for rt, l, d in crossing_delay_curves(rows, spec.tau_max_s)]
+    return out
 
 
 def gather_shards(paths) -> dict[str, np.ndarray]:

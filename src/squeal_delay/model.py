@@ -22,6 +22,7 @@ import numpy as np
 __all__ = [
     "PAPER_MODE",
     "ModeParameters",
+    "ModeArrays",
     "characteristic_function",
     "characteristic_derivative",
     "root_velocity",
@@ -80,6 +81,77 @@ class ModeParameters:
     def damping_rate_1_s(self) -> float:
         """The paper's damping rate n = zeta omega_n, 1/s (Eq. (1))."""
         return self.damping_ratio * self.natural_frequency_rad_s
+
+
+@dataclass(frozen=True, eq=False)
+class ModeArrays:
+    """Many modes of Eq. (1) at once: the rates that appear in it, as float arrays of one shape.
+
+    The one vectorized representation of modes used by the closed forms (:mod:`squeal_delay.stability`), the
+    propensity maps and the summary simulations, so that no caller converts back and forth.
+
+    Attributes
+    ----------
+    omega_n_sq:
+        omega_n^2, rad^2/s^2.
+    damping_rate_1_s:
+        n = zeta omega_n, 1/s.
+    coupling_per_s2:
+        k_n, 1/s^2.
+    """
+
+    omega_n_sq: np.ndarray
+    damping_rate_1_s: np.ndarray
+    coupling_per_s2: np.ndarray
+
+    def __post_init__(self) -> None:
+        arrays = np.broadcast_arrays(
+            *(np.asarray(v, dtype=float) for v in (self.omega_n_sq, self.damping_rate_1_s, self.coupling_per_s2))
+        )
+        for name, value in zip(("omega_n_sq", "damping_rate_1_s", "coupling_per_s2"), arrays):
+            object.__setattr__(self, name, np.array(value))  # a copy of its own, not a broadcast view
+
+    @classmethod
+    def from_parameters(cls, natural_frequency_hz, damping_ratio, coupling_per_s2) -> ModeArrays:
+        """From the parameters of :class:`ModeParameters` (arrays or scalars, broadcast)."""
+        wn = 2.0 * np.pi * np.asarray(natural_frequency_hz, dtype=float)
+        return cls(wn * wn, np.asarray(damping_ratio, dtype=float) * wn, coupling_per_s2)
+
+    @classmethod
+    def of(cls, *modes: ModeParameters) -> ModeArrays:
+        """The given modes, one element each."""
+        return cls.from_parameters(
+            [m.natural_frequency_hz for m in modes],
+            [m.damping_ratio for m in modes],
+            [m.coupling_per_s2 for m in modes],
+        )
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.omega_n_sq.shape
+
+    def __len__(self) -> int:
+        return len(self.omega_n_sq)
+
+    def __getitem__(self, index) -> ModeArrays:
+        return ModeArrays(self.omega_n_sq[index], self.damping_rate_1_s[index], self.coupling_per_s2[index])
+
+    def with_coupling(self, coupling_per_s2) -> ModeArrays:
+        """The same modes with another k_n (broadcast)."""
+        return ModeArrays(self.omega_n_sq, self.damping_rate_1_s, coupling_per_s2)
+
+    def atleast_1d(self) -> ModeArrays:
+        return self if self.omega_n_sq.ndim else self[None]
+
+    @property
+    def natural_frequency_hz(self) -> np.ndarray:
+        """f_n = omega_n / (2 pi), Hz."""
+        return np.sqrt(self.omega_n_sq) / (2.0 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """zeta = n / omega_n."""
+        return self.damping_rate_1_s / np.sqrt(self.omega_n_sq)
 
 
 #: The paper's example mode (Sec. 3.1): omega_n = 2 pi 1500 rad/s, n = 0.005 omega_n, k_n = 3e7.

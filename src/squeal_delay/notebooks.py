@@ -16,7 +16,14 @@ from pathlib import Path
 
 from squeal_delay.io import json_text, write_text
 
-__all__ = ["normalize_notebook", "execute_notebook", "notebook_body_html", "build_report", "REPORT_CSS"]
+__all__ = [
+    "normalize_notebook",
+    "execute_notebook",
+    "notebook_body_html",
+    "parameters_html",
+    "build_report",
+    "REPORT_CSS",
+]
 
 _VOLATILE_PAPERMILL_KEYS = ("start_time", "end_time", "duration", "input_path", "output_path", "environment_variables")
 
@@ -97,8 +104,46 @@ section.notebook { border-top: 2px solid #ddd; margin-top: 2rem; }
 """
 
 
-def build_report(notebooks: Sequence, output, title: str, config: dict) -> Path:
-    """Join the executed notebooks into one self-contained page at ``output``, ending with the config."""
+def parameters_html(specs: dict) -> str:
+    """The report's first-screen box: the mode used (and whether it is the paper's), the assumptions, the sheet."""
+    mode = specs["mode"]
+    sim = specs["simulation"]
+    c = sim.contact.contact
+    e = sim.excitation
+    paper = specs["is_paper_mode"]
+    verdict = (
+        "the paper's example mode (Sec. 3.1)"
+        if paper
+        else "<strong>not the paper's mode</strong>: the scorecard marks the claims about the paper's mode as not "
+        "applicable, and Table 1 and the simulations are for this mode"
+    )
+    rows = [
+        (
+            "mode of Eq. (1)",
+            f"f_n = {mode.natural_frequency_hz:g} Hz, &zeta; = {mode.damping_ratio:g}, "
+            f"k_n = {mode.coupling_per_s2:g} 1/s&sup2; (n = {mode.damping_rate_1_s:.6g} 1/s): {verdict}",
+        ),
+        (
+            "simulation",
+            f"RK4, dt = {sim.dt_s:g} s, {html.escape(sim.history)} history; pulse {e.amplitude_m_s2:g} m/s&sup2; "
+            f"from {e.start_s:g} s for {e.width_s:g} s (assumed)",
+        ),
+        (
+            "contact separation",
+            f"N0 = {c.normal_force_N:g} N; &mu; = {c.friction_coefficient:g} and "
+            f"m = {c.modal_mass_kg:g} kg assumed (the paper gives neither)",
+        ),
+        ("mode sheet", html.escape(str(specs["mode_sheet"].path))),
+    ]
+    body = "".join(
+        f'<tr><th style="text-align:left">{k}</th><td style="text-align:left">{v}</td></tr>' for k, v in rows
+    )
+    return f'<section id="parameters"><h2>Parameters used</h2><table>{body}</table></section>'
+
+
+def build_report(notebooks: Sequence, output, title: str, config: dict, specs: dict | None = None) -> Path:
+    """Join the executed notebooks into one self-contained page at ``output``, ending with the config; ``specs``
+    (mode, simulation, mode_sheet, is_paper_mode) give the parameters box of the first screen."""
     sections = []
     for path in notebooks:
         name = Path(path).stem
@@ -119,6 +164,7 @@ def build_report(notebooks: Sequence, output, title: str, config: dict) -> Path:
             "<p>Reproduction and extension of G.X. Chen, Q.Y. Liu, X.S. Jin, Z.R. Zhou, <em>Stability analysis of a "
             "squealing vibration model with time delay</em>, J. Sound Vib. 311 (2008) 516&ndash;536. Every number "
             "below was computed by the pipeline from the configuration at the end of this page.</p>",
+            parameters_html(specs) if specs is not None else "",
             *sections,
             '<section class="notebook" id="provenance"><h2>Configuration and software</h2>',
             f"<pre>{html.escape(json_text(config))}</pre>",

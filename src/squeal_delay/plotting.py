@@ -29,6 +29,7 @@ __all__ = [
     "plot_signal",
     "plot_timefreq",
     "plot_map",
+    "plot_propensity",
 ]
 
 #: rcParams applied to every figure of the project.
@@ -184,26 +185,30 @@ def plot_onset_frequency(csv_path, table_csv, sim_csv=None):
     return fig
 
 
-def plot_chart(counts_npy, axes_json, marked_delays_s=()):
+def plot_chart(counts_npy, axes_json, curves_parquet):
     """An exact stability chart: unstable-root count over (delay, parameter), crossing curves drawn over it
-    (red: RT = +1, blue: RT = -1), the paper's mode as a line with the marked delays."""
+    (red: RT = +1, blue: RT = -1), the base mode as a line with the marked delays."""
     import json
 
     import numpy as np
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
-    from squeal_delay.sensitivity import SWEEP_PARAMETERS, SweepSpec, sweep_values
-    from squeal_delay.stability import crossing_delay_curves
+    from squeal_delay.io import read_columns
 
     counts = np.load(counts_npy, allow_pickle=False)
     axes = json.loads(Path(axes_json).read_text())
+    curves = read_columns(curves_parquet)
     d = axes["delay_s"]
     tau = np.linspace(d["start"], d["stop"], d["points"])
     v = axes["values"]
-    values = sweep_values(SweepSpec(axes["parameter"], v["start"], v["stop"], v["points"], v["spacing"]))
-    label, scale = _SWEEP_LABELS[axes["parameter"]]
-    field = SWEEP_PARAMETERS[axes["parameter"]][0]
-    mode = dict(axes["base_mode"])
+    spaced = np.geomspace if v["spacing"] == "log" else np.linspace
+    values = spaced(v["start"], v["stop"], v["points"])
+    label = _SWEEP_LABELS[axes["parameter"]][0]
+    field = {"natural_frequency": "natural_frequency_hz", "damping_ratio": "damping_ratio"}.get(
+        axes["parameter"], "coupling_per_s2"
+    )
+    mode = axes["base_mode"]
+    marked = axes.get("marked_delays_s", [])
     top = int(counts.max())
     colors = ["#ffffff"] + [plt.get_cmap("viridis_r")(k / max(top, 1)) for k in range(1, top + 1)]
     cmap = ListedColormap(colors)
@@ -213,27 +218,28 @@ def plot_chart(counts_npy, axes_json, marked_delays_s=()):
         mesh = ax.pcolormesh(tau * 1e3, values, counts, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
         cbar = fig.colorbar(mesh, ax=ax, ticks=range(0, top + 1, max(1, top // 10)))
         cbar.set_label("roots with Re s > 0 (white: stable)")
-        args = dict(mode)
-        args[field] = values
-        for rt, _, delays in crossing_delay_curves(
-            args["natural_frequency_hz"], args["damping_ratio"], args["coupling_per_s2"], d["stop"]
-        ):
-            ax.plot(delays * 1e3, values, color="C3" if rt > 0 else "C0", lw=0.7)
-        paper_value = mode[field]
-        ax.axhline(paper_value, color="k", lw=0.6, ls="--")
-        ax.plot(
-            np.asarray(marked_delays_s) * 1e3,
-            [paper_value] * len(marked_delays_s),
-            "k^",
-            ms=4,
-            label=f"paper's mode, delays {', '.join(f'{t * 1e3:g}' for t in marked_delays_s)} ms",
-        )
-        ax.set_yscale(scale)
+        for k in np.unique(curves["curve"]):
+            one = curves["curve"] == k
+            rt = curves["root_tendency"][one][0]
+            ax.plot(
+                curves["delay_s"][one] * 1e3, curves["parameter_value"][one], color="C3" if rt > 0 else "C0", lw=0.7
+            )
+        base_value = mode[field]
+        ax.axhline(base_value, color="k", lw=0.6, ls="--")
+        if marked:
+            ax.plot(
+                np.asarray(marked) * 1e3,
+                [base_value] * len(marked),
+                "k^",
+                ms=4,
+                label=f"paper's mode, delays {', '.join(f'{t * 1e3:g}' for t in marked)} ms",
+            )
+            ax.legend(loc="lower right", fontsize=7, frameon=True)
+        ax.set_yscale(v["spacing"] if v["spacing"] == "log" else "linear")
         ax.set_xlabel("delay tau (ms)")
         ax.set_ylabel(label)
         ax.set_xlim(tau[0] * 1e3, tau[-1] * 1e3)
         ax.set_ylim(values[0], values[-1])
-        ax.legend(loc="lower right", fontsize=7, frameon=True)
         ax.set_title("Exact stability chart: crossing curves red (RT = +1) and blue (RT = -1)")
         fig.tight_layout()
     return fig
@@ -263,7 +269,7 @@ def plot_runs(parquet_paths, title: str):
     return fig
 
 
-def plot_contact_run(parquet_path, contact: dict):
+def plot_contact_run(parquet_path, delay_s: float, contact):
     """Fig. 16: the response with contact separation (a) and the net normal force (b)."""
     from squeal_delay.io import read_columns
 
@@ -279,15 +285,15 @@ def plot_contact_run(parquet_path, contact: dict):
         ax_n.set_xlabel("time (s)")
         ax_n.set_title("(b) net normal force: friction vanishes while N = 0", fontsize=9)
         fig.suptitle(
-            f"Fig. 16: contact separation, tau = {_tau_label(parquet_path)} s, N0 = "
-            f"{contact['normal_force_N']:g} N (mu = {contact['friction_coefficient']:g}, "
-            f"m = {contact['modal_mass_kg']:g} kg assumed)"
+            f"Fig. 16: contact separation, tau = {delay_s:g} s, N0 = "
+            f"{contact.normal_force_N:g} N (mu = {contact.friction_coefficient:g}, "
+            f"m = {contact.modal_mass_kg:g} kg assumed)"
         )
         fig.tight_layout()
     return fig
 
 
-def plot_amplitude_vs_preload(csv_path, contact: dict):
+def plot_amplitude_vs_preload(csv_path, delay_s: float):
     """Fig. 17: the largest displacement of the limit cycle against the preload, with the line through 0."""
     import numpy as np
 
@@ -310,26 +316,21 @@ def plot_amplitude_vs_preload(csv_path, contact: dict):
         ax.set_xlim(left=0)
         ax.set_ylim(bottom=0)
         ax.legend(loc="upper left")
-        ax.set_title(f"Fig. 17: amplitude against preload, tau = {contact['delay_s']:g} s")
+        ax.set_title(f"Fig. 17: amplitude against preload, tau = {delay_s:g} s")
         fig.tight_layout()
     return fig
 
 
-def plot_delay_schedules(falling: dict, rising: dict, threshold_s: float):
-    """Fig. 19: tau(t) falling through the threshold (the paper's case) and rising through it (the reverse)."""
-    import numpy as np
-
-    from squeal_delay.simulations import ramp_schedule
-
+def plot_delay_schedules(falling, rising, threshold_s: float):
+    """Fig. 19: tau(t) falling through the threshold (the paper's case) and rising through it (the reverse);
+    ``falling`` and ``rising`` are (times, delays) in s."""
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots()
-        for sc, style, label in (
+        for (t, tau), style, label in (
             (falling, "-", "falling (Fig. 19; squeal disappears)"),
             (rising, "--", "rising (reverse case; squeal starts)"),
         ):
-            sched = ramp_schedule(sc["tau_initial_s"], sc["ramp_start_s"], sc["ramp_rate_s_per_s"], sc["tau_final_s"])
-            t = np.linspace(0.0, sc["duration_s"], 801)
-            ax.plot(t, sched.at(t) * 1e3, style, label=label)
+            ax.plot(t, tau * 1e3, style, label=label)
         ax.axhline(threshold_s * 1e3, color="C3", lw=0.8, ls=":", label=f"threshold tau* = {threshold_s * 1e3:.5f} ms")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("delay tau (ms)")
@@ -398,51 +399,29 @@ def plot_signal(sig, label: str):
     return fig
 
 
-def plot_timefreq(
-    values, sampling_rate_hz: float, metrics: dict, window_s: float, hop_s: float, detail_halfwidth_s: float, label: str
-):
+def plot_timefreq(view, metrics: dict, label: str):
     """Figs 22, 23: (a) spectrogram with its ridge; (b) instantaneous frequency (Hilbert, zero crossings) around
-    the bounding time, with the metrics drawn in."""
-    import numpy as np
-
-    from squeal_delay.timefreq import bandpass, hilbert_frequency, ridge, spectrogram, zero_crossing_frequency
-
-    fs = sampling_rate_hz
-    f_c = metrics["details"]["center_freq_hz"]
-    spec = spectrogram(values, fs, window_s, hop_s)
-    f_lo, f_hi = 0.85 * f_c, 1.15 * f_c
-    f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
-    band = bandpass(values, fs, 0.75 * f_c, 1.25 * f_c)
-    env, f_inst = hilbert_frequency(band, fs)
-    tz, fz = zero_crossing_frequency(band, fs)
-    t = np.arange(len(values)) / fs
-    t_b = metrics.get("t_bounded_s") or float(t[np.argmax(env)])
+    the bounding time, with the metrics drawn in. ``view`` is a :class:`squeal_delay.timefreq.TimeFrequencyView`."""
     with plt.rc_context(STYLE):
         fig, (ax_s, ax_d) = plt.subplots(2, 1, figsize=(7.0, 6.0))
-        sel = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
-        power_db = 10 * np.log10(spec.power[sel] + 1e-30)
-        top = power_db.max()
+        top = view.power_db.max()
         ax_s.pcolormesh(
-            spec.t_s,
-            spec.f_hz[sel],
-            power_db,
+            view.spectrogram_t_s,
+            view.spectrogram_f_hz,
+            view.power_db,
             vmin=top - 60,
             vmax=top,
             shading="nearest",
             cmap="magma",
             rasterized=True,
         )
-        loud = p_ridge >= 1e-4 * p_ridge.max()
-        ax_s.plot(spec.t_s[loud], f_ridge[loud], ".", ms=1.5, color="C2", label="ridge")
+        ax_s.plot(view.ridge_t_s, view.ridge_f_hz, ".", ms=1.5, color="C2", label="ridge")
         ax_s.set_ylabel("frequency (Hz)")
         ax_s.set_xlabel("time (s)")
-        ax_s.set_title(f"(a) spectrogram, {window_s * 1e3:g} ms Hann window (60 dB shown)", fontsize=9)
+        ax_s.set_title(f"(a) spectrogram, {view.window_s * 1e3:g} ms Hann window (60 dB shown)", fontsize=9)
         ax_s.legend(loc="upper right", fontsize=7)
-        near = (t >= t_b - detail_halfwidth_s) & (t <= t_b + detail_halfwidth_s) & (env > 0.05 * env.max())
-        ax_d.plot(t[near], f_inst[near], lw=0.6, color="C0", label="Hilbert")
-        keepz = (tz >= t_b - detail_halfwidth_s) & (tz <= t_b + detail_halfwidth_s)
-        keepz &= np.interp(tz, t, env) > 0.05 * env.max()
-        ax_d.plot(tz[keepz], fz[keepz], ".", ms=2, color="C1", label="zero crossings")
+        ax_d.plot(view.hilbert_t_s, view.hilbert_f_hz, lw=0.6, color="C0", label="Hilbert")
+        ax_d.plot(view.crossings_t_s, view.crossings_f_hz, ".", ms=2, color="C1", label="zero crossings")
         for key, color in (("f_grow_hz", "C2"), ("f_bounded_hz", "C3")):
             if metrics.get(key) is not None:
                 ax_d.axhline(metrics[key], color=color, lw=0.8, ls="--", label=f"{key} = {metrics[key]:.1f}")
@@ -457,21 +436,20 @@ def plot_timefreq(
     return fig
 
 
-def plot_map(parquet_path, quantity: str, mode: dict, maps: dict):
+def plot_map(parquet_path, quantity: str, parameter: str, spacing: str, base_coupling_per_s2: float, curves=()):
     """A propensity map: ``quantity`` (amplitude_m or freq_hz) of the bounded cells over (delay, parameter);
-    unbounded cells dark grey, not settled light grey, stable white; the exact crossing curves at k_n (solid)
-    and at k_n / 2 (dashed: the describing-function edge of the bounded band) drawn over it."""
+    unbounded cells dark grey, not settled light grey, stable white; ``curves`` (factor, root tendency, l, delays
+    over the parameter values) drawn over it: at k_n solid, at k_n / 2 dashed (the describing-function edge of
+    the bounded band)."""
     import numpy as np
     from matplotlib.colors import LogNorm
 
     from squeal_delay.io import read_columns
-    from squeal_delay.maps import map_axes, map_spec_from_config
-    from squeal_delay.stability import crossing_delay_curves
 
     data = read_columns(parquet_path)
-    spec = map_spec_from_config(maps, 1e-5)
-    values, delays = map_axes(spec)
-    shape = (spec.points, spec.tau_points)
+    delays = np.unique(data["delay_s"])
+    values = np.unique(data["parameter_value"])
+    shape = (len(values), len(delays))
     status = np.asarray(data["status"]).reshape(shape)
     q = np.asarray(data[quantity], dtype=float).reshape(shape)
     q = np.where(status == "bounded", q, np.nan)
@@ -488,22 +466,67 @@ def plot_map(parquet_path, quantity: str, mode: dict, maps: dict):
             mesh = ax.pcolormesh(delays * 1e3, values, q, cmap="plasma", shading="nearest", rasterized=True)
             label = "frequency while bounded (Hz)"
         fig.colorbar(mesh, ax=ax).set_label(label)
-        if maps["parameter"] == "coupling":
-            for factor, ls in ((1.0, "-"), (0.5, "--")):
-                for rt, _, d in crossing_delay_curves(
-                    mode["natural_frequency_hz"], mode["damping_ratio"], values * factor, spec.tau_max_s
-                ):
-                    ax.plot(d * 1e3, values, color="C3" if rt > 0 else "C0", lw=0.7, ls=ls)
+        for factor, rt, _, d in curves:
+            ax.plot(d * 1e3, values, color="C3" if rt > 0 else "C0", lw=0.7, ls="-" if factor == 1.0 else "--")
+        if parameter == "coupling":
             ax.set_ylabel("integrated coefficient k_n (1/s^2)")
-            ax.axhline(mode["coupling_per_s2"], color="k", lw=0.6, ls=":")
+            ax.axhline(base_coupling_per_s2, color="k", lw=0.6, ls=":")
         else:
             ax.set_ylabel("preload N0 (N)")
-        ax.set_yscale("log" if spec.spacing == "log" else "linear")
+        ax.set_yscale("log" if spacing == "log" else "linear")
         ax.set_xlabel("delay tau (ms)")
         ax.set_title(
             "Propensity map: white stable, light grey not settled, dark grey unbounded\n"
             "crossing curves at k_n (solid) and k_n/2 (dashed)",
             fontsize=9,
         )
+        fig.tight_layout()
+    return fig
+
+
+def plot_propensity(csv_path, shown: int = 30):
+    """The modes of a mode sheet ranked by their minimum destabilizing delay tau* (a), with the onset frequency
+    of each (b): which mode squeals first as the delay grows, and at what pitch. At most ``shown`` modes are
+    named in (a); (b) shows every mode that a delay can destabilize."""
+    import numpy as np
+
+    data = pd.read_csv(csv_path, keep_default_na=False, dtype={"mode": str, "label": str})
+    tau = pd.to_numeric(data["min_delay_s"], errors="coerce").to_numpy()
+    onset = pd.to_numeric(data["onset_freq_hz"], errors="coerce").to_numpy()  # empty where undefined
+    order = np.argsort(tau, kind="stable")
+    first = order[:shown]
+    with plt.rc_context(STYLE):
+        fig, (ax_r, ax_f) = plt.subplots(
+            1, 2, figsize=(9.0, max(3.2, 1.2 + 0.22 * len(first))), width_ratios=(1.4, 1.0)
+        )
+        finite = np.isfinite(tau[first])
+        shown_tau = np.where(finite, tau[first], np.nan) * 1e3
+        y = np.arange(len(first))[::-1]
+        ax_r.barh(y, np.nan_to_num(shown_tau), color=np.where(tau[first] == 0, "C3", "C0"))
+        names = [f"{data['mode'][i]}  ({data['natural_frequency_hz'][i]:g} Hz)" for i in first]
+        ax_r.set_yticks(y, names, fontsize=7)
+        for yy, i, t in zip(y, first, shown_tau):
+            if tau[i] == 0:
+                text = "unstable at tau = 0"
+            elif not np.isfinite(tau[i]):
+                text = "no delay destabilizes it"
+            else:
+                text = f"{t:.4g} ms, {onset[i]:.1f} Hz"
+            ax_r.annotate(
+                text,
+                (0 if not np.isfinite(t) else t, yy),
+                xytext=(3, 0),
+                textcoords="offset points",
+                va="center",
+                fontsize=6.5,
+            )
+        ax_r.set_xlabel("minimum destabilizing delay tau* (ms)")
+        more = f" (first {len(first)} of {len(tau)})" if len(tau) > len(first) else ""
+        ax_r.set_title(f"(a) modes by tau*, first to squeal on top{more}", fontsize=9)
+        ok = np.isfinite(tau) & (tau > 0) & np.isfinite(onset)
+        ax_f.plot(tau[ok] * 1e3, onset[ok], "o", ms=3, color="C0")
+        ax_f.set_xlabel("tau* (ms)")
+        ax_f.set_ylabel("onset frequency (Hz)")
+        ax_f.set_title(f"(b) pitch at onset ({int(ok.sum())} modes)", fontsize=9)
         fig.tight_layout()
     return fig

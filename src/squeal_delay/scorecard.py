@@ -5,7 +5,10 @@ that decides it, and the report section that shows it). Each evaluator reads the
 returns the computed value, a status and, unless reproduced, the reason. No status is typed by hand.
 
 Statuses: ``reproduced``; ``reproduced within printed precision`` (the printed digits are the computed value
-cut rather than rounded, or agree only to the digits printed); ``differs``.
+cut rather than rounded, or agree only to the digits printed); ``differs``; and, when the configured mode is not
+the paper's example mode (Sec. 3.1), ``not applicable (the configured mode is not the paper's)`` for every claim
+marked ``depends_on_mode`` in the claims file: a different mode does not refute the paper's numbers. The claims
+that hold for any mode (the trends of Figs 7-10) are still decided.
 """
 
 from __future__ import annotations
@@ -14,14 +17,16 @@ import csv
 import json
 from pathlib import Path
 
+from squeal_delay.model import PAPER_MODE, ModeParameters
 from squeal_delay.paper import printed_match
 
-__all__ = ["STATUSES", "SCORECARD_COLUMNS", "RESULT_KEYS", "read_claims", "evaluate_claims"]
+__all__ = ["STATUSES", "NOT_APPLICABLE", "SCORECARD_COLUMNS", "RESULT_KEYS", "read_claims", "evaluate_claims"]
 
 REPRODUCED = "reproduced"
 WITHIN = "reproduced within printed precision"
 DIFFERS = "differs"
-STATUSES = (REPRODUCED, WITHIN, DIFFERS)
+NOT_APPLICABLE = "not applicable (the configured mode is not the paper's)"
+STATUSES = (REPRODUCED, WITHIN, DIFFERS, NOT_APPLICABLE)
 
 SCORECARD_COLUMNS = ("claim_id", "location", "claim", "paper_value", "computed_value", "status", "reason", "link")
 
@@ -200,6 +205,8 @@ def _trend(results, parameter: str):
 
 def _onset_offset(results):
     o = results.get("sweep_natural_frequency")["onset_minus_natural_hz"]
+    if o["first"] is None:
+        return "no onset frequency in the sweep", DIFFERS, "no swept natural frequency has a destabilizing crossing"
     computed = f"onset minus natural frequency from {o['first']:.1f} to {o['last']:.1f} Hz"
     return computed, (REPRODUCED if o["size_shrinks"] else DIFFERS), "" if o["size_shrinks"] else "does not shrink"
 
@@ -269,11 +276,25 @@ def _freq_return(results):
     return computed, DIFFERS, "the frequency does not rise while fading"
 
 
-def evaluate_claims(claims: list[dict], paths: dict) -> list[dict]:
-    """One scorecard row per claim (columns :data:`SCORECARD_COLUMNS`)."""
+def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPER_MODE) -> list[dict]:
+    """One scorecard row per claim (columns :data:`SCORECARD_COLUMNS`), for results computed with ``mode``."""
     results = _Results(paths)
     rows = []
     for c in claims:
+        if c["depends_on_mode"] not in ("yes", "no"):
+            raise ValueError(f"claim {c['claim_id']}: depends_on_mode must be yes or no, got {c['depends_on_mode']!r}")
+        if mode != PAPER_MODE and c["depends_on_mode"] == "yes":
+            reason = (
+                f"the claim is about the paper's mode (f_n = {PAPER_MODE.natural_frequency_hz:g} Hz, zeta = "
+                f"{PAPER_MODE.damping_ratio:g}, k_n = {PAPER_MODE.coupling_per_s2:g} 1/s^2); the results are for "
+                f"f_n = {mode.natural_frequency_hz:g} Hz, zeta = {mode.damping_ratio:g}, "
+                f"k_n = {mode.coupling_per_s2:g} 1/s^2"
+            )
+            rows.append(
+                {k: c[k] for k in ("claim_id", "location", "claim", "paper_value", "link")}
+                | {"computed_value": "", "status": NOT_APPLICABLE, "reason": reason}
+            )
+            continue
         name, *args = c["evaluator"].split(":")
         if name in ("crossing_freq", "threshold"):
             args.append(c["paper_value"])

@@ -33,14 +33,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeal_delay.model import ModeParameters
+from squeal_delay.model import ModeArrays, ModeParameters
 from squeal_delay.stability import minimum_delay
 
 __all__ = [
     "SWEEP_PARAMETERS",
     "SWEEP_COLUMNS",
     "SweepSpec",
+    "spaced_values",
     "sweep_values",
+    "modes_along",
     "sweep",
     "no_crossing_coupling_per_s2",
     "boundaries",
@@ -51,6 +53,12 @@ __all__ = [
     "linear_fit",
     "chart_axes",
     "stability_chart",
+    "StabilityChart",
+    "stability_chart_of",
+    "chart_from_spec",
+    "mode_chart_axis",
+    "chart_for_mode",
+    "write_chart",
 ]
 
 #: Swept parameter name -> (ModeParameters field, unit, CSV column of the swept values)
@@ -87,11 +95,28 @@ class SweepSpec:
             raise ValueError(f"log spacing needs start > 0, got {self.start!r}")
 
 
+def spaced_values(start: float, stop: float, points: int, spacing: str) -> np.ndarray:
+    """``points`` values from ``start`` to ``stop``, ``spacing`` "linear" or "log"."""
+    if spacing == "log":
+        return np.geomspace(start, stop, points)
+    return np.linspace(start, stop, points)
+
+
 def sweep_values(spec: SweepSpec) -> np.ndarray:
     """The swept values of ``spec``."""
-    if spec.spacing == "log":
-        return np.geomspace(spec.start, spec.stop, spec.points)
-    return np.linspace(spec.start, spec.stop, spec.points)
+    return spaced_values(spec.start, spec.stop, spec.points, spec.spacing)
+
+
+def modes_along(parameter: str, values, base: ModeParameters) -> ModeArrays:
+    """The modes of a sweep: ``parameter`` takes ``values``, the other parameters keep ``base``'s."""
+    field = SWEEP_PARAMETERS[parameter][0]
+    args = {
+        "natural_frequency_hz": base.natural_frequency_hz,
+        "damping_ratio": base.damping_ratio,
+        "coupling_per_s2": base.coupling_per_s2,
+    }
+    args[field] = np.asarray(values, dtype=float)
+    return ModeArrays.from_parameters(**args)
 
 
 def sweep(parameter: str, values, base: ModeParameters) -> dict[str, np.ndarray]:
@@ -99,15 +124,9 @@ def sweep(parameter: str, values, base: ModeParameters) -> dict[str, np.ndarray]
 
     Returns arrays keyed by the swept parameter's CSV column and :data:`SWEEP_COLUMNS`.
     """
-    field, _, column = SWEEP_PARAMETERS[parameter]
-    args = {
-        "natural_frequency_hz": base.natural_frequency_hz,
-        "damping_ratio": base.damping_ratio,
-        "coupling_per_s2": base.coupling_per_s2,
-    }
+    column = SWEEP_PARAMETERS[parameter][2]
     values = np.asarray(values, dtype=float)
-    args[field] = values
-    tau, onset = minimum_delay(args["natural_frequency_hz"], args["damping_ratio"], args["coupling_per_s2"])
+    tau, onset = minimum_delay(modes_along(parameter, values, base))
     return {column: values, "min_delay_s": tau, "onset_freq_hz": onset}
 
 
@@ -329,7 +348,7 @@ def chart_axes(
     parameter: str, start: float, stop: float, points: int, spacing: str, tau_max_s: float, tau_points: int
 ) -> dict:
     """The axes of a stability chart: delays 0..tau_max_s (linear) and the parameter values."""
-    values = sweep_values(SweepSpec(parameter, start, stop, points, spacing))
+    values = spaced_values(start, stop, points, spacing)
     return {"delay_s": np.linspace(0.0, tau_max_s, tau_points), "parameter": parameter, "values": values}
 
 
@@ -337,11 +356,108 @@ def stability_chart(base: ModeParameters, axes: dict) -> np.ndarray:
     """Unstable-root counts over (parameter, delay): rows follow ``axes['values']``, columns ``axes['delay_s']``."""
     from squeal_delay.stability import unstable_count_grid
 
-    field = SWEEP_PARAMETERS[axes["parameter"]][0]
-    args = {
-        "natural_frequency_hz": base.natural_frequency_hz,
-        "damping_ratio": base.damping_ratio,
-        "coupling_per_s2": base.coupling_per_s2,
-    }
-    args[field] = axes["values"]
-    return unstable_count_grid(axes["delay_s"], **args)
+    return unstable_count_grid(axes["delay_s"], modes_along(axes["parameter"], axes["values"], base))
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityChart:
+    """An exact stability chart and the crossing curves to draw over it.
+
+    ``counts[i, j]`` is the number of roots in Re s > 0 at ``axis`` value i and delay j (delays 0..tau_max_s,
+    ``tau_points`` of them); ``curves`` are ``(root_tendency, l, delays)`` over the axis values, from
+    :func:`squeal_delay.stability.crossing_delay_curves`; ``marked_delays_s`` are drawn on the base mode's line.
+    """
+
+    base: ModeParameters
+    axis: SweepSpec
+    tau_max_s: float
+    tau_points: int
+    counts: np.ndarray
+    curves: list
+    marked_delays_s: tuple[float, ...] = ()
+
+
+def stability_chart_of(
+    base: ModeParameters, axis: SweepSpec, tau_max_s: float, tau_points: int, marked_delays_s=()
+) -> StabilityChart:
+    """The chart of ``base`` over ``axis`` (the swept parameter's values) and delays 0..tau_max_s."""
+    from squeal_delay.stability import crossing_delay_curves, unstable_count_grid
+
+    modes = modes_along(axis.parameter, sweep_values(axis), base)
+    counts = unstable_count_grid(np.linspace(0.0, tau_max_s, tau_points), modes).astype(np.int16)
+    curves = crossing_delay_curves(modes, tau_max_s)
+    return StabilityChart(base, axis, tau_max_s, tau_points, counts, curves, tuple(marked_delays_s))
+
+
+def chart_from_spec(base: ModeParameters, spec) -> StabilityChart:
+    """The chart of a :class:`squeal_delay.specs.ChartSpec` for ``base``."""
+    return stability_chart_of(base, spec.axis, spec.tau_max_s, spec.tau_points, spec.marked_delays_s)
+
+
+def mode_chart_axis(mode: ModeParameters, factor: float, points: int) -> SweepSpec:
+    """The k_n axis of a mode's own chart: k_n / factor .. k_n * factor, log spaced (linear, and across
+    -omega_n^2 .. omega_n^2 for k_n = 0, where k_n <= 0)."""
+    kn = mode.coupling_per_s2
+    if kn > 0:
+        return SweepSpec("coupling", kn / factor, kn * factor, points, "log")
+    if kn < 0:
+        return SweepSpec("coupling", kn * factor, kn / factor, points, "linear")
+    wn2 = mode.natural_frequency_rad_s**2
+    return SweepSpec("coupling", -wn2, wn2, points, "linear")
+
+
+def chart_for_mode(mode: ModeParameters, sheet_spec) -> StabilityChart:
+    """A mode's own chart over (tau, k_n) around its k_n, delays up to ``tau_max_periods`` natural periods
+    (settings from a :class:`squeal_delay.specs.ModeSheetSpec`)."""
+    axis = mode_chart_axis(mode, sheet_spec.chart_coupling_factor, sheet_spec.chart_coupling_points)
+    tau_max = sheet_spec.tau_max_periods / mode.natural_frequency_hz
+    return stability_chart_of(mode, axis, tau_max, sheet_spec.chart_tau_points)
+
+
+def write_chart(chart: StabilityChart, counts_npy, axes_json, curves_parquet) -> None:
+    """Write a chart: counts as .npy (int16), axes and summary as JSON, crossing curves as Parquet (long form:
+    one row per curve and axis value, with the curve's root tendency and index l)."""
+    from squeal_delay.io import atomic_path, write_columns, write_json
+
+    with atomic_path(counts_npy, suffix=".npy") as tmp:
+        np.save(tmp, chart.counts, allow_pickle=False)
+    a = chart.axis
+    base = chart.base
+    write_json(
+        axes_json,
+        {
+            "parameter": a.parameter,
+            "rows": "parameter values (index 0 = first value)",
+            "columns": "delays in s",
+            "delay_s": {"start": 0.0, "stop": chart.tau_max_s, "points": chart.tau_points, "spacing": "linear"},
+            "values": {"start": a.start, "stop": a.stop, "points": a.points, "spacing": a.spacing},
+            "base_mode": {
+                "natural_frequency_hz": base.natural_frequency_hz,
+                "damping_ratio": base.damping_ratio,
+                "coupling_per_s2": base.coupling_per_s2,
+            },
+            "marked_delays_s": list(chart.marked_delays_s),
+            "dtype": "int16",
+            "max_count": int(chart.counts.max()),
+            "stable_fraction": float((chart.counts == 0).mean()),
+        },
+    )
+    values = sweep_values(a)
+    curve, rt, l, parameter_value, delay = [], [], [], [], []
+    for k, (tendency, index, delays) in enumerate(chart.curves):
+        curve.append(np.full(len(values), k))
+        rt.append(np.full(len(values), tendency))
+        l.append(np.full(len(values), index))
+        parameter_value.append(values)
+        delay.append(delays)
+    empty = np.zeros(0)
+    write_columns(
+        curves_parquet,
+        {
+            "curve": np.concatenate(curve).astype(np.int64) if curve else empty.astype(np.int64),
+            "root_tendency": np.concatenate(rt).astype(np.int64) if rt else empty.astype(np.int64),
+            "l": np.concatenate(l).astype(np.int64) if l else empty.astype(np.int64),
+            "parameter_value": np.concatenate(parameter_value) if curve else empty,
+            "delay_s": np.concatenate(delay) if curve else empty,
+        },
+    )

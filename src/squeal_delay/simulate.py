@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from squeal_delay.model import ModeParameters
+from squeal_delay.model import ModeArrays, ModeParameters
 
 __all__ = [
     "HISTORY_KINDS",
@@ -65,9 +65,9 @@ class Excitation:
     u = 2 (t - start) / width - 1, for convergence studies.
     """
 
-    amplitude_m_s2: float = 100.0
-    start_s: float = 0.01
-    width_s: float = 1e-4
+    amplitude_m_s2: float
+    start_s: float
+    width_s: float
     shape: str = "rect"
 
     def __post_init__(self) -> None:
@@ -86,13 +86,13 @@ class Excitation:
 class ContactSeparation:
     """Contact separation (Sec. 4.2.1): preload ``normal_force_N``, friction coefficient, modal mass (kg).
 
-    The paper gives the preload (50 N in Fig. 16) but not mu or m; the pipeline's defaults
-    (mu = 0.3, m = 0.1 kg) are assumptions stated in the config and the report.
+    The paper gives the preload (50 N in Fig. 16) but not mu or m; the pipeline's values (the config schema's
+    defaults) are assumptions stated in the config and the report.
     """
 
     normal_force_N: float
-    friction_coefficient: float = 0.3
-    modal_mass_kg: float = 0.1
+    friction_coefficient: float
+    modal_mass_kg: float
 
     def __post_init__(self) -> None:
         for name in ("normal_force_N", "friction_coefficient", "modal_mass_kg"):
@@ -134,6 +134,15 @@ class DelaySchedule:
     @classmethod
     def constant(cls, delay_s: float) -> DelaySchedule:
         return cls((0.0,), (float(delay_s),))
+
+    @classmethod
+    def ramp(cls, tau_initial_s: float, ramp_start_s: float, rate_s_per_s: float, tau_final_s: float) -> DelaySchedule:
+        """tau(t): ``tau_initial_s`` until ``ramp_start_s``, then a ramp at ``rate_s_per_s`` to ``tau_final_s``, held
+        (Sec. 4.2.2, Fig. 19). The rate's sign must lead from the initial to the final delay."""
+        if rate_s_per_s == 0 or (tau_final_s - tau_initial_s) / rate_s_per_s <= 0:
+            raise ValueError("the ramp rate must be nonzero and lead from tau_initial_s to tau_final_s")
+        end = ramp_start_s + (tau_final_s - tau_initial_s) / rate_s_per_s
+        return cls((0.0, ramp_start_s, end), (tau_initial_s, tau_initial_s, tau_final_s))
 
     def at(self, t_s):
         """tau(t) in s (array-like t)."""
@@ -361,9 +370,9 @@ def simulate(
     mode: ModeParameters,
     delay: float | DelaySchedule,
     duration_s: float,
-    dt_s: float = 1e-5,
-    history: str = "hermite",
-    excitation: Excitation | None = None,
+    dt_s: float,
+    history: str,
+    excitation: Excitation,
     contact: ContactSeparation | None = None,
 ) -> SimulationResult:
     """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
@@ -376,7 +385,6 @@ def simulate(
     _check_delay(schedule, dt_s)
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
-    excitation = excitation or Excitation()
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
     x = np.empty(steps + 1)
     v = np.empty(steps + 1)
@@ -408,51 +416,43 @@ def simulate(
 
 
 def simulate_ensemble(
-    modes: list[ModeParameters],
+    modes: ModeArrays,
     delays_s,
     duration_s: float,
-    dt_s: float = 1e-5,
-    history: str = "hermite",
-    excitation: Excitation | None = None,
-    normal_forces_N=None,
-    friction_coefficient: float = 0.3,
-    modal_mass_kg: float = 0.1,
+    dt_s: float,
+    history: str,
+    excitation: Excitation,
+    friction_floors_m_s2=None,
 ) -> np.ndarray:
-    """Displacements (m) of many runs in one compiled call: one row per (mode, delay[, preload]) triple.
+    """Displacements (m) of many runs in one compiled call: one row per mode of the 1-D ``modes``.
 
-    ``delays_s`` (and ``normal_forces_N`` for contact separation, else None) are sequences as long as
-    ``modes``. The runs share duration, step, history kind and the excitation's start, width and shape.
-    Returns an array of shape (len(modes), steps + 1).
+    ``delays_s`` (and, for contact separation, ``friction_floors_m_s2``, each run's -mu N0 / m from
+    :attr:`ContactSeparation.friction_floor_m_s2`; None for linear runs) hold one value per mode. The runs share
+    duration, step, history kind and the excitation. Returns an array of shape (len(modes), steps + 1).
     """
     steps = _check_step(dt_s, duration_s)
-    delays = np.asarray(delays_s, dtype=float)
+    modes = modes.atleast_1d()
     count = len(modes)
+    delays = np.asarray(delays_s, dtype=float)
     if delays.shape != (count,):
         raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")
     _check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
-    excitation = excitation or Excitation()
-    if normal_forces_N is None:
+    if friction_floors_m_s2 is None:
         floor = np.full(count, -np.inf)
     else:
-        forces = np.asarray(normal_forces_N, dtype=float)
-        if forces.shape != (count,):
-            raise ValueError(f"normal_forces_N must have one preload per mode ({count}), got shape {forces.shape}")
-        floor = np.array(
-            [ContactSeparation(float(f), friction_coefficient, modal_mass_kg).friction_floor_m_s2 for f in forces]
-        )
-    wn2 = np.array([m.natural_frequency_rad_s**2 for m in modes])
-    two_n = np.array([2.0 * m.damping_rate_1_s for m in modes])
-    kn = np.array([m.coupling_per_s2 for m in modes])
+        floor = np.asarray(friction_floors_m_s2, dtype=float)
+        if floor.shape != (count,):
+            raise ValueError(f"friction_floors_m_s2 must have one value per mode ({count}), got shape {floor.shape}")
     amp = np.full(count, excitation.amplitude_m_s2)
     out = np.empty((count, steps + 1))
     _integrate_many(
         steps,
         float(dt_s),
-        wn2,
-        two_n,
-        kn,
+        np.ascontiguousarray(modes.omega_n_sq),
+        np.ascontiguousarray(2.0 * modes.damping_rate_1_s),
+        np.ascontiguousarray(modes.coupling_per_s2),
         floor,
         delays,
         HISTORY_KINDS[history],
@@ -595,9 +595,7 @@ def _summaries(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, w
 
 
 def simulate_summaries(
-    wn2,
-    two_n,
-    kn,
+    modes: ModeArrays,
     floor,
     delays_s,
     durations_s,
@@ -609,7 +607,7 @@ def simulate_summaries(
 ) -> dict[str, np.ndarray]:
     """Many contact-separation runs (rectangular pulse, Hermite history) in one compiled call, statistics only.
 
-    Per run: the rates (``wn2`` = omega_n^2, ``two_n`` = 2 n, ``kn``), the friction floor -mu N0/m (m/s^2), the
+    Per run (one per element of the 1-D ``modes``): the mode, the friction floor -mu N0/m (m/s^2), the
     delay (s), the longest duration (s; 0 = do not simulate) and the bound |x| <= ``x_bound_m`` past which it is
     unbounded. A run stops as soon as the peak |x| of four successive windows of ``window_s`` agree within
     ``tol`` (bounded), |x| passes the bound (unbounded) or the level falls below 1e-9 of its peak (decayed).
@@ -619,8 +617,15 @@ def simulate_summaries(
     ``asymmetry`` (largest positive over largest negative x in the last window), ``t_bounded_s`` (end of the first
     window reaching 90% of the final amplitude), ``t_end_s`` (simulated time).
     """
-    arrays = [np.ascontiguousarray(a, dtype=float) for a in (wn2, two_n, kn, floor, delays_s, durations_s, x_bound_m)]
-    wn2, two_n, kn, floor, delays, durations, bound = arrays
+    modes = modes.atleast_1d()
+    wn2 = np.ascontiguousarray(modes.omega_n_sq)
+    two_n = np.ascontiguousarray(2.0 * modes.damping_rate_1_s)
+    kn = np.ascontiguousarray(modes.coupling_per_s2)
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in (floor, delays_s, durations_s, x_bound_m)]
+    floor, delays, durations, bound = np.broadcast_arrays(*arrays)
+    floor, delays, durations, bound = (np.ascontiguousarray(a) for a in (floor, delays, durations, bound))
+    if delays.shape != wn2.shape:
+        raise ValueError(f"need one delay, duration, floor and bound per mode ({len(wn2)}), got shape {delays.shape}")
     if np.any(delays[durations > 0] < dt_s * (1 - 1e-12)):
         raise ValueError(f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)")
     max_steps = np.round(durations / dt_s).astype(np.int64)

@@ -6,11 +6,12 @@ Each function returns plain arrays or rows; the pipeline's rule scripts write th
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
-from squeal_delay.model import ModeParameters
-from squeal_delay.simulate import Excitation, simulate, simulate_ensemble
+from squeal_delay.model import ModeArrays, ModeParameters
+from squeal_delay.simulate import ContactSeparation, Excitation, simulate, simulate_ensemble
 from squeal_delay.spectrum import rightmost_roots
 from squeal_delay.timefreq import fit_damped_sinusoid, psd_peak_frequency
 
@@ -25,7 +26,6 @@ __all__ = [
     "contact_run_summary",
     "proportionality",
     "PREDICTION_COLUMNS",
-    "ramp_schedule",
     "cycle_envelope",
     "frozen_delay_prediction",
 ]
@@ -93,26 +93,26 @@ def amplitude_vs_preload(
     duration_s: float,
     settle_s: float,
     dt_s: float,
+    history: str,
     excitation: Excitation,
-    friction_coefficient: float,
-    modal_mass_kg: float,
+    contact: ContactSeparation,
 ) -> list[dict]:
-    """Fig. 17: the limit-cycle amplitude against the preload N0, all preloads in one ensemble call.
+    """Fig. 17: the limit-cycle amplitude against the preload N0, all preloads in one ensemble call (the friction
+    coefficient and modal mass from ``contact``, its preload replaced by each of ``normal_forces_N``).
 
     ``max_amplitude_m`` is the largest |x| after ``settle_s``; ``bounded`` says whether the envelope of the last
     two tenths of the run agree within 1% (a settled limit cycle) rather than grow.
     """
     forces = np.asarray(normal_forces_N, dtype=float)
+    floors = [replace(contact, normal_force_N=float(f)).friction_floor_m_s2 for f in forces]
     runs = simulate_ensemble(
-        [mode] * len(forces),
+        ModeArrays.of(*[mode] * len(forces)),
         np.full(len(forces), delay_s),
         duration_s,
         dt_s,
-        "hermite",
+        history,
         excitation,
-        forces,
-        friction_coefficient,
-        modal_mass_kg,
+        floors,
     )
     t = np.arange(runs.shape[1]) * dt_s
     rows = []
@@ -189,19 +189,6 @@ def proportionality(forces_N, amplitudes_m) -> dict:
 
 
 # --- Sec. 4.2.2: squeal disappearance under a changing delay ----------------------------------------------
-
-
-def ramp_schedule(tau_initial_s: float, ramp_start_s: float, rate_s_per_s: float, tau_final_s: float):
-    """tau(t): ``tau_initial_s`` until ``ramp_start_s``, then a ramp at ``rate_s_per_s`` to ``tau_final_s``, held.
-
-    The rate's sign must lead from the initial to the final delay (Fig. 19's ramp is falling).
-    """
-    from squeal_delay.simulate import DelaySchedule
-
-    if rate_s_per_s == 0 or (tau_final_s - tau_initial_s) / rate_s_per_s <= 0:
-        raise ValueError("the ramp rate must be nonzero and lead from tau_initial_s to tau_final_s")
-    end = ramp_start_s + (tau_final_s - tau_initial_s) / rate_s_per_s
-    return DelaySchedule((0.0, ramp_start_s, end), (tau_initial_s, tau_initial_s, tau_final_s))
 
 
 def cycle_envelope(t_s, x, period_s: float) -> np.ndarray:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from squeal_delay.model import ModeParameters, root_velocity
+from squeal_delay.model import ModeArrays, ModeParameters, root_velocity
 
 __all__ = [
     "REGIMES",
@@ -38,6 +38,7 @@ __all__ = [
     "minimum_destabilizing_delay",
     "minimum_delay",
     "unstable_count_grid",
+    "unstable_at_zero_delay",
     "crossing_delay_curves",
     "squared_crossing_frequencies",
     "rekasius_T",
@@ -371,20 +372,12 @@ def minimum_destabilizing_delay(mode: ModeParameters) -> float:
 
     See :func:`minimum_delay` (this is its scalar form for one mode).
     """
-    tau, _ = minimum_delay(mode.natural_frequency_hz, mode.damping_ratio, mode.coupling_per_s2)
-    return float(tau)
+    tau, _ = minimum_delay(ModeArrays.of(mode))
+    return float(tau[0])
 
 
-def _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d: bool = False):
-    """(omega_n^2, n, k_n) as broadcast float arrays from the mode parameters of :class:`ModeParameters`."""
-    arrays = [np.asarray(v, dtype=float) for v in (natural_frequency_hz, damping_ratio, coupling_per_s2)]
-    f, zeta, kn = np.broadcast_arrays(*(np.atleast_1d(a) if at_least_1d else a for a in arrays))
-    wn = 2.0 * np.pi * f
-    return wn * wn, zeta * wn, kn
-
-
-def minimum_delay(natural_frequency_hz, damping_ratio, coupling_per_s2):
-    """Minimum destabilizing delay tau* (s) and onset frequency f* (Hz), elementwise over arrays (Sec. 3.2-3.4).
+def minimum_delay(modes: ModeArrays):
+    """Minimum destabilizing delay tau* (s) and onset frequency f* (Hz), elementwise over ``modes`` (Sec. 3.2-3.4).
 
     Closed form, no root solving: with no root in Re s > 0 before it, the first crossing must be
     destabilizing, and by the invariance of the root tendency only the larger crossing frequency
@@ -392,27 +385,34 @@ def minimum_delay(natural_frequency_hz, damping_ratio, coupling_per_s2):
     tau* = 0 (f* NaN) where the model is unstable already at tau = 0 (k_n > omega_n^2);
     tau* = inf (f* NaN) where no delay destabilizes it (no omega_+).
     """
-    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2)
+    wn2, n, kn = modes.omega_n_sq, modes.damping_rate_1_s, modes.coupling_per_s2
     _, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     omega = np.sqrt(w_plus)
     with np.errstate(invalid="ignore"):
         tau = first_delay(omega, rekasius_T(omega, wn2, n, kn))
-    unstable_now = (kn > wn2) & (np.abs(kn - wn2) > 4.0 * _EPS * wn2)
+    unstable_now = unstable_at_zero_delay(modes)
     exists = np.isfinite(omega)
     tau = np.where(unstable_now, 0.0, np.where(exists, tau, np.inf))
     onset = np.where(unstable_now | ~exists, np.nan, omega / (2.0 * np.pi))
     return tau, onset
 
 
-def unstable_count_grid(delays_s, natural_frequency_hz, damping_ratio, coupling_per_s2):
-    """Roots in Re s > 0 on a grid: one row per parameter set (1-D arrays, broadcast), one column per delay.
+def unstable_at_zero_delay(modes: ModeArrays) -> np.ndarray:
+    """Whether the delay-free polynomial has a root in Re s > 0 (k_n > omega_n^2, not within rounding of it)."""
+    wn2, kn = modes.omega_n_sq, modes.coupling_per_s2
+    return (kn > wn2) & (np.abs(kn - wn2) > 4.0 * _EPS * wn2)
+
+
+def unstable_count_grid(delays_s, modes: ModeArrays):
+    """Roots in Re s > 0 on a grid: one row per mode of ``modes`` (1-D), one column per delay.
 
     Exact from the crossing sequences (Sec. 2.2 step 6), vectorized: the count is the delay-free count plus
     twice the number of omega_+ crossings below tau, less twice the number of omega_- crossings below tau.
     A delay exactly at a crossing gets the count of the interval before it.
     """
     tau = np.asarray(delays_s, dtype=float)[None, :]
-    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d=True)
+    modes = modes.atleast_1d()
+    wn2, n, kn = modes.omega_n_sq, modes.damping_rate_1_s, modes.coupling_per_s2
     w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     count = (kn > wn2).astype(np.int64)[:, None] * np.ones_like(tau, dtype=np.int64)
     for w2, sign in ((w_plus, 1), (w_minus, -1)):
@@ -429,13 +429,14 @@ def unstable_count_grid(delays_s, natural_frequency_hz, damping_ratio, coupling_
     return count
 
 
-def crossing_delay_curves(natural_frequency_hz, damping_ratio, coupling_per_s2, tau_max_s: float):
-    """The crossing delays tau_l(p) over a parameter array, for drawing over a chart.
+def crossing_delay_curves(modes: ModeArrays, tau_max_s: float):
+    """The crossing delays tau_l over a 1-D array of modes (a parameter axis), for drawing over a chart.
 
-    Returns a list of ``(root_tendency, l, delays)`` with ``delays`` an array over the parameters (NaN where
+    Returns a list of ``(root_tendency, l, delays)`` with ``delays`` an array over the modes (NaN where
     that crossing does not exist or lies beyond tau_max_s), for every l that appears below tau_max_s.
     """
-    wn2, n, kn = _rates(natural_frequency_hz, damping_ratio, coupling_per_s2, at_least_1d=True)
+    modes = modes.atleast_1d()
+    wn2, n, kn = modes.omega_n_sq, modes.damping_rate_1_s, modes.coupling_per_s2
     w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     curves = []
     for w2, rt in ((w_plus, 1), (w_minus, -1)):

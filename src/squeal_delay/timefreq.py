@@ -56,6 +56,8 @@ __all__ = [
     "bandpass",
     "hilbert_frequency",
     "zero_crossing_frequency",
+    "TimeFrequencyView",
+    "timefreq_view",
     "TFMetrics",
     "tf_metrics",
     "COMPARISON_COLUMNS",
@@ -188,6 +190,58 @@ def zero_crossing_frequency(x_band, sampling_rate_hz: float) -> tuple[np.ndarray
     t_cross = (k + x[k] / (x[k] - x[k + 1])) / sampling_rate_hz
     period = np.diff(t_cross)
     return 0.5 * (t_cross[:-1] + t_cross[1:]), 1.0 / period
+
+
+@dataclass(frozen=True, eq=False)
+class TimeFrequencyView:
+    """What Figs 22, 23 draw: the spectrogram band around the squeal with its ridge, and the instantaneous
+    frequency (Hilbert and zero crossings) near the bounding time, all computed here (the figure only draws)."""
+
+    spectrogram_t_s: np.ndarray
+    spectrogram_f_hz: np.ndarray
+    power_db: np.ndarray
+    ridge_t_s: np.ndarray
+    ridge_f_hz: np.ndarray
+    hilbert_t_s: np.ndarray
+    hilbert_f_hz: np.ndarray
+    crossings_t_s: np.ndarray
+    crossings_f_hz: np.ndarray
+    window_s: float
+
+
+def timefreq_view(
+    values, sampling_rate_hz: float, metrics: dict, window_s: float, hop_s: float, detail_halfwidth_s: float
+) -> TimeFrequencyView:
+    """The data of a time-frequency figure: the spectrogram within +-15% of the metrics' centre frequency and
+    its ridge (frames within 40 dB of the loudest), and the instantaneous frequency of the band-passed signal
+    (+-25%) within ``detail_halfwidth_s`` of the bounding time, where the envelope exceeds 5% of its peak."""
+    fs = sampling_rate_hz
+    f_c = metrics["details"]["center_freq_hz"]
+    spec = spectrogram(values, fs, window_s, hop_s)
+    f_lo, f_hi = 0.85 * f_c, 1.15 * f_c
+    f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
+    band = bandpass(values, fs, 0.75 * f_c, 1.25 * f_c)
+    env, f_inst = hilbert_frequency(band, fs)
+    tz, fz = zero_crossing_frequency(band, fs)
+    t = np.arange(len(values)) / fs
+    t_b = metrics.get("t_bounded_s") or float(t[np.argmax(env)])
+    sel = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
+    loud = p_ridge >= 1e-4 * p_ridge.max()
+    near = (t >= t_b - detail_halfwidth_s) & (t <= t_b + detail_halfwidth_s) & (env > 0.05 * env.max())
+    keepz = (tz >= t_b - detail_halfwidth_s) & (tz <= t_b + detail_halfwidth_s)
+    keepz &= np.interp(tz, t, env) > 0.05 * env.max()
+    return TimeFrequencyView(
+        spectrogram_t_s=spec.t_s,
+        spectrogram_f_hz=spec.f_hz[sel],
+        power_db=10 * np.log10(spec.power[sel] + 1e-30),
+        ridge_t_s=spec.t_s[loud],
+        ridge_f_hz=f_ridge[loud],
+        hilbert_t_s=t[near],
+        hilbert_f_hz=f_inst[near],
+        crossings_t_s=tz[keepz],
+        crossings_f_hz=fz[keepz],
+        window_s=window_s,
+    )
 
 
 # --- the metrics -------------------------------------------------------------------------------------------------

@@ -1,95 +1,57 @@
-# Helpers shared by the rules: config validation and the conda environment.
+# Helpers shared by the rules: the typed specs (built once from the validated config), the mode sheet,
+# the check of the measured signal, and the library's content hash.
 
 import hashlib
+import re
 from pathlib import Path
 
-import jsonschema
 from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
+
+try:
+    from squeal_delay.modesheet import ModeSheetError, read_mode_sheet
+    from squeal_delay.signals import SignalError, read_signal
+    from squeal_delay.specs import CHARTS, ConfigError, build_specs
+except ImportError as err:
+    raise WorkflowError(
+        f"the squeal_delay package is not importable here ({err}); run `make setup` and use .venv/bin/snakemake"
+    ) from None
 
 CONDA_ENV = "../../envs/squeal-delay.yaml"
 
+try:
+    SPECS = build_specs(config)
+except ConfigError as err:
+    raise WorkflowError(f"Invalid configuration: {err}") from None
+# the rest of the workflow (and --report) sees the coerced, completed configuration
+config.clear()
+config.update(SPECS.config)
 
-def config_error_message(error):
-    """A one-paragraph message naming the config key and what is allowed."""
-    path = ".".join(str(p) for p in error.absolute_path)
-    if error.validator == "additionalProperties":
-        known = list(error.schema.get("properties", {}))
-        unknown = sorted(set(error.instance) - set(known))
-        where = f" under '{path}'" if path else ""
-        return (
-            f"unknown config key(s) {', '.join(repr(u) for u in unknown)}{where}; "
-            f"allowed keys: {', '.join(known)}"
-        )
-    allowed = error.schema.get("description", "")
-    text = f"config key '{path or '(top level)'}' = {error.instance!r}: {error.message}"
-    if allowed:
-        text += f". Allowed: {allowed}"
-    if isinstance(error.instance, str) and error.validator == "type":
-        try:
-            float(error.instance)
-            text += " (YAML reads a number such as 3e7 as text; write 3.0e+7)"
-        except ValueError:
-            pass
-    return text
+try:
+    MODE_SHEET = read_mode_sheet(SPECS.mode_sheet.path)
+except ModeSheetError as err:
+    raise WorkflowError(f"Invalid configuration: mode_sheet: {err}") from None
 
-
-def validate_config(config):
-    """Validate against the schema (filling defaults) before any job starts."""
-    try:
-        validate(config, schema="../schemas/config.schema.yaml")
-    except WorkflowError as err:
-        cause = err.__context__
-        if isinstance(cause, jsonschema.ValidationError):
-            message = config_error_message(cause)
-            raise WorkflowError(f"Invalid configuration: {message}") from None
-        raise
+try:  # a bad measured signal stops the run before any job
+    read_signal(
+        SPECS.timefreq.signal.path,
+        SPECS.timefreq.signal.sampling_rate_hz,
+        SPECS.timefreq.signal.column,
+        min_duration_s=2 * SPECS.timefreq.metrics_window_s,
+    )
+except SignalError as err:
+    raise WorkflowError(f"Invalid configuration: timefreq.signal.path: {err}") from None
 
 
-def check_ranges(config):
-    """Constraints across keys, which the schema cannot state: start < stop, log spacing above 0."""
-    problems = []
-    for name, spec in config["sweeps"].items():
-        if not spec["start"] < spec["stop"]:
-            problems.append(f"sweeps.{name}: start must be < stop")
-        if spec.get("spacing") == "log" and not spec["start"] > 0:
-            problems.append(f"sweeps.{name}: log spacing needs start > 0")
-    onset = config["onset_vs_delay"]
-    if not onset["start_s"] < onset["stop_s"]:
-        problems.append("onset_vs_delay: start_s must be < stop_s")
-    if problems:
-        raise WorkflowError("Invalid configuration: " + "; ".join(problems))
+def specs(*names, **extra):
+    """The named specs (attributes of SPECS) and ``extra`` ones, as one mapping for a rule's params.
+
+    Snakemake reruns a job when the repr of a params mapping changes; the specs' reprs list every field.
+    """
+    return {name: getattr(SPECS, name) for name in names} | extra
 
 
-validate_config(config)
-check_ranges(config)
-
-
-def mode_params():
-    """The mode of Eq. (1) from the config, as keyword arguments of ModeParameters."""
-    return dict(config["mode"])
-
-
-SWEEPS = ["natural_frequency", "damping_ratio", "coupling"]
-CHARTS = {"tau_coupling": "coupling", "tau_frequency": "natural_frequency"}
-
-
-def sweep_spec(wildcards):
-    """The config of the sweep named by the wildcard ``parameter``."""
-    return dict(config["sweeps"][wildcards.parameter], parameter=wildcards.parameter)
-
-
-def chart_spec(wildcards):
-    """Axes of the chart named by the wildcard ``plane``: delays from `charts`, parameter from `sweeps`."""
-    parameter = CHARTS[wildcards.plane]
-    sweep = dict(config["sweeps"][parameter])
-    sweep.update(points=config["charts"]["parameter_points"], parameter=parameter)
-    charts = config["charts"]
-    return {
-        "sweep": sweep,
-        "tau_max_s": charts["tau_max_s"],
-        "tau_points": charts["tau_points"],
-    }
+SWEEPS = list(SPECS.sweeps)
+MODES = list(MODE_SHEET.names)
 
 
 def linear_runs(delays):
@@ -99,57 +61,23 @@ def linear_runs(delays):
 
 def contact_run():
     """Path of the contact-separation run of Fig 16."""
-    c = config["simulation"]["contact"]
-    return f"results/simulations/contact_tau{float(c['delay_s']):g}_N{float(c['normal_force_N']):g}.parquet"
+    c = SPECS.simulation.contact
+    return f"results/simulations/contact_tau{c.delay_s:g}_N{c.contact.normal_force_N:g}.parquet"
 
 
-def disappearance_scenario():
-    """The falling-delay run of Sec. 4.2.2 (Figs 19, 20)."""
-    d = config["disappearance"]
-    keys = (
-        "tau_initial_s",
-        "ramp_start_s",
-        "ramp_rate_s_per_s",
-        "tau_final_s",
-        "duration_s",
-    )
-    return dict(
-        {k: d[k] for k in keys},
-        excitation_start_s=d["excitation_start_s"],
-        bounded_window_s=d["bounded_window_s"],
-        fade_thresholds_rel=d["fade_thresholds_rel"],
-    )
+def figures(*names):
+    """Paths of the named figures, by name."""
+    return {name: f"results/figures/{name}.png" for name in names}
 
 
-def rising_scenario():
-    """The reverse case: the delay rises through the threshold."""
-    d = config["disappearance"]
-    return dict(d["rising"], excitation_start_s=d["excitation_start_s"])
-
-
-def check_signal_file(config):
-    """Read the configured measured signal now, so a bad file stops the run before any job."""
-    try:
-        from squeal_delay.signals import SignalError, read_signal
-    except (
-        ImportError
-    ):  # e.g. --sdm conda without the package here: the rules check it instead
-        return
-    s = config["timefreq"]["signal"]
-    try:
-        read_signal(
-            s["path"],
-            s["sampling_rate_hz"],
-            s["column"],
-            min_duration_s=2 * config["timefreq"]["metrics_window_s"],
-        )
-    except SignalError as err:
-        raise WorkflowError(
-            f"Invalid configuration: timefreq.signal.path: {err}"
-        ) from None
-
-
-check_signal_file(config)
+def notebook_parameters(wildcards, input):
+    """The notebook's inputs by name (figures as a mapping by stem), for papermill."""
+    out = {}
+    for name, value in input.items():
+        if name == "notebook":
+            continue
+        out[name] = {Path(f).stem: f for f in value} if name == "figures" else value
+    return out
 
 
 def library_digest():
@@ -157,7 +85,8 @@ def library_digest():
     library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).
     """
     digest = hashlib.sha256()
-    for path in sorted(Path(workflow.basedir, "src", "squeal_delay").rglob("*.py")):
+    source = Path(workflow.basedir, "src", "squeal_delay")
+    for path in sorted([*source.rglob("*.py"), *source.rglob("*.yaml")]):
         digest.update(path.relative_to(workflow.basedir).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -8,16 +8,13 @@ rule map_shard:
         "results/logs/map_shard_{shard}.log",
     conda:
         CONDA_ENV
-    threads: config["maps"]["threads_per_shard"]
+    threads: SPECS.maps.threads_per_shard
     resources:
-        mem_mb=config["maps"]["mem_mb_per_shard"],
-        runtime=config["maps"]["runtime_min_per_shard"],
+        mem_mb=SPECS.maps.mem_mb_per_shard,
+        runtime=SPECS.maps.runtime_min_per_shard,
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
-        maps=config["maps"],
-        shard=lambda wildcards: int(wildcards.shard),
+        specs=lambda wildcards: specs("mode", "maps", shard=int(wildcards.shard)),
     script:
         "../scripts/map_shard.py"
 
@@ -26,7 +23,7 @@ rule map_gather:
     input:
         expand(
             "results/maps/shards/shard_{shard}.parquet",
-            shard=range(config["maps"]["shards"]),
+            shard=range(SPECS.maps.shards),
         ),
     output:
         table="results/maps/propensity_map.parquet",
@@ -37,7 +34,6 @@ rule map_gather:
         CONDA_ENV
     params:
         library=LIBRARY,
-        maps=config["maps"],
     script:
         "../scripts/map_gather.py"
 
@@ -53,9 +49,7 @@ rule map_amplitude:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        maps=config["maps"],
-        quantity="amplitude_m",
+        specs=specs("mode", "maps", quantity="amplitude_m"),
     script:
         "../scripts/fig_map.py"
 
@@ -71,8 +65,6 @@ rule map_frequency:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        maps=config["maps"],
-        quantity="freq_hz",
+        specs=specs("mode", "maps", quantity="freq_hz"),
     script:
         "../scripts/fig_map.py"

@@ -1,14 +1,33 @@
 # Parameterized notebooks (papermill) and the one-page HTML report.
 
 
+rule notebook_scorecard:
+    input:
+        notebook="notebooks/scorecard.ipynb",
+        scorecard_csv="results/tables/scorecard.csv",
+    output:
+        "results/notebooks/scorecard.ipynb",
+    log:
+        "results/logs/notebook_scorecard.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
+        | {"is_paper_mode": SPECS.is_paper_mode},
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule notebook_stability:
     input:
         notebook="notebooks/stability.ipynb",
-        table="results/tables/table1_stability.csv",
-        vs_paper="results/tables/table1_vs_paper.csv",
-        pairs="results/tables/rekasius_pairs_vs_paper.csv",
-        scan="results/tables/stability_scan.csv",
-        figure="results/figures/fig_unstable_count.png",
+        table_csv="results/tables/table1_stability.csv",
+        table_json="results/tables/table1_stability.json",
+        vs_paper_csv="results/tables/table1_vs_paper.csv",
+        pairs_csv="results/tables/rekasius_pairs_vs_paper.csv",
+        scan_csv="results/tables/stability_scan.csv",
+        figure_png="results/figures/fig_unstable_count.png",
     output:
         "results/notebooks/stability.ipynb",
     log:
@@ -17,17 +36,8 @@ rule notebook_stability:
         CONDA_ENV
     params:
         library=LIBRARY,
-        parameters=lambda wildcards, input: {
-            "table_csv": input.table,
-            "vs_paper_csv": input.vs_paper,
-            "pairs_csv": input.pairs,
-            "scan_csv": input.scan,
-            "figure_png": input.figure,
-            "natural_frequency_hz": config["mode"]["natural_frequency_hz"],
-            "damping_ratio": config["mode"]["damping_ratio"],
-            "coupling_per_s2": config["mode"]["coupling_per_s2"],
-            "tau_max_s": config["stability"]["tau_max_s"],
-        },
+        parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
+        | {"is_paper_mode": SPECS.is_paper_mode},
     script:
         "../scripts/run_notebook.py"
 
@@ -38,9 +48,8 @@ rule notebook_sensitivity:
         sweeps=expand("results/sweeps/min_delay_vs_{parameter}.json", parameter=SWEEPS),
         onset="results/sweeps/onset_frequency_vs_delay.json",
         charts=expand("results/charts/chart_{plane}.json", plane=CHARTS),
-        figures=expand(
-            "results/figures/{name}.png",
-            name=[
+        figures=list(
+            figures(
                 "fig07",
                 "fig08",
                 "fig09",
@@ -48,7 +57,7 @@ rule notebook_sensitivity:
                 "fig14",
                 "chart_tau_coupling",
                 "chart_tau_frequency",
-            ],
+            ).values()
         ),
     output:
         "results/notebooks/sensitivity.ipynb",
@@ -68,16 +77,32 @@ rule notebook_sensitivity:
         "../scripts/run_notebook.py"
 
 
+rule notebook_modes:
+    input:
+        notebook="notebooks/modes.ipynb",
+        propensity_csv="results/modes/propensity.csv",
+        figures=["results/modes/propensity.png"],
+    output:
+        "results/notebooks/modes.ipynb",
+    log:
+        "results/logs/notebook_modes.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
+        | {"sheet_path": SPECS.mode_sheet.path},
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule notebook_simulation:
     input:
         notebook="notebooks/simulation.ipynb",
-        summary="results/tables/simulation_summary.json",
-        sim_vs_roots="results/tables/sim_vs_roots.csv",
-        amplitudes="results/tables/amplitude_vs_preload.csv",
-        figures=expand(
-            "results/figures/{name}.png",
-            name=["fig12", "fig13", "fig14", "fig16", "fig17"],
-        ),
+        summary_json="results/tables/simulation_summary.json",
+        sim_vs_roots_csv="results/tables/sim_vs_roots.csv",
+        amplitude_csv="results/tables/amplitude_vs_preload.csv",
+        figures=list(figures("fig12", "fig13", "fig14", "fig16", "fig17").values()),
     output:
         "results/notebooks/simulation.ipynb",
     log:
@@ -86,12 +111,26 @@ rule notebook_simulation:
         CONDA_ENV
     params:
         library=LIBRARY,
-        parameters=lambda wildcards, input: {
-            "summary_json": input.summary,
-            "sim_vs_roots_csv": input.sim_vs_roots,
-            "amplitude_csv": input.amplitudes,
-            "figures": {Path(f).stem: f for f in input.figures},
-        },
+        parameters=notebook_parameters,
+    script:
+        "../scripts/run_notebook.py"
+
+
+rule notebook_disappearance:
+    input:
+        notebook="notebooks/disappearance.ipynb",
+        prediction_json="results/tables/disappearance_prediction.json",
+        prediction_csv="results/tables/disappearance_prediction.csv",
+        figures=list(figures("fig19", "fig20", "fig_delay_rising").values()),
+    output:
+        "results/notebooks/disappearance.ipynb",
+    log:
+        "results/logs/notebook_disappearance.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=notebook_parameters,
     script:
         "../scripts/run_notebook.py"
 
@@ -99,15 +138,10 @@ rule notebook_simulation:
 rule notebook_timefrequency:
     input:
         notebook="notebooks/timefrequency.ipynb",
-        prediction_json="results/tables/disappearance_prediction.json",
-        prediction_csv="results/tables/disappearance_prediction.csv",
-        comparison="results/tables/tf_comparison.csv",
-        msim="results/tables/tf_metrics_simulation.json",
-        msig="results/tables/tf_metrics_signal.json",
-        figures=expand(
-            "results/figures/{name}.png",
-            name=["fig19", "fig20", "fig_delay_rising", "fig21", "fig22", "fig23"],
-        ),
+        comparison_csv="results/tables/tf_comparison.csv",
+        metrics_simulation_json="results/tables/tf_metrics_simulation.json",
+        metrics_signal_json="results/tables/tf_metrics_signal.json",
+        figures=list(figures("fig21", "fig22", "fig23").values()),
     output:
         "results/notebooks/timefrequency.ipynb",
     log:
@@ -116,15 +150,8 @@ rule notebook_timefrequency:
         CONDA_ENV
     params:
         library=LIBRARY,
-        parameters=lambda wildcards, input: {
-            "prediction_json": input.prediction_json,
-            "prediction_csv": input.prediction_csv,
-            "comparison_csv": input.comparison,
-            "metrics_simulation_json": input.msim,
-            "metrics_signal_json": input.msig,
-            "signal_label": config["timefreq"]["signal"]["label"],
-            "figures": {Path(f).stem: f for f in input.figures},
-        },
+        parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
+        | {"signal_label": SPECS.timefreq.signal.label},
     script:
         "../scripts/run_notebook.py"
 
@@ -132,10 +159,8 @@ rule notebook_timefrequency:
 rule notebook_maps:
     input:
         notebook="notebooks/maps.ipynb",
-        summary="results/maps/propensity_map.json",
-        figures=expand(
-            "results/figures/{name}.png", name=["map_amplitude", "map_frequency"]
-        ),
+        summary_json="results/maps/propensity_map.json",
+        figures=list(figures("map_amplitude", "map_frequency").values()),
     output:
         "results/notebooks/maps.ipynb",
     log:
@@ -144,41 +169,26 @@ rule notebook_maps:
         CONDA_ENV
     params:
         library=LIBRARY,
-        parameters=lambda wildcards, input: {
-            "summary_json": input.summary,
-            "figures": {Path(f).stem: f for f in input.figures},
-        },
-    script:
-        "../scripts/run_notebook.py"
-
-
-rule notebook_scorecard:
-    input:
-        notebook="notebooks/scorecard.ipynb",
-        scorecard="results/tables/scorecard.csv",
-    output:
-        "results/notebooks/scorecard.ipynb",
-    log:
-        "results/logs/notebook_scorecard.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        parameters=lambda wildcards, input: {"scorecard_csv": input.scorecard},
+        parameters=notebook_parameters,
     script:
         "../scripts/run_notebook.py"
 
 
 rule report:
     input:
-        notebooks=[
-            "results/notebooks/scorecard.ipynb",
-            "results/notebooks/stability.ipynb",
-            "results/notebooks/sensitivity.ipynb",
-            "results/notebooks/simulation.ipynb",
-            "results/notebooks/timefrequency.ipynb",
-            "results/notebooks/maps.ipynb",
-        ],
+        notebooks=expand(
+            "results/notebooks/{name}.ipynb",
+            name=[
+                "scorecard",
+                "stability",
+                "sensitivity",
+                "modes",
+                "simulation",
+                "disappearance",
+                "timefrequency",
+                "maps",
+            ],
+        ),
     output:
         "results/report/report.html",
     log:
@@ -187,7 +197,10 @@ rule report:
         CONDA_ENV
     params:
         library=LIBRARY,
-        title=config["report"]["title"],
-        config=config,
+        specs=specs(
+            "mode", "simulation", "mode_sheet", is_paper_mode=SPECS.is_paper_mode
+        ),
+        title=SPECS.report_title,
+        config=SPECS.config,
     script:
         "../scripts/report.py"

@@ -24,5 +24,6 @@ rule scorecard:
         CONDA_ENV
     params:
         library=LIBRARY,
+        specs=specs("mode"),
     script:
         "../scripts/scorecard.py"

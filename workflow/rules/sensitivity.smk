@@ -17,8 +17,7 @@ rule sweep:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        spec=sweep_spec,
+        specs=lambda wildcards: specs("mode", sweep=SPECS.sweeps[wildcards.parameter]),
     script:
         "../scripts/sweep.py"
 
@@ -33,8 +32,7 @@ rule onset_frequency_vs_delay:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        spec=config["onset_vs_delay"],
+        specs=specs("mode", "onset"),
     script:
         "../scripts/onset_frequency_vs_delay.py"
 
@@ -43,14 +41,14 @@ rule stability_chart:
     output:
         counts="results/charts/chart_{plane}.npy",
         axes="results/charts/chart_{plane}.json",
+        curves="results/charts/chart_{plane}_curves.parquet",
     log:
         "results/logs/stability_chart_{plane}.log",
     conda:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        spec=chart_spec,
+        specs=lambda wildcards: specs("mode", chart=SPECS.charts[wildcards.plane]),
     script:
         "../scripts/stability_chart.py"
 
@@ -144,6 +142,7 @@ rule chart_tau_coupling:
     input:
         counts="results/charts/chart_tau_coupling.npy",
         axes="results/charts/chart_tau_coupling.json",
+        curves="results/charts/chart_tau_coupling_curves.parquet",
     output:
         "results/figures/chart_tau_coupling.png",
     log:
@@ -152,7 +151,6 @@ rule chart_tau_coupling:
         CONDA_ENV
     params:
         library=LIBRARY,
-        marked_delays_s=config["charts"]["marked_delays_s"],
     script:
         "../scripts/fig_chart.py"
 
@@ -161,6 +159,7 @@ rule chart_tau_frequency:
     input:
         counts="results/charts/chart_tau_frequency.npy",
         axes="results/charts/chart_tau_frequency.json",
+        curves="results/charts/chart_tau_frequency_curves.parquet",
     output:
         "results/figures/chart_tau_frequency.png",
     log:
@@ -169,7 +168,6 @@ rule chart_tau_frequency:
         CONDA_ENV
     params:
         library=LIBRARY,
-        marked_delays_s=config["charts"]["marked_delays_s"],
     script:
         "../scripts/fig_chart.py"
 

@@ -1,5 +1,6 @@
 # Paper Sec. 4.1 and 4.2.1: linear runs (Figs 12, 13), simulated against the roots (Fig 14 overlay),
 # contact separation (Fig 16) and the amplitude against the preload (Fig 17).
+# (Figs 11 and 15 are the paper's Simulink block diagrams; squeal_delay.simulate implements them.)
 
 
 wildcard_constraints:
@@ -16,10 +17,7 @@ rule simulate_linear:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
-        duration_s=config["simulation"]["linear"]["duration_s"],
-        contact=None,
+        specs=specs("mode", "simulation", separation=False),
     script:
         "../scripts/simulate_run.py"
 
@@ -33,10 +31,7 @@ rule simulate_contact:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
-        duration_s=config["simulation"]["contact"]["duration_s"],
-        contact=config["simulation"]["contact"],
+        specs=specs("mode", "simulation", separation=True),
     script:
         "../scripts/simulate_run.py"
 
@@ -50,8 +45,7 @@ rule sim_vs_roots:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
+        specs=specs("mode", "simulation"),
     script:
         "../scripts/sim_vs_roots.py"
 
@@ -65,15 +59,14 @@ rule amplitude_vs_preload:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
+        specs=specs("mode", "simulation"),
     script:
         "../scripts/amplitude_vs_preload.py"
 
 
 rule fig12:
     input:
-        linear_runs(config["simulation"]["linear"]["unstable_delays_s"]),
+        linear_runs(SPECS.simulation.linear.unstable_delays_s),
     output:
         "results/figures/fig12.png",
     log:
@@ -89,7 +82,7 @@ rule fig12:
 
 rule fig13:
     input:
-        linear_runs(config["simulation"]["linear"]["stable_delays_s"]),
+        linear_runs(SPECS.simulation.linear.stable_delays_s),
     output:
         "results/figures/fig13.png",
     log:
@@ -114,7 +107,7 @@ rule fig16:
         CONDA_ENV
     params:
         library=LIBRARY,
-        contact=config["simulation"]["contact"],
+        specs=specs("simulation"),
     script:
         "../scripts/fig16.py"
 
@@ -130,7 +123,7 @@ rule fig17:
         CONDA_ENV
     params:
         library=LIBRARY,
-        contact=config["simulation"]["contact"],
+        specs=specs("simulation"),
     script:
         "../scripts/fig17.py"
 
@@ -138,8 +131,8 @@ rule fig17:
 rule simulation_summary:
     input:
         linear=linear_runs(
-            config["simulation"]["linear"]["unstable_delays_s"]
-            + config["simulation"]["linear"]["stable_delays_s"]
+            SPECS.simulation.linear.unstable_delays_s
+            + SPECS.simulation.linear.stable_delays_s
         ),
         contact=contact_run(),
         amplitudes="results/tables/amplitude_vs_preload.csv",
@@ -151,7 +144,6 @@ rule simulation_summary:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
+        specs=specs("mode", "simulation"),
     script:
         "../scripts/simulation_summary.py"

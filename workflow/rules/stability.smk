@@ -12,16 +12,15 @@ rule stability_table:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        tau_max_s=config["stability"]["tau_max_s"],
+        specs=specs("mode", "stability"),
     script:
         "../scripts/stability_table.py"
 
 
 rule table1_vs_paper:
     input:
-        table1=config["paper"]["table1"],
-        pairs=config["paper"]["rekasius_pairs"],
+        table1=SPECS.paper_table1,
+        pairs=SPECS.paper_rekasius_pairs,
     output:
         table1="results/tables/table1_vs_paper.csv",
         pairs="results/tables/rekasius_pairs_vs_paper.csv",
@@ -31,8 +30,7 @@ rule table1_vs_paper:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        tau_max_s=config["stability"]["tau_max_s"],
+        specs=specs("mode", "stability"),
     script:
         "../scripts/table1_vs_paper.py"
 
@@ -46,9 +44,7 @@ rule stability_scan:
         CONDA_ENV
     params:
         library=LIBRARY,
-        mode=mode_params(),
-        tau_max_s=config["stability"]["tau_max_s"],
-        points=config["stability"]["scan_points"],
+        specs=specs("mode", "stability"),
     script:
         "../scripts/stability_scan.py"
 

@@ -1,56 +1,5 @@
-# Paper Sec. 4.2.2 (Figs 18-20): squeal disappearance under a changing delay, and the reverse case;
-# Sec. 5 (Figs 21-23): time-frequency analysis of the simulation and of the measured (stand-in) signal.
-
-
-rule simulate_disappearance:
-    output:
-        "results/simulations/disappearance.parquet",
-    log:
-        "results/logs/simulate_disappearance.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
-        scenario=disappearance_scenario(),
-    script:
-        "../scripts/simulate_scenario.py"
-
-
-rule simulate_delay_rising:
-    output:
-        "results/simulations/delay_rising.parquet",
-    log:
-        "results/logs/simulate_delay_rising.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        mode=mode_params(),
-        sim=config["simulation"],
-        scenario=rising_scenario(),
-    script:
-        "../scripts/simulate_scenario.py"
-
-
-rule disappearance_prediction:
-    input:
-        "results/simulations/disappearance.parquet",
-    output:
-        table="results/tables/disappearance_prediction.csv",
-        summary="results/tables/disappearance_prediction.json",
-        envelopes="results/simulations/disappearance_envelopes.parquet",
-    log:
-        "results/logs/disappearance_prediction.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        mode=mode_params(),
-        scenario=disappearance_scenario(),
-    script:
-        "../scripts/disappearance_prediction.py"
+# Paper Sec. 5 (Figs 21-23): time-frequency analysis of the simulated disappearance run and of the measured
+# (by default the stand-in) signal, and their comparison.
 
 
 rule tf_metrics_simulation:
@@ -64,16 +13,14 @@ rule tf_metrics_simulation:
         CONDA_ENV
     params:
         library=LIBRARY,
-        column="a_m_s2",
-        sampling_rate_hz=None,
-        window_s=config["timefreq"]["metrics_window_s"],
+        specs=specs("timefreq", signal=None),
     script:
         "../scripts/tf_metrics.py"
 
 
 rule tf_metrics_signal:
     input:
-        config["timefreq"]["signal"]["path"],
+        SPECS.timefreq.signal.path,
     output:
         "results/tables/tf_metrics_signal.json",
     log:
@@ -82,9 +29,7 @@ rule tf_metrics_signal:
         CONDA_ENV
     params:
         library=LIBRARY,
-        column=config["timefreq"]["signal"]["column"],
-        sampling_rate_hz=config["timefreq"]["signal"]["sampling_rate_hz"],
-        window_s=config["timefreq"]["metrics_window_s"],
+        specs=specs("timefreq", signal=SPECS.timefreq.signal),
     script:
         "../scripts/tf_metrics.py"
 
@@ -105,58 +50,9 @@ rule tf_comparison:
         "../scripts/tf_comparison.py"
 
 
-rule fig19:
-    output:
-        "results/figures/fig19.png",
-    log:
-        "results/logs/fig19.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        mode=mode_params(),
-        falling=disappearance_scenario(),
-        rising=rising_scenario(),
-    script:
-        "../scripts/fig19.py"
-
-
-rule fig20:
-    input:
-        run="results/simulations/disappearance.parquet",
-        envelopes="results/simulations/disappearance_envelopes.parquet",
-        summary="results/tables/disappearance_prediction.json",
-    output:
-        "results/figures/fig20.png",
-    log:
-        "results/logs/fig20.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-    script:
-        "../scripts/fig20.py"
-
-
-rule fig_delay_rising:
-    input:
-        "results/simulations/delay_rising.parquet",
-    output:
-        "results/figures/fig_delay_rising.png",
-    log:
-        "results/logs/fig_delay_rising.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        scenario=rising_scenario(),
-    script:
-        "../scripts/fig_delay_rising.py"
-
-
 rule fig21:
     input:
-        config["timefreq"]["signal"]["path"],
+        SPECS.timefreq.signal.path,
     output:
         "results/figures/fig21.png",
     log:
@@ -165,7 +61,7 @@ rule fig21:
         CONDA_ENV
     params:
         library=LIBRARY,
-        signal=config["timefreq"]["signal"],
+        specs=specs(signal=SPECS.timefreq.signal),
     script:
         "../scripts/fig21.py"
 
@@ -182,17 +78,16 @@ rule fig22:
         CONDA_ENV
     params:
         library=LIBRARY,
-        column="a_m_s2",
-        sampling_rate_hz=None,
-        label="simulated disappearance run (Fig. 20)",
-        tf=config["timefreq"],
+        specs=specs(
+            "timefreq", signal=None, label="simulated disappearance run (Fig. 20)"
+        ),
     script:
         "../scripts/fig_timefreq.py"
 
 
 rule fig23:
     input:
-        signal=config["timefreq"]["signal"]["path"],
+        signal=SPECS.timefreq.signal.path,
         metrics="results/tables/tf_metrics_signal.json",
     output:
         "results/figures/fig23.png",
@@ -202,9 +97,10 @@ rule fig23:
         CONDA_ENV
     params:
         library=LIBRARY,
-        column=config["timefreq"]["signal"]["column"],
-        sampling_rate_hz=config["timefreq"]["signal"]["sampling_rate_hz"],
-        label=config["timefreq"]["signal"]["label"],
-        tf=config["timefreq"],
+        specs=specs(
+            "timefreq",
+            signal=SPECS.timefreq.signal,
+            label=SPECS.timefreq.signal.label,
+        ),
     script:
         "../scripts/fig_timefreq.py"

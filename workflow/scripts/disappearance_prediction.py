@@ -3,32 +3,30 @@
 import numpy as np
 
 from squeal_delay.io import read_columns, redirect_output, write_columns, write_csv, write_json
-from squeal_delay.model import ModeParameters
-from squeal_delay.simulations import PREDICTION_COLUMNS, frozen_delay_prediction, ramp_schedule
+from squeal_delay.simulations import PREDICTION_COLUMNS, frozen_delay_prediction
 from squeal_delay.stability import minimum_destabilizing_delay
 
 with redirect_output(snakemake.log[0]):
-    sc = snakemake.params.scenario
-    mode = ModeParameters(**snakemake.params.mode)
-    schedule = ramp_schedule(sc["tau_initial_s"], sc["ramp_start_s"], sc["ramp_rate_s_per_s"], sc["tau_final_s"])
+    s = snakemake.params.specs
+    mode, d = s["mode"], s["disappearance"]
+    scenario = d.falling
     run = read_columns(snakemake.input[0])
     p = frozen_delay_prediction(
         mode,
-        schedule,
+        scenario.schedule,
         run["t_s"],
         run["x_m"],
         run["normal_force_N"],
-        sc["fade_thresholds_rel"],
-        tuple(sc["bounded_window_s"]),
+        d.fade_thresholds_rel,
+        d.bounded_window_s,
     )
     write_csv(snakemake.output.table, PREDICTION_COLUMNS, p["rows"])
     threshold = minimum_destabilizing_delay(mode)
-    crossing = float(schedule.times_s[1] + (threshold - sc["tau_initial_s"]) / sc["ramp_rate_s_per_s"])
     write_json(
         snakemake.output.summary,
         {
             "threshold_delay_s": threshold,
-            "threshold_crossed_at_s": crossing,
+            "threshold_crossed_at_s": float(scenario.crossing_time_s(threshold)),
             "bounded_level_m": p["bounded_level_m"],
             "contact_last_opens_at_s": p["linear_from_s"],
             "rows": p["rows"],

@@ -5,6 +5,6 @@ from squeal_delay.plotting import plot_signal, save_figure
 from squeal_delay.signals import read_signal
 
 with redirect_output(snakemake.log[0]):
-    s = snakemake.params.signal
-    sig = read_signal(snakemake.input[0], s["sampling_rate_hz"], s["column"])
-    save_figure(plot_signal(sig, s["label"]), snakemake.output[0])
+    signal = snakemake.params.specs["signal"]
+    sig = read_signal(snakemake.input[0], signal.sampling_rate_hz, signal.column)
+    save_figure(plot_signal(sig, signal.label), snakemake.output[0])

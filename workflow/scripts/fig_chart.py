@@ -1,8 +1,8 @@
-"""Rules chart_tau_coupling, chart_tau_frequency: the exact stability chart with its crossing curves."""
+"""Rules chart_tau_coupling, chart_tau_frequency, mode_chart: the exact stability chart with its crossing curves."""
 
 from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_chart, save_figure
 
 with redirect_output(snakemake.log[0]):
-    fig = plot_chart(snakemake.input.counts, snakemake.input.axes, snakemake.params.marked_delays_s)
-    save_figure(fig, snakemake.output[0])
+    i = snakemake.input
+    save_figure(plot_chart(i.counts, i.axes, i.curves), snakemake.output[0])

@@ -1,8 +1,12 @@
 """Rules map_amplitude, map_frequency: a propensity map with the exact stability boundaries drawn over it."""
 
 from squeal_delay.io import redirect_output
+from squeal_delay.maps import map_crossing_curves
 from squeal_delay.plotting import plot_map, save_figure
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params
-    save_figure(plot_map(snakemake.input[0], p.quantity, p.mode, p.maps), snakemake.output[0])
+    s = snakemake.params.specs
+    spec = s["maps"].map
+    curves = map_crossing_curves(spec, s["mode"])
+    fig = plot_map(snakemake.input[0], s["quantity"], spec.parameter, spec.spacing, s["mode"].coupling_per_s2, curves)
+    save_figure(fig, snakemake.output[0])

@@ -6,12 +6,15 @@ from pathlib import Path
 from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_timefreq, save_figure
 from squeal_delay.signals import read_signal
+from squeal_delay.timefreq import timefreq_view
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params
-    sig = read_signal(snakemake.input.signal, p.sampling_rate_hz, p.column)
+    s = snakemake.params.specs
+    tf, signal = s["timefreq"], s["signal"]
+    if signal is None:  # the simulated run
+        sig = read_signal(snakemake.input.signal, None, "a_m_s2")
+    else:
+        sig = read_signal(snakemake.input.signal, signal.sampling_rate_hz, signal.column)
     metrics = json.loads(Path(snakemake.input.metrics).read_text())
-    fig = plot_timefreq(
-        sig.values, sig.sampling_rate_hz, metrics, p.tf["window_s"], p.tf["hop_s"], p.tf["detail_halfwidth_s"], p.label
-    )
-    save_figure(fig, snakemake.output[0])
+    view = timefreq_view(sig.values, sig.sampling_rate_hz, metrics, tf.window_s, tf.hop_s, tf.detail_halfwidth_s)
+    save_figure(plot_timefreq(view, metrics, s["label"]), snakemake.output[0])

@@ -1,13 +1,13 @@
 """Rule onset_frequency_vs_delay: the rightmost root followed over the delay (paper Sec. 4.1, Fig. 14)."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json
-from squeal_delay.model import ModeParameters
 from squeal_delay.sensitivity import linear_fit, rightmost_root_along_delay
 from squeal_delay.tables import rows_from_columns
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params.spec
-    data = rightmost_root_along_delay(ModeParameters(**snakemake.params.mode), p["start_s"], p["stop_s"], p["points"])
+    s = snakemake.params.specs
+    onset = s["onset"]
+    data = rightmost_root_along_delay(s["mode"], onset.start_s, onset.stop_s, onset.points)
     write_csv(snakemake.output.csv, ("delay_s", "freq_hz", "growth_rate_1_s"), rows_from_columns(data))
     write_json(
         snakemake.output.json,

@@ -4,4 +4,5 @@ from squeal_delay.io import redirect_output
 from squeal_delay.notebooks import build_report
 
 with redirect_output(snakemake.log[0]):
-    build_report(snakemake.input.notebooks, snakemake.output[0], snakemake.params.title, dict(snakemake.params.config))
+    p = snakemake.params
+    build_report(snakemake.input.notebooks, snakemake.output[0], p.title, dict(p.config), p.specs)

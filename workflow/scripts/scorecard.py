@@ -5,7 +5,7 @@ from squeal_delay.scorecard import RESULT_KEYS, SCORECARD_COLUMNS, evaluate_clai
 
 with redirect_output(snakemake.log[0]):
     paths = {key: getattr(snakemake.input, key) for key in RESULT_KEYS}
-    rows = evaluate_claims(read_claims(snakemake.input.claims), paths)
+    rows = evaluate_claims(read_claims(snakemake.input.claims), paths, snakemake.params.specs["mode"])
     write_csv(snakemake.output[0], SCORECARD_COLUMNS, rows)
     for row in rows:
         print(row["claim_id"], row["status"])

@@ -1,29 +1,14 @@
-"""Rule stability_chart: exact unstable-root counts over (delay, parameter), stored as .npy + JSON axes."""
+"""Rules stability_chart, mode_chart_data: exact unstable-root counts over (delay, parameter) with the crossing
+curves, stored as .npy (counts), JSON (axes) and Parquet (curves)."""
 
-import numpy as np
-
-from squeal_delay.io import atomic_path, redirect_output, write_json
-from squeal_delay.model import ModeParameters
-from squeal_delay.sensitivity import chart_axes, stability_chart
+from squeal_delay.io import redirect_output
+from squeal_delay.sensitivity import chart_for_mode, chart_from_spec, write_chart
 
 with redirect_output(snakemake.log[0]):
-    spec = snakemake.params.spec
-    base = ModeParameters(**snakemake.params.mode)
-    axes = chart_axes(**spec["sweep"], tau_max_s=spec["tau_max_s"], tau_points=spec["tau_points"])
-    counts = stability_chart(base, axes).astype(np.int16)
-    with atomic_path(snakemake.output.counts, suffix=".npy") as tmp:
-        np.save(tmp, counts, allow_pickle=False)
-    write_json(
-        snakemake.output.axes,
-        {
-            "parameter": axes["parameter"],
-            "rows": "parameter values (index 0 = first value)",
-            "columns": "delays in s",
-            "delay_s": {"start": 0.0, "stop": spec["tau_max_s"], "points": spec["tau_points"], "spacing": "linear"},
-            "values": {k: spec["sweep"][k] for k in ("start", "stop", "points", "spacing")},
-            "base_mode": snakemake.params.mode,
-            "dtype": "int16",
-            "max_count": int(counts.max()),
-            "stable_fraction": float((counts == 0).mean()),
-        },
-    )
+    s = snakemake.params.specs
+    if "chart" in s:  # the configured mode's charts
+        chart = chart_from_spec(s["mode"], s["chart"])
+    else:  # one mode of the mode sheet
+        chart = chart_for_mode(s["sheet_mode"], s["mode_sheet"])
+    o = snakemake.output
+    write_chart(chart, o.counts, o.axes, o.curves)

@@ -7,11 +7,10 @@ from tqdm import tqdm
 
 from squeal_delay.checks import SCAN_COLUMNS, stability_scan
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.model import ModeParameters
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params
+    s = snakemake.params.specs
     bar = partial(tqdm, desc="stability scan", unit="delay", mininterval=1.0, file=sys.stderr)
-    rows = stability_scan(ModeParameters(**p.mode), p.tau_max_s, p.points, progress=bar)
+    rows = stability_scan(s["mode"], s["stability"].tau_max_s, s["stability"].scan_points, progress=bar)
     write_csv(snakemake.output[0], SCAN_COLUMNS, rows)
     print(f"{sum(r['counts_agree'] for r in rows)} of {len(rows)} delays: the two counts agree")

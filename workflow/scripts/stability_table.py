@@ -1,12 +1,12 @@
 """Rule stability_table: the paper's Table 1 (Sec. 3.1) for the configured mode, by the direct method."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json, write_text
-from squeal_delay.model import ModeParameters
 from squeal_delay.stability import analyse
 from squeal_delay.tables import STABILITY_COLUMNS, stability_markdown, stability_rows, stability_summary
 
 with redirect_output(snakemake.log[0]):
-    analysis = analyse(ModeParameters(**snakemake.params.mode), snakemake.params.tau_max_s)
+    s = snakemake.params.specs
+    analysis = analyse(s["mode"], s["stability"].tau_max_s)
     write_csv(snakemake.output.csv, STABILITY_COLUMNS, stability_rows(analysis))
     write_text(snakemake.output.md, stability_markdown(analysis))
     write_json(snakemake.output.json, stability_summary(analysis))

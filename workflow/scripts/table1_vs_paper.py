@@ -1,7 +1,6 @@
 """Rule table1_vs_paper: the computed Table 1 and (omega, T) pairs beside the paper's printed values."""
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.model import ModeParameters
 from squeal_delay.paper import (
     PAIR_COMPARISON_COLUMNS,
     TABLE1_COMPARISON_COLUMNS,
@@ -13,7 +12,8 @@ from squeal_delay.paper import (
 from squeal_delay.stability import analyse
 
 with redirect_output(snakemake.log[0]):
-    analysis = analyse(ModeParameters(**snakemake.params.mode), snakemake.params.tau_max_s)
+    s = snakemake.params.specs
+    analysis = analyse(s["mode"], s["stability"].tau_max_s)
     rows = compare_table1(analysis, read_table1(snakemake.input.table1))
     write_csv(snakemake.output.table1, TABLE1_COMPARISON_COLUMNS, rows)
     pairs = compare_rekasius_pairs(analysis, read_rekasius_pairs(snakemake.input.pairs))

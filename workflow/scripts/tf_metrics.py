@@ -5,10 +5,14 @@ from squeal_delay.signals import read_signal
 from squeal_delay.timefreq import tf_metrics
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params
+    s = snakemake.params.specs
+    tf, signal = s["timefreq"], s["signal"]
     path = snakemake.input[0]
-    sig = read_signal(path, p.sampling_rate_hz, p.column, min_duration_s=2 * p.window_s)
-    m = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=p.window_s)
+    if signal is None:  # the simulated run: its acceleration, at the run's own rate
+        sig = read_signal(path, None, "a_m_s2", min_duration_s=2 * tf.metrics_window_s)
+    else:
+        sig = read_signal(path, signal.sampling_rate_hz, signal.column, min_duration_s=2 * tf.metrics_window_s)
+    m = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=tf.metrics_window_s)
     write_json(
         snakemake.output[0], dict(m.as_dict(), details=m.details, sampling_rate_hz=sig.sampling_rate_hz, source=path)
     )

@@ -1,0 +1,311 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: squeal-delay pipeline configuration (SI units, unit in each key name)
+type: object
+$defs:
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [start, stop, points]
+    properties:
+      start:
+        type: number
+        description: first swept value (in the parameter's unit), finite, < stop
+      stop:
+        type: number
+        description: last swept value, finite, > start
+      points:
+        type: integer
+        minimum: 2
+        maximum: 10000000
+        description: number of swept values, an integer 2..10000000
+      spacing:
+        enum: [linear, log]
+        default: linear
+        description: linear or log spacing (log needs start > 0)
+additionalProperties: false
+properties:
+  mode:
+    type: object
+    description: the mode of Eq. (1)
+    additionalProperties: false
+    default: {}
+    properties:
+      natural_frequency_hz:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 1500.0
+        description: natural frequency f_n in Hz, 0 < value <= 1e6
+      damping_ratio:
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.005
+        description: damping ratio zeta, 0 <= value <= 10 (n = zeta 2 pi f_n)
+      coupling_per_s2:
+        type: number
+        minimum: -1.0e+14
+        maximum: 1.0e+14
+        default: 3.0e+7
+        description: integrated coefficient k_n in 1/s^2, -1e14 <= value <= 1e14
+  mode_sheet:
+    type: string
+    default: config/modes.tsv
+    description: path of the mode sheet, a tab-separated file with one row per mode (see workflow/schemas/modes.schema.yaml)
+  modes:
+    type: object
+    description: analysis of every mode of the mode sheet
+    additionalProperties: false
+    default: {}
+    properties:
+      tau_max_periods:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 6.0
+        description: per mode, the crossing table and chart span 0 < tau <= this many natural periods, 0 < value <= 1000
+      chart_tau_points:
+        type: integer
+        minimum: 2
+        maximum: 20000
+        default: 400
+        description: delays across a mode's chart, an integer 2..20000
+      chart_coupling_points:
+        type: integer
+        minimum: 2
+        maximum: 20000
+        default: 400
+        description: values of k_n across a mode's chart, an integer 2..20000
+      chart_coupling_factor:
+        type: number
+        exclusiveMinimum: 1
+        maximum: 1.0e+6
+        default: 10.0
+        description: a mode's chart spans k_n / factor .. k_n * factor (log spaced), 1 < value <= 1e6
+  stability:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tau_max_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.0035
+        description: largest delay of Table 1 in s, 0 < value <= 1
+      scan_points:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 351
+        description: number of delays of the spectral scan, an integer 2..100000
+  sweeps:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: one-parameter sweeps of the minimum destabilizing delay
+    properties:
+      natural_frequency:
+        $ref: "#/$defs/sweep"
+        default: {start: 700.0, stop: 3000.0, points: 2001, spacing: linear}
+      damping_ratio:
+        $ref: "#/$defs/sweep"
+        default: {start: 0.0005, stop: 0.25, points: 2001, spacing: log}
+      coupling:
+        $ref: "#/$defs/sweep"
+        default: {start: 5.0e+5, stop: 1.2e+8, points: 2001, spacing: log}
+  onset_vs_delay:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      start_s:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.000292
+        description: first delay of the continuation in s, > 0
+      stop_s:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.00081
+        description: last delay of the continuation in s, > start_s
+      points:
+        type: integer
+        minimum: 2
+        maximum: 1000000
+        default: 519
+        description: number of delays, an integer 2..1000000
+  charts:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tau_max_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.004
+        description: largest delay of the charts in s, 0 < value <= 1
+      tau_points:
+        type: integer
+        minimum: 2
+        maximum: 20000
+        default: 1000
+        description: delays across a chart, an integer 2..20000
+      parameter_points:
+        type: integer
+        minimum: 2
+        maximum: 20000
+        default: 1000
+        description: parameter values across a chart, an integer 2..20000
+      marked_delays_s:
+        type: array
+        items: {type: number, minimum: 0}
+        default: [0.000290, 0.000292, 0.0003, 0.00082]
+        description: delays marked at the paper's mode on the charts, a list of numbers >= 0
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dt_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.001
+        default: 1.0e-5
+        description: time step in s, 0 < value <= 1e-3 (and <= every delay)
+      history:
+        enum: [hermite, linear]
+        default: hermite
+        description: interpolation of the delayed state, hermite or linear
+      excitation:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          amplitude_m_s2: {type: number, default: 100.0, description: "pulse amplitude in m/s^2"}
+          start_s: {type: number, minimum: 0, default: 0.01, description: "pulse start in s, >= 0"}
+          width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "pulse width in s, > 0"}
+      linear:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.6, description: "run length in s, 0 < value <= 100"}
+          unstable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000292], description: "delays of Fig 12 in s"}
+          stable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000290, 0.00082], description: "delays of Fig 13 in s"}
+          table_delays_s:
+            type: object
+            additionalProperties: false
+            default: {start: 0.000292, stop: 0.00081, points: 12}
+            properties:
+              start: {type: number, exclusiveMinimum: 0, description: "first delay in s"}
+              stop: {type: number, exclusiveMinimum: 0, description: "last delay in s"}
+              points: {type: integer, minimum: 1, maximum: 10000, description: "number of delays 1..10000"}
+          table_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.3, description: "run length in s, 0 < value <= 100"}
+          fit_window_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "fitted tail of each run in s"}
+      contact:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          delay_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay of Fig 16 in s"}
+          normal_force_N: {type: number, exclusiveMinimum: 0, default: 50.0, description: "preload N0 in N, > 0"}
+          friction_coefficient: {type: number, exclusiveMinimum: 0, default: 0.3, description: "friction coefficient, > 0 (assumed)"}
+          modal_mass_kg: {type: number, exclusiveMinimum: 0, default: 0.1, description: "modal mass in kg, > 0 (assumed)"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.4, description: "run length in s, 0 < value <= 100"}
+      preload:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          start_N: {type: number, exclusiveMinimum: 0, default: 10.0, description: "smallest preload in N"}
+          stop_N: {type: number, exclusiveMinimum: 0, default: 200.0, description: "largest preload in N"}
+          points: {type: integer, minimum: 2, maximum: 10000, default: 20, description: "number of preloads 2..10000"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5, description: "run length in s, 0 < value <= 100"}
+          settle_s: {type: number, minimum: 0, default: 0.3, description: "time after which the amplitude is read, s"}
+  disappearance:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      excitation_start_s: {type: number, minimum: 0, default: 0.05, description: "impulse time in s, >= 0"}
+      tau_initial_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay before the ramp in s, > 0"}
+      ramp_start_s: {type: number, minimum: 0, default: 0.2, description: "ramp start in s, >= 0"}
+      ramp_rate_s_per_s: {type: number, default: -1.0e-4, description: "ramp rate in s/s, nonzero, towards tau_final_s"}
+      tau_final_s: {type: number, exclusiveMinimum: 0, default: 0.00028, description: "delay after the ramp in s, > 0"}
+      duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.8, description: "run length in s, 0 < value <= 100"}
+      bounded_window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.15, 0.2], description: "[start, end] in s where the bounded level is read"}
+      fade_thresholds_rel: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, default: [0.1, 0.01, 0.001], description: "levels between 0 and 1 of the bounded envelope"}
+      rising:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          tau_initial_s: {type: number, exclusiveMinimum: 0, default: 0.00028, description: "delay before the ramp in s, > 0"}
+          ramp_start_s: {type: number, minimum: 0, default: 0.2, description: "ramp start in s, >= 0"}
+          ramp_rate_s_per_s: {type: number, default: 1.0e-4, description: "ramp rate in s/s, nonzero"}
+          tau_final_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay after the ramp in s, > 0"}
+          duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "run length in s, 0 < value <= 100"}
+  timefreq:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      window_s: {type: number, exclusiveMinimum: 0, default: 0.2, description: "spectrogram window of the figures in s, > 0"}
+      hop_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "spectrogram hop in s, > 0"}
+      metrics_window_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "spectrogram window of the metrics in s, > 0"}
+      detail_halfwidth_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "half-width of the detail panels in s, > 0"}
+      signal:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          path: {type: string, default: data/test_signal/test_signal.csv, description: "a .csv, .wav or .npy file"}
+          column: {type: [string, "null"], default: accel_m_s2, description: "CSV value column (null: the first that is not time)"}
+          sampling_rate_hz: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "sampling rate in Hz (needed for .npy)"}
+          label: {type: string, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal"}
+  maps:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      parameter: {enum: [coupling, normal_force], default: coupling, description: "second map axis: coupling or normal_force"}
+      start: {type: number, exclusiveMinimum: 0, default: 5.0e+5, description: "first parameter value, > 0"}
+      stop: {type: number, exclusiveMinimum: 0, default: 1.2e+8, description: "last parameter value, > start"}
+      points: {type: integer, minimum: 2, maximum: 5000, default: 200, description: "parameter values, 2..5000"}
+      spacing: {enum: [linear, log], default: log, description: "linear or log"}
+      tau_min_s: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "smallest delay in s, >= dt_s"}
+      tau_max_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.0012, description: "largest delay in s, <= 0.1"}
+      tau_points: {type: integer, minimum: 2, maximum: 5000, default: 200, description: "delays, 2..5000"}
+      min_duration_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "shortest run in s, > 0"}
+      max_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 3.0, description: "longest run in s, <= 100"}
+      bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded past this multiple of the opening amplitude, > 1"}
+      window_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "settling window in s, > 0"}
+      tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-3, description: "settling tolerance, 0..1"}
+      shards: {type: integer, minimum: 1, maximum: 100000, default: 4, description: "number of shard jobs, >= 1"}
+      threads_per_shard: {type: integer, minimum: 1, maximum: 1024, default: 2, description: "threads per shard job"}
+      mem_mb_per_shard: {type: integer, minimum: 100, default: 2000, description: "memory per shard job in MB"}
+      runtime_min_per_shard: {type: integer, minimum: 1, default: 30, description: "runtime per shard job in minutes"}
+  paper:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      table1:
+        type: string
+        default: data/paper/table1.csv
+        description: path of the transcribed Table 1 (relative to the working directory)
+      rekasius_pairs:
+        type: string
+        default: data/paper/rekasius_pairs.csv
+        description: path of the transcribed (omega, T) pairs
+  report:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      title:
+        type: string
+        default: "squeal-delay: reproduction of Chen et al. (2008)"
+        description: title of the HTML report

@@ -1,0 +1,572 @@
+"""The one typed boundary between the pipeline's configuration and the library.
+
+:func:`validate_config` takes a configuration as Snakemake (or a YAML file) gives it, coerces its values by the
+schema's types (``snakemake --config`` hands every value over as text, and YAML 1.1 reads ``3e7`` as text),
+fills the defaults, validates it against ``schemas/config.schema.yaml`` and checks the constraints between keys.
+:func:`build_specs` then turns it, exactly once, into frozen typed specs: the mode, the simulation settings and
+scenarios, the sweeps, charts, map, time-frequency settings and mode sheet. Rules, rule scripts and the command
+line take these specs; nothing else unpacks the configuration.
+
+The schema is the only source of defaults (:func:`schema_default` reads one); the library's dataclasses take
+none for configured quantities. A wrong value raises :class:`ConfigError`, naming the key and what is allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import yaml
+
+from squeal_delay.maps import MapSpec
+from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.sensitivity import SweepSpec
+from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
+
+__all__ = [
+    "SCHEMA_DIR",
+    "ConfigError",
+    "load_schema",
+    "schema_default",
+    "default_config",
+    "coerce",
+    "validate_config",
+    "StabilitySpec",
+    "OnsetSpec",
+    "ChartSpec",
+    "LinearRunsSpec",
+    "ContactRunSpec",
+    "PreloadSpec",
+    "SimulationSpec",
+    "RampScenario",
+    "DisappearanceSpec",
+    "SignalSpec",
+    "TimeFreqSpec",
+    "MapJobsSpec",
+    "ModeSheetSpec",
+    "PipelineSpecs",
+    "build_specs",
+    "load_specs",
+    "default_specs",
+    "CHARTS",
+]
+
+SCHEMA_DIR = Path(__file__).resolve().with_name("schemas")
+
+#: Stability charts: plane name -> swept parameter (the rows).
+CHARTS = {"tau_coupling": "coupling", "tau_frequency": "natural_frequency"}
+
+
+class ConfigError(ValueError):
+    """A configuration value that is not allowed; ``key`` is its dotted path."""
+
+    def __init__(self, key: str, message: str):
+        self.key = key
+        super().__init__(
+            f"config key '{key}'{message if message.startswith(' = ') else ': ' + message}" if key else message
+        )
+
+
+@cache
+def _schema_text(name: str) -> str:
+    return (SCHEMA_DIR / f"{name}.schema.yaml").read_text(encoding="utf-8")
+
+
+def load_schema(name: str = "config") -> dict:
+    """The JSON schema ``schemas/<name>.schema.yaml`` (a fresh copy)."""
+    return yaml.safe_load(_schema_text(name))
+
+
+def _resolve(schema: dict, root: dict) -> dict:
+    ref = schema.get("$ref")
+    if ref is None:
+        return schema
+    node = root
+    for part in ref.removeprefix("#/").split("/"):
+        node = node[part]
+    return {**node, **{k: v for k, v in schema.items() if k != "$ref"}}
+
+
+def _types(schema: dict) -> set[str]:
+    t = schema.get("type", [])
+    return {t} if isinstance(t, str) else set(t)
+
+
+_NULLS = {"null", "Null", "NULL", "~"}
+_TRUE = {"true", "True", "TRUE", "yes", "on"}
+_FALSE = {"false", "False", "FALSE", "no", "off"}
+
+
+def _from_text(text: str, schema: dict, root: dict):
+    """A text value as the type the schema asks for, or the text itself if it cannot be read so."""
+    types = _types(schema)
+    stripped = text.strip()
+    if "null" in types and stripped in _NULLS:
+        return None
+    if "integer" in types:
+        try:
+            return int(stripped)
+        except ValueError:
+            try:
+                value = float(stripped)
+            except ValueError:
+                value = None
+            if value is not None and math.isfinite(value) and value == int(value):
+                return int(value)
+    if "number" in types:
+        try:
+            return float(stripped)
+        except ValueError:
+            pass
+    if "boolean" in types:
+        if stripped in _TRUE:
+            return True
+        if stripped in _FALSE:
+            return False
+    if types & {"object", "array"} and stripped[:1] in ("{", "["):
+        try:
+            parsed = yaml.safe_load(stripped)
+        except yaml.YAMLError:
+            return text
+        return coerce(parsed, schema, root)
+    return text
+
+
+def coerce(value, schema: dict | None = None, root: dict | None = None):
+    """``value`` with text converted to the types ``schema`` gives (numbers, integers, booleans, null, and
+    objects or lists written as YAML text), recursively; other values are returned as they are."""
+    if schema is None:
+        schema = root = load_schema()
+    root = schema if root is None else root
+    schema = _resolve(schema, root)
+    if isinstance(value, str):
+        return _from_text(value, schema, root)
+    if isinstance(value, dict) and "properties" in schema:
+        props = schema["properties"]
+        return {k: coerce(v, props[k], root) if k in props else v for k, v in value.items()}
+    if isinstance(value, list) and isinstance(schema.get("items"), dict):
+        return [coerce(v, schema["items"], root) for v in value]
+    return value
+
+
+def _with_defaults(validator_class):
+    """A validator class that fills in each property's default before validating it."""
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for name, sub in properties.items():  # defaults stand beside a $ref, not behind it
+                if "default" in sub and name not in instance:
+                    instance[name] = copy.deepcopy(sub["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
+_Validator = _with_defaults(jsonschema.Draft202012Validator)
+
+
+def _error_message(error: jsonschema.ValidationError) -> ConfigError:
+    path = ".".join(str(p) for p in error.absolute_path)
+    if error.validator == "additionalProperties":
+        known = list(error.schema.get("properties", {}))
+        unknown = sorted(set(error.instance) - set(known))
+        where = f" under '{path}'" if path else ""
+        return ConfigError(
+            "",
+            f"unknown config key(s) {', '.join(repr(u) for u in unknown)}{where}; allowed keys: {', '.join(known)}",
+        )
+    allowed = error.schema.get("description", "")
+    text = f" = {error.instance!r}: {error.message}"
+    if allowed:
+        text += f". Allowed: {allowed}"
+    return ConfigError(path or "(top level)", text)
+
+
+def _validate(instance, schema: dict) -> None:
+    errors = sorted(_Validator(schema).iter_errors(instance), key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        raise _error_message(errors[0])
+
+
+def default_config() -> dict:
+    """The configuration with every key at its schema default."""
+    config: dict = {}
+    _validate(config, load_schema())
+    return config
+
+
+def schema_default(dotted_key: str):
+    """The schema's default for ``dotted_key`` (e.g. ``"simulation.contact.friction_coefficient"``)."""
+    node = default_config()
+    for part in dotted_key.split("."):
+        node = node[part]
+    return node
+
+
+def _check(condition: bool, key: str, message: str) -> None:
+    if not condition:
+        raise ConfigError(key, message)
+
+
+def _cross_checks(c: dict) -> None:
+    """Constraints across keys, which the schema cannot state."""
+    for name, sweep in c["sweeps"].items():
+        _check(sweep["start"] < sweep["stop"], f"sweeps.{name}", "start must be < stop")
+        if sweep["spacing"] == "log":
+            _check(sweep["start"] > 0, f"sweeps.{name}", "log spacing needs start > 0")
+    onset = c["onset_vs_delay"]
+    _check(onset["start_s"] < onset["stop_s"], "onset_vs_delay", "start_s must be < stop_s")
+    sim = c["simulation"]
+    dt = sim["dt_s"]
+    lin = sim["linear"]
+    for key in ("unstable_delays_s", "stable_delays_s"):
+        for d in lin[key]:
+            _check(d >= dt * (1 - 1e-12), f"simulation.linear.{key}", f"every delay must be >= dt_s ({dt:g} s)")
+    table = lin["table_delays_s"]
+    _check(table["start"] <= table["stop"], "simulation.linear.table_delays_s", "start must be <= stop")
+    _check(table["start"] >= dt * (1 - 1e-12), "simulation.linear.table_delays_s", f"start must be >= dt_s ({dt:g})")
+    _check(sim["contact"]["delay_s"] >= dt * (1 - 1e-12), "simulation.contact.delay_s", f"must be >= dt_s ({dt:g})")
+    pre = sim["preload"]
+    _check(pre["start_N"] < pre["stop_N"], "simulation.preload", "start_N must be < stop_N")
+    _check(pre["settle_s"] < pre["duration_s"], "simulation.preload", "settle_s must be < duration_s")
+    d = c["disappearance"]
+    lo, hi = d["bounded_window_s"]
+    _check(lo < hi <= d["duration_s"], "disappearance.bounded_window_s", "need start < end <= duration_s")
+    m = c["maps"]
+    _check(m["start"] < m["stop"], "maps", "start must be < stop")
+    _check(m["tau_min_s"] < m["tau_max_s"], "maps", "tau_min_s must be < tau_max_s")
+    _check(m["tau_min_s"] >= dt * (1 - 1e-12), "maps.tau_min_s", f"must be >= simulation.dt_s ({dt:g} s)")
+    _check(m["min_duration_s"] <= m["max_duration_s"], "maps", "min_duration_s must be <= max_duration_s")
+
+
+def validate_config(config: dict) -> dict:
+    """The configuration coerced to the schema's types, completed with its defaults, validated and cross-checked.
+
+    Returns a new dict; raises :class:`ConfigError` naming the first wrong key and what is allowed.
+    """
+    schema = load_schema()
+    checked = coerce(copy.deepcopy(dict(config)), schema)
+    _validate(checked, schema)
+    _cross_checks(checked)
+    return checked
+
+
+# --- the specs -------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StabilitySpec:
+    """The direct method's delay range (Sec. 2.2, Table 1) and the spectral scan's size."""
+
+    tau_max_s: float
+    scan_points: int
+
+
+@dataclass(frozen=True)
+class OnsetSpec:
+    """Fig. 14: the rightmost root followed over ``points`` delays from ``start_s`` to ``stop_s``."""
+
+    start_s: float
+    stop_s: float
+    points: int
+
+
+@dataclass(frozen=True)
+class ChartSpec:
+    """An exact stability chart: delays 0..tau_max_s against the values of ``axis`` (the swept parameter)."""
+
+    plane: str
+    axis: SweepSpec
+    tau_max_s: float
+    tau_points: int
+    marked_delays_s: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class LinearRunsSpec:
+    """The linear runs of Figs 12, 13 and the frequency table of Sec. 4.1."""
+
+    duration_s: float
+    unstable_delays_s: tuple[float, ...]
+    stable_delays_s: tuple[float, ...]
+    table_delays_s: tuple[float, ...]
+    table_duration_s: float
+    fit_window_s: float
+
+
+@dataclass(frozen=True)
+class ContactRunSpec:
+    """The contact-separation run of Fig. 16."""
+
+    delay_s: float
+    contact: ContactSeparation
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class PreloadSpec:
+    """Fig. 17: the amplitude over the preloads ``normal_forces_N``."""
+
+    normal_forces_N: tuple[float, ...]
+    duration_s: float
+    settle_s: float
+
+
+@dataclass(frozen=True)
+class SimulationSpec:
+    """Sec. 4.1, 4.2.1: the step, the history interpolation, the excitation and the runs."""
+
+    dt_s: float
+    history: str
+    excitation: Excitation
+    linear: LinearRunsSpec
+    contact: ContactRunSpec
+    preload: PreloadSpec
+
+
+@dataclass(frozen=True)
+class RampScenario:
+    """A run whose delay is held, then ramped (Sec. 4.2.2, Fig. 19), with contact separation."""
+
+    schedule: DelaySchedule
+    tau_initial_s: float
+    ramp_rate_s_per_s: float
+    excitation: Excitation
+    duration_s: float
+
+    @property
+    def ramp_start_s(self) -> float:
+        return self.schedule.times_s[1]
+
+    def crossing_time_s(self, delay_s: float) -> float:
+        """When the ramp passes ``delay_s`` (s), extrapolating the ramp if it does not reach it."""
+        return self.ramp_start_s + (delay_s - self.tau_initial_s) / self.ramp_rate_s_per_s
+
+
+@dataclass(frozen=True)
+class DisappearanceSpec:
+    """Sec. 4.2.2: the falling delay (Figs 19, 20), the reverse case, and how the fade is timed."""
+
+    falling: RampScenario
+    rising: RampScenario
+    bounded_window_s: tuple[float, float]
+    fade_thresholds_rel: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SignalSpec:
+    """The measured signal compared with the simulation (Sec. 5, Fig. 21)."""
+
+    path: str
+    column: str | None
+    sampling_rate_hz: float | None
+    label: str
+
+
+@dataclass(frozen=True)
+class TimeFreqSpec:
+    """Sec. 5, Figs 21-23: spectrogram settings and the measured signal."""
+
+    window_s: float
+    hop_s: float
+    metrics_window_s: float
+    detail_halfwidth_s: float
+    signal: SignalSpec
+
+
+@dataclass(frozen=True)
+class MapJobsSpec:
+    """A propensity map and how it is split into jobs."""
+
+    map: MapSpec
+    contact: ContactSeparation
+    excitation: Excitation
+    shards: int
+    threads_per_shard: int
+    mem_mb_per_shard: int
+    runtime_min_per_shard: int
+
+
+@dataclass(frozen=True)
+class ModeSheetSpec:
+    """The mode sheet and how each of its modes is analysed."""
+
+    path: str
+    tau_max_periods: float
+    chart_tau_points: int
+    chart_coupling_points: int
+    chart_coupling_factor: float
+
+
+@dataclass(frozen=True)
+class PipelineSpecs:
+    """Everything the pipeline is configured to do, typed; ``config`` is the validated configuration."""
+
+    mode: ModeParameters
+    stability: StabilitySpec
+    sweeps: dict
+    onset: OnsetSpec
+    charts: dict
+    simulation: SimulationSpec
+    disappearance: DisappearanceSpec
+    timefreq: TimeFreqSpec
+    maps: MapJobsSpec
+    mode_sheet: ModeSheetSpec
+    paper_table1: str
+    paper_rekasius_pairs: str
+    report_title: str
+    config: dict
+
+    @property
+    def is_paper_mode(self) -> bool:
+        """Whether the configured mode is the paper's example mode of Sec. 3.1."""
+        return self.mode == PAPER_MODE
+
+
+def _build(key: str, factory, *args, **kwargs):
+    """Call a constructor, turning its ValueError into a ConfigError naming ``key``."""
+    try:
+        return factory(*args, **kwargs)
+    except ValueError as err:
+        raise ConfigError(key, str(err)) from None
+
+
+def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScenario:
+    schedule = _build(
+        key, DelaySchedule.ramp, r["tau_initial_s"], r["ramp_start_s"], r["ramp_rate_s_per_s"], r["tau_final_s"]
+    )
+    return RampScenario(
+        schedule=schedule,
+        tau_initial_s=r["tau_initial_s"],
+        ramp_rate_s_per_s=r["ramp_rate_s_per_s"],
+        excitation=_build(key, Excitation, excitation.amplitude_m_s2, start_s, excitation.width_s, excitation.shape),
+        duration_s=r["duration_s"],
+    )
+
+
+def build_specs(config: dict) -> PipelineSpecs:
+    """Validate ``config`` (see :func:`validate_config`) and turn it into :class:`PipelineSpecs`."""
+    c = validate_config(config)
+    mode = _build("mode", ModeParameters, **c["mode"])
+    sweeps = {name: _build(f"sweeps.{name}", SweepSpec, parameter=name, **s) for name, s in c["sweeps"].items()}
+    ch = c["charts"]
+    charts = {
+        plane: ChartSpec(
+            plane=plane,
+            axis=_build(
+                f"sweeps.{parameter}",
+                SweepSpec,
+                parameter,
+                c["sweeps"][parameter]["start"],
+                c["sweeps"][parameter]["stop"],
+                ch["parameter_points"],
+                c["sweeps"][parameter]["spacing"],
+            ),
+            tau_max_s=ch["tau_max_s"],
+            tau_points=ch["tau_points"],
+            marked_delays_s=tuple(ch["marked_delays_s"]),
+        )
+        for plane, parameter in CHARTS.items()
+    }
+    s = c["simulation"]
+    e = s["excitation"]
+    excitation = _build("simulation.excitation", Excitation, e["amplitude_m_s2"], e["start_s"], e["width_s"], "rect")
+    ct = s["contact"]
+    contact = _build(
+        "simulation.contact", ContactSeparation, ct["normal_force_N"], ct["friction_coefficient"], ct["modal_mass_kg"]
+    )
+    lin = s["linear"]
+    table = lin["table_delays_s"]
+    pre = s["preload"]
+    simulation = SimulationSpec(
+        dt_s=s["dt_s"],
+        history=s["history"],
+        excitation=excitation,
+        linear=LinearRunsSpec(
+            duration_s=lin["duration_s"],
+            unstable_delays_s=tuple(lin["unstable_delays_s"]),
+            stable_delays_s=tuple(lin["stable_delays_s"]),
+            table_delays_s=tuple(float(v) for v in np.linspace(table["start"], table["stop"], table["points"])),
+            table_duration_s=lin["table_duration_s"],
+            fit_window_s=lin["fit_window_s"],
+        ),
+        contact=ContactRunSpec(delay_s=ct["delay_s"], contact=contact, duration_s=ct["duration_s"]),
+        preload=PreloadSpec(
+            normal_forces_N=tuple(float(v) for v in np.linspace(pre["start_N"], pre["stop_N"], pre["points"])),
+            duration_s=pre["duration_s"],
+            settle_s=pre["settle_s"],
+        ),
+    )
+    d = c["disappearance"]
+    disappearance = DisappearanceSpec(
+        falling=_ramp("disappearance", d, excitation, d["excitation_start_s"]),
+        rising=_ramp("disappearance.rising", d["rising"], excitation, d["excitation_start_s"]),
+        bounded_window_s=tuple(d["bounded_window_s"]),
+        fade_thresholds_rel=tuple(d["fade_thresholds_rel"]),
+    )
+    tf = c["timefreq"]
+    sig = tf["signal"]
+    timefreq = TimeFreqSpec(
+        window_s=tf["window_s"],
+        hop_s=tf["hop_s"],
+        metrics_window_s=tf["metrics_window_s"],
+        detail_halfwidth_s=tf["detail_halfwidth_s"],
+        signal=SignalSpec(sig["path"], sig["column"], sig["sampling_rate_hz"], sig["label"]),
+    )
+    m = c["maps"]
+    map_keys = [k for k in MapSpec.__dataclass_fields__ if k != "dt_s"]
+    maps = MapJobsSpec(
+        map=_build("maps", MapSpec, **{k: m[k] for k in map_keys}, dt_s=s["dt_s"]),
+        contact=contact,
+        excitation=excitation,
+        shards=m["shards"],
+        threads_per_shard=m["threads_per_shard"],
+        mem_mb_per_shard=m["mem_mb_per_shard"],
+        runtime_min_per_shard=m["runtime_min_per_shard"],
+    )
+    ms = c["modes"]
+    mode_sheet = ModeSheetSpec(path=c["mode_sheet"], **ms)
+    return PipelineSpecs(
+        mode=mode,
+        stability=StabilitySpec(**c["stability"]),
+        sweeps=sweeps,
+        onset=OnsetSpec(**c["onset_vs_delay"]),
+        charts=charts,
+        simulation=simulation,
+        disappearance=disappearance,
+        timefreq=timefreq,
+        maps=maps,
+        mode_sheet=mode_sheet,
+        paper_table1=c["paper"]["table1"],
+        paper_rekasius_pairs=c["paper"]["rekasius_pairs"],
+        report_title=c["report"]["title"],
+        config=c,
+    )
+
+
+def load_specs(*paths) -> PipelineSpecs:
+    """Specs from YAML config files, later files overriding earlier ones key by key (as ``--configfile``)."""
+    merged: dict = {}
+    for path in paths:
+        text = Path(path).read_text(encoding="utf-8")
+        _merge(merged, yaml.safe_load(text) or {})
+    return build_specs(merged)
+
+
+def _merge(base: dict, update: dict) -> None:
+    for k, v in update.items():
+        if isinstance(v, dict) and isinstance(base.get(k), dict):
+            _merge(base[k], v)
+        else:
+            base[k] = v
+
+
+def default_specs() -> PipelineSpecs:
+    """The specs of the schema's defaults (the paper's set-up)."""
+    return build_specs({})

@@ -1,0 +1,12 @@
+"""Rule mode_stability: the crossing table (Table 1's columns) of one mode of the mode sheet."""
+
+from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.stability import analyse
+from squeal_delay.tables import STABILITY_COLUMNS, stability_rows
+
+with redirect_output(snakemake.log[0]):
+    s = snakemake.params.specs
+    mode = s["sheet_mode"]
+    analysis = analyse(mode, s["mode_sheet"].tau_max_periods / mode.natural_frequency_hz)
+    write_csv(snakemake.output[0], STABILITY_COLUMNS, stability_rows(analysis))
+    print(f"{len(analysis.crossings)} crossings up to {analysis.tau_max_s} s; regime {analysis.regime}")
