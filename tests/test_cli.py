@@ -198,3 +198,44 @@ def test_tf_metrics_bad_file_exits_2(tmp_path, content, problem):
     )
     assert proc.returncode == 2 and str(path) in proc.stderr and problem in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_propensity_table_ranks_the_bundled_sheet(capsys):
+    out = run(["propensity", "config/modes.tsv"], capsys)
+    lines = out.splitlines()
+    assert "8 modes" in lines[0]
+    ranks = {line.split()[1]: int(line.split()[0]) for line in lines[2:]}
+    assert ranks["strong_coupling"] == 1  # unstable at tau = 0
+    assert ranks["weak_coupling"] == 8  # no delay destabilizes it
+    assert ranks["caliper_6800hz"] < ranks["disc_3100hz"] < ranks["pad_2400hz"] < ranks["paper"]
+
+
+def test_propensity_json(capsys):
+    out = json.loads(run(["propensity", "config/modes.tsv", "--format", "json"], capsys))
+    paper = next(m for m in out["modes"] if m["mode"] == "paper")
+    assert paper["regime"] == "two_crossings" and paper["unstable_at_zero_delay"] is False
+    assert f"{paper['min_delay_s']:.6f}" == "0.000291"
+
+
+@pytest.mark.parametrize(
+    "content, fragment",
+    [
+        (
+            "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\na\t1500\t-1\t3e7\n",
+            "row 1 (line 2), column 'damping_ratio'",
+        ),
+        ("mode,natural_frequency_hz,damping_ratio,coupling_per_s2\na,1500,0.1,3e7\n", "tab-separated"),
+        (None, "file not found"),
+    ],
+)
+def test_propensity_bad_sheet_exits_2_and_writes_nothing(tmp_path, content, fragment):
+    path = tmp_path / "brake.tsv"
+    if content is not None:
+        path.write_text(content)
+    before = sorted(tmp_path.iterdir())
+    proc = subprocess.run(
+        [sys.executable, "-m", "squeal_delay.cli", "propensity", str(path)], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert fragment in proc.stderr and "Traceback" not in proc.stderr
+    assert sorted(tmp_path.iterdir()) == before

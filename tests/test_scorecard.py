@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from squeal_delay.io import csv_text, json_text
-from squeal_delay.model import PAPER_MODE
+from squeal_delay.model import PAPER_MODE, ModeParameters
 from squeal_delay.paper import (
     PAIR_COMPARISON_COLUMNS,
     TABLE1_COMPARISON_COLUMNS,
@@ -15,7 +15,7 @@ from squeal_delay.paper import (
     read_rekasius_pairs,
     read_table1,
 )
-from squeal_delay.scorecard import STATUSES, evaluate_claims, read_claims
+from squeal_delay.scorecard import NOT_APPLICABLE, STATUSES, evaluate_claims, read_claims
 from squeal_delay.stability import analyse
 from squeal_delay.tables import stability_summary
 
@@ -122,3 +122,21 @@ def test_unknown_evaluator_is_named(results, tmp_path):
     ]
     with pytest.raises(ValueError, match="claim x: unknown evaluator 'nope'"):
         evaluate_claims(claims, results)
+
+
+def test_with_another_mode_nothing_differs_because_of_the_mode(results):
+    """Claims about the paper's mode are not applicable to another mode; the general trends are still decided."""
+    other = ModeParameters(1800.0, 0.01, 5e7)
+    rows = by_id(evaluate_claims(read_claims(DATA / "claims.csv"), results, other))
+    general = {"trend_fig7", "trend_fig8", "trend_fig9", "trend_fig10"}
+    for claim_id, row in rows.items():
+        if claim_id in general:
+            assert row["status"] != NOT_APPLICABLE
+        else:
+            assert row["status"] == NOT_APPLICABLE and "1800 Hz" in row["reason"], claim_id
+    assert rows["trend_fig10"]["status"] == "differs"  # decided from the (fake) sweep, not by the mode
+
+
+def test_the_papers_mode_is_scored(results):
+    rows = evaluate_claims(read_claims(DATA / "claims.csv"), results, PAPER_MODE)
+    assert not any(r["status"] == NOT_APPLICABLE for r in rows)

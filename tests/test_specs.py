@@ -1,0 +1,135 @@
+"""The typed boundary: coercion by the schema's types, defaults from the schema alone, errors naming the key."""
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+import yaml
+
+from squeal_delay.maps import MapSpec
+from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
+from squeal_delay.specs import (
+    ConfigError,
+    build_specs,
+    coerce,
+    default_config,
+    default_specs,
+    load_schema,
+    load_specs,
+    schema_default,
+    validate_config,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_text_is_read_as_the_type_the_schema_gives():
+    # what snakemake --config mode='{...}' hands over (YAML's BaseLoader: every scalar is text)
+    given = {
+        "mode": {"natural_frequency_hz": "1800.0", "damping_ratio": "0.01", "coupling_per_s2": "5.0e+7"},
+        "stability": {"scan_points": "11", "tau_max_s": "3e-3"},
+        "charts": {"marked_delays_s": ["0.0003", "0.00031"]},
+        "timefreq": {"signal": {"sampling_rate_hz": "null", "column": "accel", "label": "42"}},
+        "simulation": "{dt_s: 2.0e-5, linear: {stable_delays_s: [0.0004]}}",
+    }
+    out = coerce(given)
+    assert out["mode"] == {"natural_frequency_hz": 1800.0, "damping_ratio": 0.01, "coupling_per_s2": 5e7}
+    assert out["stability"] == {"scan_points": 11, "tau_max_s": 0.003}
+    assert out["charts"]["marked_delays_s"] == [0.0003, 0.00031]
+    assert out["timefreq"]["signal"] == {"sampling_rate_hz": None, "column": "accel", "label": "42"}
+    assert out["simulation"] == {"dt_s": 2e-5, "linear": {"stable_delays_s": [0.0004]}}
+    assert isinstance(out["stability"]["scan_points"], int)
+
+
+def test_text_that_is_not_a_number_stays_text_and_is_named():
+    with pytest.raises(ConfigError) as err:
+        validate_config({"mode": {"natural_frequency_hz": "fast"}})
+    assert err.value.key == "mode.natural_frequency_hz"
+    assert "'fast' is not of type 'number'" in str(err.value) and "0 < value <= 1e6" in str(err.value)
+    assert "3.0e+7" not in str(err.value)
+
+
+def test_a_fractional_count_is_refused():
+    with pytest.raises(ConfigError, match="stability.scan_points"):
+        validate_config({"stability": {"scan_points": "10.5"}})
+
+
+def test_config_yaml_holds_the_schema_defaults_and_nothing_else():
+    """config/config.yaml documents the knobs; its values are the schema's defaults (one source)."""
+    written = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    assert validate_config(written) == default_config()
+    assert written == {k: default_config()[k] for k in written}
+
+
+def test_the_schema_gives_every_key_a_default_and_a_description():
+    root = load_schema()
+
+    def walk(schema, defaults, where):
+        for name, sub in schema.get("properties", {}).items():
+            assert name in defaults, f"no default for {where}{name}"
+            resolved = root["$defs"][sub["$ref"].split("/")[-1]] if "$ref" in sub else sub
+            if resolved.get("type") == "object":
+                walk(resolved, defaults[name], f"{where}{name}.")
+            else:
+                assert sub.get("description") or resolved.get("description"), f"{where}{name}"
+
+    walk(root, default_config(), "")
+
+
+def test_configured_quantities_have_no_default_in_the_library():
+    """The schema is the only source: these dataclasses must be given every configured value."""
+    for cls, names in (
+        (Excitation, ("amplitude_m_s2", "start_s", "width_s")),
+        (ContactSeparation, ("normal_force_N", "friction_coefficient", "modal_mass_kg")),
+        (MapSpec, tuple(f.name for f in dataclasses.fields(MapSpec))),
+    ):
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        for name in names:
+            assert fields[name].default is dataclasses.MISSING, f"{cls.__name__}.{name}"
+
+
+def test_default_specs_are_the_papers_setup():
+    s = default_specs()
+    assert s.mode == PAPER_MODE and s.is_paper_mode
+    assert s.simulation.excitation == Excitation(100.0, 0.01, 1e-4)
+    assert s.simulation.contact.contact == ContactSeparation(50.0, 0.3, 0.1)
+    assert s.disappearance.falling.schedule == DelaySchedule.ramp(0.0003, 0.2, -1e-4, 0.00028)
+    assert s.disappearance.falling.excitation.start_s == 0.05  # Sec. 4.2.2: excited at 0.05 s
+    assert s.maps.map.dt_s == s.simulation.dt_s == 1e-5
+    assert schema_default("simulation.contact.friction_coefficient") == 0.3
+
+
+def test_another_mode_is_not_the_papers():
+    s = build_specs({"mode": {"natural_frequency_hz": "1800.0"}})
+    assert s.mode == ModeParameters(1800.0, 0.005, 3e7) and not s.is_paper_mode
+
+
+@pytest.mark.parametrize(
+    "config, key, fragment",
+    [
+        ({"disappearance": {"ramp_rate_s_per_s": 1e-4}}, "disappearance", "lead from tau_initial_s"),
+        ({"maps": {"tau_min_s": 5e-6}}, "maps.tau_min_s", "simulation.dt_s"),
+        ({"simulation": {"linear": {"stable_delays_s": [1e-6]}}}, "simulation.linear.stable_delays_s", "dt_s"),
+        ({"simulation": {"preload": {"start_N": 300.0}}}, "simulation.preload", "start_N must be < stop_N"),
+        (
+            {"sweeps": {"coupling": {"start": -1.0, "stop": 1.0, "points": 5, "spacing": "log"}}},
+            "sweeps.coupling",
+            "log",
+        ),
+        ({"modes": {"chart_coupling_factor": 1.0}}, "modes.chart_coupling_factor", "1 < value"),
+        ({"mode_shet": "x.tsv"}, "", "unknown config key(s) 'mode_shet'"),
+    ],
+)
+def test_constraints_across_keys_name_the_key(config, key, fragment):
+    with pytest.raises(ConfigError) as err:
+        build_specs(config)
+    assert err.value.key == key and fragment in str(err.value)
+
+
+def test_later_files_override_earlier_ones(tmp_path):
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("mode:\n  coupling_per_s2: 4e7\nsimulation:\n  contact:\n    normal_force_N: 80.0\n")
+    s = load_specs(ROOT / "config" / "config.yaml", mine)
+    assert s.mode == ModeParameters(1500.0, 0.005, 4e7)
+    assert s.simulation.contact.contact == ContactSeparation(80.0, 0.3, 0.1)
