@@ -73,27 +73,22 @@ def _count(text: str) -> int:
 
 def _add_mode_options(parser: argparse.ArgumentParser, with_format: bool = True) -> None:
     group = parser.add_argument_group("mode (paper Eq. (1); n = zeta 2 pi f_n, k_n = coupling)")
-    group.add_argument(
-        "--natural-frequency-hz",
-        required=True,
-        type=_bounded("positive", "Hz"),
-        metavar="F",
-        help="natural frequency f_n, Hz (> 0); the paper's example is 1500",
-    )
-    group.add_argument(
-        "--damping-ratio",
-        required=True,
-        type=_bounded("nonnegative", "dimensionless"),
-        metavar="Z",
-        help="damping ratio zeta (>= 0); the paper's example is 0.005",
-    )
-    group.add_argument(
-        "--coupling",
-        required=True,
-        type=_number,
-        metavar="K",
-        help="integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7",
-    )
+    for flag, convert, metavar, text in (
+        (
+            "--natural-frequency-hz",
+            _bounded("positive", "Hz"),
+            "F",
+            "natural frequency f_n, Hz (> 0); the paper's example is 1500",
+        ),
+        (
+            "--damping-ratio",
+            _bounded("nonnegative", "dimensionless"),
+            "Z",
+            "damping ratio zeta (>= 0); the paper's example is 0.005",
+        ),
+        ("--coupling", _number, "K", "integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7"),
+    ):
+        group.add_argument(flag, required=True, type=convert, metavar=metavar, help=text)
     if not with_format:
         return
     parser.add_argument(
@@ -242,7 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="For every mode of a tab-separated mode sheet (columns mode, natural_frequency_hz, "
         "damping_ratio, coupling_per_s2 and optionally label), the regime, the minimum destabilizing delay tau* "
         "(0: unstable at tau = 0; inf: no delay destabilizes it) and the onset frequency, by the closed form of "
-        "the direct method. Rows keep the sheet's order; the table format adds each mode's rank by tau*.",
+        "the direct method. The table lists the modes by rank (1 squeals first as the delay grows); csv and json keep "
+        "the sheet's order.",
     )
     p.add_argument("sheet", metavar="SHEET.tsv", help="the mode sheet")
     p.add_argument(
@@ -496,16 +492,7 @@ def _run_propensity(args) -> str:
     rank = {int(i): k + 1 for k, i in enumerate(propensity_ranking(table))}
     for i, row in enumerate(rows):
         row["rank"] = rank[i]
-    columns = (
-        "rank",
-        "mode",
-        "natural_frequency_hz",
-        "damping_ratio",
-        "coupling_per_s2",
-        "regime",
-        "min_delay_s",
-        "onset_freq_hz",
-    )
+    columns = ("rank", *(c for c in PROPENSITY_COLUMNS if c not in ("label", "unstable_at_zero_delay")))
     formats = {
         "rank": str,
         "mode": str,
@@ -516,9 +503,10 @@ def _run_propensity(args) -> str:
         "min_delay_s": lambda v: "inf" if v == math.inf else f"{v:.8g}",
         "onset_freq_hz": lambda v: f"{v:.8g}",
     }
-    shown = rows if len(rows) <= 200 else [r for r in rows if r["rank"] <= 200]
+    ranked = sorted(rows, key=lambda r: r["rank"])
+    shown = ranked[:200]
     head = f"{args.sheet}: {len(rows)} modes; rank 1 squeals first as the delay grows (min_delay_s = tau*)\n"
-    tail = "" if shown is rows else f"(the 200 first by tau* of {len(rows)}; --format csv gives all)\n"
+    tail = "" if len(shown) == len(rows) else f"(the 200 first by tau* of {len(rows)}; --format csv gives all)\n"
     return head + text_table(columns, shown, formats) + tail
 
 

@@ -194,19 +194,24 @@ def _validate(instance, schema: dict) -> None:
         raise _error_message(errors[0])
 
 
-def default_config() -> dict:
-    """The configuration with every key at its schema default."""
+@cache
+def _defaults() -> dict:
     config: dict = {}
     _validate(config, load_schema())
     return config
 
 
+def default_config() -> dict:
+    """The configuration with every key at its schema default (a fresh copy)."""
+    return copy.deepcopy(_defaults())
+
+
 def schema_default(dotted_key: str):
     """The schema's default for ``dotted_key`` (e.g. ``"simulation.contact.friction_coefficient"``)."""
-    node = default_config()
+    node = _defaults()
     for part in dotted_key.split("."):
         node = node[part]
-    return node
+    return copy.deepcopy(node)
 
 
 def _check(condition: bool, key: str, message: str) -> None:

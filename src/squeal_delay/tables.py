@@ -43,33 +43,30 @@ FREQUENCY_COLUMNS = ("omega_rad_s", "freq_hz", "rekasius_T", "root_tendency")
 ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
 
 
+#: Column -> attribute of :class:`squeal_delay.stability.Crossing`, in :data:`STABILITY_COLUMNS` order.
+_CROSSING_ATTRIBUTES = {
+    "tau_s": "delay_s",
+    "omega_rad_s": "omega_rad_s",
+    "freq_hz": "freq_hz",
+    "rekasius_T": "rekasius_T_s",
+    "root_tendency": "root_tendency",
+    "unstable_before": "unstable_before",
+    "unstable_after": "unstable_after",
+}
+
+
+def _rows(items, columns: Sequence[str]) -> list[dict]:
+    return [{c: getattr(item, _CROSSING_ATTRIBUTES[c]) for c in columns} for item in items]
+
+
 def stability_rows(analysis: StabilityAnalysis) -> list[dict]:
     """One mapping per crossing (0 < tau <= tau_max), keyed by :data:`STABILITY_COLUMNS`."""
-    return [
-        {
-            "tau_s": c.delay_s,
-            "omega_rad_s": c.omega_rad_s,
-            "freq_hz": c.freq_hz,
-            "rekasius_T": c.rekasius_T_s,
-            "root_tendency": c.root_tendency,
-            "unstable_before": c.unstable_before,
-            "unstable_after": c.unstable_after,
-        }
-        for c in analysis.crossings
-    ]
+    return _rows(analysis.crossings, STABILITY_COLUMNS)
 
 
 def frequency_rows(analysis: StabilityAnalysis) -> list[dict]:
     """One mapping per crossing frequency (the real pairs of Eq. (3)), keyed by :data:`FREQUENCY_COLUMNS`."""
-    return [
-        {
-            "omega_rad_s": f.omega_rad_s,
-            "freq_hz": f.freq_hz,
-            "rekasius_T": f.rekasius_T_s,
-            "root_tendency": f.root_tendency,
-        }
-        for f in analysis.frequencies
-    ]
+    return _rows(analysis.frequencies, FREQUENCY_COLUMNS)
 
 
 def root_rows(roots: Sequence[RefinedRoot]) -> list[dict]:
