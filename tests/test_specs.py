@@ -133,3 +133,17 @@ def test_later_files_override_earlier_ones(tmp_path):
     s = load_specs(ROOT / "config" / "config.yaml", mine)
     assert s.mode == ModeParameters(1500.0, 0.005, 4e7)
     assert s.simulation.contact.contact == ContactSeparation(80.0, 0.3, 0.1)
+
+
+@pytest.mark.parametrize(
+    "config, key",
+    [
+        ({"mode": {"natural_frequency_hz": "nan"}}, "mode.natural_frequency_hz"),
+        ({"stability": {"tau_max_s": float("nan")}}, "stability.tau_max_s"),  # YAML's .nan
+        ({"simulation": {"linear": {"stable_delays_s": ["inf"]}}}, "simulation.linear.stable_delays_s"),
+    ],
+)
+def test_non_finite_numbers_are_refused_by_name(config, key):
+    with pytest.raises(ConfigError, match="must be a finite number") as err:
+        validate_config(config)
+    assert err.value.key == key

@@ -237,17 +237,19 @@ def frozen_delay_prediction(
     a_bounded = float(np.median(env[win]))
     opened = np.nonzero(np.asarray(normal_force_N) == 0.0)[0]
     # start where the model has become linear for good, and not before the envelope's peak (the excitation)
-    i_lin = max(int(opened[-1]) + 1 if len(opened) else 0, int(np.argmax(env)))
+    # (the last sample if the contact still opens at the end: then nothing fades within the run)
+    i_lin = min(max(int(opened[-1]) + 1 if len(opened) else 0, int(np.argmax(env))), len(t) - 1)
     taus = np.linspace(min(schedule.delays_s), max(schedule.delays_s), tau_samples)
     sigma_of_tau = np.array([rightmost_roots(mode, float(tau), 1)[0].real for tau in taus])
     tt = t[i_lin:]
     sigma = np.interp(schedule.at(tt), taus, sigma_of_tau)
-    log_pred = math.log(env[i_lin]) + np.concatenate([[0.0], np.cumsum(0.5 * (sigma[1:] + sigma[:-1]) * np.diff(tt))])
+    with np.errstate(divide="ignore"):  # an envelope of 0 (no vibration at all) has log -inf
+        log_pred = np.log(env[i_lin]) + np.concatenate([[0.0], np.cumsum(0.5 * (sigma[1:] + sigma[:-1]) * np.diff(tt))])
     rows = []
     for r in thresholds_rel:
         level = r * a_bounded
-        below_sim = np.nonzero(env[i_lin:] < level)[0]
-        below_pred = np.nonzero(log_pred < math.log(level))[0]
+        below_sim = np.nonzero(env[i_lin:] < level)[0] if level > 0 else []
+        below_pred = np.nonzero(log_pred < math.log(level))[0] if level > 0 else []
         t_sim = float(tt[below_sim[0]]) if len(below_sim) else None
         t_pred = float(tt[below_pred[0]]) if len(below_pred) else None
         rows.append(

@@ -250,6 +250,17 @@ def _cross_checks(c: dict) -> None:
     _check(m["min_duration_s"] <= m["max_duration_s"], "maps", "min_duration_s must be <= max_duration_s")
 
 
+def _check_finite(value, where: str) -> None:
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(where, f"{value!r}: must be a finite number")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_finite(v, f"{where}.{k}" if where else str(k))
+    elif isinstance(value, list):
+        for v in value:
+            _check_finite(v, where)
+
+
 def validate_config(config: dict) -> dict:
     """The configuration coerced to the schema's types, completed with its defaults, validated and cross-checked.
 
@@ -257,6 +268,7 @@ def validate_config(config: dict) -> dict:
     """
     schema = load_schema()
     checked = coerce(copy.deepcopy(dict(config)), schema)
+    _check_finite(checked, "")
     _validate(checked, schema)
     _cross_checks(checked)
     return checked
