@@ -31,6 +31,8 @@ def independent(f_hz: float, zeta: float, kn: float):
     wn = 2 * math.pi * f_hz
     n = zeta * wn
     wn2 = wn * wn
+    if kn == 0.0:  # no feedback: the delay plays no part
+        return "delay_independent", math.inf, None
     if abs(kn - wn2) <= 1e-12 * wn2:
         regime = "zero_root"
     elif kn > wn2:
@@ -184,3 +186,32 @@ def test_ten_thousand_modes_through_the_command_line(tmp_path):
         assert cells[0] == rows[i][0] and cells[5] == regime
         if 0 < tau < math.inf:
             assert float(cells[6]) == pytest.approx(tau, rel=1e-9)
+
+
+EDGE_MODES = [
+    ("no_coupling", 1500.0, 0.005, 0.0),
+    ("no_coupling_no_damping", 1500.0, 0.0, 0.0),  # the double-root boundary itself
+    ("overdamped", 1500.0, 2.0, 3e7),
+    ("overdamped_negative", 1500.0, 2.0, -1e8),
+    ("undamped_positive", 1500.0, 0.0, 3e7),
+    ("undamped_negative", 1500.0, 0.0, -3e7),  # roots on the axis at tau = 0 move right: tau* = 0+
+    ("negative_boundary", 1500.0, 0.005, -((2 * math.pi * 1500.0) ** 2)),
+    ("zero_root", 1500.0, 0.005, (2 * math.pi * 1500.0) ** 2),
+    ("largest_values", 1e6, 10.0, 1e14),
+    ("high_frequency", 1e6, 0.005, 1e12),
+    ("critical_zeta", 1500.0, 1 / math.sqrt(2), 5e7),
+]
+
+
+def test_edge_modes_agree_with_the_independent_closed_form(tmp_path):
+    path = tmp_path / "edges.tsv"
+    path.write_text(sheet_text([(name, repr(f), repr(z), repr(k), "") for name, f, z, k in EDGE_MODES]))
+    table = propensity_table(read_mode_sheet(path))
+    for i, (name, f, z, k) in enumerate(EDGE_MODES):
+        regime, tau, onset = independent(f, z, k)
+        assert table["regime"][i] == regime, name
+        assert table["min_delay_s"][i] == pytest.approx(tau, rel=1e-9), name
+        if onset is None:
+            assert math.isnan(table["onset_freq_hz"][i]), name
+        else:
+            assert table["onset_freq_hz"][i] == pytest.approx(onset, rel=1e-9), name
