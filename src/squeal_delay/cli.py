@@ -115,11 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_mode_options(p)
     p.add_argument(
-        "--tau-max",
-        required=True,
-        type=_bounded("positive", "s"),
-        metavar="T",
-        help="largest delay to analyse, s (> 0)",
+        "--tau-max", required=True, type=_bounded("positive", "s"), metavar="T", help="largest delay, s (> 0)"
     )
     p.set_defaults(handler=_run_stability)
 
@@ -156,17 +152,6 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="T0:TAU0,T1:TAU1,...",
         help="delay piecewise linear through (time, delay) knots in s, constant outside them",
     )
-    p.add_argument(
-        "--duration", required=True, type=_bounded("positive", "s"), metavar="T", help="simulated time, s (> 0)"
-    )
-    dt = schema_default("simulation.dt_s")
-    p.add_argument(
-        "--dt",
-        type=_bounded("positive", "s"),
-        default=dt,
-        metavar="DT",
-        help=f"time step, s (> 0, <= every delay; default {dt:g} as the paper)",
-    )
     history = schema_default("simulation.history")
     p.add_argument(
         "--history",
@@ -174,34 +159,33 @@ def build_parser() -> argparse.ArgumentParser:
         default=history,
         help=f"interpolation of the delayed state: hermite (4th order) or linear (Simulink); default {history}",
     )
-    amp, start, width = (schema_default(f"simulation.excitation.{k}") for k in ("amplitude_m_s2", "start_s", "width_s"))
-    g = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps; assumed sizes)")
-    g.add_argument("--impulse-amplitude", type=_number, default=amp, metavar="A", help=f"m/s^2 (default {amp:g})")
-    g.add_argument(
-        "--impulse-start",
-        type=_bounded("nonnegative", "s"),
-        default=start,
-        metavar="S",
-        help=f"s (>= 0, default {start:g})",
+    excitation = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps; assumed)")
+    contact = p.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
+    contact.add_argument("--contact-separation", action="store_true", help="friction vanishes when the contact opens")
+    dt, amp, start, width, mu, mass = (
+        schema_default(f"simulation.{key}")
+        for key in (
+            "dt_s",
+            "excitation.amplitude_m_s2",
+            "excitation.start_s",
+            "excitation.width_s",
+            "contact.friction_coefficient",
+            "contact.modal_mass_kg",
+        )
     )
-    g.add_argument(
-        "--impulse-width",
-        type=_bounded("positive", "s"),
-        default=width,
-        metavar="W",
-        help=f"s (> 0, default {width:g})",
-    )
-    mu, mass = (schema_default(f"simulation.contact.{k}") for k in ("friction_coefficient", "modal_mass_kg"))
-    g = p.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
-    g.add_argument("--contact-separation", action="store_true", help="friction vanishes when the contact opens")
-    g.add_argument("--normal-force", type=_bounded("positive", "N"), metavar="N0", help="preload N0, N (> 0)")
-    g.add_argument(
-        "--friction-coefficient",
-        type=_bounded("positive", "dimensionless"),
-        metavar="MU",
-        help=f"mu (> 0, default {mu:g})",
-    )
-    g.add_argument("--modal-mass", type=_bounded("positive", "kg"), metavar="M", help=f"m, kg (> 0, default {mass:g})")
+    # (group, flag, kind of number, unit, metavar, default, required, help); a None default is "not given"
+    for group, flag, kind, unit, metavar, default, required, text in (
+        (p, "--duration", "positive", "s", "T", None, True, "simulated time, s (> 0)"),
+        (p, "--dt", "positive", "s", "DT", dt, False, f"time step, s (> 0, <= every delay; default {dt:g})"),
+        (excitation, "--impulse-amplitude", "any", "m/s^2", "A", amp, False, f"m/s^2 (default {amp:g})"),
+        (excitation, "--impulse-start", "nonnegative", "s", "S", start, False, f"s (>= 0, default {start:g})"),
+        (excitation, "--impulse-width", "positive", "s", "W", width, False, f"s (> 0, default {width:g})"),
+        (contact, "--normal-force", "positive", "N", "N0", None, False, "preload N0, N (> 0)"),
+        (contact, "--friction-coefficient", "positive", "", "MU", None, False, f"mu (> 0, default {mu:g})"),
+        (contact, "--modal-mass", "positive", "kg", "M", None, False, f"m, kg (> 0, default {mass:g})"),
+    ):
+        convert = _number if kind == "any" else _bounded(kind, unit or "dimensionless")
+        group.add_argument(flag, type=convert, default=default, required=required, metavar=metavar, help=text)
     p.add_argument("--out", required=True, metavar="FILE", help="output file, .csv or .parquet")
     p.set_defaults(handler=_run_simulate)
 
