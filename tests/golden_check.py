@@ -65,7 +65,7 @@ def _compare_values(a, b, where: str, moved: list, worst: dict) -> None:
         rel = diff / max(abs(y), 1e-300)
         if diff > max(REL * abs(y), ABS):
             moved.append(f"{where}: {x!r} (golden {y!r}, relative change {rel:.2e})")
-        elif rel > worst.get("rel", 0.0):
+        elif diff > ABS and rel > worst.get("rel", 0.0):  # below the absolute floor (1e-17 residuals) is noise
             worst.update(rel=rel, where=where)
         return
     if a != b:
