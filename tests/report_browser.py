@@ -57,6 +57,11 @@ def check_report(report: Path, screenshot: Path, claims_csv: Path = ROOT / "data
         rows = page.locator("table.scorecard tbody tr").count()
         if rows != claims:
             problems.append(f"the scorecard has {rows} rows, claims.csv {claims}")
+        box = page.locator("#parameters")
+        if box.count() != 1 or not box.is_visible() or box.bounding_box()["y"] > page.viewport_size["height"]:
+            problems.append("the parameters used are not on the first screen")
+        elif "f_n = " not in box.inner_text():
+            problems.append("the parameters box does not state the mode")
         screenshot.parent.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(screenshot))
         browser.close()

@@ -1,4 +1,5 @@
-"""The browser check itself catches what it is for: broken images, network requests, a missing scorecard."""
+"""The browser check itself catches what it is for: broken images, network requests, a missing scorecard, the
+parameters used missing from the first screen."""
 
 import base64
 import sys
@@ -32,8 +33,11 @@ def claims(tmp_path, n):
     return path
 
 
+BOX = '<section id="parameters"><h2>Parameters used</h2>f_n = 1500 Hz</section>'
+
+
 def test_a_good_page_passes(tmp_path):
-    images = f'<img src="data:image/png;base64,{PNG}">' * 20
+    images = BOX + f'<img src="data:image/png;base64,{PNG}">' * 20
     table = '<table class="scorecard"><tbody>' + "<tr><td>x</td></tr>" * 3 + "</tbody></table>"
     assert check_report(page(tmp_path, images + table), tmp_path / "s.png", claims(tmp_path, 3)) == []
     assert (tmp_path / "s.png").stat().st_size > 0
@@ -44,3 +48,11 @@ def test_broken_images_requests_and_a_short_scorecard_are_caught(tmp_path):
     body += '<table class="scorecard"><tbody><tr><td>x</td></tr></tbody></table>'
     problems = " | ".join(check_report(page(tmp_path, body), tmp_path / "s.png", claims(tmp_path, 2)))
     assert "did not decode" in problems and "requested" in problems and "scorecard has 1 rows" in problems
+    assert "parameters used are not on the first screen" in problems
+
+
+def test_parameters_below_the_first_screen_are_caught(tmp_path):
+    body = f'<img src="data:image/png;base64,{PNG}">' * 20 + '<div style="height:3000px"></div>' + BOX
+    body += '<table class="scorecard"><tbody><tr><td>x</td></tr></tbody></table>'
+    problems = check_report(page(tmp_path, body), tmp_path / "s.png", claims(tmp_path, 1))
+    assert problems == ["the parameters used are not on the first screen"]
