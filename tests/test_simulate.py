@@ -22,6 +22,11 @@ SMOOTH = Excitation(100.0, 0.001, 0.002, "smooth")
 PULSE = Excitation(100.0, 0.005, 1e-4, "rect")
 
 
+def run(delay, duration_s, excitation=PULSE, contact=None):
+    """The paper's mode at the paper's step (1e-5 s) with Hermite history."""
+    return simulate(PAPER_MODE, delay, duration_s, 1e-5, "hermite", excitation, contact)
+
+
 def envelope(x, t, t0, t1):
     m = (t >= t0) & (t < t1)
     return np.max(np.abs(x[m]))
@@ -68,7 +73,7 @@ def test_rectangular_pulse_and_separation_agree_with_the_reference(delay, tol):
 
 @pytest.mark.parametrize("delay, duration", [(0.0005, 0.06), (0.0003, 0.25)])
 def test_fitted_growth_and_frequency_equal_the_rightmost_root(delay, duration):
-    r = simulate(PAPER_MODE, delay, duration, dt_s=1e-5, history="hermite", excitation=PULSE)
+    r = run(delay, duration)
     late = r.t_s > duration - 0.03
     sigma, freq = fit_damped_sinusoid(r.t_s[late], r.x_m[late])
     root = rightmost_roots(PAPER_MODE, delay, 1)[0]
@@ -78,7 +83,7 @@ def test_fitted_growth_and_frequency_equal_the_rightmost_root(delay, duration):
 
 @pytest.mark.parametrize("delay, grows", [(0.000290, False), (0.000292, True), (0.00082, False)])
 def test_paper_figs_12_13_stability(delay, grows):
-    r = simulate(PAPER_MODE, delay, 0.6, dt_s=1e-5, history="hermite", excitation=PULSE)
+    r = run(delay, 0.6)
     early = envelope(r.x_m, r.t_s, 0.05, 0.15)
     late = envelope(r.x_m, r.t_s, 0.5, 0.6)
     assert (late > 2 * early) if grows else (late < 0.5 * early)
@@ -89,15 +94,7 @@ def test_paper_figs_12_13_stability(delay, grows):
 
 @pytest.fixture(scope="module")
 def bounded():
-    return simulate(
-        PAPER_MODE,
-        0.0003,
-        0.4,
-        dt_s=1e-5,
-        history="hermite",
-        excitation=PULSE,
-        contact=ContactSeparation(50.0, 0.3, 0.1),
-    )
+    return run(0.0003, 0.4, contact=ContactSeparation(50.0, 0.3, 0.1))
 
 
 def test_separation_bounds_the_vibration(bounded):
@@ -119,51 +116,19 @@ def test_bounded_vibration_is_asymmetric(bounded):
 def test_limit_cycle_amplitude_is_proportional_to_the_preload():
     """The model is piecewise linear and homogeneous: scaling N0 and the impulse scales x exactly; with
     the impulse fixed, the limit cycle (an attractor) still scales with N0 (Fig. 17's rise is linear)."""
-    base = simulate(
-        PAPER_MODE,
-        0.0003,
-        0.3,
-        dt_s=1e-5,
-        history="hermite",
-        excitation=PULSE,
-        contact=ContactSeparation(50.0, 0.3, 0.1),
-    )
-    scaled = simulate(
-        PAPER_MODE,
-        0.0003,
-        0.3,
-        dt_s=1e-5,
-        history="hermite",
-        excitation=Excitation(200.0, 0.005, 1e-4),
-        contact=ContactSeparation(100.0, 0.3, 0.1),
-    )
+    base = run(0.0003, 0.3, contact=ContactSeparation(50.0, 0.3, 0.1))
+    scaled = run(0.0003, 0.3, excitation=Excitation(200.0, 0.005, 1e-4), contact=ContactSeparation(100.0, 0.3, 0.1))
     np.testing.assert_allclose(scaled.x_m, 2 * base.x_m, rtol=1e-9, atol=1e-22)
     amplitudes = []
     for n0 in (20.0, 50.0, 150.0):
-        r = simulate(
-            PAPER_MODE,
-            0.0003,
-            0.5,
-            dt_s=1e-5,
-            history="hermite",
-            excitation=PULSE,
-            contact=ContactSeparation(n0, 0.3, 0.1),
-        )
+        r = run(0.0003, 0.5, contact=ContactSeparation(n0, 0.3, 0.1))
         amplitudes.append(envelope(r.x_m, r.t_s, 0.45, 0.5))
     np.testing.assert_allclose(np.array(amplitudes) / np.array([20.0, 50.0, 150.0]), amplitudes[1] / 50.0, rtol=1e-3)
 
 
 def test_unbounded_growth_is_not_clipped():
     """Far above the threshold separation cannot bound the vibration; the run shows it growing."""
-    r = simulate(
-        PAPER_MODE,
-        0.0005,
-        0.1,
-        dt_s=1e-5,
-        history="hermite",
-        excitation=PULSE,
-        contact=ContactSeparation(50.0, 0.3, 0.1),
-    )
+    r = run(0.0005, 0.1, contact=ContactSeparation(50.0, 0.3, 0.1))
     assert envelope(r.x_m, r.t_s, 0.09, 0.1) > 100 * envelope(r.x_m, r.t_s, 0.04, 0.05)
 
 
@@ -171,21 +136,19 @@ def test_unbounded_growth_is_not_clipped():
 
 
 def test_constant_schedule_equals_constant_delay():
-    a = simulate(PAPER_MODE, 0.0003, 0.05, dt_s=1e-5, history="hermite", excitation=PULSE)
-    b = simulate(
-        PAPER_MODE, DelaySchedule((0.0, 1.0), (0.0003, 0.0003)), 0.05, dt_s=1e-5, history="hermite", excitation=PULSE
-    )
+    a = run(0.0003, 0.05)
+    b = run(DelaySchedule((0.0, 1.0), (0.0003, 0.0003)), 0.05)
     np.testing.assert_array_equal(a.x_m, b.x_m)
 
 
 def test_changing_delay_matches_until_it_changes_and_converges_after():
     sched = parse_delay_schedule("0:0.0003,0.03:0.0003,0.06:0.00028")
-    const = simulate(PAPER_MODE, 0.0003, 0.08, dt_s=1e-5, history="hermite", excitation=PULSE)
+    const = run(0.0003, 0.08)
     runs = [
         simulate(PAPER_MODE, sched, 0.08, dt, "hermite", excitation=Excitation(100.0, 0.005, 1e-4, "smooth")).x_m
         for dt in (1e-5, 5e-6, 2.5e-6)
     ]
-    early = simulate(PAPER_MODE, sched, 0.08, dt_s=1e-5, history="hermite", excitation=PULSE)
+    early = run(sched, 0.08)
     k = int(0.03 / 1e-5)
     np.testing.assert_array_equal(early.x_m[: k + 1], const.x_m[: k + 1])
     e1 = np.max(np.abs(runs[0] - runs[1][::2]))
@@ -214,7 +177,7 @@ def test_ensemble_equals_single_runs():
 
 def test_acceleration_output_is_the_equation_of_motion():
     """a = -2 n v - omega_n^2 x + k_n x(t - tau) + p(t) at every step; tau = 30 dt, so x(t - tau) is a sample."""
-    r = simulate(PAPER_MODE, 0.0003, 0.05, dt_s=1e-5, history="hermite", excitation=PULSE)
+    r = run(0.0003, 0.05)
     n, wn2 = PAPER_MODE.damping_rate_1_s, PAPER_MODE.natural_frequency_rad_s**2
     delayed = np.concatenate([np.zeros(30), r.x_m[:-30]])
     pulse = np.where((r.t_s + 5e-6 >= 0.005) & (r.t_s + 5e-6 < 0.0051), 100.0, 0.0)
