@@ -222,3 +222,13 @@ def test_contact_constants():
     assert c.friction_floor_m_s2 == pytest.approx(-150.0)
     assert c.contact_stiffness_N_m(PAPER_MODE) == pytest.approx(1e7)  # inside the paper's 1e6-1e8 N/m
     assert math.isclose(c.friction_coefficient * c.contact_stiffness_N_m(PAPER_MODE) / c.modal_mass_kg, 3e7)
+
+
+def test_a_step_that_cannot_resolve_the_mode_is_refused():
+    """At f_n = 1e5 Hz and dt = 1e-5 s, omega_n dt = 6.3 > 2.8: RK4 itself would blow up (the mode is stable)."""
+    fast = ModeParameters(1e5, 0.005, 3e7)
+    with pytest.raises(ValueError, match=r"cannot resolve the mode .* needs dt_s <= 2.36e-06 s"):
+        simulate(fast, 0.0003, 0.01, 1e-5, "hermite", PULSE)
+    assert np.isfinite(simulate(fast, 0.0003, 0.001, 2e-6, "hermite", PULSE).x_m).all()
+    # the paper's coarsest step (Sec. 4.1: 1e-4 s) still resolves the paper's mode
+    assert np.isfinite(simulate(PAPER_MODE, 0.0003, 0.05, 1e-4, "hermite", PULSE).x_m).all()

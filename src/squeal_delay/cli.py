@@ -374,7 +374,8 @@ def _run_simulate(args) -> str:
     from tqdm import tqdm
 
     from squeal_delay.io import TABLE_FORMATS, write_columns
-    from squeal_delay.simulate import ContactSeparation, Excitation, parse_delay_schedule, simulate
+    from squeal_delay.model import ModeArrays
+    from squeal_delay.simulate import ContactSeparation, Excitation, check_resolved, parse_delay_schedule, simulate
 
     if Path(args.out).suffix.lower() not in TABLE_FORMATS:
         raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
@@ -416,6 +417,10 @@ def _run_simulate(args) -> str:
     steps = int(round(args.duration / args.dt))
     if steps > 200_000_000:
         raise UsageError("--duration", f"{steps} steps is more than 2e8; use a larger --dt or a shorter run")
+    try:
+        check_resolved(ModeArrays.of(_mode(args)), args.dt)
+    except ValueError as err:
+        raise UsageError("--dt", str(err)) from None
     excitation = Excitation(args.impulse_amplitude, args.impulse_start, args.impulse_width)
     result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)
     big = steps > 400_000

@@ -49,6 +49,9 @@ __all__ = [
     "parse_delay_schedule",
     "STATUS",
     "simulate_summaries",
+    "MAX_RATE_STEP",
+    "largest_step_s",
+    "check_resolved",
 ]
 
 HISTORY_KINDS = {"hermite": 0, "linear": 1}
@@ -357,6 +360,36 @@ def _check_step(dt_s: float, duration_s: float) -> int:
     return steps
 
 
+#: The largest |s| dt a run may take, |s| the fastest rate it must follow (:func:`largest_step_s`). Classical RK4
+#: is unstable past |s| dt of about 2.8 (on the imaginary axis); 1.5 keeps four steps per period of the fastest
+#: oscillation and a margin of 1.9 from instability, and admits the coarsest step the paper used, 1e-4 s for its
+#: mode (Sec. 4.1: |s| dt = 1.1).
+MAX_RATE_STEP = 1.5
+
+
+def largest_step_s(modes: ModeArrays) -> np.ndarray:
+    """The largest step dt_s (s) that resolves each mode: ``MAX_RATE_STEP / |s|_max`` with
+    ``|s|_max = sqrt(omega_n^2 + |k_n|) + 2 n``, which bounds the frequency of any root with Re s >= 0
+    (|s^2 + 2 n s + omega_n^2| = |k_n| there) and the rates of the delay-free part (omega_n, or up to 2 n
+    when overdamped), the eigenvalues an explicit step must keep stable."""
+    rate = np.sqrt(modes.omega_n_sq + np.abs(modes.coupling_per_s2)) + 2.0 * modes.damping_rate_1_s
+    return MAX_RATE_STEP / rate
+
+
+def check_resolved(modes: ModeArrays, dt_s: float) -> None:
+    """Refuse a step that cannot resolve every one of ``modes`` (see :func:`largest_step_s`): a larger one
+    would make the integrator itself blow up, and the blow-up would look like squeal."""
+    largest = largest_step_s(modes.atleast_1d())
+    worst = int(np.argmin(largest))
+    if dt_s > largest[worst]:
+        f = float(modes.atleast_1d().natural_frequency_hz[worst])
+        raise ValueError(
+            f"the time step dt_s = {dt_s:g} s cannot resolve the mode (f_n = {f:g} Hz, k_n = "
+            f"{float(modes.atleast_1d().coupling_per_s2[worst]):g} 1/s^2): it needs dt_s <= {largest[worst]:.3g} s "
+            "(RK4 itself grows without bound past about 2.8 times that, which would look like squeal)"
+        )
+
+
 def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
     shortest = min(schedule.delays_s)
     if shortest < dt_s * (1.0 - 1e-12):
@@ -383,6 +416,7 @@ def simulate(
     steps = _check_step(dt_s, duration_s)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
     _check_delay(schedule, dt_s)
+    check_resolved(ModeArrays.of(mode), dt_s)
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
@@ -437,6 +471,7 @@ def simulate_ensemble(
     if delays.shape != (count,):
         raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")
     _check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
+    check_resolved(modes, dt_s)
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
     if friction_floors_m_s2 is None:
@@ -628,6 +663,8 @@ def simulate_summaries(
         raise ValueError(f"need one delay, duration, floor and bound per mode ({len(wn2)}), got shape {delays.shape}")
     if np.any(delays[durations > 0] < dt_s * (1 - 1e-12)):
         raise ValueError(f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)")
+    if np.any(durations > 0):
+        check_resolved(modes[durations > 0], dt_s)
     max_steps = np.round(durations / dt_s).astype(np.int64)
     window = max(int(round(window_s / dt_s)), 1)
     out = np.zeros((len(wn2), 6))

@@ -23,10 +23,10 @@ import jsonschema
 import numpy as np
 import yaml
 
-from squeal_delay.maps import MapSpec
-from squeal_delay.model import PAPER_MODE, ModeParameters
+from squeal_delay.maps import MapSpec, map_axes
+from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.sensitivity import SweepSpec
-from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
+from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, check_resolved
 
 __all__ = [
     "SCHEMA_DIR",
@@ -146,6 +146,8 @@ def coerce(value, schema: dict | None = None, root: dict | None = None):
     schema = _resolve(schema, root)
     if isinstance(value, str):
         return _from_text(value, schema, root)
+    if isinstance(value, float) and "integer" in _types(schema) and math.isfinite(value) and value.is_integer():
+        return int(value)  # 4.0 for a count is 4 (JSON schema calls it an integer; range() would not)
     if isinstance(value, dict) and "properties" in schema:
         props = schema["properties"]
         return {k: coerce(v, props[k], root) if k in props else v for k, v in value.items()}
@@ -237,12 +239,35 @@ def _cross_checks(c: dict) -> None:
     _check(table["start"] <= table["stop"], "simulation.linear.table_delays_s", "start must be <= stop")
     _check(table["start"] >= dt * (1 - 1e-12), "simulation.linear.table_delays_s", f"start must be >= dt_s ({dt:g})")
     _check(sim["contact"]["delay_s"] >= dt * (1 - 1e-12), "simulation.contact.delay_s", f"must be >= dt_s ({dt:g})")
+    for key, duration in (("duration_s", lin["duration_s"]), ("table_duration_s", lin["table_duration_s"])):
+        _check(
+            2 * lin["fit_window_s"] <= duration,
+            "simulation.linear.fit_window_s",
+            f"two fit windows ({2 * lin['fit_window_s']:g} s) must fit in simulation.linear.{key} ({duration:g} s)",
+        )
+    e = sim["excitation"]
+    _check(e["width_s"] >= dt, "simulation.excitation.width_s", f"must be at least one step dt_s ({dt:g} s)")
+    for key, duration in (
+        ("linear.duration_s", lin["duration_s"]),
+        ("contact.duration_s", sim["contact"]["duration_s"]),
+    ):
+        _check(
+            e["start_s"] + e["width_s"] < duration,
+            "simulation.excitation.start_s",
+            f"the pulse must end before simulation.{key} ({duration:g} s)",
+        )
     pre = sim["preload"]
     _check(pre["start_N"] < pre["stop_N"], "simulation.preload", "start_N must be < stop_N")
     _check(pre["settle_s"] < pre["duration_s"], "simulation.preload", "settle_s must be < duration_s")
     d = c["disappearance"]
     lo, hi = d["bounded_window_s"]
     _check(lo < hi <= d["duration_s"], "disappearance.bounded_window_s", "need start < end <= duration_s")
+    for key, r in (("disappearance", d), ("disappearance.rising", d["rising"])):
+        for name in ("tau_initial_s", "tau_final_s"):
+            _check(r[name] >= dt * (1 - 1e-12), f"{key}.{name}", f"must be >= simulation.dt_s ({dt:g} s)")
+        _check(
+            d["excitation_start_s"] < r["duration_s"], "disappearance.excitation_start_s", f"must be < {key}.duration_s"
+        )
     m = c["maps"]
     _check(m["start"] < m["stop"], "maps", "start must be < stop")
     _check(m["tau_min_s"] < m["tau_max_s"], "maps", "tau_min_s must be < tau_max_s")
@@ -261,11 +286,36 @@ def _check_finite(value, where: str) -> None:
             _check_finite(v, where)
 
 
+#: The most values (keys, list items and scalars, aliases expanded) a configuration may hold. The default has
+#: about 200; a YAML "billion laughs" of nested aliases expands to millions and would hang every walk over it.
+MAX_CONFIG_VALUES = 20_000
+
+
+def _check_size(config) -> None:
+    """Count the values of ``config`` as expanded, stopping as soon as the count passes the limit."""
+    count = 0
+    stack = [config]
+    while stack:
+        node = stack.pop()
+        count += 1
+        if count > MAX_CONFIG_VALUES:
+            raise ConfigError(
+                "",
+                f"the configuration holds more than {MAX_CONFIG_VALUES} values once YAML aliases are expanded "
+                "(the default holds about 200): refused as absurd",
+            )
+        if isinstance(node, dict):
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+
+
 def validate_config(config: dict) -> dict:
     """The configuration coerced to the schema's types, completed with its defaults, validated and cross-checked.
 
     Returns a new dict; raises :class:`ConfigError` naming the first wrong key and what is allowed.
     """
+    _check_size(config)
     schema = load_schema()
     checked = coerce(copy.deepcopy(dict(config)), schema)
     _check_finite(checked, "")
@@ -547,6 +597,12 @@ def build_specs(config: dict) -> PipelineSpecs:
         mem_mb_per_shard=m["mem_mb_per_shard"],
         runtime_min_per_shard=m["runtime_min_per_shard"],
     )
+    # the step must resolve the configured mode, and every row of a coupling map
+    _build("simulation.dt_s", check_resolved, ModeArrays.of(mode), s["dt_s"])
+    if maps.map.parameter == "coupling":
+        values, _ = map_axes(maps.map)
+        rows = ModeArrays.of(mode).with_coupling(values)
+        _build("maps.stop", check_resolved, rows, s["dt_s"])
     ms = c["modes"]
     mode_sheet = ModeSheetSpec(path=c["mode_sheet"], **ms)
     return PipelineSpecs(
