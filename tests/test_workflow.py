@@ -283,3 +283,23 @@ def test_a_bad_mode_sheet_stops_before_any_job(workdir):
     assert proc.returncode != 0
     assert "brake.tsv" in message and "row 1" in message and "'damping_ratio'" in message
     assert not (workdir / "results").exists()
+
+
+HOSTILE_LABEL = "<script>alert(1)</script> <img src=x onerror=alert(1)> $\\frac{1$ **bold**"
+
+
+def test_a_label_with_html_shows_as_text(workdir):
+    """A user's label reaches the notebook (HTML) and two figure titles (matplotlib): escaped in both."""
+    config = write_config(workdir, {"timefreq.signal.label": HOSTILE_LABEL})
+    proc = snakemake(workdir, "results/notebooks/timefrequency.ipynb", "--configfile", str(config))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    notebook = json.loads((workdir / "results/notebooks/timefrequency.ipynb").read_text())
+    shown = "".join(
+        "".join(out.get("data", {}).get("text/html", ""))
+        for cell in notebook["cells"]
+        for out in cell.get("outputs", [])
+    )
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in shown and "&lt;img src=x" in shown
+    assert "<script>" not in shown and "<img src=x" not in shown
+    for fig in ("fig21", "fig23"):
+        assert (workdir / f"results/figures/{fig}.png").stat().st_size > 10_000

@@ -15,6 +15,7 @@ from squeal_delay.io import atomic_path  # noqa: E402
 
 __all__ = [
     "STYLE",
+    "plain",
     "save_figure",
     "plot_unstable_count",
     "plot_sweep",
@@ -45,6 +46,12 @@ STYLE = {
     "legend.frameon": False,
     "svg.hashsalt": "squeal-delay",
 }
+
+
+def plain(text: str) -> str:
+    """A user's text as matplotlib should show it, literally: ``$`` would start mathtext (and a malformed
+    formula stop the figure)."""
+    return str(text).replace("$", r"\$")
 
 
 def save_figure(fig, path) -> Path:
@@ -394,7 +401,7 @@ def plot_signal(sig, label: str):
         ax.plot(sig.t_s, sig.values, lw=0.3, color="C0")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("signal")
-        ax.set_title(f"Fig. 21: {label}", fontsize=9)
+        ax.set_title(f"Fig. 21: {plain(label)}", fontsize=9)
         fig.tight_layout()
     return fig
 
@@ -431,7 +438,7 @@ def plot_timefreq(view, metrics: dict, label: str):
         ax_d.set_ylabel("instantaneous frequency (Hz)")
         ax_d.set_title("(b) detail around the bounding time", fontsize=9)
         ax_d.legend(loc="best", fontsize=7)
-        fig.suptitle(label, fontsize=10)
+        fig.suptitle(plain(label), fontsize=10)
         fig.tight_layout()
     return fig
 
