@@ -23,7 +23,7 @@ from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
 from squeal_delay.simulate import HISTORY_KINDS
-from squeal_delay.specs import schema_default
+from squeal_delay.specs import load_schema, schema_default
 from squeal_delay.spectrum import rightmost_roots
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
@@ -61,6 +61,30 @@ def _bounded(kind: str, unit: str):
     return convert
 
 
+def _schema_range(section: str, key: str):
+    """A converter for the config schema's ``section.key`` that enforces its range, and the range in words."""
+    schema = load_schema()["properties"][section]["properties"][key]
+    low, high = schema.get("minimum"), schema.get("maximum")
+    above = schema.get("exclusiveMinimum")
+    parts = [f"> {above:g}" if above is not None else f">= {low:g}" if low is not None else "", ""]
+    if high is not None:
+        parts[1] = f"<= {high:g}"
+    allowed = ", ".join(p for p in parts if p)
+
+    def convert(text: str) -> float:
+        value = _number(text)
+        if (
+            (above is not None and not value > above)
+            or (low is not None and not value >= low)
+            or (high is not None and not value <= high)
+        ):
+            raise argparse.ArgumentTypeError(f"must be {allowed}, got {text!r}")
+        return value
+
+    convert.__name__ = "number"
+    return convert, allowed
+
+
 def _count(text: str) -> int:
     try:
         value = int(text)
@@ -73,22 +97,18 @@ def _count(text: str) -> int:
 
 def _add_mode_options(parser: argparse.ArgumentParser, with_format: bool = True) -> None:
     group = parser.add_argument_group("mode (paper Eq. (1); n = zeta 2 pi f_n, k_n = coupling)")
-    for flag, convert, metavar, text in (
+    for flag, key, metavar, text in (
         (
             "--natural-frequency-hz",
-            _bounded("positive", "Hz"),
+            "natural_frequency_hz",
             "F",
-            "natural frequency f_n, Hz (> 0); the paper's example is 1500",
+            "natural frequency f_n, Hz; the paper's example is 1500",
         ),
-        (
-            "--damping-ratio",
-            _bounded("nonnegative", "dimensionless"),
-            "Z",
-            "damping ratio zeta (>= 0); the paper's example is 0.005",
-        ),
-        ("--coupling", _number, "K", "integrated coefficient k_n, 1/s^2 (any finite real); the paper's example is 3e7"),
+        ("--damping-ratio", "damping_ratio", "Z", "damping ratio zeta; the paper's example is 0.005"),
+        ("--coupling", "coupling_per_s2", "K", "integrated coefficient k_n, 1/s^2; the paper's example is 3e7"),
     ):
-        group.add_argument(flag, required=True, type=convert, metavar=metavar, help=text)
+        convert, allowed = _schema_range("mode", key)
+        group.add_argument(flag, required=True, type=convert, metavar=metavar, help=f"{text} ({allowed})")
     if not with_format:
         return
     parser.add_argument(
@@ -173,10 +193,17 @@ def build_parser() -> argparse.ArgumentParser:
             "contact.modal_mass_kg",
         )
     )
+    dt_range, dt_allowed = _schema_range("simulation", "dt_s")
+    p.add_argument(
+        "--dt",
+        type=dt_range,
+        default=dt,
+        metavar="DT",
+        help=f"time step, s ({dt_allowed}, <= every delay; default {dt:g})",
+    )
     # (group, flag, kind of number, unit, metavar, default, required, help); a None default is "not given"
     for group, flag, kind, unit, metavar, default, required, text in (
         (p, "--duration", "positive", "s", "T", None, True, "simulated time, s (> 0)"),
-        (p, "--dt", "positive", "s", "DT", dt, False, f"time step, s (> 0, <= every delay; default {dt:g})"),
         (excitation, "--impulse-amplitude", "any", "m/s^2", "A", amp, False, f"m/s^2 (default {amp:g})"),
         (excitation, "--impulse-start", "nonnegative", "s", "S", start, False, f"s (>= 0, default {start:g})"),
         (excitation, "--impulse-width", "positive", "s", "W", width, False, f"s (> 0, default {width:g})"),
@@ -375,7 +402,14 @@ def _run_simulate(args) -> str:
 
     from squeal_delay.io import TABLE_FORMATS, write_columns
     from squeal_delay.model import ModeArrays
-    from squeal_delay.simulate import ContactSeparation, Excitation, check_resolved, parse_delay_schedule, simulate
+    from squeal_delay.simulate import (
+        MAX_STORED_VALUES,
+        ContactSeparation,
+        Excitation,
+        check_resolved,
+        parse_delay_schedule,
+        simulate,
+    )
 
     if Path(args.out).suffix.lower() not in TABLE_FORMATS:
         raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
@@ -414,9 +448,13 @@ def _run_simulate(args) -> str:
         raise UsageError(option, f"every delay must be >= --dt ({args.dt:g} s), got {shortest:g} s")
     if args.duration < args.dt:
         raise UsageError("--duration", f"must be at least one step --dt ({args.dt:g} s)")
+    if args.duration / args.dt > MAX_STORED_VALUES / 4:
+        raise UsageError(
+            "--duration",
+            f"{args.duration / args.dt:.3g} steps would need {args.duration / args.dt * 64 / 1e9:.3g} GB; at most "
+            f"{MAX_STORED_VALUES // 4:g} steps: use a larger --dt or at most {MAX_STORED_VALUES / 4 * args.dt:.3g} s",
+        )
     steps = int(round(args.duration / args.dt))
-    if steps > 200_000_000:
-        raise UsageError("--duration", f"{steps} steps is more than 2e8; use a larger --dt or a shorter run")
     try:
         check_resolved(ModeArrays.of(_mode(args)), args.dt)
     except ValueError as err:

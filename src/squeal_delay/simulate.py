@@ -50,6 +50,8 @@ __all__ = [
     "STATUS",
     "simulate_summaries",
     "MAX_RATE_STEP",
+    "MAX_STORED_VALUES",
+    "check_run_size",
     "largest_step_s",
     "check_resolved",
 ]
@@ -349,12 +351,26 @@ def _integrate_many(n_steps, dt, wn2, two_n, kn, floor, delay, kind, amp, start,
 # --- the Python API --------------------------------------------------------------------------------------
 
 
-def _check_step(dt_s: float, duration_s: float) -> int:
+#: The most stored values (steps x stored arrays x runs) a run or an ensemble may hold: 4e7 doubles, 320 MB,
+#: so that a run and its written copy stay well under a gigabyte. A single run stores four arrays (t, x, v, a):
+#: 1e7 steps, 100 s at the paper's step.
+MAX_STORED_VALUES = 40_000_000
+
+
+def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
+    """The number of steps of a run, refused past :data:`MAX_STORED_VALUES` stored values (``arrays`` per step)."""
     if not (math.isfinite(dt_s) and dt_s > 0):
         raise ValueError(f"dt_s must be a finite number > 0, got {dt_s!r}")
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
-    steps = int(round(duration_s / dt_s))
+    steps = duration_s / dt_s
+    if not steps * arrays <= MAX_STORED_VALUES:
+        raise ValueError(
+            f"duration_s / dt_s = {steps:.3g} steps would store {steps * arrays * 8 / 1e9:.3g} GB; at most "
+            f"{MAX_STORED_VALUES // arrays:g} steps ({MAX_STORED_VALUES * 8 / 1e9:.2g} GB): use a larger dt_s "
+            f"or a run of at most {MAX_STORED_VALUES / arrays * dt_s:.3g} s"
+        )
+    steps = int(round(steps))
     if steps < 1:
         raise ValueError(f"duration_s ({duration_s!r}) must be at least one step dt_s ({dt_s!r})")
     return steps
@@ -413,7 +429,7 @@ def simulate(
     ``delay`` is a constant delay (s) or a :class:`DelaySchedule`; it must be >= ``dt_s`` throughout.
     Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
     """
-    steps = _check_step(dt_s, duration_s)
+    steps = check_run_size(dt_s, duration_s)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
     _check_delay(schedule, dt_s)
     check_resolved(ModeArrays.of(mode), dt_s)
@@ -464,9 +480,9 @@ def simulate_ensemble(
     :attr:`ContactSeparation.friction_floor_m_s2`; None for linear runs) hold one value per mode. The runs share
     duration, step, history kind and the excitation. Returns an array of shape (len(modes), steps + 1).
     """
-    steps = _check_step(dt_s, duration_s)
     modes = modes.atleast_1d()
     count = len(modes)
+    steps = check_run_size(dt_s, duration_s, arrays=count)
     delays = np.asarray(delays_s, dtype=float)
     if delays.shape != (count,):
         raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")

@@ -26,7 +26,8 @@ import yaml
 from squeal_delay.maps import MapSpec, map_axes
 from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.sensitivity import SweepSpec
-from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, check_resolved
+from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, check_resolved, check_run_size
+from squeal_delay.timefreq import check_spectrogram_size
 
 __all__ = [
     "SCHEMA_DIR",
@@ -268,6 +269,24 @@ def _cross_checks(c: dict) -> None:
         _check(
             d["excitation_start_s"] < r["duration_s"], "disappearance.excitation_start_s", f"must be < {key}.duration_s"
         )
+    for key, rows, cols in (
+        ("charts", c["charts"]["parameter_points"], c["charts"]["tau_points"]),
+        ("modes", c["modes"]["chart_coupling_points"], c["modes"]["chart_tau_points"]),
+        ("maps", c["maps"]["points"], c["maps"]["tau_points"]),
+    ):
+        _check(
+            rows * cols <= MAX_GRID_CELLS,
+            key,
+            f"a grid of {rows} x {cols} = {rows * cols:g} cells is more than {MAX_GRID_CELLS:g} (each cell needs "
+            "some 100 bytes while it is computed)",
+        )
+    tf = c["timefreq"]
+    _check(tf["hop_s"] <= tf["window_s"], "timefreq.hop_s", "must be <= timefreq.window_s")
+    for key, duration in (("disappearance.duration_s", d["duration_s"]),):
+        try:
+            check_spectrogram_size(round(duration / dt), 1.0 / dt, tf["window_s"], tf["hop_s"])
+        except ValueError as err:
+            raise ConfigError("timefreq.hop_s", f"for the simulated run ({key}): {err}") from None
     m = c["maps"]
     _check(m["start"] < m["stop"], "maps", "start must be < stop")
     _check(m["tau_min_s"] < m["tau_max_s"], "maps", "tau_min_s must be < tau_max_s")
@@ -285,6 +304,9 @@ def _check_finite(value, where: str) -> None:
         for v in value:
             _check_finite(v, where)
 
+
+#: The most cells of a stability chart or a propensity map (4e6: 2000 x 2000).
+MAX_GRID_CELLS = 4_000_000
 
 #: The most values (keys, list items and scalars, aliases expanded) a configuration may hold. The default has
 #: about 200; a YAML "billion laughs" of nested aliases expands to millions and would hang every walk over it.
@@ -597,6 +619,17 @@ def build_specs(config: dict) -> PipelineSpecs:
         mem_mb_per_shard=m["mem_mb_per_shard"],
         runtime_min_per_shard=m["runtime_min_per_shard"],
     )
+    # every stored run must fit in memory
+    dt = s["dt_s"]
+    for key, duration, arrays in (
+        ("simulation.linear.duration_s", lin["duration_s"], 4),
+        ("simulation.linear.table_duration_s", lin["table_duration_s"], 4),
+        ("simulation.contact.duration_s", ct["duration_s"], 4),
+        ("simulation.preload.duration_s", pre["duration_s"], pre["points"]),
+        ("disappearance.duration_s", d["duration_s"], 4),
+        ("disappearance.rising.duration_s", d["rising"]["duration_s"], 4),
+    ):
+        _build(key, check_run_size, dt, duration, arrays)
     # the step must resolve the configured mode, and every row of a coupling map
     _build("simulation.dt_s", check_resolved, ModeArrays.of(mode), s["dt_s"])
     if maps.map.parameter == "coupling":

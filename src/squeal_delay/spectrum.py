@@ -44,6 +44,9 @@ __all__ = [
     "root_radius_bound",
 ]
 
+#: The shortest nonzero delay the collocation takes (s); shorter ones lose every digit.
+MIN_DELAY_S = 1e-9
+
 #: Largest collocation size accepted (the dense eigenproblem is 2 (N + 1) square).
 MAX_COLLOCATION_POINTS = 3000
 
@@ -123,8 +126,18 @@ def root_radius_bound(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0
 
 
 def collocation_size(mode: ModeParameters, delay_s: float, radius_1_s: float) -> int:
-    """Collocation order N resolving exp(s theta), |s| <= radius, on [-tau, 0]; grows like tau |s|."""
-    return int(math.ceil(1.2 * delay_s * radius_1_s)) + 24
+    """Collocation order N resolving exp(s theta), |s| <= radius, on [-tau, 0]; grows like tau |s|.
+
+    Raises ValueError past :data:`MAX_COLLOCATION_POINTS` (the dense eigenproblem has (2N + 2)^2 entries).
+    """
+    size = 1.2 * delay_s * radius_1_s + 24
+    if not size <= MAX_COLLOCATION_POINTS:
+        raise ValueError(
+            f"delay_s * |s| is too large for the dense collocation (it needs N = {size:.3g} > "
+            f"{MAX_COLLOCATION_POINTS} points, about {16 * (2 * size + 2) ** 2 / 1e9:.3g} GB): use a delay of at "
+            f"most {(MAX_COLLOCATION_POINTS - 24) / (1.2 * radius_1_s):.3g} s for this mode"
+        )
+    return int(math.ceil(size))
 
 
 def newton_refine(s0, mode: ModeParameters, delay_s: float, max_iter: int = 60) -> RefinedRoot:
@@ -218,6 +231,11 @@ def rightmost_roots(
         raise ValueError(f"delay_s must be a finite number >= 0, got {delay_s!r}")
     if delay_s == 0.0:
         return _sorted(_delay_free_roots(mode))[:count]
+    if delay_s < MIN_DELAY_S:
+        raise ValueError(
+            f"delay_s must be 0 or at least {MIN_DELAY_S:g} s, got {delay_s!r}: the collocation's entries grow "
+            "like 1/delay and lose every digit below that"
+        )
     order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + int(math.ceil(1.5 * count))
     while True:
         if order > MAX_COLLOCATION_POINTS:

@@ -27,6 +27,7 @@ from squeal_delay.model import ModeArrays, ModeParameters, root_velocity
 
 __all__ = [
     "REGIMES",
+    "MAX_CROSSINGS",
     "CrossingFrequency",
     "Crossing",
     "StabilityAnalysis",
@@ -46,6 +47,9 @@ __all__ = [
 ]
 
 _EPS = np.finfo(float).eps
+
+#: The most crossings :func:`analyse` lists (each is a row of the table; 200 000 take about 150 MB).
+MAX_CROSSINGS = 200_000
 
 #: Regimes of Eq. (1) as far as crossings of the imaginary axis go.
 REGIMES = {
@@ -322,6 +326,13 @@ def analyse(mode: ModeParameters, tau_max_s: float) -> StabilityAnalysis:
     if not (math.isfinite(tau_max_s) and tau_max_s > 0.0):
         raise ValueError(f"tau_max_s must be a finite number > 0, got {tau_max_s!r}")
     regime, freqs = crossing_frequencies(mode)
+    expected = sum(tau_max_s * f.omega_rad_s / (2.0 * math.pi) + 1.0 for f in freqs)
+    if expected > MAX_CROSSINGS:
+        per_second = sum(f.omega_rad_s / (2.0 * math.pi) for f in freqs)
+        raise ValueError(
+            f"tau_max_s = {tau_max_s:g} s would list about {expected:.3g} crossings for this mode (at most "
+            f"{MAX_CROSSINGS:g}): use tau_max_s <= {MAX_CROSSINGS / per_second:.3g} s"
+        )
     notes = []
     zero_root = _is_zero_root(mode)
     if zero_root:

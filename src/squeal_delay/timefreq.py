@@ -51,6 +51,9 @@ __all__ = [
     "fit_damped_sinusoid",
     "psd_peak_frequency",
     "Spectrogram",
+    "MAX_SPECTROGRAM_VALUES",
+    "spectrogram_values",
+    "check_spectrogram_size",
     "spectrogram",
     "ridge",
     "bandpass",
@@ -130,6 +133,33 @@ class Spectrogram:
     power: np.ndarray
 
 
+#: The most values a spectrogram may hold (frequency bins x frames): 2.5e7 doubles, 200 MB.
+MAX_SPECTROGRAM_VALUES = 25_000_000
+
+
+def spectrogram_values(
+    samples: int, sampling_rate_hz: float, window_s: float, hop_s: float, zero_pad: int = 4
+) -> float:
+    """How many values :func:`spectrogram` would hold for a signal of ``samples`` samples (bins x frames)."""
+    n = window_s * sampling_rate_hz
+    hop = max(hop_s * sampling_rate_hz, 1.0)
+    return (zero_pad * n / 2 + 1) * (samples / hop + 1)
+
+
+def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: float, hop_s: float) -> None:
+    """Refuse a spectrogram past :data:`MAX_SPECTROGRAM_VALUES`, saying which hop would do."""
+    size = spectrogram_values(samples, sampling_rate_hz, window_s, hop_s)
+    if not size <= MAX_SPECTROGRAM_VALUES:
+        bins = 4 * window_s * sampling_rate_hz / 2 + 1
+        frames = MAX_SPECTROGRAM_VALUES / bins - 1
+        advice = f"a hop of at least {samples / frames / sampling_rate_hz:.3g} s" if frames >= 1 else "a shorter window"
+        raise ValueError(
+            f"a spectrogram with a {window_s:g} s window every {hop_s:g} s of this {samples / sampling_rate_hz:g} s "
+            f"signal would hold {size:.3g} values ({size * 8 / 1e9:.3g} GB; at most {MAX_SPECTROGRAM_VALUES:g}): use "
+            f"{advice}"
+        )
+
+
 def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_pad: int = 4) -> Spectrogram:
     """Short-time PSD by ``scipy.signal.ShortTimeFFT`` with a Hann window of ``window_s`` seconds, every ``hop_s``.
 
@@ -137,6 +167,7 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
     Only frames that lie wholly inside the signal are kept.
     """
     x = np.asarray(x, dtype=float)
+    check_spectrogram_size(len(x), sampling_rate_hz, window_s, hop_s)
     n = int(round(window_s * sampling_rate_hz))
     hop = max(int(round(hop_s * sampling_rate_hz)), 1)
     if n < 8 or n > len(x):

@@ -11,6 +11,7 @@ try:
     from squeal_delay.modesheet import ModeSheetError, read_mode_sheet
     from squeal_delay.signals import SignalError, read_signal
     from squeal_delay.specs import CHARTS, ConfigError, build_specs
+    from squeal_delay.timefreq import check_spectrogram_size
 except ImportError as err:
     raise WorkflowError(
         f"the squeal_delay package is not importable here ({err}); run `make setup` and use .venv/bin/snakemake"
@@ -32,7 +33,7 @@ except ModeSheetError as err:
     raise WorkflowError(f"Invalid configuration: mode_sheet: {err}") from None
 
 try:  # a bad measured signal stops the run before any job
-    read_signal(
+    SIGNAL = read_signal(
         SPECS.timefreq.signal.path,
         SPECS.timefreq.signal.sampling_rate_hz,
         SPECS.timefreq.signal.column,
@@ -40,6 +41,17 @@ try:  # a bad measured signal stops the run before any job
     )
 except SignalError as err:
     raise WorkflowError(f"Invalid configuration: timefreq.signal.path: {err}") from None
+try:  # and so does a spectrogram of it that would not fit in memory
+    check_spectrogram_size(
+        len(SIGNAL.values),
+        SIGNAL.sampling_rate_hz,
+        SPECS.timefreq.window_s,
+        SPECS.timefreq.hop_s,
+    )
+except ValueError as err:
+    raise WorkflowError(
+        f"Invalid configuration: timefreq.hop_s: for {SPECS.timefreq.signal.path}: {err}"
+    ) from None
 
 
 def specs(*names, **extra):

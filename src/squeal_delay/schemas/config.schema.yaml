@@ -170,10 +170,10 @@ properties:
     properties:
       dt_s:
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-9
         maximum: 0.001
         default: 1.0e-5
-        description: time step in s, 0 < value <= 1e-3 (and <= every delay)
+        description: time step in s, 1e-9 <= value <= 1e-3 (and <= every delay)
       history:
         enum: [hermite, linear]
         default: hermite
