@@ -50,7 +50,10 @@ def test_wav_and_npy(tmp_path):
         (lambda d: write_csv(d / "inf.csv", np.arange(10) / 100, [0.0] * 9 + [float("inf")]), "NaN or infinite"),
         (lambda d: write_csv(d / "back.csv", [0.0, 0.01, 0.005, 0.02], [0.0] * 4), "not increasing"),
         (lambda d: write_csv(d / "uneven.csv", [0.0, 0.01, 0.02, 0.05], [0.0] * 4), "unevenly spaced"),
-        (lambda d: write_csv(d / "short.csv", np.arange(10) / 1000, [0.0] * 10), "shorter than one analysis window"),
+        (
+            lambda d: write_csv(d / "short.csv", np.arange(10) / 1000, np.sin(np.arange(10))),
+            "shorter than one analysis window",
+        ),
         (lambda d: (np.save(d / "r.npy", np.zeros(10)), d / "r.npy")[1], "sampling rate"),
         (lambda d: (np.save(d / "m.npy", np.zeros((3, 3))), d / "m.npy")[1], "1-D"),
         (lambda d: text(d / "x.txt", "1\n"), "unknown file type"),

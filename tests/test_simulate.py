@@ -229,6 +229,6 @@ def test_a_step_that_cannot_resolve_the_mode_is_refused():
     fast = ModeParameters(1e5, 0.005, 3e7)
     with pytest.raises(ValueError, match=r"cannot resolve the mode .* needs dt_s <= 2.36e-06 s"):
         simulate(fast, 0.0003, 0.01, 1e-5, "hermite", PULSE)
-    assert np.isfinite(simulate(fast, 0.0003, 0.001, 2e-6, "hermite", PULSE).x_m).all()
+    assert np.isfinite(simulate(fast, 0.0003, 0.01, 2e-6, "hermite", PULSE).x_m).all()
     # the paper's coarsest step (Sec. 4.1: 1e-4 s) still resolves the paper's mode
     assert np.isfinite(simulate(PAPER_MODE, 0.0003, 0.05, 1e-4, "hermite", PULSE).x_m).all()

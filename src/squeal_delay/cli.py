@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import sys
 from pathlib import Path
@@ -413,8 +414,13 @@ def _run_simulate(args) -> str:
 
     if Path(args.out).suffix.lower() not in TABLE_FORMATS:
         raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
-    if not Path(args.out).resolve().parent.is_dir():
+    out = Path(args.out)
+    if out.is_dir():
+        raise UsageError("--out", f"{args.out!r} is a folder; give a file name ending in .csv or .parquet")
+    if not out.resolve().parent.is_dir():
         raise UsageError("--out", f"the folder of {args.out!r} does not exist")
+    if not os.access(out.resolve().parent, os.W_OK) or out.resolve().parts[1:2] in (("proc",), ("sys",), ("dev",)):
+        raise UsageError("--out", f"cannot write into the folder of {args.out!r}")
     contact_options = {
         "--normal-force": args.normal_force,
         "--friction-coefficient": args.friction_coefficient,
@@ -459,6 +465,16 @@ def _run_simulate(args) -> str:
         check_resolved(ModeArrays.of(_mode(args)), args.dt)
     except ValueError as err:
         raise UsageError("--dt", str(err)) from None
+    if args.impulse_width < args.dt / 2:
+        raise UsageError(
+            "--impulse-width",
+            f"{args.impulse_width:g} s is under half a step (--dt {args.dt:g} s): the pulse would fall between steps "
+            "and the response stay zero",
+        )
+    if args.impulse_start >= args.duration:
+        raise UsageError(
+            "--impulse-start", f"{args.impulse_start:g} s is not within the run (--duration {args.duration:g} s)"
+        )
     excitation = Excitation(args.impulse_amplitude, args.impulse_start, args.impulse_width)
     result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)
     big = steps > 400_000
@@ -537,7 +553,19 @@ def _run_propensity(args) -> str:
     return head + text_table(columns, shown, formats) + tail
 
 
+def _stop_on_sigterm() -> None:
+    """Turn SIGTERM into an exception, so that a killed command removes its temporary files (as Ctrl-C does)."""
+    import signal
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    if hasattr(signal, "SIGTERM"):
+        signal.signal(signal.SIGTERM, handler)
+
+
 def main(argv=None) -> int:
+    _stop_on_sigterm()
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(_join_negative_values(argv))
@@ -545,6 +573,10 @@ def main(argv=None) -> int:
         text = args.handler(args)
     except ValueError as err:  # a user's mistake found after parsing, or a limit of the method reached
         parser.exit(2, f"{parser.prog} {args.command}: error: {err}\n")
+    except KeyboardInterrupt:
+        parser.exit(130, f"{parser.prog} {args.command}: interrupted; nothing was written\n")
+    except OSError as err:  # the output could not be written (disk full, permissions)
+        parser.exit(2, f"{parser.prog} {args.command}: error: {err.strerror or err}: {err.filename or ''}\n")
     sys.stdout.write(text)
     return 0
 

@@ -77,12 +77,39 @@ def _default_mode() -> int:
     return 0o666 & ~umask
 
 
+def _remove_stale_temporaries(path: Path, suffix: str) -> None:
+    """Remove temporaries of ``path`` left by a process that no longer runs (one killed hard, by SIGKILL)."""
+    for stale in path.parent.glob(f".{_glob_escape(path.name)}.*.partial{suffix}"):
+        try:
+            pid = int(stale.name[len(path.name) + 2 :].split(".", 1)[0])
+        except ValueError:
+            continue
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            with contextlib.suppress(FileNotFoundError):
+                stale.unlink()
+        except PermissionError:  # another user's live process
+            pass
+
+
+def _glob_escape(name: str) -> str:
+    import glob
+
+    return glob.escape(name)
+
+
 @contextlib.contextmanager
 def atomic_path(path, suffix: str = ".tmp"):
-    """Yield a temporary path beside ``path``; on success it is renamed to ``path``, on failure removed."""
+    """Yield a temporary path beside ``path``; on success it is renamed to ``path``, on failure removed.
+
+    The temporary is named ``.<name>.<pid>.<random>.partial<suffix>``; temporaries of ``path`` whose process
+    is gone (killed too hard to clean up) are removed first.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    _remove_stale_temporaries(path, suffix)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=f".partial{suffix}", dir=path.parent)
     os.close(fd)
     os.chmod(tmp, _default_mode())
     try:

@@ -81,6 +81,8 @@ def read_signal(
     bad = ~np.isfinite(values)
     if bad.any():
         _fail(path, f"{int(bad.sum())} value(s) are NaN or infinite (the first at sample {int(np.argmax(bad))})")
+    if np.all(values == values[0]):
+        _fail(path, f"every sample is {float(values[0]):g}: a constant signal has no vibration to analyse")
     if not (rate is not None and math.isfinite(rate) and rate > 0):
         _fail(path, "no valid sampling rate (give one, > 0 Hz)")
     duration = len(values) / rate
@@ -139,19 +141,29 @@ def _read_parquet(path, rate, column, time_column):
 
 
 def _read_wav(path, rate, column):
+    import warnings
+
     from scipy.io import wavfile
 
-    try:
-        file_rate, data = wavfile.read(path)
-    except ValueError as err:
-        _fail(path, f"not a readable WAV file ({err})")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", wavfile.WavFileWarning)
+        try:
+            file_rate, data = wavfile.read(path)
+        except ValueError as err:
+            _fail(path, f"not a readable WAV file ({err})")
+    for w in caught:
+        text = str(w.message)
+        if "EOF" in text or "ncomplete" in text or "truncat" in text.lower():
+            _fail(path, f"the WAV file is truncated ({text}): its data chunk ends early")
     data = np.asarray(data)
     if data.ndim == 2:
         channel = int(column) if column is not None and str(column).isdigit() else 0
         if channel >= data.shape[1]:
             _fail(path, f"no channel {channel}; the file has {data.shape[1]}")
         data = data[:, channel]
-    if np.issubdtype(data.dtype, np.integer):
+    if data.dtype == np.uint8:  # 8-bit WAV is unsigned, silence at 128
+        data = (data.astype(float) - 128.0) / 128.0
+    elif np.issubdtype(data.dtype, np.integer):
         data = data / float(np.iinfo(data.dtype).max)
     return data.astype(float), float(rate or file_rate)
 
@@ -163,6 +175,10 @@ def _read_npy(path, rate):
         _fail(path, f"not a readable NPY file ({err})")
     if data.ndim != 1:
         _fail(path, f"expected a 1-D array, found shape {data.shape}")
+    if np.iscomplexobj(data):
+        _fail(path, "the array is complex: give the real signal (its imaginary part would be lost)")
+    if not (np.issubdtype(data.dtype, np.floating) or np.issubdtype(data.dtype, np.integer)):
+        _fail(path, f"the array holds {data.dtype} values, not numbers")
     if rate is None:
         _fail(path, "an NPY file carries no sampling rate: give one")
     return data.astype(float), rate

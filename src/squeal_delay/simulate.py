@@ -406,6 +406,15 @@ def check_resolved(modes: ModeArrays, dt_s: float) -> None:
         )
 
 
+def _check_pulse(excitation: Excitation, dt_s: float, duration_s: float) -> None:
+    """Refuse a pulse the run would not see: one that starts after the run, or a rectangular one under half a
+    step wide (its edges fall on the step grid, so it would vanish)."""
+    if excitation.start_s >= duration_s:
+        raise ValueError(f"the pulse starts at {excitation.start_s:g} s, after the run ({duration_s:g} s)")
+    if excitation.shape == "rect" and excitation.width_s < 0.5 * dt_s:
+        raise ValueError(f"the pulse is {excitation.width_s:g} s wide, under half a step ({dt_s:g} s): it would vanish")
+
+
 def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
     shortest = min(schedule.delays_s)
     if shortest < dt_s * (1.0 - 1e-12):
@@ -433,6 +442,7 @@ def simulate(
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
     _check_delay(schedule, dt_s)
     check_resolved(ModeArrays.of(mode), dt_s)
+    _check_pulse(excitation, dt_s, duration_s)
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf

@@ -148,6 +148,14 @@ def spectrogram_values(
 
 def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: float, hop_s: float) -> None:
     """Refuse a spectrogram past :data:`MAX_SPECTROGRAM_VALUES`, saying which hop would do."""
+    n = window_s * sampling_rate_hz
+    if n < 8:
+        raise ValueError(
+            f"a {window_s:g} s window holds {n:.3g} samples at {sampling_rate_hz:g} Hz (at least 8 are needed): is "
+            "the sampling rate right (a time column in ms rather than s gives a rate 1000 times too low)?"
+        )
+    if n > samples:
+        raise ValueError(f"the {window_s:g} s window is longer than the signal ({samples / sampling_rate_hz:g} s)")
     size = spectrogram_values(samples, sampling_rate_hz, window_s, hop_s)
     if not size <= MAX_SPECTROGRAM_VALUES:
         bins = 4 * window_s * sampling_rate_hz / 2 + 1
@@ -248,6 +256,8 @@ def timefreq_view(
     (+-25%) within ``detail_halfwidth_s`` of the bounding time, where the envelope exceeds 5% of its peak."""
     fs = sampling_rate_hz
     f_c = metrics["details"]["center_freq_hz"]
+    values = np.asarray(values, dtype=float)
+    values = values / _power_of_two_scale(values)  # the figure shows levels relative to the loudest
     spec = spectrogram(values, fs, window_s, hop_s)
     f_lo, f_hi = 0.85 * f_c, 1.15 * f_c
     f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
@@ -309,11 +319,27 @@ def _close_gaps(mask: np.ndarray, max_gap: int) -> np.ndarray:
     return out
 
 
+def _power_of_two_scale(x: np.ndarray) -> float:
+    """1, or for a signal whose peak lies outside 1e-100..1e100 the power of two that brings it near 1: squared
+    in a spectrogram such a signal would overflow or underflow. A power of two scales every result exactly."""
+    peak = float(np.max(np.abs(x))) if len(x) else 0.0
+    if peak == 0.0 or 1e-100 <= peak <= 1e100:
+        return 1.0
+    return 2.0 ** round(math.log2(peak))
+
+
 def tf_metrics(
     x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, band_rel: float = 0.25
 ) -> TFMetrics:
     """The time-frequency metrics of a squeal burst (module docstring); ``x`` sampled at ``sampling_rate_hz``."""
     x = np.asarray(x, dtype=float)
+    scale = _power_of_two_scale(x)
+    if scale != 1.0:
+        m = tf_metrics(x / scale, sampling_rate_hz, window_s, hop_s, band_rel)
+        for key in ("noise_floor", "bounded_level", "baseline"):
+            if key in m.details:
+                m.details[key] *= scale
+        return m
     fs = float(sampling_rate_hz)
     values: dict = {}
     reasons: dict = {}
