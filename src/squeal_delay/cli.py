@@ -23,9 +23,7 @@ from pathlib import Path
 from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
-from squeal_delay.simulate import HISTORY_KINDS
 from squeal_delay.specs import load_schema, schema_default
-from squeal_delay.spectrum import rightmost_roots
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
     ROOT_COLUMNS,
@@ -176,7 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
     history = schema_default("simulation.history")
     p.add_argument(
         "--history",
-        choices=tuple(HISTORY_KINDS),
+        choices=tuple(load_schema()["properties"]["simulation"]["properties"]["history"]["enum"]),
         default=history,
         help=f"interpolation of the delayed state: hermite (4th order) or linear (Simulink); default {history}",
     )
@@ -268,7 +266,10 @@ def _mode(args) -> ModeParameters:
 
 
 def _run_stability(args) -> str:
-    analysis = analyse(_mode(args), args.tau_max)
+    try:
+        analysis = analyse(_mode(args), args.tau_max)
+    except ValueError as err:
+        raise UsageError("--tau-max", str(err)) from None
     rows = stability_rows(analysis)
     if args.format == "csv":
         return csv_text(STABILITY_COLUMNS, rows)
@@ -323,8 +324,13 @@ def _report_collocation(order: int) -> None:
 
 
 def _run_roots(args) -> str:
+    from squeal_delay.spectrum import rightmost_roots
+
     mode = _mode(args)
-    roots = rightmost_roots(mode, args.delay, args.count, progress=_report_collocation)
+    try:
+        roots = rightmost_roots(mode, args.delay, args.count, progress=_report_collocation)
+    except ValueError as err:
+        raise UsageError("--delay", str(err)) from None
     rows = root_rows(roots)
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)

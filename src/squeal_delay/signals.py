@@ -149,8 +149,8 @@ def _read_wav(path, rate, column):
         warnings.simplefilter("always", wavfile.WavFileWarning)
         try:
             file_rate, data = wavfile.read(path)
-        except ValueError as err:
-            _fail(path, f"not a readable WAV file ({err})")
+        except Exception as err:  # scipy raises ValueError, EOFError, even UnboundLocalError for a mangled header
+            _fail(path, f"not a readable WAV file ({err.__class__.__name__}: {err})")
     for w in caught:
         text = str(w.message)
         if "EOF" in text or "ncomplete" in text or "truncat" in text.lower():

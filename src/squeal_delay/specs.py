@@ -18,16 +18,18 @@ import math
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jsonschema
 import numpy as np
 import yaml
 
-from squeal_delay.maps import MapSpec, map_axes
 from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
-from squeal_delay.sensitivity import SweepSpec
-from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, check_resolved, check_run_size
-from squeal_delay.timefreq import check_spectrogram_size
+
+if TYPE_CHECKING:  # the science modules are imported when specs are built, so that reading a default is quick
+    from squeal_delay.maps import MapSpec
+    from squeal_delay.sensitivity import SweepSpec
+    from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
 
 __all__ = [
     "SCHEMA_DIR",
@@ -74,13 +76,14 @@ class ConfigError(ValueError):
 
 
 @cache
-def _schema_text(name: str) -> str:
-    return (SCHEMA_DIR / f"{name}.schema.yaml").read_text(encoding="utf-8")
+def _parsed_schema(name: str) -> dict:
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's, where present: ten times faster
+    return yaml.load((SCHEMA_DIR / f"{name}.schema.yaml").read_text(encoding="utf-8"), Loader=loader)
 
 
 def load_schema(name: str = "config") -> dict:
     """The JSON schema ``schemas/<name>.schema.yaml`` (a fresh copy)."""
-    return yaml.safe_load(_schema_text(name))
+    return copy.deepcopy(_parsed_schema(name))
 
 
 def _resolve(schema: dict, root: dict) -> dict:
@@ -280,6 +283,8 @@ def _cross_checks(c: dict) -> None:
             f"a grid of {rows} x {cols} = {rows * cols:g} cells is more than {MAX_GRID_CELLS:g} (each cell needs "
             "some 100 bytes while it is computed)",
         )
+    from squeal_delay.timefreq import check_spectrogram_size  # scipy.signal: imported only when a config is checked
+
     tf = c["timefreq"]
     _check(tf["hop_s"] <= tf["window_s"], "timefreq.hop_s", "must be <= timefreq.window_s")
     for key, duration in (("disappearance.duration_s", d["duration_s"]),):
@@ -527,6 +532,8 @@ def _build(key: str, factory, *args, **kwargs):
 
 
 def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScenario:
+    from squeal_delay.simulate import DelaySchedule, Excitation
+
     schedule = _build(
         key, DelaySchedule.ramp, r["tau_initial_s"], r["ramp_start_s"], r["ramp_rate_s_per_s"], r["tau_final_s"]
     )
@@ -541,6 +548,10 @@ def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScen
 
 def build_specs(config: dict) -> PipelineSpecs:
     """Validate ``config`` (see :func:`validate_config`) and turn it into :class:`PipelineSpecs`."""
+    from squeal_delay.maps import MapSpec, map_axes
+    from squeal_delay.sensitivity import SweepSpec
+    from squeal_delay.simulate import ContactSeparation, Excitation, check_resolved, check_run_size
+
     c = validate_config(config)
     mode = _build("mode", ModeParameters, **c["mode"])
     sweeps = {name: _build(f"sweeps.{name}", SweepSpec, parameter=name, **s) for name, s in c["sweeps"].items()}

@@ -6,11 +6,13 @@ The column names here are the project's published interface (CLI, pipeline outpu
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from squeal_delay.spectrum import RefinedRoot
-from squeal_delay.stability import StabilityAnalysis
+if TYPE_CHECKING:
+    from squeal_delay.spectrum import RefinedRoot
+    from squeal_delay.stability import StabilityAnalysis
 
 __all__ = [
     "STABILITY_COLUMNS",

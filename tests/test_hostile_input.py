@@ -1,0 +1,350 @@
+"""Hostile and extreme input, tried as a user would: through the real command line and the real snakemake.
+
+Every case runs in a child process limited to 2 GB of address space and 30 s. Each must be refused with exit
+status 2 (the command line) or stop before any job (snakemake), with a message naming the option, key or file,
+no traceback, and nothing written.
+"""
+
+import json
+import math
+import resource
+import shutil
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.io import wavfile
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+LIMIT_BYTES = 2 * 2**30
+MODE = ["--natural-frequency-hz", "1500", "--damping-ratio", "0.005", "--coupling", "3e7"]
+
+
+def limited():
+    resource.setrlimit(resource.RLIMIT_AS, (LIMIT_BYTES, LIMIT_BYTES))
+
+
+def run(command, cwd):
+    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=30, preexec_fn=limited)
+
+
+# --- files a user might hand over -------------------------------------------------------------------------------
+
+
+def burst(n=25600):
+    t = np.arange(n) / 25600.0
+    return t, np.exp(-((t - 0.5) ** 2) / 0.02) * np.sin(2 * np.pi * 1700 * t)
+
+
+def make_files(d: Path) -> None:
+    t, x = burst()
+    (d / "empty.csv").write_text("")
+    (d / "text.csv").write_text("t_s,v\n0,a\n0.001,b\n")
+    (d / "uneven.csv").write_text("t_s,v\n0,1\n0.001,2\n0.003,1\n")
+    (d / "nan.csv").write_text("t_s,v\n0,1\n0.001,nan\n0.002,1\n")
+    lines = ["t_ms,v"] + [f"{1000 * float(a)!r},{float(b)!r}" for a, b in zip(t, x)]
+    (d / "in_ms.csv").write_text("\n".join(lines) + "\n")
+    np.save(d / "zero.npy", np.zeros(25600))
+    np.save(d / "complex.npy", x.astype(complex))
+    np.save(d / "matrix.npy", np.zeros((100, 2)))
+    np.save(d / "objects.npy", np.array([1, "a"], dtype=object), allow_pickle=True)
+    np.save(d / "text.npy", np.array(["a", "b"] * 100))
+    wavfile.write(d / "good.wav", 25600, (x * 30000).astype(np.int16))
+    raw = (d / "good.wav").read_bytes()
+    (d / "truncated.wav").write_bytes(raw[: len(raw) // 2])
+    (d / "not.wav").write_bytes(b"RIFF1234WAVEjunkjunk")
+    wavfile.write(d / "stereo.wav", 25600, np.stack([x, x], axis=1).astype(np.float32))
+    np.save(d / "short.npy", x[:100])
+    header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
+    (d / "dup.tsv").write_text(header + "a\t1500\t0.005\t3e7\na\t1600\t0.005\t3e7\n")
+    (d / "comma.tsv").write_text(header.replace("\t", ",") + "a,1500,0.005,3e7\n")
+    (d / "neg.tsv").write_text(header + "a\t1500\t-0.005\t3e7\n")
+    (d / "zero_f.tsv").write_text(header + "a\t0\t0.005\t3e7\n")
+    (d / "empty.tsv").write_text("")
+    (d / "header_only.tsv").write_text(header)
+    (d / "words.tsv").write_text(header + "a\tfifteen hundred\t0.005\t3e7\n")
+    (d / "missing.tsv").write_text("mode\tnatural_frequency_hz\tdamping_ratio\na\t1500\t0.005\n")
+    (d / "huge.tsv").write_text(header + "a\t1e308\t0.005\t3e7\n")
+    (d / "ragged.tsv").write_text(header + "a\t1500\t0.005\n")
+
+
+CLI_CASES = [
+    # stability
+    (["stability", *MODE, "--tau-max", "1e6"], "--tau-max"),
+    (["stability", *MODE, "--tau-max", "1e308"], "--tau-max"),
+    (["stability", *MODE, "--tau-max", "-1"], "--tau-max"),
+    (["stability", *MODE, "--tau-max", "nan"], "--tau-max"),
+    (["stability", *MODE, "--tau-max", "inf"], "--tau-max"),
+    (["stability", *MODE, "--tau-max", "0"], "--tau-max"),
+    (["stability", *MODE[:1], "1e308", *MODE[2:], "--tau-max", "0.001"], "--natural-frequency-hz"),
+    (["stability", *MODE[:1], "0", *MODE[2:], "--tau-max", "0.001"], "--natural-frequency-hz"),
+    (["stability", *MODE[:1], "-5", *MODE[2:], "--tau-max", "0.001"], "--natural-frequency-hz"),
+    (["stability", *MODE[:1], "inf", *MODE[2:], "--tau-max", "0.001"], "--natural-frequency-hz"),
+    (["stability", *MODE[:1], "", *MODE[2:], "--tau-max", "0.001"], "--natural-frequency-hz"),
+    (["stability", *MODE[:3], "-0.1", *MODE[4:], "--tau-max", "0.001"], "--damping-ratio"),
+    (["stability", *MODE[:3], "11", *MODE[4:], "--tau-max", "0.001"], "--damping-ratio"),
+    (["stability", *MODE[:3], "1e308", *MODE[4:], "--tau-max", "0.001"], "--damping-ratio"),
+    (["stability", *MODE[:5], "1e308", "--tau-max", "0.001"], "--coupling"),
+    (["stability", *MODE[:5], "nan", "--tau-max", "0.001"], "--coupling"),
+    (["stability", *MODE[:5], "3e7x", "--tau-max", "0.001"], "--coupling"),
+    (["stability", *MODE, "--tau-max", "0.001", "--format", "xml"], "--format"),
+    # roots
+    (["roots", *MODE, "--delay", "1e308"], "--delay"),
+    (["roots", *MODE, "--delay", "1e-320"], "--delay"),
+    (["roots", *MODE, "--delay", "-1"], "--delay"),
+    (["roots", *MODE, "--delay", "10"], "--delay"),
+    (["roots", *MODE, "--delay", "0.0003", "--count", "0"], "--count"),
+    (["roots", *MODE, "--delay", "0.0003", "--count", "1e9"], "--count"),
+    (["roots", *MODE, "--delay", "0.0003", "--count", "100000000"], "--delay"),
+    # simulate
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "1999", "--out", "{d}/o.csv"], "--duration"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "1e308", "--out", "{d}/o.csv"], "--duration"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--dt", "1e-320", "--out", "{d}/o.csv"], "--dt"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--dt", "0.01", "--out", "{d}/o.csv"], "--dt"),
+    (
+        ["simulate", "--natural-frequency-hz", "1e5", *MODE[2:], "--delay", "0.0003", "--duration", "0.05"]
+        + ["--out", "{d}/o.csv"],
+        "--dt",
+    ),
+    (["simulate", *MODE, "--delay", "1e-6", "--duration", "0.05", "--out", "{d}/o.csv"], "--delay"),
+    (
+        ["simulate", *MODE, "--delay-schedule", "0:0.0003,0.1", "--duration", "0.05", "--out", "{d}/o.csv"],
+        "--delay-schedule",
+    ),
+    (["simulate", *MODE, "--delay-schedule", "a:b", "--duration", "0.05", "--out", "{d}/o.csv"], "--delay-schedule"),
+    (["simulate", *MODE, "--delay-schedule", "0:-1", "--duration", "0.05", "--out", "{d}/o.csv"], "--delay-schedule"),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--impulse-width", "4e-6", "--out", "{d}/o.csv"],
+        "--impulse-width",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--impulse-start", "1", "--out", "{d}/o.csv"],
+        "--impulse-start",
+    ),
+    (
+        [
+            "simulate",
+            *MODE,
+            "--delay",
+            "0.0003",
+            "--duration",
+            "0.05",
+            "--impulse-amplitude",
+            "inf",
+            "--out",
+            "{d}/o.csv",
+        ],
+        "--impulse-amplitude",
+    ),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "{d}"], "--out"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "/proc/o.csv"], "--out"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "{d}/o.txt"], "--out"),
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "{d}/no/such/o.csv"], "--out"),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--normal-force", "50", "--out", "{d}/o.csv"],
+        "--normal-force",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--contact-separation", "--out", "{d}/o.csv"],
+        "--normal-force",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--contact-separation", "--normal-force", "50"]
+        + ["--friction-coefficient", "-1", "--out", "{d}/o.csv"],
+        "--friction-coefficient",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--contact-separation", "--normal-force", "50"]
+        + ["--modal-mass", "0", "--out", "{d}/o.csv"],
+        "--modal-mass",
+    ),
+    # tf-metrics
+    (["tf-metrics", "{d}/nowhere.csv"], "nowhere.csv"),
+    (["tf-metrics", "{d}/empty.csv"], "empty.csv"),
+    (["tf-metrics", "{d}/text.csv"], "text.csv"),
+    (["tf-metrics", "{d}/uneven.csv"], "uneven.csv"),
+    (["tf-metrics", "{d}/nan.csv"], "nan.csv"),
+    (["tf-metrics", "{d}/in_ms.csv"], "in ms"),
+    (["tf-metrics", "{d}/zero.npy", "--sampling-rate-hz", "25600"], "zero.npy"),
+    (["tf-metrics", "{d}/complex.npy", "--sampling-rate-hz", "25600"], "complex.npy"),
+    (["tf-metrics", "{d}/matrix.npy", "--sampling-rate-hz", "25600"], "matrix.npy"),
+    (["tf-metrics", "{d}/objects.npy", "--sampling-rate-hz", "25600"], "objects.npy"),
+    (["tf-metrics", "{d}/text.npy", "--sampling-rate-hz", "25600"], "text.npy"),
+    (["tf-metrics", "{d}/short.npy", "--sampling-rate-hz", "25600"], "short.npy"),
+    (["tf-metrics", "{d}/zero.npy"], "zero.npy"),
+    (["tf-metrics", "{d}/truncated.wav"], "truncated"),
+    (["tf-metrics", "{d}/not.wav"], "not.wav"),
+    (["tf-metrics", "{d}/stereo.wav", "--column", "5"], "no channel 5"),
+    (["tf-metrics", "{d}/good.wav", "--window-s", "100"], "shorter than one analysis window"),
+    (["tf-metrics", "{d}/good.wav", "--window-s", "1e-9"], "window"),
+    (["tf-metrics", "{d}/good.wav", "--sampling-rate-hz", "-1"], "--sampling-rate-hz"),
+    # propensity
+    (["propensity", "{d}/nowhere.tsv"], "nowhere.tsv"),
+    (["propensity", "{d}/dup.tsv"], "row 2"),
+    (["propensity", "{d}/comma.tsv"], "tab-separated"),
+    (["propensity", "{d}/neg.tsv"], "'damping_ratio'"),
+    (["propensity", "{d}/zero_f.tsv"], "'natural_frequency_hz'"),
+    (["propensity", "{d}/empty.tsv"], "empty"),
+    (["propensity", "{d}/header_only.tsv"], "no mode"),
+    (["propensity", "{d}/words.tsv"], "text where a number belongs"),
+    (["propensity", "{d}/missing.tsv"], "'coupling_per_s2'"),
+    (["propensity", "{d}/huge.tsv"], "'natural_frequency_hz'"),
+    (["propensity", "{d}/ragged.tsv"], "row 1"),
+]
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("hostile")
+    make_files(d)
+    return d
+
+
+@pytest.fixture(scope="module")
+def cli_results(files, tmp_path_factory):
+    """Every command-line case, run three at a time (each in its own empty working folder)."""
+    before = sorted(p.name for p in files.iterdir())
+
+    def one(index):
+        cwd = tmp_path_factory.mktemp(f"cli{index}")
+        args = CLI_CASES[index][0]
+        proc = run([str(BIN / "squeal-delay"), *(a.replace("{d}", str(files)) for a in args)], cwd)
+        return proc, sorted(p.name for p in cwd.iterdir())
+
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        results = list(pool.map(one, range(len(CLI_CASES))))
+    return results, before, sorted(p.name for p in files.iterdir())
+
+
+@pytest.mark.parametrize("index", range(len(CLI_CASES)), ids=[f"{a[0]}-{i}" for i, (a, _) in enumerate(CLI_CASES)])
+def test_the_command_line_refuses_by_name(cli_results, files, index):
+    results, before, after = cli_results
+    proc, left_in_cwd = results[index]
+    named = CLI_CASES[index][1]
+    assert proc.returncode == 2, (proc.returncode, proc.stdout[-500:], proc.stderr[-1500:])
+    assert named.replace("{d}", str(files)) in proc.stderr, proc.stderr[-1500:]
+    assert "Traceback" not in proc.stderr and proc.stdout == ""
+    assert left_in_cwd == []
+    assert after == before  # nothing written beside the inputs, no temporary left
+
+
+def test_an_8_bit_wav_is_read_around_its_offset(files, tmp_path):
+    _, x = burst()
+    wavfile.write(tmp_path / "u8.wav", 25600, np.round(x * 100 + 128).astype(np.uint8))
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(tmp_path / "u8.wav"), "--format", "json"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert '"f_bounded_hz": 1700.0' in proc.stdout  # the burst's 1700 Hz (the offset would leave nothing)
+
+
+def test_a_signal_scaled_by_1e305_gives_the_same_frequencies(files, tmp_path):
+    _, x = burst()
+    metrics = []
+    for scale in (1.0, 1e305, 1e-305):
+        np.save(tmp_path / "s.npy", x * scale)
+        proc = run(
+            [str(BIN / "squeal-delay"), "tf-metrics", str(tmp_path / "s.npy"), "--sampling-rate-hz", "25600"]
+            + ["--format", "json"],
+            tmp_path,
+        )
+        assert proc.returncode == 0, proc.stderr
+        metrics.append(json.loads(proc.stdout))
+    for scaled in metrics[1:]:  # every metric is scale-free; x * 1e305 itself rounds each sample, hence 1e-9
+        for key, value in metrics[0].items():
+            if isinstance(value, float):
+                assert scaled[key] == pytest.approx(value, rel=1e-9), key
+
+
+# --- the workflow ------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("workflow")
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    t, x = burst()
+    (d / "zero.csv").write_text("t_s,v\n" + "".join(f"{float(a)!r},0.0\n" for a in t))
+    (d / "in_ms.csv").write_text("t_ms,v\n" + "".join(f"{1000 * float(a)!r},{float(b)!r}\n" for a, b in zip(t, x)))
+    levels = ['a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    levels += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 9) + "]" for i in range(1, 10)]
+    (d / "laughs.yaml").write_text("\n".join(levels) + "\nreport: {title: *a9}\n")
+    (d / "nan.yaml").write_text("stability: {tau_max_s: .nan}\n")
+    (d / "tag.yaml").write_text("report: {title: !!python/name:os.system}\n")
+    return d
+
+
+CONFIG_CASES = [
+    (["--config", "mode={natural_frequency_hz: 1.0e+6}"], "simulation.dt_s"),
+    (["--config", "charts={tau_points: 20000, parameter_points: 20000}"], "'charts'"),
+    (["--config", "modes={chart_tau_points: 20000, chart_coupling_points: 20000}"], "'modes'"),
+    (["--config", "maps={points: 5000, tau_points: 5000}"], "'maps'"),
+    (["--config", "timefreq={hop_s: 1.0e-9}"], "timefreq.hop_s"),
+    (["--config", "timefreq={hop_s: 0.5}"], "timefreq.hop_s"),
+    (["--configfile", "laughs.yaml"], "YAML aliases"),
+    (["--configfile", "nan.yaml"], "stability.tau_max_s"),
+    (["--config", "maps={start: 2.0e+8, stop: 1.0e+6}"], "'maps'"),
+    (["--config", "maps={tau_min_s: 0.002}"], "'maps'"),
+    (["--config", "maps={tau_min_s: 1.0e-6}"], "maps.tau_min_s"),
+    (["--config", "maps={shards: 0}"], "maps.shards"),
+    (["--config", "simulation={contact: {delay_s: 1.0e-6}}"], "simulation.contact.delay_s"),
+    (["--config", "simulation={linear: {stable_delays_s: [1.0e-6]}}"], "simulation.linear.stable_delays_s"),
+    (["--config", "disappearance={ramp_rate_s_per_s: 0}"], "'disappearance'"),
+    (["--config", "disappearance={ramp_rate_s_per_s: 1.0e-4}"], "'disappearance'"),
+    (["--config", "disappearance={rising: {ramp_rate_s_per_s: -1.0e-4}}"], "disappearance.rising"),
+    (["--config", "simulation={preload: {settle_s: 1.0}}"], "simulation.preload"),
+    (["--config", "disappearance={bounded_window_s: [0.2, 0.15]}"], "disappearance.bounded_window_s"),
+    (["--config", "simulation={linear: {fit_window_s: 0.5}}"], "simulation.linear.fit_window_s"),
+    (["--config", "simulation={preload: {points: 10000}}"], "simulation.preload.duration_s"),
+    (["--config", "simulation={excitation: {width_s: 1.0e-7}}"], "simulation.excitation.width_s"),
+    (["--config", "timefreq={signal: {path: zero.csv, column: v}}"], "zero.csv"),
+    (["--config", "timefreq={signal: {path: in_ms.csv, column: v}}"], "in ms"),
+    (["--config", "mode_sheet=nowhere.tsv"], "nowhere.tsv"),
+    (["--config", "mode={damping_ratio: -1}"], "mode.damping_ratio"),
+    (["--config", "stability={scan_points: 2.5}"], "stability.scan_points"),
+]
+
+
+@pytest.fixture(scope="module")
+def config_results(workdir):
+    """Every config case as a dry run, three at a time (a dry run writes only .snakemake/, which is shared)."""
+
+    def one(args):
+        return run([str(BIN / "snakemake"), "--cores", "1", "-n", "--nolock", *args], workdir)
+
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        return list(pool.map(one, [args for args, _ in CONFIG_CASES]))
+
+
+@pytest.mark.parametrize("index", range(len(CONFIG_CASES)), ids=[f"config-{i}" for i in range(len(CONFIG_CASES))])
+def test_the_workflow_refuses_before_any_job(config_results, workdir, index):
+    proc = config_results[index]
+    named = CONFIG_CASES[index][1]
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0, message[-1500:]
+    assert "Invalid configuration" in message and named in message, message[-1500:]
+    assert "Traceback" not in message
+    assert not (workdir / "results").exists()
+
+
+def test_a_count_written_as_4_0_is_4(workdir):
+    command = [str(BIN / "snakemake"), "--cores", "1", "map_gather", "-n", "--quiet", "rules"]
+    proc = run([*command, "--config", "maps={shards: 4.0}"], workdir)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    assert ["map_shard", "4"] in [line.split() for line in (proc.stdout + proc.stderr).splitlines()]
+
+
+def test_a_python_tag_in_a_config_file_is_not_resolved(workdir):
+    """Snakemake's own loader refuses !!python/name:os.system (it does not import it); the project loads safely."""
+    proc = run([str(BIN / "snakemake"), "--cores", "1", "-n", "--configfile", "tag.yaml"], workdir)
+    assert proc.returncode != 0 and "not valid JSON or YAML" in proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()
+
+
+def test_the_catalogue_is_large_enough():
+    assert len(CLI_CASES) + len(CONFIG_CASES) >= 60
+    assert math.isclose(LIMIT_BYTES, 2**31)
