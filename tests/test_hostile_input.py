@@ -348,3 +348,16 @@ def test_a_python_tag_in_a_config_file_is_not_resolved(workdir):
 def test_the_catalogue_is_large_enough():
     assert len(CLI_CASES) + len(CONFIG_CASES) >= 60
     assert math.isclose(LIMIT_BYTES, 2**31)
+
+
+def test_a_response_past_the_floating_point_range_is_cut_not_written_as_nan(tmp_path):
+    """k_n = 8e7 at tau = 0.3 ms grows fast: the file holds the finite rows before the overflow, and says so."""
+    import pandas as pd
+
+    out = tmp_path / "run.parquet"
+    args = ["--natural-frequency-hz", "1500", "--damping-ratio", "0.005", "--coupling", "8e7", "--delay", "0.0003"]
+    proc = run([str(BIN / "squeal-delay"), "simulate", *args, "--duration", "20", "--out", str(out)], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "grew past the floating-point range at t = " in proc.stdout
+    data = pd.read_parquet(out)
+    assert np.isfinite(data.to_numpy()).all() and 0 < len(data) < 2_000_001

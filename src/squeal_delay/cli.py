@@ -485,10 +485,16 @@ def _run_simulate(args) -> str:
     result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)
     big = steps > 400_000
     bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr)) if big else None
-    write_columns(args.out, result.columns(), progress=bar)
-    growing = not math.isfinite(float(abs(result.x_m).max()))
-    note = " (the response grew past the floating-point range: unbounded)" if growing else ""
-    return f"wrote {steps + 1} rows to {args.out}{note}\n"
+    overflow = result.overflow_index
+    finite = result.before_overflow()
+    write_columns(args.out, finite.columns(), progress=bar)
+    note = ""
+    if overflow is not None:  # never write NaN or inf: the rows before the overflow, and say so
+        note = (
+            f" (the response grew past the floating-point range at t = {result.t_s[overflow]:.6g} s, unbounded: "
+            f"the run stops there)"
+        )
+    return f"wrote {len(finite.t_s)} rows to {args.out}{note}\n"
 
 
 def _run_tf_metrics(args) -> str:

@@ -184,6 +184,21 @@ class SimulationResult:
     normal_force_N: np.ndarray | None = None
     settings: dict = field(default_factory=dict)
 
+    @property
+    def overflow_index(self) -> int | None:
+        """The first step whose state is not finite (the response grew past the floating-point range), or None."""
+        bad = ~(np.isfinite(self.x_m) & np.isfinite(self.v_m_s) & np.isfinite(self.a_m_s2))
+        return int(np.argmax(bad)) if bad.any() else None
+
+    def before_overflow(self) -> SimulationResult:
+        """The run up to (not including) :attr:`overflow_index`; the run itself if it stayed finite."""
+        k = self.overflow_index
+        if k is None:
+            return self
+        cut = {name: getattr(self, name)[:k] for name in ("t_s", "x_m", "v_m_s", "a_m_s2")}
+        normal = None if self.normal_force_N is None else self.normal_force_N[:k]
+        return SimulationResult(**cut, normal_force_N=normal, settings=dict(self.settings, overflow_step=k))
+
     def columns(self) -> dict[str, np.ndarray]:
         """The output columns by name (``t_s, x_m, v_m_s, a_m_s2`` and ``normal_force_N`` if present)."""
         out = {"t_s": self.t_s, "x_m": self.x_m, "v_m_s": self.v_m_s, "a_m_s2": self.a_m_s2}
