@@ -232,3 +232,14 @@ def test_a_step_that_cannot_resolve_the_mode_is_refused():
     assert np.isfinite(simulate(fast, 0.0003, 0.01, 2e-6, "hermite", PULSE).x_m).all()
     # the paper's coarsest step (Sec. 4.1: 1e-4 s) still resolves the paper's mode
     assert np.isfinite(simulate(PAPER_MODE, 0.0003, 0.05, 1e-4, "hermite", PULSE).x_m).all()
+
+
+def test_an_overflowing_run_is_cut_or_refused_never_written_as_nan():
+    r = simulate(ModeParameters(1500.0, 0.005, 8e7), 0.0003, 1.0, 1e-5, "hermite", PULSE)
+    k = r.overflow_index
+    assert k is not None and np.isfinite(r.x_m[:k]).all() and not np.isfinite(r.x_m[k])
+    cut = r.before_overflow()
+    assert len(cut.t_s) == k and np.isfinite(cut.a_m_s2).all()
+    with pytest.raises(ValueError, match=r"past the floating-point range at t = 0\.7"):
+        r.require_finite()
+    assert run(0.0003, 0.05).require_finite().overflow_index is None

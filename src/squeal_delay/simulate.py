@@ -199,6 +199,16 @@ class SimulationResult:
         normal = None if self.normal_force_N is None else self.normal_force_N[:k]
         return SimulationResult(**cut, normal_force_N=normal, settings=dict(self.settings, overflow_step=k))
 
+    def require_finite(self) -> SimulationResult:
+        """The run itself, or a ValueError saying when its response passed the floating-point range."""
+        k = self.overflow_index
+        if k is not None:
+            raise ValueError(
+                f"the response grew past the floating-point range at t = {self.t_s[k]:.6g} s: the mode is unstable "
+                "at this delay for this long; shorten the run or change the delay"
+            )
+        return self
+
     def columns(self) -> dict[str, np.ndarray]:
         """The output columns by name (``t_s, x_m, v_m_s, a_m_s2`` and ``normal_force_N`` if present)."""
         out = {"t_s": self.t_s, "x_m": self.x_m, "v_m_s": self.v_m_s, "a_m_s2": self.a_m_s2}

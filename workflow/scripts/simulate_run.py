@@ -15,10 +15,6 @@ with redirect_output(snakemake.log[0]):
     else:
         contact, duration = None, sim.linear.duration_s
     result = simulate(s["mode"], delay, duration, sim.dt_s, sim.history, sim.excitation, contact)
-    if result.overflow_index is not None:  # never write NaN or inf as a result
-        raise ValueError(
-            f"the response grew past the floating-point range at t = {result.t_s[result.overflow_index]:.6g} s: "
-            "the mode is unstable at this delay for this long; shorten the run or change the delay"
-        )
+    result.require_finite()  # never write NaN or inf as a result
     write_columns(snakemake.output[0], result.columns())
     print(f"{result.settings['steps']} steps, max |x| = {abs(result.x_m).max():.6g} m")
