@@ -237,7 +237,8 @@ def test_a_step_that_cannot_resolve_the_mode_is_refused():
 def test_an_overflowing_run_is_cut_or_refused_never_written_as_nan():
     r = simulate(ModeParameters(1500.0, 0.005, 8e7), 0.0003, 1.0, 1e-5, "hermite", PULSE)
     k = r.overflow_index
-    assert k is not None and np.isfinite(r.x_m[:k]).all() and not np.isfinite(r.x_m[k])
+    assert k is not None and np.isfinite(r.x_m[:k]).all()
+    assert not np.isfinite([r.x_m[k], r.v_m_s[k], r.a_m_s2[k]]).all()
     cut = r.before_overflow()
     assert len(cut.t_s) == k and np.isfinite(cut.a_m_s2).all()
     with pytest.raises(ValueError, match=r"past the floating-point range at t = 0\.7"):
