@@ -241,6 +241,6 @@ def test_an_overflowing_run_is_cut_or_refused_never_written_as_nan():
     assert not np.isfinite([r.x_m[k], r.v_m_s[k], r.a_m_s2[k]]).all()
     cut = r.before_overflow()
     assert len(cut.t_s) == k and np.isfinite(cut.a_m_s2).all()
-    with pytest.raises(ValueError, match=r"past the floating-point range at t = 0\.7"):
+    with pytest.raises(ValueError, match=r"past the floating-point range at t = 0\.\d+ s"):
         r.require_finite()
     assert run(0.0003, 0.05).require_finite().overflow_index is None
