@@ -32,6 +32,7 @@ from squeal_delay.model import ModeParameters, characteristic_derivative, charac
 
 __all__ = [
     "MAX_COLLOCATION_POINTS",
+    "MAX_ROOT_COUNT",
     "RefinedRoot",
     "chebyshev_differentiation",
     "collocation_matrix",
@@ -47,8 +48,24 @@ __all__ = [
 #: The shortest nonzero delay the collocation takes (s); shorter ones lose every digit.
 MIN_DELAY_S = 1e-9
 
-#: Largest collocation size accepted (the dense eigenproblem is 2 (N + 1) square).
-MAX_COLLOCATION_POINTS = 3000
+#: Largest collocation size accepted. The dense eigenproblem is 2 (N + 1) square; its cost grows like N^3,
+#: and at N = 1200 one solve takes about 6 s on a 2-core VM (3000 would take about 75 s, growing while the
+#: solver enlarges N), so a request that needs more is refused with the delay that fits.
+MAX_COLLOCATION_POINTS = 1200
+
+
+#: The most roots :func:`rightmost_roots` is asked for. The k-th root pair lies near |Im s| = 2 pi k / tau,
+#: so 200 roots fit the size limit at the paper's delays (0.1-30 ms); at shorter delays the roots lie
+#: further left, their bound R(sigma) grows, and fewer fit (about 20 at 10 us): those are refused by the solver.
+MAX_ROOT_COUNT = 200
+
+
+def _solve_cost(size: float) -> str:
+    """What a collocation of order ``size`` would need: memory of its matrix and the time of one solve."""
+    square = 2.0 * size + 2.0
+    return (
+        f"a {square:.3g}-square eigenproblem, {8 * square**2 / 1e9:.3g} GB and about {6.0 * (size / 1200.0) ** 3:.2g} s"
+    )
 
 
 @dataclass(frozen=True)
@@ -134,7 +151,7 @@ def collocation_size(mode: ModeParameters, delay_s: float, radius_1_s: float) ->
     if not size <= MAX_COLLOCATION_POINTS:
         raise ValueError(
             f"delay_s * |s| is too large for the dense collocation (it needs N = {size:.3g} > "
-            f"{MAX_COLLOCATION_POINTS} points, about {16 * (2 * size + 2) ** 2 / 1e9:.3g} GB): use a delay of at "
+            f"{MAX_COLLOCATION_POINTS} points, {_solve_cost(size)}): use a delay of at "
             f"most {(MAX_COLLOCATION_POINTS - 24) / (1.2 * radius_1_s):.3g} s for this mode"
         )
     return int(math.ceil(size))
@@ -237,11 +254,21 @@ def rightmost_roots(
             "like 1/delay and lose every digit below that"
         )
     order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + int(math.ceil(1.5 * count))
+    # The k-th root pair of a retarded equation lies near |Im s| = 2 pi k / tau, so ``count`` roots reach
+    # |s| ~ pi count / tau: refuse at once what the enlarging loop below would refuse only after its solves.
+    predicted = int(math.ceil(1.2 * math.pi * count + 24 + 1.5 * count))
+    if predicted > MAX_COLLOCATION_POINTS:
+        raise ValueError(
+            f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {predicted} > "
+            f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(predicted)}); reduce the count to at most "
+            f"{MAX_ROOT_COUNT}"
+        )
     while True:
         if order > MAX_COLLOCATION_POINTS:
             raise ValueError(
-                f"delay_s * |s| is too large for the dense collocation (needs N = {order} > "
-                f"{MAX_COLLOCATION_POINTS} points); reduce the delay or the count"
+                f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {order} > "
+                f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(order)}); reduce the count (the far-left roots of a "
+                "short delay need the largest collocations)"
             )
         if progress is not None:
             progress(order)
