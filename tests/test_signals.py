@@ -48,7 +48,7 @@ def test_wav_and_npy(tmp_path):
         (lambda d: text(d / "empty.csv", ""), "empty"),
         (lambda d: write_csv(d / "nan.csv", np.arange(10) / 100, [0.0] * 9 + [float("nan")]), "NaN or infinite"),
         (lambda d: write_csv(d / "inf.csv", np.arange(10) / 100, [0.0] * 9 + [float("inf")]), "NaN or infinite"),
-        (lambda d: write_csv(d / "back.csv", [0.0, 0.01, 0.005, 0.02], [0.0] * 4), "not increasing"),
+        (lambda d: write_csv(d / "back.csv", [0.0, 0.01, 0.005, 0.02], [0.0] * 4), "does not increase"),
         (lambda d: write_csv(d / "uneven.csv", [0.0, 0.01, 0.02, 0.05], [0.0] * 4), "unevenly spaced"),
         (
             lambda d: write_csv(d / "short.csv", np.arange(10) / 1000, np.sin(np.arange(10))),

@@ -30,6 +30,8 @@ __all__ = [
     "json_text",
     "write_json",
     "redirect_output",
+    "input_file_problem",
+    "decode_utf8",
 ]
 
 
@@ -207,3 +209,27 @@ def read_columns(path) -> dict[str, np.ndarray]:
     path = Path(path)
     frame = pd.read_parquet(path) if path.suffix.lower() == ".parquet" else pd.read_csv(path)
     return {c: frame[c].to_numpy() for c in frame.columns}
+
+
+def input_file_problem(path) -> str | None:
+    """What is wrong with ``path`` as an input file (a folder, a device, missing, empty), or None if nothing."""
+    path = Path(path)
+    if path.is_dir():
+        return "is a folder, not a file"
+    if not path.exists():
+        return "file not found"
+    if not path.is_file():
+        return "not a regular file (a device, pipe or socket)"
+    if path.stat().st_size == 0:
+        return "the file is empty"
+    return None
+
+
+def decode_utf8(data: bytes) -> tuple[str | None, str | None]:
+    """``data`` as text (a UTF-8 byte-order mark dropped), or None and the problem: where it is not UTF-8."""
+    try:
+        return data.decode("utf-8-sig"), None
+    except UnicodeDecodeError as err:
+        line = data.count(b"\n", 0, err.start) + 1
+        byte = data[err.start : err.start + 1]
+        return None, f"not UTF-8 text (line {line}, byte {err.start} is {byte!r}): save the file as UTF-8"

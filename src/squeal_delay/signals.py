@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["SignalError", "Signal", "read_signal", "BurstSpec", "burst_signal"]
+__all__ = ["MAX_SIGNAL_SAMPLES", "SignalError", "Signal", "read_signal", "BurstSpec", "burst_signal"]
 
 
 class SignalError(ValueError):
@@ -41,8 +41,34 @@ class Signal:
         return len(self.values) / self.sampling_rate_hz
 
 
+#: The most samples a signal may hold (a float64 copy is 240 MB; 10 min at 51.2 kHz). Longer records are
+#: refused before they are read, so memory stays bounded whatever the file declares.
+MAX_SIGNAL_SAMPLES = 30_000_000
+
+#: The largest CSV read (text costs about 40 bytes a row, and parsing it several times that in memory).
+MAX_CSV_BYTES = 512 * 2**20
+
+
 def _fail(path, problem: str):
     raise SignalError(f"{path}: {problem}")
+
+
+def _check_path(path: Path) -> None:
+    """A path that names an existing, non-empty regular file; else a message that says what it names."""
+    from squeal_delay.io import input_file_problem
+
+    problem = input_file_problem(path)
+    if problem is not None:
+        _fail(path, problem)
+
+
+def _check_samples(path, count: int, what: str = "the signal") -> None:
+    if count > MAX_SIGNAL_SAMPLES:
+        _fail(
+            path,
+            f"{what} holds {count:.4g} samples, more than the {MAX_SIGNAL_SAMPLES:.3g} allowed "
+            f"({8 * count / 1e9:.3g} GB as float64): cut the record to the event to analyse",
+        )
 
 
 def read_signal(
@@ -52,19 +78,19 @@ def read_signal(
     time_column: str = "t_s",
     min_duration_s: float = 0.0,
 ) -> Signal:
-    """Read a signal from CSV, WAV, NPY or Parquet (a pipeline table; ``column`` names the values) and check it.
+    """Read a signal from CSV, WAV, NPY or Parquet and check it.
 
-    CSV: a header line; the time column (``time_column``, default ``t_s``, else the first column) must increase
+    CSV and Parquet: the time column (``time_column``, default ``t_s``, else the first column) must increase
     evenly, and gives the sampling rate unless ``sampling_rate_hz`` is given; the value column is ``column``
     or the first column that is not time. WAV: the rate is the file's; the first channel, or ``column`` as a
     channel number. NPY: a 1-D array; ``sampling_rate_hz`` is required.
-    Every value must be finite, and the signal at least ``min_duration_s`` long.
+    Every value must be finite, the signal at least ``min_duration_s`` long and at most
+    :data:`MAX_SIGNAL_SAMPLES` samples.
     """
+    if str(path).strip() == "":
+        raise SignalError("the signal path is empty: give a signal file")
     path = Path(path)
-    if not path.is_file():
-        _fail(path, "file not found")
-    if path.stat().st_size == 0:
-        _fail(path, "the file is empty")
+    _check_path(path)
     suffix = path.suffix.lower()
     if suffix == ".csv":
         values, rate = _read_csv(path, sampling_rate_hz, column, time_column)
@@ -91,53 +117,132 @@ def read_signal(
     return Signal(values.astype(float), float(rate), str(path))
 
 
-def _read_csv(path, rate, column, time_column):
+def _pick_columns(path, names: list[str], column, time_column) -> tuple[str, str]:
+    """The time and value column of a table: ``time_column`` (else the first), and ``column`` (else the next)."""
+    seen = set()
+    for name in names:
+        if name in seen:
+            _fail(path, f"the column name {name!r} appears twice in the header: give each column its own name")
+        seen.add(name)
+    tcol = time_column if time_column in names else names[0]
+    if column is not None:
+        if column not in names:
+            _fail(path, f"no column {column!r}; the columns are {', '.join(map(str, names))}")
+        if column == tcol:
+            _fail(path, f"{column!r} is the time column: name the column of values to analyse")
+        return tcol, column
+    others = [c for c in names if c != tcol]
+    if not others:
+        _fail(path, "needs a time column and a value column")
+    return tcol, others[0]
+
+
+def _numbers(path, raw, name: str, line_offset: int) -> np.ndarray:
+    """Column ``raw`` (text cells, a pandas Series) as finite floats, or a message naming the first bad cell."""
     import pandas as pd
 
-    try:
-        frame = pd.read_csv(path)
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as err:
-        _fail(path, f"not readable as CSV ({err.__class__.__name__})")
-    if frame.empty:
-        _fail(path, "no data rows")
-    tcol = time_column if time_column in frame.columns else frame.columns[0]
-    others = [c for c in frame.columns if c != tcol]
-    if column is not None and column not in frame.columns:
-        _fail(path, f"no column {column!r}; the columns are {', '.join(map(str, frame.columns))}")
-    vcol = column or (others[0] if others else None)
-    if vcol is None:
-        _fail(path, "needs a time column and a value column")
-    try:
-        t = frame[tcol].to_numpy(dtype=float)
-        values = frame[vcol].to_numpy(dtype=float)
-    except (ValueError, TypeError):
-        _fail(path, f"columns {tcol!r} and {vcol!r} must hold numbers")
-    if not np.all(np.isfinite(t)):
-        _fail(path, f"the time column {tcol!r} has NaN or infinite values")
+    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    missing = raw.isna().to_numpy()
+    spelled_nan = raw.str.strip().str.lower().isin(["nan", "+nan", "-nan"]).to_numpy()
+    text = np.isnan(values) & ~missing & ~spelled_nan
+    if missing.any() or text.any():
+        first = int(np.argmax(missing | text))
+        shown = "an empty cell" if missing[first] else f"{str(raw.iloc[first])[:40]!r}"
+        _fail(path, f"column {name!r} holds {shown} at row {first + 1} (line {first + line_offset}), not a number")
+    bad = ~np.isfinite(values)
+    if bad.any():
+        first = int(np.argmax(bad))
+        _fail(
+            path,
+            f"{int(bad.sum())} value(s) in column {name!r} are NaN or infinite (the first, {float(values[first])!r}, "
+            f"at row {first + 1}, line {first + line_offset})",
+        )
+    return values
+
+
+def _time_rate(path, t: np.ndarray, tcol: str, rate):
+    """Check a time column (increasing, even) and return the sampling rate it gives (unless ``rate`` is given)."""
     dt = np.diff(t)
     if len(dt) and not np.all(dt > 0):
-        _fail(path, f"the time column {tcol!r} is not increasing (first at row {int(np.argmax(~(dt > 0))) + 1})")
+        row = int(np.argmax(~(dt > 0))) + 2
+        _fail(
+            path,
+            f"the time column {tcol!r} does not increase at row {row} "
+            f"({float(t[row - 2])!r} then {float(t[row - 1])!r})",
+        )
     if len(dt) and not np.allclose(dt, dt.mean(), rtol=1e-3, atol=0):
         _fail(path, f"the time column {tcol!r} is unevenly spaced (steps from {dt.min():.6g} to {dt.max():.6g} s)")
     if rate is None and len(dt):
         rate = 1.0 / float(dt.mean())
-    return values, rate
+    return rate
+
+
+def _read_csv(path, rate, column, time_column):
+    import csv
+    import io
+
+    import pandas as pd
+
+    size = path.stat().st_size
+    if size > MAX_CSV_BYTES:
+        _fail(
+            path,
+            f"a {size / 2**20:.0f} MB CSV file is more than the {MAX_CSV_BYTES >> 20} MB read as text: "
+            "save the record as WAV, NPY or Parquet",
+        )
+    from squeal_delay.io import decode_utf8
+
+    text, problem = decode_utf8(path.read_bytes())
+    if problem is not None:
+        _fail(path, problem)
+    try:
+        header = next(csv.reader(io.StringIO(text)), [])
+    except csv.Error as err:
+        _fail(path, f"not readable as CSV ({err})")
+    if not header:
+        _fail(path, "no header line")
+    tcol, vcol = _pick_columns(path, header, column, time_column)
+    try:
+        frame = pd.read_csv(io.StringIO(text), usecols=[tcol, vcol], dtype=str, keep_default_na=False, na_values=[""])
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, ValueError) as err:
+        _fail(path, f"not readable as CSV ({str(err).strip().splitlines()[-1][:200]})")
+    if frame.empty:
+        _fail(path, "no data rows")
+    _check_samples(path, len(frame))
+    t = _numbers(path, frame[tcol], tcol, 2)
+    values = _numbers(path, frame[vcol], vcol, 2)
+    return values, _time_rate(path, t, tcol, rate)
 
 
 def _read_parquet(path, rate, column, time_column):
-    """A table written by the pipeline (e.g. a simulation: t_s and a value column)."""
-    from squeal_delay.io import read_columns
+    """A table (e.g. a simulation written by the pipeline or the CLI: t_s and value columns)."""
+    import pyarrow.parquet as pq
 
     try:
-        data = read_columns(path)
+        handle = pq.ParquetFile(path)
+        names = list(handle.schema_arrow.names)
+        rows = handle.metadata.num_rows
     except Exception as err:  # pyarrow raises several kinds for a damaged file
         _fail(path, f"not a readable Parquet file ({err.__class__.__name__})")
-    if column is None or column not in data:
-        _fail(path, f"no column {column!r}; the columns are {', '.join(data)}")
-    t = data.get(time_column)
-    if rate is None and t is not None and len(t) > 1:
-        rate = 1.0 / float(t[1] - t[0])
-    return np.asarray(data[column], dtype=float), rate
+    if not names:
+        _fail(path, "the table has no columns")
+    _check_samples(path, rows)
+    tcol, vcol = _pick_columns(path, names, column, time_column)
+    try:
+        table = handle.read(columns=[tcol, vcol])
+        t = table.column(tcol).to_numpy()
+        raw = table.column(vcol).to_numpy()
+    except Exception as err:
+        _fail(path, f"not a readable Parquet file ({err.__class__.__name__})")
+    for name, data in ((tcol, t), (vcol, raw)):
+        if not (np.issubdtype(data.dtype, np.floating) or np.issubdtype(data.dtype, np.integer)):
+            kind = "text or other objects" if data.dtype == object else f"{data.dtype} values"
+            _fail(path, f"column {name!r} holds {kind}, not numbers")
+    t = np.asarray(t, dtype=float)
+    bad = ~np.isfinite(t)
+    if bad.any():
+        _fail(path, f"the time column {tcol!r} is not finite at row {int(np.argmax(bad)) + 1}")
+    return np.asarray(raw, dtype=float), _time_rate(path, t, tcol, rate)
 
 
 def _read_wav(path, rate, column):
@@ -148,19 +253,26 @@ def _read_wav(path, rate, column):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", wavfile.WavFileWarning)
         try:
-            file_rate, data = wavfile.read(path)
+            try:  # mapped first: the sample count is known before anything is copied
+                file_rate, data = wavfile.read(path, mmap=True)
+            except ValueError:  # 24-bit and some other layouts cannot be mapped
+                _check_samples(path, path.stat().st_size // 2, "the file")
+                file_rate, data = wavfile.read(path)
+        except SignalError:
+            raise
         except Exception as err:  # scipy raises ValueError, EOFError, even UnboundLocalError for a mangled header
             _fail(path, f"not a readable WAV file ({err.__class__.__name__}: {err})")
     for w in caught:
         text = str(w.message)
         if "EOF" in text or "ncomplete" in text or "truncat" in text.lower():
             _fail(path, f"the WAV file is truncated ({text}): its data chunk ends early")
-    data = np.asarray(data)
+    _check_samples(path, data.shape[0])
     if data.ndim == 2:
         channel = int(column) if column is not None and str(column).isdigit() else 0
         if channel >= data.shape[1]:
             _fail(path, f"no channel {channel}; the file has {data.shape[1]}")
         data = data[:, channel]
+    data = np.array(data)  # a copy of one channel, off the mapped file
     if data.dtype == np.uint8:  # 8-bit WAV is unsigned, silence at 128
         data = (data.astype(float) - 128.0) / 128.0
     elif np.issubdtype(data.dtype, np.integer):
@@ -169,12 +281,29 @@ def _read_wav(path, rate, column):
 
 
 def _read_npy(path, rate):
+    with open(path, "rb") as handle:  # the header first: its shape must fit the file and the limit
+        try:
+            version = np.lib.format.read_magic(handle)
+            if version == (1, 0):
+                shape, _, dtype = np.lib.format.read_array_header_1_0(handle)
+            else:
+                shape, _, dtype = np.lib.format.read_array_header_2_0(handle)
+        except ValueError as err:
+            _fail(path, f"not a readable NPY file ({err})")
+        offset = handle.tell()
+    if len(shape) != 1:
+        _fail(path, f"expected a 1-D array, found shape {shape}")
+    if dtype.hasobject:
+        _fail(path, f"the array holds {dtype} values, not numbers")
+    _check_samples(path, shape[0])
+    needed = shape[0] * dtype.itemsize
+    held = path.stat().st_size - offset
+    if held < needed:
+        _fail(path, f"the file is truncated: its header declares {shape[0]} samples ({needed} bytes), it holds {held}")
     try:
         data = np.load(path, allow_pickle=False)
     except ValueError as err:
         _fail(path, f"not a readable NPY file ({err})")
-    if data.ndim != 1:
-        _fail(path, f"expected a 1-D array, found shape {data.shape}")
     if np.iscomplexobj(data):
         _fail(path, "the array is complex: give the real signal (its imaginary part would be lost)")
     if not (np.issubdtype(data.dtype, np.floating) or np.issubdtype(data.dtype, np.integer)):
