@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +23,8 @@ from squeal_delay.model import ModeArrays, ModeParameters
 from squeal_delay.stability import minimum_delay, squared_crossing_frequencies, unstable_at_zero_delay
 
 __all__ = [
+    "MAX_PIPELINE_MODES",
+    "MAX_SHEET_ROWS",
     "MODE_COLUMNS",
     "PROPENSITY_COLUMNS",
     "SHEET_REGIMES",
@@ -57,6 +60,17 @@ SHEET_REGIMES = {
     "unstable_at_zero": "k_n > omega_n^2: unstable already at tau = 0",
     "zero_root": "k_n = omega_n^2: s = 0 is a root at every delay (never asymptotically stable)",
 }
+
+
+#: The most modes a sheet may hold (the propensity table is vectorized: a million modes take seconds).
+MAX_SHEET_ROWS = 1_000_000
+
+#: The most modes the pipeline takes from ``mode_sheet`` (three jobs and a report section each); a bigger
+#: sheet is ranked by ``squeal-delay propensity`` and its leading modes put in a sheet of their own.
+MAX_PIPELINE_MODES = 200
+
+#: The largest sheet read (a row is about 50 bytes).
+MAX_SHEET_BYTES = 256 * 2**20
 
 
 class ModeSheetError(ValueError):
@@ -109,16 +123,69 @@ def _number(text: str):
     return value
 
 
+def _quick_checks(schema: dict):
+    """Per-column predicates equivalent to the schema's checks of one cell, or None if the schema uses a
+    keyword they do not cover (then every row goes through jsonschema). A row that passes them all would pass
+    jsonschema; a row that fails one goes through jsonschema for its message."""
+    checks = {}
+    for name, prop in schema["properties"].items():
+        extra = set(prop) - {
+            "type",
+            "description",
+            "minimum",
+            "maximum",
+            "exclusiveMinimum",
+            "exclusiveMaximum",
+            "pattern",
+            "maxLength",
+            "minLength",
+        }
+        if extra:
+            return None
+        if prop.get("type") == "number":
+            lo, hi = prop.get("minimum", -math.inf), prop.get("maximum", math.inf)
+            xlo, xhi = prop.get("exclusiveMinimum", -math.inf), prop.get("exclusiveMaximum", math.inf)
+
+            def check(v, lo=lo, hi=hi, xlo=xlo, xhi=xhi):
+                return type(v) is float and lo <= v <= hi and xlo < v < xhi
+
+        elif prop.get("type") == "string":
+            pattern = re.compile(prop["pattern"]) if "pattern" in prop else None
+            shortest, longest = prop.get("minLength", 0), prop.get("maxLength", math.inf)
+
+            def check(v, pattern=pattern, shortest=shortest, longest=longest):
+                return (
+                    type(v) is str
+                    and shortest <= len(v) <= longest
+                    and (pattern is None or pattern.search(v) is not None)
+                )
+
+        else:
+            return None
+        checks[name] = check
+    return checks
+
+
 def read_mode_sheet(path) -> ModeSheet:
     """Read and check a mode sheet (see the module docstring). Rows are numbered from 1 after the header.
 
     Raises :class:`ModeSheetError` for a missing or empty file, a wrong delimiter, a missing or unknown
     column, a duplicate mode name, text where a number belongs, or a value outside what the schema allows.
     """
+    from squeal_delay.io import decode_utf8, input_file_problem
+
+    if str(path).strip() == "":
+        raise ModeSheetError("the mode sheet path is empty: give a tab-separated mode sheet")
     path = Path(path)
-    if not path.is_file():
-        _fail(path, "file not found")
-    text = path.read_text(encoding="utf-8-sig")
+    problem = input_file_problem(path)
+    if problem is not None and problem != "the file is empty":
+        _fail(path, problem)
+    size = path.stat().st_size
+    if size > MAX_SHEET_BYTES:
+        _fail(path, f"a {size / 2**20:.0f} MB sheet is more than the {MAX_SHEET_BYTES >> 20} MB allowed")
+    text, problem = decode_utf8(path.read_bytes())
+    if problem is not None:
+        _fail(path, problem)
     lines = [(i + 1, line) for i, line in enumerate(text.splitlines()) if line.strip() and not line.startswith("#")]
     if not lines:
         _fail(path, "the sheet is empty: it needs a header line and at least one mode")
@@ -153,7 +220,10 @@ def read_mode_sheet(path) -> ModeSheet:
         _fail(path, f"line {header_line}: column(s) {', '.join(map(repr, duplicated))} appear more than once")
     if len(lines) == 1:
         _fail(path, "the sheet has a header but no mode")
+    if len(lines) - 1 > MAX_SHEET_ROWS:
+        _fail(path, f"{len(lines) - 1} modes, more than the {MAX_SHEET_ROWS} a sheet may hold")
     validator = jsonschema.Draft202012Validator(schema)
+    quick = _quick_checks(schema)
     records, seen = [], {}
     for row, (line_no, line) in enumerate(lines[1:], start=1):
         cells = next(csv.reader([line], delimiter="\t"))
@@ -169,7 +239,14 @@ def read_mode_sheet(path) -> ModeSheet:
                 _fail(path, f"{where}, column '{name}': empty; {allowed[name]['description']}")
             else:
                 record[name] = _number(cell)
-        for error in sorted(validator.iter_errors(record), key=lambda e: list(map(str, e.absolute_path))):
+        passes = (
+            quick is not None
+            and all(quick[k](v) for k, v in record.items() if k in quick)
+            and all(k in quick for k in record)
+        )
+        for error in (
+            [] if passes else sorted(validator.iter_errors(record), key=lambda e: list(map(str, e.absolute_path)))
+        ):
             column = error.absolute_path[0] if error.absolute_path else None
             if column is None:
                 _fail(path, f"{where}: {error.message}")
