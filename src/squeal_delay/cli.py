@@ -61,8 +61,13 @@ def _bounded(kind: str, unit: str):
 
 
 def _schema_range(section: str, key: str):
-    """A converter for the config schema's ``section.key`` that enforces its range, and the range in words."""
-    schema = load_schema()["properties"][section]["properties"][key]
+    """A converter for the config schema's ``section.key`` that enforces its range, and the range in words.
+
+    ``section`` may be dotted (``simulation.contact``)."""
+    schema = load_schema()
+    for part in section.split("."):
+        schema = schema["properties"][part]
+    schema = schema["properties"][key]
     low, high = schema.get("minimum"), schema.get("maximum")
     above = schema.get("exclusiveMinimum")
     parts = [f"> {above:g}" if above is not None else f">= {low:g}" if low is not None else "", ""]
@@ -85,12 +90,17 @@ def _schema_range(section: str, key: str):
 
 
 def _count(text: str) -> int:
+    from squeal_delay.spectrum import MAX_ROOT_COUNT
+
+    allowed = f"a whole number 1..{MAX_ROOT_COUNT}"
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be {allowed}, got {text!r}") from None
+    if not 1 <= value <= MAX_ROOT_COUNT:
+        raise argparse.ArgumentTypeError(
+            f"must be {allowed} (more roots would need a collocation past its size limit), got {text!r}"
+        )
     return value
 
 
@@ -153,7 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=_count,
         default=6,
         metavar="N",
-        help="number of roots, conjugates counted separately (>= 1, default 6)",
+        help="number of roots, conjugates counted separately (1..200, default 6)",
     )
     p.set_defaults(handler=_run_roots)
 
@@ -206,11 +216,15 @@ def build_parser() -> argparse.ArgumentParser:
         (excitation, "--impulse-amplitude", "any", "m/s^2", "A", amp, False, f"m/s^2 (default {amp:g})"),
         (excitation, "--impulse-start", "nonnegative", "s", "S", start, False, f"s (>= 0, default {start:g})"),
         (excitation, "--impulse-width", "positive", "s", "W", width, False, f"s (> 0, default {width:g})"),
-        (contact, "--normal-force", "positive", "N", "N0", None, False, "preload N0, N (> 0)"),
-        (contact, "--friction-coefficient", "positive", "", "MU", None, False, f"mu (> 0, default {mu:g})"),
-        (contact, "--modal-mass", "positive", "kg", "M", None, False, f"m, kg (> 0, default {mass:g})"),
+        (contact, "--normal-force", "normal_force_N", "N", "N0", None, False, "preload N0, N"),
+        (contact, "--friction-coefficient", "friction_coefficient", "", "MU", None, False, f"mu (default {mu:g})"),
+        (contact, "--modal-mass", "modal_mass_kg", "kg", "M", None, False, f"m, kg (default {mass:g})"),
     ):
-        convert = _number if kind == "any" else _bounded(kind, unit or "dimensionless")
+        if kind in ("any", "positive", "nonnegative"):
+            convert = _number if kind == "any" else _bounded(kind, unit or "dimensionless")
+        else:  # a key of the config's simulation.contact: the same range
+            convert, allowed = _schema_range("simulation.contact", kind)
+            text = text.replace("(", f"({allowed}, ") if "(" in text else f"{text} ({allowed})"
         group.add_argument(flag, type=convert, default=default, required=required, metavar=metavar, help=text)
     p.add_argument("--out", required=True, metavar="FILE", help="output file, .csv or .parquet")
     p.set_defaults(handler=_run_simulate)
@@ -330,7 +344,7 @@ def _run_roots(args) -> str:
     try:
         roots = rightmost_roots(mode, args.delay, args.count, progress=_report_collocation)
     except ValueError as err:
-        raise UsageError("--delay", str(err)) from None
+        raise UsageError("--count" if " roots need " in str(err) else "--delay", str(err)) from None
     rows = root_rows(roots)
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)
@@ -480,6 +494,12 @@ def _run_simulate(args) -> str:
     if args.impulse_start >= args.duration:
         raise UsageError(
             "--impulse-start", f"{args.impulse_start:g} s is not within the run (--duration {args.duration:g} s)"
+        )
+    if not args.impulse_start + args.impulse_width < args.duration:
+        raise UsageError(
+            "--impulse-width",
+            f"the pulse from {args.impulse_start:g} s lasting {args.impulse_width:g} s does not end within the run "
+            f"(--duration {args.duration:g} s): at most {args.duration - args.impulse_start:.6g} s",
         )
     excitation = Excitation(args.impulse_amplitude, args.impulse_start, args.impulse_width)
     result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)

@@ -257,7 +257,7 @@ def rekasius_T(omega_rad_s, omega_n_sq, damping_rate_1_s, coupling_per_s2):
     w2 = w * w
     p = wn2 - w2 + kn
     q = wn2 - w2 - kn
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         from_p = -2.0 * n / p + 0.0  # + 0.0 turns -0.0 into 0.0
         from_q = np.where(n == 0.0, np.copysign(np.inf, q), q / (2.0 * n * w2))
     return np.where(np.abs(p) >= np.abs(q), from_p, from_q)
