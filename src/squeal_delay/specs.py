@@ -283,6 +283,21 @@ def _cross_checks(c: dict) -> None:
             f"a grid of {rows} x {cols} = {rows * cols:g} cells is more than {MAX_GRID_CELLS:g} (each cell needs "
             "some 100 bytes while it is computed)",
         )
+    from squeal_delay.simulate import check_run_size
+
+    # every stored run must fit in memory (before the spectrogram of a run, whose size follows from it)
+    for key, duration, arrays in (
+        ("simulation.linear.duration_s", lin["duration_s"], 4),
+        ("simulation.linear.table_duration_s", lin["table_duration_s"], 4),
+        ("simulation.contact.duration_s", sim["contact"]["duration_s"], 4),
+        ("simulation.preload.duration_s", pre["duration_s"], pre["points"]),
+        ("disappearance.duration_s", d["duration_s"], 4),
+        ("disappearance.rising.duration_s", d["rising"]["duration_s"], 4),
+    ):
+        try:
+            check_run_size(dt, duration, arrays)
+        except ValueError as err:
+            raise ConfigError(f"{key} (with simulation.dt_s = {dt:g} s)", str(err)) from None
     from squeal_delay.timefreq import check_spectrogram_size  # scipy.signal: imported only when a config is checked
 
     tf = c["timefreq"]
@@ -293,6 +308,11 @@ def _cross_checks(c: dict) -> None:
         except ValueError as err:
             raise ConfigError("timefreq.hop_s", f"for the simulated run ({key}): {err}") from None
     m = c["maps"]
+    _check(
+        m["shards"] <= m["points"] * m["tau_points"],
+        "maps.shards",
+        f"{m['shards']} shards for a map of {m['points'] * m['tau_points']} cells: at most one shard a cell",
+    )
     _check(m["start"] < m["stop"], "maps", "start must be < stop")
     _check(m["tau_min_s"] < m["tau_max_s"], "maps", "tau_min_s must be < tau_max_s")
     _check(m["tau_min_s"] >= dt * (1 - 1e-12), "maps.tau_min_s", f"must be >= simulation.dt_s ({dt:g} s)")
@@ -313,6 +333,10 @@ def _check_finite(value, where: str) -> None:
 #: The most cells of a stability chart or a propensity map (4e6: 2000 x 2000).
 MAX_GRID_CELLS = 4_000_000
 
+#: The most characters of text (keys and strings, aliases expanded) a configuration may hold; the default has
+#: about 1400.
+MAX_CONFIG_TEXT = 100_000
+
 #: The most values (keys, list items and scalars, aliases expanded) a configuration may hold. The default has
 #: about 200; a YAML "billion laughs" of nested aliases expands to millions and would hang every walk over it.
 MAX_CONFIG_VALUES = 20_000
@@ -320,11 +344,19 @@ MAX_CONFIG_VALUES = 20_000
 
 def _check_size(config) -> None:
     """Count the values of ``config`` as expanded, stopping as soon as the count passes the limit."""
-    count = 0
+    count = text = 0
     stack = [config]
     while stack:
         node = stack.pop()
         count += 1
+        if isinstance(node, str):
+            text += len(node)
+            if text > MAX_CONFIG_TEXT:
+                raise ConfigError(
+                    "",
+                    f"the configuration holds more than {MAX_CONFIG_TEXT} characters of text once YAML aliases are "
+                    "expanded (the default holds about 1400): refused as absurd",
+                )
         if count > MAX_CONFIG_VALUES:
             raise ConfigError(
                 "",
@@ -333,6 +365,7 @@ def _check_size(config) -> None:
             )
         if isinstance(node, dict):
             stack.extend(node.values())
+            stack.extend(k for k in node if isinstance(k, str))
         elif isinstance(node, list):
             stack.extend(node)
 
@@ -550,7 +583,7 @@ def build_specs(config: dict) -> PipelineSpecs:
     """Validate ``config`` (see :func:`validate_config`) and turn it into :class:`PipelineSpecs`."""
     from squeal_delay.maps import MapSpec, map_axes
     from squeal_delay.sensitivity import SweepSpec
-    from squeal_delay.simulate import ContactSeparation, Excitation, check_resolved, check_run_size
+    from squeal_delay.simulate import ContactSeparation, Excitation, check_resolved
 
     c = validate_config(config)
     mode = _build("mode", ModeParameters, **c["mode"])
@@ -630,17 +663,6 @@ def build_specs(config: dict) -> PipelineSpecs:
         mem_mb_per_shard=m["mem_mb_per_shard"],
         runtime_min_per_shard=m["runtime_min_per_shard"],
     )
-    # every stored run must fit in memory
-    dt = s["dt_s"]
-    for key, duration, arrays in (
-        ("simulation.linear.duration_s", lin["duration_s"], 4),
-        ("simulation.linear.table_duration_s", lin["table_duration_s"], 4),
-        ("simulation.contact.duration_s", ct["duration_s"], 4),
-        ("simulation.preload.duration_s", pre["duration_s"], pre["points"]),
-        ("disappearance.duration_s", d["duration_s"], 4),
-        ("disappearance.rising.duration_s", d["rising"]["duration_s"], 4),
-    ):
-        _build(key, check_run_size, dt, duration, arrays)
     # the step must resolve the configured mode, and every row of a coupling map
     _build("simulation.dt_s", check_resolved, ModeArrays.of(mode), s["dt_s"])
     if maps.map.parameter == "coupling":

@@ -50,6 +50,8 @@ properties:
         description: integrated coefficient k_n in 1/s^2, -1e14 <= value <= 1e14
   mode_sheet:
     type: string
+    minLength: 1
+    maxLength: 4096
     default: config/modes.tsv
     description: path of the mode sheet, a tab-separated file with one row per mode (see workflow/schemas/modes.schema.yaml)
   modes:
@@ -210,17 +212,17 @@ properties:
         default: {}
         properties:
           delay_s: {type: number, exclusiveMinimum: 0, default: 0.0003, description: "delay of Fig 16 in s"}
-          normal_force_N: {type: number, exclusiveMinimum: 0, default: 50.0, description: "preload N0 in N, > 0"}
-          friction_coefficient: {type: number, exclusiveMinimum: 0, default: 0.3, description: "friction coefficient, > 0 (assumed)"}
-          modal_mass_kg: {type: number, exclusiveMinimum: 0, default: 0.1, description: "modal mass in kg, > 0 (assumed)"}
+          normal_force_N: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 50.0, description: "preload N0 in N, 0 < value <= 1e9"}
+          friction_coefficient: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.3, description: "friction coefficient, 0 < value <= 10 (assumed)"}
+          modal_mass_kg: {type: number, minimum: 1.0e-9, maximum: 1.0e+6, default: 0.1, description: "modal mass in kg, 1e-9 <= value <= 1e6 (assumed)"}
           duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.4, description: "run length in s, 0 < value <= 100"}
       preload:
         type: object
         additionalProperties: false
         default: {}
         properties:
-          start_N: {type: number, exclusiveMinimum: 0, default: 10.0, description: "smallest preload in N"}
-          stop_N: {type: number, exclusiveMinimum: 0, default: 200.0, description: "largest preload in N"}
+          start_N: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 10.0, description: "smallest preload in N, 0 < value <= 1e9"}
+          stop_N: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 200.0, description: "largest preload in N, 0 < value <= 1e9"}
           points: {type: integer, minimum: 2, maximum: 10000, default: 20, description: "number of preloads 2..10000"}
           duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5, description: "run length in s, 0 < value <= 100"}
           settle_s: {type: number, minimum: 0, default: 0.3, description: "time after which the amplitude is read, s"}
@@ -261,10 +263,10 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          path: {type: string, default: data/test_signal/test_signal.csv, description: "a .csv, .wav or .npy file"}
-          column: {type: [string, "null"], default: accel_m_s2, description: "CSV value column (null: the first that is not time)"}
+          path: {type: string, minLength: 1, maxLength: 4096, default: data/test_signal/test_signal.csv, description: "a .csv, .wav, .npy or .parquet file (a path of at most 4096 characters)"}
+          column: {type: [string, "null"], maxLength: 200, default: accel_m_s2, description: "value column, or WAV channel number (null: the first that is not time); at most 200 characters"}
           sampling_rate_hz: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "sampling rate in Hz (needed for .npy)"}
-          label: {type: string, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal"}
+          label: {type: string, maxLength: 200, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal, at most 200 characters"}
   maps:
     type: object
     additionalProperties: false
@@ -283,7 +285,7 @@ properties:
       bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded past this multiple of the opening amplitude, > 1"}
       window_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "settling window in s, > 0"}
       tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-3, description: "settling tolerance, 0..1"}
-      shards: {type: integer, minimum: 1, maximum: 100000, default: 4, description: "number of shard jobs, >= 1"}
+      shards: {type: integer, minimum: 1, maximum: 1000, default: 4, description: "number of shard jobs, 1..1000 and at most the map's cells"}
       threads_per_shard: {type: integer, minimum: 1, maximum: 1024, default: 2, description: "threads per shard job"}
       mem_mb_per_shard: {type: integer, minimum: 100, default: 2000, description: "memory per shard job in MB"}
       runtime_min_per_shard: {type: integer, minimum: 1, default: 30, description: "runtime per shard job in minutes"}
@@ -294,10 +296,14 @@ properties:
     properties:
       table1:
         type: string
+        minLength: 1
+        maxLength: 4096
         default: data/paper/table1.csv
         description: path of the transcribed Table 1 (relative to the working directory)
       rekasius_pairs:
         type: string
+        minLength: 1
+        maxLength: 4096
         default: data/paper/rekasius_pairs.csv
         description: path of the transcribed (omega, T) pairs
   report:
@@ -307,5 +313,6 @@ properties:
     properties:
       title:
         type: string
+        maxLength: 200
         default: "squeal-delay: reproduction of Chen et al. (2008)"
-        description: title of the HTML report
+        description: title of the HTML report, at most 200 characters
