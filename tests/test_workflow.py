@@ -303,3 +303,17 @@ def test_a_label_with_html_shows_as_text(workdir):
     assert "<script>" not in shown and "<img src=x" not in shown
     for fig in ("fig21", "fig23"):
         assert (workdir / f"results/figures/{fig}.png").stat().st_size > 10_000
+
+
+def test_a_damaged_intermediate_is_rebuilt_not_trusted(workdir):
+    """A table cut short after it was built (a copy, a full disk) is removed at the next run and rebuilt."""
+    assert snakemake(workdir, "table1").returncode == 0
+    table = workdir / "results/tables/table1_stability.csv"
+    whole = table.read_bytes()
+    table.write_bytes(whole[: whole.rindex(b"\n", 0, len(whole) // 2) + 4])  # cut three characters into a row
+    dry = snakemake(workdir, "-n", "table1")
+    assert "table1_stability.csv is damaged" in dry.stdout + dry.stderr and table.exists()  # a dry run only names it
+    proc = snakemake(workdir, "table1")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "removed, so that its rule rebuilds it" in proc.stdout + proc.stderr
+    assert table.read_bytes() == whole

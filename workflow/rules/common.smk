@@ -6,9 +6,15 @@ import re
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
+from snakemake.logging import logger
 
 try:
-    from squeal_delay.modesheet import ModeSheetError, read_mode_sheet
+    from squeal_delay.integrity import damaged_files
+    from squeal_delay.modesheet import (
+        MAX_PIPELINE_MODES,
+        ModeSheetError,
+        read_mode_sheet,
+    )
     from squeal_delay.signals import SignalError, read_signal
     from squeal_delay.specs import CHARTS, ConfigError, build_specs
     from squeal_delay.timefreq import check_spectrogram_size
@@ -31,6 +37,12 @@ try:
     MODE_SHEET = read_mode_sheet(SPECS.mode_sheet.path)
 except ModeSheetError as err:
     raise WorkflowError(f"Invalid configuration: mode_sheet: {err}") from None
+if len(MODE_SHEET) > MAX_PIPELINE_MODES:
+    raise WorkflowError(
+        f"Invalid configuration: mode_sheet: {SPECS.mode_sheet.path}: {len(MODE_SHEET)} modes, more than the "
+        f"{MAX_PIPELINE_MODES} the pipeline analyses (three jobs and a report section each); rank the sheet "
+        "with `squeal-delay propensity` and give the pipeline its leading modes"
+    )
 
 try:  # a bad measured signal stops the run before any job
     SIGNAL = read_signal(
@@ -52,6 +64,27 @@ except ValueError as err:
     raise WorkflowError(
         f"Invalid configuration: timefreq.hop_s: for {SPECS.timefreq.signal.path}: {err}"
     ) from None
+
+
+def remove_damaged_outputs(root="results"):
+    """A damaged output (a copy cut short, a truncation) is removed so its rule rebuilds it; Snakemake would
+    otherwise trust it by its date. Only in the main process of a real run, and not while another run holds the
+    lock (its files are being written); a dry run names them."""
+    if not workflow.is_main_process or any(Path(".snakemake/locks").glob("*")):
+        return
+    for path, problem in damaged_files(root):
+        if workflow.output_settings.dryrun:
+            logger.warning(
+                f"{path} is damaged ({problem}): a run will remove and rebuild it"
+            )
+        else:
+            logger.warning(
+                f"{path} is damaged ({problem}): removed, so that its rule rebuilds it"
+            )
+            path.unlink()
+
+
+remove_damaged_outputs()
 
 
 def specs(*names, **extra):
