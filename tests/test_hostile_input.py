@@ -15,6 +15,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.io import wavfile
 
@@ -70,6 +71,18 @@ def make_files(d: Path) -> None:
     (d / "missing.tsv").write_text("mode\tnatural_frequency_hz\tdamping_ratio\na\t1500\t0.005\n")
     (d / "huge.tsv").write_text(header + "a\t1e308\t0.005\t3e7\n")
     (d / "ragged.tsv").write_text(header + "a\t1500\t0.005\n")
+    (d / "latin1.tsv").write_bytes((header + "a\t1500\t0.005\t3e7\n").replace("mode", "M\xf6de").encode("latin-1"))
+    with open(d / "huge.npy", "wb") as handle:  # a header that declares 8 TB over a few bytes
+        np.lib.format.write_array_header_1_0(handle, {"descr": "<f8", "fortran_order": False, "shape": (10**12,)})
+        handle.write(bytes(64))
+    np.save(d / "cut.npy", x)
+    (d / "cut.npy").write_bytes((d / "cut.npy").read_bytes()[:100_000])
+    (d / "inf.csv").write_text("t_s,v\n0,1\n0.001,inf\n0.002,1\n")
+    (d / "backwards.csv").write_text("t_s,v\n0,1\n0.002,2\n0.001,1\n")
+    (d / "twice.csv").write_text("t_s,v,v\n0,1,1\n0.001,2,2\n")
+    (d / "latin1.csv").write_bytes("t_s,Beschleunigung_m_s\xb2\n0,1\n0.001,2\n".encode("latin-1"))
+    pd.DataFrame({"t_s": t, "a_m_s2": x}).to_parquet(d / "run.parquet")
+    pd.DataFrame({"t_s": t, "note": ["a"] * len(t)}).to_parquet(d / "words.parquet")
 
 
 CLI_CASES = [
@@ -99,7 +112,10 @@ CLI_CASES = [
     (["roots", *MODE, "--delay", "10"], "--delay"),
     (["roots", *MODE, "--delay", "0.0003", "--count", "0"], "--count"),
     (["roots", *MODE, "--delay", "0.0003", "--count", "1e9"], "--count"),
-    (["roots", *MODE, "--delay", "0.0003", "--count", "100000000"], "--delay"),
+    (["roots", *MODE, "--delay", "0.0003", "--count", "100000000"], "--count"),
+    (["roots", *MODE, "--delay", "0.0003", "--count", "300"], "--count"),
+    (["roots", *MODE, "--delay", "1e-5", "--count", "120"], "--count"),
+    (["roots", *MODE, "--delay", "0.2"], "--delay"),
     # simulate
     (["simulate", *MODE, "--delay", "0.0003", "--duration", "1999", "--out", "{d}/o.csv"], "--duration"),
     (["simulate", *MODE, "--delay", "0.0003", "--duration", "1e308", "--out", "{d}/o.csv"], "--duration"),
@@ -162,6 +178,31 @@ CLI_CASES = [
         + ["--modal-mass", "0", "--out", "{d}/o.csv"],
         "--modal-mass",
     ),
+    (
+        [
+            "simulate",
+            *MODE,
+            "--delay",
+            "0.0003",
+            "--duration",
+            "0.05",
+            "--contact-separation",
+            "--normal-force",
+            "1e308",
+        ]
+        + ["--out", "{d}/o.csv"],
+        "--normal-force",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--contact-separation", "--normal-force", "50"]
+        + ["--modal-mass", "1e-300", "--out", "{d}/o.csv"],
+        "--modal-mass",
+    ),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--impulse-width", "1e308"]
+        + ["--out", "{d}/o.csv"],
+        "--impulse-width",
+    ),
     # tf-metrics
     (["tf-metrics", "{d}/nowhere.csv"], "nowhere.csv"),
     (["tf-metrics", "{d}/empty.csv"], "empty.csv"),
@@ -182,6 +223,18 @@ CLI_CASES = [
     (["tf-metrics", "{d}/good.wav", "--window-s", "100"], "shorter than one analysis window"),
     (["tf-metrics", "{d}/good.wav", "--window-s", "1e-9"], "window"),
     (["tf-metrics", "{d}/good.wav", "--sampling-rate-hz", "-1"], "--sampling-rate-hz"),
+    (["tf-metrics", "{d}/huge.npy", "--sampling-rate-hz", "25600"], "1e+12 samples"),
+    (["tf-metrics", "{d}/cut.npy", "--sampling-rate-hz", "25600"], "cut.npy: the file is truncated"),
+    (["tf-metrics", "{d}/inf.csv"], "inf.csv: 1 value(s) in column 'v' are NaN or infinite"),
+    (["tf-metrics", "{d}/backwards.csv"], "'t_s' does not increase at row 3"),
+    (["tf-metrics", "{d}/twice.csv"], "'v' appears twice"),
+    (["tf-metrics", "{d}/latin1.csv"], "latin1.csv: not UTF-8 text (line 1"),
+    (["tf-metrics", "{d}/run.parquet", "--column", "t_s"], "'t_s' is the time column"),
+    (["tf-metrics", "{d}/words.parquet"], "column 'note' holds text"),
+    (["tf-metrics", "/dev/null"], "/dev/null: not a regular file"),
+    (["tf-metrics", "/dev/zero", "--sampling-rate-hz", "1"], "/dev/zero: not a regular file"),
+    (["tf-metrics", "{d}"], "is a folder"),
+    (["tf-metrics", ""], "the signal path is empty"),
     # propensity
     (["propensity", "{d}/nowhere.tsv"], "nowhere.tsv"),
     (["propensity", "{d}/dup.tsv"], "row 2"),
@@ -194,6 +247,9 @@ CLI_CASES = [
     (["propensity", "{d}/missing.tsv"], "'coupling_per_s2'"),
     (["propensity", "{d}/huge.tsv"], "'natural_frequency_hz'"),
     (["propensity", "{d}/ragged.tsv"], "row 1"),
+    (["propensity", "{d}/latin1.tsv"], "latin1.tsv: not UTF-8 text (line 1"),
+    (["propensity", "{d}"], "is a folder"),
+    (["propensity", "/dev/null"], "not a regular file"),
 ]
 
 
@@ -275,6 +331,11 @@ def workdir(tmp_path_factory):
     (d / "laughs.yaml").write_text("\n".join(levels) + "\nreport: {title: *a9}\n")
     (d / "nan.yaml").write_text("stability: {tau_max_s: .nan}\n")
     (d / "tag.yaml").write_text("report: {title: !!python/name:os.system}\n")
+    (d / "long_text.yaml").write_text(
+        "a: &a '" + "x" * 199 + "'\nreport: {title: *a}\nb: [" + ", ".join(["*a"] * 600) + "]\n"
+    )
+    header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
+    (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
     return d
 
 
@@ -306,6 +367,16 @@ CONFIG_CASES = [
     (["--config", "mode_sheet=nowhere.tsv"], "nowhere.tsv"),
     (["--config", "mode={damping_ratio: -1}"], "mode.damping_ratio"),
     (["--config", "stability={scan_points: 2.5}"], "stability.scan_points"),
+    (["--config", "maps={shards: 100000}"], "maps.shards"),
+    (["--config", "maps={shards: 200, points: 10, tau_points: 10}"], "maps.shards"),
+    (["--config", "simulation={dt_s: 1.0e-9}"], "simulation.dt_s = 1e-09"),
+    (["--config", "simulation={contact: {normal_force_N: 1.0e+308}}"], "simulation.contact.normal_force_N"),
+    (["--config", "mode_sheet=many_modes.tsv"], "201 modes"),
+    (["--config", "timefreq={signal: {label: " + "x" * 201 + "}}"], "timefreq.signal.label"),
+    (["--config", "timefreq={signal: {path: /dev/null}}"], "/dev/null: not a regular file"),
+    (["--config", "timefreq={signal: {path: data}}"], "data: is a folder"),
+    (["--config", "mode_sheet=config"], "config: is a folder"),
+    (["--configfile", "long_text.yaml"], "characters of text"),
 ]
 
 
@@ -329,6 +400,30 @@ def test_the_workflow_refuses_before_any_job(config_results, workdir, index):
     assert "Invalid configuration" in message and named in message, message[-1500:]
     assert "Traceback" not in message
     assert not (workdir / "results").exists()
+
+
+def test_a_parquet_table_is_read_by_its_first_value_column(files, tmp_path):
+    """A simulation written by the CLI or the pipeline (t_s, then values): no --column needed."""
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(files / "run.parquet"), "--format", "json"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["f_bounded_hz"] == pytest.approx(1700.0, abs=1.0)  # the burst's frequency
+
+
+def test_a_sheet_of_300000_modes_is_ranked_in_bounded_time_and_memory(tmp_path):
+    header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
+    rows = "".join(f"m{i}\t{1000 + i % 5000}\t0.005\t3e7\n" for i in range(300_000))
+    (tmp_path / "big.tsv").write_text(header + rows)
+    proc = run([str(BIN / "squeal-delay"), "propensity", str(tmp_path / "big.tsv")], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    assert "(the 200 first by tau* of 300000" in proc.stdout
+
+
+def test_a_damping_ratio_at_the_smallest_float_gives_no_warning(tmp_path):
+    proc = run([str(BIN / "squeal-delay"), "stability", *MODE[:3], "5e-324", *MODE[4:], "--tau-max", "0.001"], tmp_path)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    # the undamped limit in closed form: omega^2 = omega_n^2 + k_n, exp(-i omega tau) = -1, so tau = pi / omega
+    first = next(line.split() for line in proc.stdout.splitlines() if line.strip().startswith("0.000"))
+    assert float(first[0]) == pytest.approx(math.pi / math.sqrt((2 * math.pi * 1500) ** 2 + 3e7), rel=1e-9)
 
 
 def test_a_count_written_as_4_0_is_4(workdir):
