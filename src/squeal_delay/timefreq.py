@@ -43,8 +43,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
-from scipy.ndimage import uniform_filter1d
 
 __all__ = [
     "METRIC_KEYS",
@@ -104,6 +102,8 @@ def psd_peak_frequency(t_s, x, resolution_hz: float = 0.1, min_hz: float = 20.0)
     zero-padded to ``resolution_hz`` bins, peak refined by a parabola through the log-power of its three bins).
 
     ``min_hz`` keeps the peak search off the low-frequency leakage of a strongly growing envelope."""
+    from scipy import signal
+
     t = np.asarray(t_s, dtype=float)
     x = np.asarray(x, dtype=float)
     fs = 1.0 / float(np.mean(np.diff(t)))
@@ -174,6 +174,8 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
     The FFT is zero-padded ``zero_pad`` times (finer bins for the ridge; the resolution stays 1/window_s).
     Only frames that lie wholly inside the signal are kept.
     """
+    from scipy import signal
+
     x = np.asarray(x, dtype=float)
     check_spectrogram_size(len(x), sampling_rate_hz, window_s, hop_s)
     n = int(round(window_s * sampling_rate_hz))
@@ -210,6 +212,8 @@ def bandpass(x, sampling_rate_hz: float, f_lo_hz: float, f_hi_hz: float, order: 
     The ends are padded by odd extension over 20 ms (or the whole signal if shorter), which continues an
     oscillation smoothly and keeps the filter's start-up transient off the ends of the record.
     """
+    from scipy import signal
+
     x = np.asarray(x, dtype=float)
     sos = signal.butter(order, [f_lo_hz, f_hi_hz], btype="bandpass", fs=sampling_rate_hz, output="sos")
     return signal.sosfiltfilt(sos, x, padtype="odd", padlen=min(len(x) - 1, int(0.02 * sampling_rate_hz)))
@@ -217,6 +221,8 @@ def bandpass(x, sampling_rate_hz: float, f_lo_hz: float, f_hi_hz: float, order: 
 
 def hilbert_frequency(x_band, sampling_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
     """Envelope and instantaneous frequency (Hz) of a band-passed signal, from its analytic signal."""
+    from scipy import signal
+
     z = signal.hilbert(np.asarray(x_band, dtype=float))
     phase = np.unwrap(np.angle(z))
     return np.abs(z), np.gradient(phase) * sampling_rate_hz / (2.0 * np.pi)
@@ -332,6 +338,9 @@ def tf_metrics(
     x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, band_rel: float = 0.25
 ) -> TFMetrics:
     """The time-frequency metrics of a squeal burst (module docstring); ``x`` sampled at ``sampling_rate_hz``."""
+    from scipy import signal
+    from scipy.ndimage import uniform_filter1d
+
     x = np.asarray(x, dtype=float)
     scale = _power_of_two_scale(x)
     if scale != 1.0:
