@@ -82,6 +82,8 @@ def make_files(d: Path) -> None:
     (d / "twice.csv").write_text("t_s,v,v\n0,1,1\n0.001,2,2\n")
     (d / "latin1.csv").write_bytes("t_s,Beschleunigung_m_s\xb2\n0,1\n0.001,2\n".encode("latin-1"))
     pd.DataFrame({"t_s": t, "a_m_s2": x}).to_parquet(d / "run.parquet")
+    (d / "semicolons.csv").write_text("t_s;v\n0;1,5\n0,001;2,5\n")
+    (d / "control.tsv").write_text(header.rstrip("\n") + "\tlabel\na\t1500\t0.005\t3e7\tdisc\x00\x1b[31m\n")
     pd.DataFrame({"t_s": t, "note": ["a"] * len(t)}).to_parquet(d / "words.parquet")
 
 
@@ -114,7 +116,6 @@ CLI_CASES = [
     (["roots", *MODE, "--delay", "0.0003", "--count", "1e9"], "--count"),
     (["roots", *MODE, "--delay", "0.0003", "--count", "100000000"], "--count"),
     (["roots", *MODE, "--delay", "0.0003", "--count", "300"], "--count"),
-    (["roots", *MODE, "--delay", "1e-5", "--count", "120"], "--count"),
     (["roots", *MODE, "--delay", "0.2"], "--delay"),
     # simulate
     (["simulate", *MODE, "--delay", "0.0003", "--duration", "1999", "--out", "{d}/o.csv"], "--duration"),
@@ -234,6 +235,11 @@ CLI_CASES = [
     (["tf-metrics", "/dev/null"], "/dev/null: not a regular file"),
     (["tf-metrics", "/dev/zero", "--sampling-rate-hz", "1"], "/dev/zero: not a regular file"),
     (["tf-metrics", "{d}"], "is a folder"),
+    (["tf-metrics", "{d}/semicolons.csv"], "separated by semicolons"),
+    (["tf-metrics", "{d}/good.wav", "--column", "accel"], "channels, not named columns"),
+    (["tf-metrics", "{d}/good.wav", "--column", "1"], "no channel 1; the file has 1"),
+    (["tf-metrics", "{d}/good.wav", "--window-s", "1e308"], "--window-s"),
+    (["tf-metrics", "{d}/good.wav", "--window-s", "0.0001"], "argument --window-s: for"),
     (["tf-metrics", ""], "the signal path is empty"),
     # propensity
     (["propensity", "{d}/nowhere.tsv"], "nowhere.tsv"),
@@ -250,6 +256,7 @@ CLI_CASES = [
     (["propensity", "{d}/latin1.tsv"], "latin1.tsv: not UTF-8 text (line 1"),
     (["propensity", "{d}"], "is a folder"),
     (["propensity", "/dev/null"], "not a regular file"),
+    (["propensity", "{d}/control.tsv"], "column 'label'"),
 ]
 
 

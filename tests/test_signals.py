@@ -111,3 +111,38 @@ def test_a_pipeline_parquet_table_reads_by_column(tmp_path):
     assert s.sampling_rate_hz == pytest.approx(1000.0) and np.allclose(s.values, np.sin(t))
     with pytest.raises(SignalError, match="no column 'x'"):
         read_signal(tmp_path / "run.parquet", column="x")
+
+
+def _excel_csv(path, t, x):
+    """As Excel's "CSV UTF-8" writes it: a byte-order mark, CRLF line ends."""
+    rows = "".join(f"{a!r},{b!r}\r\n" for a, b in zip(map(float, t), map(float, x)))
+    path.write_bytes(("\ufefft_s,accel_m_s2\r\n" + rows).encode("utf-8"))
+
+
+def _pandas_csv(path, t, x):
+    """pandas' to_csv with quoting of every cell and a space after each comma in the header."""
+    import csv
+
+    pd.DataFrame({"t_s": t, " accel_m_s2": x}).to_csv(path, index=False, quoting=csv.QUOTE_ALL)
+
+
+def _clock_csv(path, t, x):
+    """Absolute clock times (s since 1970), as a logger stamps them: rounded to 2.4e-7 s at 1.7e9 s."""
+    pd.DataFrame({"t_s": 1.7e9 + t, "accel_m_s2": x}).to_csv(path, index=False)
+
+
+@pytest.mark.parametrize("writer", [_excel_csv, _pandas_csv, _clock_csv])
+def test_csv_as_other_tools_write_it(tmp_path, writer):
+    t = np.arange(8000) / 8000.0
+    x = np.sin(2 * np.pi * 440.0 * t)
+    path = tmp_path / "s.csv"
+    writer(path, t, x)
+    s = read_signal(path, column="accel_m_s2")
+    assert s.sampling_rate_hz == pytest.approx(8000.0, rel=1e-6)
+    np.testing.assert_allclose(s.values, x, rtol=0, atol=1e-15)
+
+
+def test_a_semicolon_csv_is_named_as_such(tmp_path):
+    path = text(tmp_path / "eu.csv", "t_s;v\n0;1,5\n0,001;2,5\n")
+    with pytest.raises(SignalError, match="separated by semicolons"):
+        read_signal(path)

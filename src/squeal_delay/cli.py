@@ -243,14 +243,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FS",
         help="sampling rate, Hz (> 0); needed for .npy, else read from the file",
     )
-    p.add_argument("--column", metavar="NAME", help="CSV value column (default: the first that is not t_s)")
+    p.add_argument(
+        "--column",
+        metavar="NAME",
+        help="CSV or Parquet value column (default: the first that is not t_s), or a WAV channel number from 0",
+    )
     window = schema_default("timefreq.metrics_window_s")
+    window_range, window_allowed = _schema_range("timefreq", "metrics_window_s")
     p.add_argument(
         "--window-s",
-        type=_bounded("positive", "s"),
+        type=window_range,
         default=window,
         metavar="W",
-        help=f"spectrogram window, s (> 0, default {window:g})",
+        help=f"spectrogram window, s ({window_allowed}, default {window:g})",
     )
     p.add_argument("--format", choices=("table", "json"), default="table", help="output format (default: table)")
     p.set_defaults(handler=_run_tf_metrics)
@@ -525,7 +530,11 @@ def _run_tf_metrics(args) -> str:
         sig = read_signal(args.file, args.sampling_rate_hz, args.column, min_duration_s=2 * args.window_s)
     except SignalError as err:
         raise UsageError("FILE", str(err)) from None
-    metrics = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=args.window_s).as_dict()
+    try:
+        metrics = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=args.window_s).as_dict()
+    except ValueError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit
+        option = "--window-s" if args.sampling_rate_hz is None else "--sampling-rate-hz or --window-s"
+        raise UsageError(option, f"for {sig.path}: {err}") from None
     if args.format == "json":
         return json_text(metrics)
     units = {

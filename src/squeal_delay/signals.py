@@ -170,10 +170,12 @@ def _time_rate(path, t: np.ndarray, tcol: str, rate):
             f"the time column {tcol!r} does not increase at row {row} "
             f"({float(t[row - 2])!r} then {float(t[row - 1])!r})",
         )
-    if len(dt) and not np.allclose(dt, dt.mean(), rtol=1e-3, atol=0):
+    # even to 1e-3 of a step, allowing the rounding of the time stamps themselves (absolute clock times of 1e9 s
+    # are stored to 2.4e-7 s)
+    if len(dt) and not np.allclose(dt, dt.mean(), rtol=1e-3, atol=4 * float(np.spacing(np.max(np.abs(t))))):
         _fail(path, f"the time column {tcol!r} is unevenly spaced (steps from {dt.min():.6g} to {dt.max():.6g} s)")
     if rate is None and len(dt):
-        rate = 1.0 / float(dt.mean())
+        rate = (len(t) - 1) / float(t[-1] - t[0])
     return rate
 
 
@@ -196,14 +198,31 @@ def _read_csv(path, rate, column, time_column):
     if problem is not None:
         _fail(path, problem)
     try:
-        header = next(csv.reader(io.StringIO(text)), [])
+        header = [name.strip() for name in next(csv.reader(io.StringIO(text), skipinitialspace=True), [])]
     except csv.Error as err:
         _fail(path, f"not readable as CSV ({err})")
     if not header:
         _fail(path, "no header line")
+    if len(header) == 1:
+        for name, sep in (("semicolons", ";"), ("tabs", "\t"), ("spaces", " ")):
+            if sep in header[0]:
+                _fail(
+                    path,
+                    f"the header is separated by {name}; a CSV file here is comma-separated, with a decimal point "
+                    "(save it so, or as WAV, NPY or Parquet)",
+                )
     tcol, vcol = _pick_columns(path, header, column, time_column)
-    try:
-        frame = pd.read_csv(io.StringIO(text), usecols=[tcol, vcol], dtype=str, keep_default_na=False, na_values=[""])
+    try:  # names as stripped above: a header written "t_s, v" names the columns t_s and v
+        frame = pd.read_csv(
+            io.StringIO(text),
+            header=0,
+            names=header,
+            usecols=[tcol, vcol],
+            dtype=str,
+            keep_default_na=False,
+            na_values=[""],
+            skipinitialspace=True,
+        )
     except (pd.errors.EmptyDataError, pd.errors.ParserError, ValueError) as err:
         _fail(path, f"not readable as CSV ({str(err).strip().splitlines()[-1][:200]})")
     if frame.empty:
@@ -267,10 +286,13 @@ def _read_wav(path, rate, column):
         if "EOF" in text or "ncomplete" in text or "truncat" in text.lower():
             _fail(path, f"the WAV file is truncated ({text}): its data chunk ends early")
     _check_samples(path, data.shape[0])
+    if column is not None and not str(column).isdigit():
+        _fail(path, f"a WAV file has channels, not named columns: give a channel number from 0, got {column!r}")
+    channels = data.shape[1] if data.ndim == 2 else 1
+    channel = int(column) if column is not None else 0
+    if channel >= channels:
+        _fail(path, f"no channel {channel}; the file has {channels} (numbered from 0)")
     if data.ndim == 2:
-        channel = int(column) if column is not None and str(column).isdigit() else 0
-        if channel >= data.shape[1]:
-            _fail(path, f"no channel {channel}; the file has {data.shape[1]}")
         data = data[:, channel]
     data = np.array(data)  # a copy of one channel, off the mapped file
     if data.dtype == np.uint8:  # 8-bit WAV is unsigned, silence at 128

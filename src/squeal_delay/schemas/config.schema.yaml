@@ -254,9 +254,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      window_s: {type: number, exclusiveMinimum: 0, default: 0.2, description: "spectrogram window of the figures in s, > 0"}
+      window_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.2, description: "spectrogram window of the figures in s, 0 < value <= 100"}
       hop_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "spectrogram hop in s, > 0"}
-      metrics_window_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "spectrogram window of the metrics in s, > 0"}
+      metrics_window_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.05, description: "spectrogram window of the metrics in s, 0 < value <= 100"}
       detail_halfwidth_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "half-width of the detail panels in s, > 0"}
       signal:
         type: object

@@ -30,4 +30,5 @@ properties:
   label:
     type: string
     maxLength: 200
-    description: free text shown in the report, at most 200 characters (optional)
+    pattern: "^[^\\x00-\\x1f\\x7f]*$"
+    description: free text shown in the report, at most 200 characters and no control characters (optional)
