@@ -19,6 +19,8 @@ dependencies:
   - pyarrow=26.0.1
   - pyyaml=6.0.4
   - jsonschema=4.26.0
+  - nptdms=1.13.0
+  - asammdf=8.8.28
   - snakemake=9.27.1
   - snakemake-executor-plugin-slurm=2.8.0
   - papermill=2.7.0
@@ -30,3 +32,6 @@ dependencies:
   - ruff=0.17.7
   - snakefmt=2.1.0
   - playwright=1.65.3
+  - pip:  # not on conda-forge under their PyPI names
+      - soundfile==0.14.0
+      - pyuff==2.5.8

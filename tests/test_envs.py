@@ -26,6 +26,10 @@ def conda_pins():
         if isinstance(dep, str) and re.fullmatch(r"[A-Za-z0-9_.-]+=[0-9][^=<>]*", dep):
             name, version = dep.split("=")
             pins[name.lower()] = version
+        elif isinstance(dep, dict):  # the pip: section, for packages conda-forge names differently
+            for line in dep["pip"]:
+                name, _, version = line.partition("==")
+                pins[re.sub(r"[-_.]+", "-", name.lower())] = version
     return pins
 
 
