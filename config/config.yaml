@@ -103,11 +103,13 @@ timefreq:
   metrics_window_s: 0.05   # spectrogram window the metrics use to find the band
   detail_halfwidth_s: 0.05 # the detail panels span the bounding time +- this
   # The measured signal the simulation is compared with. The paper's (Fig 21) is not public: by default the
-  # bundled stand-in (see data/test_signal/README.md). Point `path` at your own CSV (time and value columns),
-  # WAV, or NPY (then give sampling_rate_hz).
+  # bundled stand-in (see data/test_signal/README.md). Point `path` at your own recording: CSV, TSV, Parquet,
+  # WAV, FLAC, TDMS, MDF4, UFF 58, or NPY (then give sampling_rate_hz); `column` names the channel (a number
+  # from 1 in a sound file), `time_unit` the unit of a time column whose name gives none.
   signal:
     path: data/test_signal/test_signal.csv
     column: accel_m_s2
+    time_unit: null
     sampling_rate_hz: null
     label: "stand-in test signal (synthetic, not the paper's measurement)"
 

@@ -47,7 +47,7 @@ def make_files(d: Path) -> None:
     (d / "text.csv").write_text("t_s,v\n0,a\n0.001,b\n")
     (d / "uneven.csv").write_text("t_s,v\n0,1\n0.001,2\n0.003,1\n")
     (d / "nan.csv").write_text("t_s,v\n0,1\n0.001,nan\n0.002,1\n")
-    lines = ["t_ms,v"] + [f"{1000 * float(a)!r},{float(b)!r}" for a, b in zip(t, x)]
+    lines = ["time,v"] + [f"{1000 * float(a)!r},{float(b)!r}" for a, b in zip(t, x)]
     (d / "in_ms.csv").write_text("\n".join(lines) + "\n")
     np.save(d / "zero.npy", np.zeros(25600))
     np.save(d / "complex.npy", x.astype(complex))
@@ -82,6 +82,17 @@ def make_files(d: Path) -> None:
     (d / "twice.csv").write_text("t_s,v,v\n0,1,1\n0.001,2,2\n")
     (d / "latin1.csv").write_bytes("t_s,Beschleunigung_m_s\xb2\n0,1\n0.001,2\n".encode("latin-1"))
     pd.DataFrame({"t_s": t, "a_m_s2": x}).to_parquet(d / "run.parquet")
+    import soundfile
+    from nptdms import ChannelObject, GroupObject, TdmsWriter
+
+    with TdmsWriter(str(d / "rig.tdms")) as writer:
+        props = {"wf_increment": 1 / 25600}
+        writer.write_segment([GroupObject("Rig"), ChannelObject("Rig", "Pad", x, properties=props)])
+    (d / "cut.tdms").write_bytes((d / "rig.tdms").read_bytes()[:60_000])
+    (d / "junk.mf4").write_bytes(b"MDF     4.10    " + bytes(300))
+    soundfile.write(str(d / "mic.flac"), np.stack([x, x], axis=1) * 0.5, 25600, subtype="PCM_24")
+    (d / "cut.flac").write_bytes((d / "mic.flac").read_bytes()[: (d / "mic.flac").stat().st_size // 2])
+    (d / "text.uff").write_text("    -1\n    58\nnot a data set\n    -1\n")
     (d / "semicolons.csv").write_text("t_s;v\n0;1,5\n0,001;2,5\n")
     (d / "control.tsv").write_text(header.rstrip("\n") + "\tlabel\na\t1500\t0.005\t3e7\tdisc\x00\x1b[31m\n")
     pd.DataFrame({"t_s": t, "note": ["a"] * len(t)}).to_parquet(d / "words.parquet")
@@ -229,15 +240,28 @@ CLI_CASES = [
     (["tf-metrics", "{d}/inf.csv"], "inf.csv: 1 value(s) in column 'v' are NaN or infinite"),
     (["tf-metrics", "{d}/backwards.csv"], "'t_s' does not increase at row 3"),
     (["tf-metrics", "{d}/twice.csv"], "'v' appears twice"),
-    (["tf-metrics", "{d}/latin1.csv"], "latin1.csv: not UTF-8 text (line 1"),
     (["tf-metrics", "{d}/run.parquet", "--column", "t_s"], "'t_s' is the time column"),
     (["tf-metrics", "{d}/words.parquet"], "column 'note' holds text"),
     (["tf-metrics", "/dev/null"], "/dev/null: not a regular file"),
+    (["tf-metrics", "{d}/rig.tdms", "--channel", "Accel"], "no channel 'Accel'; the channels are 'Pad'"),
+    (["tf-metrics", "{d}/cut.tdms"], "cut.tdms: the TDMS file is truncated"),
+    (["tf-metrics", "{d}/junk.mf4"], "junk.mf4: not a readable MDF file"),
+    (["tf-metrics", "{d}/cut.flac"], "cut.flac: the sound data cannot be decoded to its end"),
+    (["tf-metrics", "{d}/mic.flac", "--channel", "3"], "no channel 3; the file has 2"),
+    (["tf-metrics", "{d}/mic.flac", "--sampling-rate-hz", "48000"], "disagrees with the file's 25600 Hz"),
+    (["tf-metrics", "{d}/text.uff"], "text.uff"),
     (["tf-metrics", "/dev/zero", "--sampling-rate-hz", "1"], "/dev/zero: not a regular file"),
     (["tf-metrics", "{d}"], "is a folder"),
-    (["tf-metrics", "{d}/semicolons.csv"], "separated by semicolons"),
-    (["tf-metrics", "{d}/good.wav", "--column", "accel"], "channels, not named columns"),
-    (["tf-metrics", "{d}/good.wav", "--column", "1"], "no channel 1; the file has 1"),
+    (["tf-metrics", "{d}/semicolons.csv"], "semicolons.csv (v): 0.002 s long"),
+    (
+        ["tf-metrics", "{d}/good.wav", "--column", "accel"],
+        "argument --channel: {d}/good.wav: channels of a sound file are numbered from 1",
+    ),
+    (["tf-metrics", "{d}/good.wav", "--channel", "2"], "no channel 2; the file has 1"),
+    (["tf-metrics", "{d}/good.wav", "--channel", "0"], "no channel 0; the file has 1 (numbered from 1)"),
+    (["tf-metrics", "{d}/run.parquet", "--channel", "v_m_s"], "no column 'v_m_s'; the columns are 't_s', 'a_m_s2'"),
+    (["tf-metrics", "{d}/run.parquet", "--sampling-rate-hz", "1000"], "argument --sampling-rate-hz"),
+    (["tf-metrics", "{d}/good.wav", "--time-unit", "h"], "--time-unit"),
     (["tf-metrics", "{d}/good.wav", "--window-s", "1e308"], "--window-s"),
     (["tf-metrics", "{d}/good.wav", "--window-s", "0.0001"], "argument --window-s: for"),
     (["tf-metrics", ""], "the signal path is empty"),
@@ -332,7 +356,7 @@ def workdir(tmp_path_factory):
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
     t, x = burst()
     (d / "zero.csv").write_text("t_s,v\n" + "".join(f"{float(a)!r},0.0\n" for a in t))
-    (d / "in_ms.csv").write_text("t_ms,v\n" + "".join(f"{1000 * float(a)!r},{float(b)!r}\n" for a, b in zip(t, x)))
+    (d / "in_ms.csv").write_text("time,v\n" + "".join(f"{1000 * float(a)!r},{float(b)!r}\n" for a, b in zip(t, x)))
     levels = ['a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
     levels += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 9) + "]" for i in range(1, 10)]
     (d / "laughs.yaml").write_text("\n".join(levels) + "\nreport: {title: *a9}\n")
@@ -407,6 +431,13 @@ def test_the_workflow_refuses_before_any_job(config_results, workdir, index):
     assert "Invalid configuration" in message and named in message, message[-1500:]
     assert "Traceback" not in message
     assert not (workdir / "results").exists()
+
+
+def test_a_time_column_named_in_ms_is_read_in_ms(files, tmp_path):
+    (tmp_path / "t_ms.csv").write_text((files / "in_ms.csv").read_text().replace("time,v", "t_ms,v", 1))
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(tmp_path / "t_ms.csv"), "--format", "json"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["f_bounded_hz"] == pytest.approx(1700.0, abs=1.0)
 
 
 def test_a_parquet_table_is_read_by_its_first_value_column(files, tmp_path):

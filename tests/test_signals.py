@@ -36,7 +36,7 @@ def test_wav_and_npy(tmp_path):
     x = (np.sin(np.arange(800) * 0.3) * 20000).astype(np.int16)
     wavfile.write(tmp_path / "s.wav", 8000, x)
     s = read_signal(tmp_path / "s.wav")
-    assert s.sampling_rate_hz == 8000 and np.allclose(s.values, x / 32767)
+    assert s.sampling_rate_hz == 8000 and np.allclose(s.values, x / 32768)
     np.save(tmp_path / "s.npy", x.astype(float))
     assert read_signal(tmp_path / "s.npy", sampling_rate_hz=8000).duration_s == pytest.approx(0.1)
 
@@ -56,7 +56,7 @@ def test_wav_and_npy(tmp_path):
         ),
         (lambda d: (np.save(d / "r.npy", np.zeros(10)), d / "r.npy")[1], "sampling rate"),
         (lambda d: (np.save(d / "m.npy", np.zeros((3, 3))), d / "m.npy")[1], "1-D"),
-        (lambda d: text(d / "x.txt", "1\n"), "unknown file type"),
+        (lambda d: text(d / "x.xyz", "1\n"), "unknown file type"),
         (lambda d: text(d / "bad.wav", "RIFFnonsense"), "WAV"),
     ],
 )
@@ -70,7 +70,7 @@ def test_bad_files_are_named_with_the_problem(tmp_path, make, problem):
 def test_unknown_column_is_named(tmp_path):
     path = write_csv(tmp_path / "s.csv", np.arange(100) / 1000, np.zeros(100))
     with pytest.raises(SignalError, match="no column 'force'"):
-        read_signal(path, column="force")
+        read_signal(path, channel="force")
 
 
 def test_the_generator_reproduces_the_committed_stand_in(tmp_path):
@@ -86,9 +86,9 @@ def test_the_generator_reproduces_the_committed_stand_in(tmp_path):
 
 
 def test_the_stand_in_has_its_stated_features():
-    s = read_signal(STANDIN / "test_signal.csv", column="accel_m_s2")
+    s = read_signal(STANDIN / "test_signal.csv", channel="accel_m_s2")
     assert s.sampling_rate_hz == pytest.approx(25600.0) and s.duration_s == pytest.approx(1.0)
-    truth = read_signal(STANDIN / "test_signal.csv", column="true_envelope_m_s2").values
+    truth = read_signal(STANDIN / "test_signal.csv", channel="true_envelope_m_s2").values
     assert truth.max() == pytest.approx(20.0)
     quiet = s.values[: int(0.1 * s.sampling_rate_hz)]
     assert abs(np.median(quiet) - 0.05) < 0.02  # the sensor offset
@@ -107,10 +107,10 @@ def test_a_pipeline_parquet_table_reads_by_column(tmp_path):
 
     t = np.arange(200) / 1000.0
     write_columns(tmp_path / "run.parquet", {"t_s": t, "a_m_s2": np.sin(t)})
-    s = read_signal(tmp_path / "run.parquet", column="a_m_s2")
+    s = read_signal(tmp_path / "run.parquet", channel="a_m_s2")
     assert s.sampling_rate_hz == pytest.approx(1000.0) and np.allclose(s.values, np.sin(t))
     with pytest.raises(SignalError, match="no column 'x'"):
-        read_signal(tmp_path / "run.parquet", column="x")
+        read_signal(tmp_path / "run.parquet", channel="x")
 
 
 def _excel_csv(path, t, x):
@@ -137,12 +137,46 @@ def test_csv_as_other_tools_write_it(tmp_path, writer):
     x = np.sin(2 * np.pi * 440.0 * t)
     path = tmp_path / "s.csv"
     writer(path, t, x)
-    s = read_signal(path, column="accel_m_s2")
+    s = read_signal(path, channel="accel_m_s2")
     assert s.sampling_rate_hz == pytest.approx(8000.0, rel=1e-6)
     np.testing.assert_allclose(s.values, x, rtol=0, atol=1e-15)
 
 
-def test_a_semicolon_csv_is_named_as_such(tmp_path):
-    path = text(tmp_path / "eu.csv", "t_s;v\n0;1,5\n0,001;2,5\n")
-    with pytest.raises(SignalError, match="separated by semicolons"):
-        read_signal(path)
+def test_a_german_excel_csv_is_read(tmp_path):
+    """Semicolons, decimal commas, Windows-1252 text and time in ms, as pandas writes what Excel would."""
+    t = np.arange(4000) / 8000.0
+    x = np.sin(2 * np.pi * 440.0 * t)
+    path = tmp_path / "de.csv"
+    frame = pd.DataFrame({"Zeit [ms]": t * 1000, "Beschleunigung [m/s\u00b2]": x})
+    frame.to_csv(path, sep=";", decimal=",", index=False, encoding="cp1252", float_format="%.9f")
+    s = read_signal(path)
+    assert s.channel == "Beschleunigung [m/s\u00b2]"
+    assert s.sampling_rate_hz == pytest.approx(8000.0, rel=1e-9)
+    np.testing.assert_allclose(s.values, x, atol=5e-10)
+
+
+def _rounded(path, t, x, decimals):
+    path.write_text("t_s,v\n" + "".join(f"{a:.{decimals}f},{b!r}\n" for a, b in zip(t, map(float, x))))
+    return path
+
+
+def test_time_stamps_rounded_to_six_decimals_pass_and_a_missing_sample_fails(tmp_path):
+    t = np.arange(25600) / 25600.0  # steps of 39.0625 us, written to 1 us
+    x = np.sin(2 * np.pi * 1700.0 * t)
+    s = read_signal(_rounded(tmp_path / "r.csv", t, x, 6))
+    assert s.sampling_rate_hz == pytest.approx(25600.0, rel=1e-6)
+    keep = np.arange(len(t)) != 12345
+    with pytest.raises(SignalError, match=r"unevenly spaced \(a step of 7.[89]e-05 s at row 12346"):
+        read_signal(_rounded(tmp_path / "gap.csv", t[keep], x[keep], 6))
+
+
+def test_stamps_too_coarse_for_the_rate_need_it_and_a_conflicting_rate_is_named(tmp_path):
+    t = np.arange(2560) / 25600.0
+    x = np.sin(2 * np.pi * 1700.0 * t)
+    coarse = _rounded(tmp_path / "c.csv", t, x, 4)  # 0.1 ms stamps for a 39 us step
+    with pytest.raises(SignalError, match="too coarse") as err:
+        read_signal(coarse)
+    assert err.value.option == "--sampling-rate-hz"
+    assert read_signal(coarse, sampling_rate_hz=25600.0).sampling_rate_hz == 25600.0
+    with pytest.raises(SignalError, match=r"1000 Hz, disagrees with the time column 't_s', which gives 25600 Hz"):
+        read_signal(_rounded(tmp_path / "f.csv", t, x, 9), sampling_rate_hz=1000.0)

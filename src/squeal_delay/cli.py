@@ -236,17 +236,31 @@ def build_parser() -> argparse.ArgumentParser:
         "while fading and the peak asymmetry of a signal in a CSV (time and value columns), WAV or NPY file. "
         "A metric the signal does not show is null, with the reason.",
     )
-    p.add_argument("file", metavar="FILE", help="the signal: .csv, .wav or .npy")
+    p.add_argument(
+        "file",
+        metavar="FILE",
+        help="the recording: .csv, .tsv, .txt, .parquet, .wav, .flac, .tdms, .mf4, .mdf, .uff, .unv or .npy",
+    )
     p.add_argument(
         "--sampling-rate-hz",
         type=_bounded("positive", "Hz"),
         metavar="FS",
-        help="sampling rate, Hz (> 0); needed for .npy, else read from the file",
+        help="sampling rate, Hz (> 0); needed for .npy and for a table without a time column, else read from the "
+        "file (and an error if it disagrees)",
     )
     p.add_argument(
+        "--channel",
         "--column",
+        dest="channel",
         metavar="NAME",
-        help="CSV or Parquet value column (default: the first that is not t_s), or a WAV channel number from 0",
+        help="the channel: a column name (CSV, TSV, Parquet), a channel name or group/channel (TDMS, MDF4), a number "
+        "from 1 (WAV, FLAC; UFF, where the id1 name also works); default: the first that is not time "
+        "(a_m_s2 where a table has it)",
+    )
+    p.add_argument(
+        "--time-unit",
+        choices=("s", "ms", "us", "ns"),
+        help="unit of a table's time column (default: from its name, e.g. 'Time [ms]' or t_us; else s)",
     )
     window = schema_default("timefreq.metrics_window_s")
     window_range, window_allowed = _schema_range("timefreq", "metrics_window_s")
@@ -527,9 +541,11 @@ def _run_tf_metrics(args) -> str:
     from squeal_delay.timefreq import METRIC_KEYS, tf_metrics
 
     try:
-        sig = read_signal(args.file, args.sampling_rate_hz, args.column, min_duration_s=2 * args.window_s)
+        sig = read_signal(
+            args.file, args.sampling_rate_hz, args.channel, min_duration_s=2 * args.window_s, time_unit=args.time_unit
+        )
     except SignalError as err:
-        raise UsageError("FILE", str(err)) from None
+        raise UsageError(err.option or "FILE", str(err)) from None
     try:
         metrics = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=args.window_s).as_dict()
     except ValueError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit

@@ -494,6 +494,15 @@ class SignalSpec:
     column: str | None
     sampling_rate_hz: float | None
     label: str
+    time_unit: str | None = None
+
+    def read(self, min_duration_s: float = 0.0):
+        """The signal, read and checked (:func:`squeal_delay.signals.read_signal`)."""
+        from squeal_delay.signals import read_signal
+
+        return read_signal(
+            self.path, self.sampling_rate_hz, self.column, min_duration_s=min_duration_s, time_unit=self.time_unit
+        )
 
 
 @dataclass(frozen=True)
@@ -650,7 +659,7 @@ def build_specs(config: dict) -> PipelineSpecs:
         hop_s=tf["hop_s"],
         metrics_window_s=tf["metrics_window_s"],
         detail_halfwidth_s=tf["detail_halfwidth_s"],
-        signal=SignalSpec(sig["path"], sig["column"], sig["sampling_rate_hz"], sig["label"]),
+        signal=SignalSpec(sig["path"], sig["column"], sig["sampling_rate_hz"], sig["label"], sig["time_unit"]),
     )
     m = c["maps"]
     map_keys = [k for k in MapSpec.__dataclass_fields__ if k != "dt_s"]

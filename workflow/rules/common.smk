@@ -15,7 +15,7 @@ try:
         ModeSheetError,
         read_mode_sheet,
     )
-    from squeal_delay.signals import SignalError, read_signal
+    from squeal_delay.signals import SignalError
     from squeal_delay.specs import CHARTS, ConfigError, build_specs
     from squeal_delay.timefreq import check_spectrogram_size
 except ImportError as err:
@@ -45,12 +45,7 @@ if len(MODE_SHEET) > MAX_PIPELINE_MODES:
     )
 
 try:  # a bad measured signal stops the run before any job
-    SIGNAL = read_signal(
-        SPECS.timefreq.signal.path,
-        SPECS.timefreq.signal.sampling_rate_hz,
-        SPECS.timefreq.signal.column,
-        min_duration_s=2 * SPECS.timefreq.metrics_window_s,
-    )
+    SIGNAL = SPECS.timefreq.signal.read(min_duration_s=2 * SPECS.timefreq.metrics_window_s)
 except SignalError as err:
     raise WorkflowError(f"Invalid configuration: timefreq.signal.path: {err}") from None
 try:  # and so does a spectrogram of it that would not fit in memory

@@ -14,7 +14,7 @@ with redirect_output(snakemake.log[0]):
     if signal is None:  # the simulated run
         sig = read_signal(snakemake.input.signal, None, "a_m_s2")
     else:
-        sig = read_signal(snakemake.input.signal, signal.sampling_rate_hz, signal.column)
+        sig = signal.read()
     metrics = json.loads(Path(snakemake.input.metrics).read_text())
     view = timefreq_view(sig.values, sig.sampling_rate_hz, metrics, tf.window_s, tf.hop_s, tf.detail_halfwidth_s)
     save_figure(plot_timefreq(view, metrics, s["label"]), snakemake.output[0])

@@ -11,7 +11,7 @@ with redirect_output(snakemake.log[0]):
     if signal is None:  # the simulated run: its acceleration, at the run's own rate
         sig = read_signal(path, None, "a_m_s2", min_duration_s=2 * tf.metrics_window_s)
     else:
-        sig = read_signal(path, signal.sampling_rate_hz, signal.column, min_duration_s=2 * tf.metrics_window_s)
+        sig = signal.read(min_duration_s=2 * tf.metrics_window_s)
     m = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=tf.metrics_window_s)
     write_json(
         snakemake.output[0], dict(m.as_dict(), details=m.details, sampling_rate_hz=sig.sampling_rate_hz, source=path)

@@ -263,8 +263,9 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          path: {type: string, minLength: 1, maxLength: 4096, default: data/test_signal/test_signal.csv, description: "a .csv, .wav, .npy or .parquet file (a path of at most 4096 characters)"}
-          column: {type: [string, "null"], maxLength: 200, default: accel_m_s2, description: "value column, or WAV channel number (null: the first that is not time); at most 200 characters"}
+          path: {type: string, minLength: 1, maxLength: 4096, default: data/test_signal/test_signal.csv, description: "a recording: .csv, .tsv, .txt, .parquet, .wav, .flac, .tdms, .mf4, .mdf, .uff, .unv or .npy (a path of at most 4096 characters)"}
+          column: {type: [string, "null"], maxLength: 200, default: accel_m_s2, description: "the channel: a column name (CSV, TSV, Parquet), a channel name or group/channel (TDMS, MDF4), a number from 1 (WAV, FLAC, UFF); null: the first that is not time; at most 200 characters"}
+          time_unit: {enum: [s, ms, us, ns, null], default: null, description: "unit of a table's time column (null: from its name, e.g. 'Time [ms]', else s)"}
           sampling_rate_hz: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "sampling rate in Hz (needed for .npy)"}
           label: {type: string, maxLength: 200, default: "stand-in test signal (synthetic, not the paper's measurement)", description: "what the report calls the signal, at most 200 characters"}
   maps:
