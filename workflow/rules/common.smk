@@ -45,7 +45,9 @@ if len(MODE_SHEET) > MAX_PIPELINE_MODES:
     )
 
 try:  # a bad measured signal stops the run before any job
-    SIGNAL = SPECS.timefreq.signal.read(min_duration_s=2 * SPECS.timefreq.metrics_window_s)
+    SIGNAL = SPECS.timefreq.signal.read(
+        min_duration_s=2 * SPECS.timefreq.metrics_window_s
+    )
 except SignalError as err:
     raise WorkflowError(f"Invalid configuration: timefreq.signal.path: {err}") from None
 try:  # and so does a spectrogram of it that would not fit in memory
