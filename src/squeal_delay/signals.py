@@ -20,7 +20,18 @@ import numpy as np
 
 from squeal_delay.readers import MAX_SIGNAL_SAMPLES
 
-__all__ = ["MAX_SIGNAL_SAMPLES", "SignalError", "Signal", "read_signal", "BurstSpec", "burst_signal"]
+__all__ = [
+    "MAX_SIGNAL_SAMPLES",
+    "SignalError",
+    "Signal",
+    "read_signal",
+    "BurstSpec",
+    "burst_signal",
+    "EventSpec",
+    "RecordSpec",
+    "record_signal",
+    "random_record",
+]
 
 
 class SignalError(ValueError):
@@ -162,3 +173,104 @@ def burst_signal(spec: BurstSpec) -> dict[str, np.ndarray]:
     shape = 0.3 + 0.7 * np.abs(np.cos(2 * np.pi * spec.reciprocating_hz * t)) if spec.reciprocating_hz > 0 else 1.0
     value = clean + spec.offset + sigma * shape * rng.standard_normal(len(t))
     return {"t_s": t, "value": value, "true_envelope": env, "true_freq_hz": freq}
+
+
+@dataclass(frozen=True)
+class EventSpec:
+    """One squeal event of a record, in closed form (s, Hz, the signal's unit), as :class:`BurstSpec` describes
+    its envelope and frequency: growth to ``amplitude`` at ``t_bounded_s``, bounded until ``t_fade_s``, then a
+    fade. ``t_bounded_s`` may lie before the record (already bounded at its start) and ``t_fade_s`` after it
+    (still bounded at its end)."""
+
+    t_bounded_s: float
+    t_fade_s: float
+    f_grow_hz: float
+    f_bounded_hz: float
+    amplitude: float = 20.0
+    growth_1_s: float = 60.0
+    decay_1_s: float = 25.0
+    drop_time_s: float = 0.002
+
+    def envelope(self, t: np.ndarray) -> np.ndarray:
+        a = self.amplitude
+        env = np.where(t < self.t_bounded_s, a * np.exp(np.minimum(self.growth_1_s * (t - self.t_bounded_s), 0)), a)
+        return np.where(t >= self.t_fade_s, a * np.exp(-self.decay_1_s * (t - self.t_fade_s)), env)
+
+    def frequency(self, t: np.ndarray) -> np.ndarray:
+        step = 0.5 * (1 + np.tanh((t - self.t_bounded_s) / (0.5 * self.drop_time_s)))
+        freq = self.f_grow_hz + (self.f_bounded_hz - self.f_grow_hz) * step
+        fading = t >= self.t_fade_s
+        return np.where(
+            fading,
+            self.f_bounded_hz + (self.f_grow_hz - self.f_bounded_hz) * (1 - self.envelope(t) / self.amplitude),
+            freq,
+        )
+
+    def extent_s(self, duration_s: float, level: float = 0.1) -> tuple[float, float]:
+        """Where the envelope is at least ``level`` times the amplitude, within [0, duration_s]."""
+        start = self.t_bounded_s + math.log(level) / self.growth_1_s
+        end = self.t_fade_s - math.log(level) / self.decay_1_s
+        return max(start, 0.0), min(end, duration_s)
+
+
+@dataclass(frozen=True)
+class RecordSpec:
+    """A record of several events (:class:`EventSpec`) in white noise of RMS ``noise_rms`` (seeded), with the
+    harmonic and offset of :class:`BurstSpec`."""
+
+    events: tuple
+    sampling_rate_hz: float = 25600.0
+    duration_s: float = 1.0
+    noise_rms: float = 20.0 / math.sqrt(2) / 10**1.5  # 30 dB below a 20-unit squeal's RMS
+    harmonic: float = 0.12
+    offset: float = 0.05
+    seed: int = 0
+
+
+def record_signal(spec: RecordSpec) -> dict[str, np.ndarray]:
+    """Samples of the record: ``t_s``, ``value``, and ``true_envelope`` and ``true_freq_hz`` of the loudest event
+    at each time."""
+    fs = spec.sampling_rate_hz
+    t = np.arange(int(round(spec.duration_s * fs))) / fs
+    clean = np.zeros(len(t))
+    env_top = np.zeros(len(t))
+    freq_top = np.full(len(t), np.nan)
+    for e in spec.events:
+        env = e.envelope(t)
+        freq = e.frequency(t)
+        phase = 2 * np.pi * np.concatenate([[0.0], np.cumsum(0.5 * (freq[1:] + freq[:-1]) / fs)])
+        clean += env * (np.cos(phase) + spec.harmonic * np.cos(2 * phase))
+        louder = env > env_top
+        env_top = np.where(louder, env, env_top)
+        freq_top = np.where(louder, freq, freq_top)
+    rng = np.random.default_rng(spec.seed)
+    value = clean + spec.offset + spec.noise_rms * rng.standard_normal(len(t))
+    return {"t_s": t, "value": value, "true_envelope": env_top, "true_freq_hz": freq_top}
+
+
+def random_record(seed: int, snr_db: float = 30.0) -> RecordSpec:
+    """A seeded random record for the detector's tests: 0 to 3 events, some under way at the record's start or
+    end, 0.5 to 3 s long, frequencies 800 Hz to 5 kHz (the second harmonic stays below 0.45 fs), amplitudes 5
+    to 50, the noise ``snr_db`` below the RMS of the weakest event (of a 20-unit squeal if there is none)."""
+    rng = np.random.default_rng([20081215, seed])
+    duration = float(rng.uniform(0.5, 3.0))
+    count = int(rng.integers(0, 4))
+    events, t = [], float(rng.uniform(-0.3, 0.1))
+    for _ in range(count):
+        growth, decay = float(rng.uniform(40, 150)), float(rng.uniform(20, 80))
+        t_b = t + float(rng.uniform(0.08, 0.2))
+        t_f = t_b + float(rng.uniform(0.1, 0.6))
+        f_g = float(rng.uniform(800, 5000))
+        drop = float(rng.uniform(0.002, 0.03))
+        events.append(EventSpec(t_b, t_f, f_g, f_g * (1 - drop), float(rng.uniform(5, 50)), growth, decay))
+        t = t_f + math.log(10) / decay + float(rng.uniform(0.1, 0.4))  # the next starts after this one's extent
+        if t > duration + 0.2:
+            break
+    kept = tuple(
+        e
+        for e in events
+        if e.extent_s(duration)[1] - e.extent_s(duration)[0] > 0.05
+        and e.t_bounded_s + math.log(0.1) / e.growth_1_s < duration - 0.05
+    )
+    weakest = min((e.amplitude for e in kept), default=20.0)
+    return RecordSpec(kept, duration_s=duration, noise_rms=weakest / math.sqrt(2) / 10 ** (snr_db / 20), seed=seed)
