@@ -121,7 +121,7 @@ def test_a_burst_still_growing_at_the_end_has_no_plateau():
     assert m["f_grow_hz"] == pytest.approx(1730.0, rel=2e-3)
     for key in ("f_bounded_hz", "t_bounded_s", "drop_rel", "asymmetry", "f_fade_hz"):
         assert m[key] is None and key in m["reasons"]
-    assert "rising" in m["reasons"]["f_bounded_hz"]
+    assert "the record ends while the event grows" in m["reasons"]["f_bounded_hz"]
 
 
 def test_noise_alone_has_no_metrics():

@@ -271,7 +271,20 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="W",
         help=f"spectrogram window, s ({window_allowed}, default {window:g})",
     )
-    p.add_argument("--format", choices=("table", "json"), default="table", help="output format (default: table)")
+    p.add_argument(
+        "--threshold",
+        type=_bounded("positive", "the signal's unit"),
+        metavar="A",
+        help="detect squeal where the tonal amplitude reaches A (the signal's unit), for a rig whose noise level is "
+        "known; default: 20 dB over the broadband noise, estimated from the record",
+    )
+    p.add_argument(
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
+        help="output format (default: table; csv: one row per event; json: the loudest event's metrics and "
+        "every event under 'events')",
+    )
     p.set_defaults(handler=_run_tf_metrics)
 
     p = sub.add_parser(
@@ -537,8 +550,9 @@ def _run_simulate(args) -> str:
 
 
 def _run_tf_metrics(args) -> str:
+    from squeal_delay.events import EVENT_COLUMNS, squeal_events
     from squeal_delay.signals import SignalError, read_signal
-    from squeal_delay.timefreq import METRIC_KEYS, tf_metrics
+    from squeal_delay.timefreq import METRIC_KEYS, loudest_metrics
 
     try:
         sig = read_signal(
@@ -547,25 +561,36 @@ def _run_tf_metrics(args) -> str:
     except SignalError as err:
         raise UsageError(err.option or "FILE", str(err)) from None
     try:
-        metrics = tf_metrics(sig.values, sig.sampling_rate_hz, window_s=args.window_s).as_dict()
+        events = squeal_events(sig.values, sig.sampling_rate_hz, window_s=args.window_s, threshold=args.threshold)
     except ValueError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit
         option = "--window-s" if args.sampling_rate_hz is None else "--sampling-rate-hz or --window-s"
         raise UsageError(option, f"for {sig.path}: {err}") from None
-    if args.format == "json":
-        return json_text(metrics)
-    units = {
-        "f_grow_hz": "Hz",
-        "f_bounded_hz": "Hz",
-        "drop_rel": "",
-        "t_bounded_s": "s",
-        "f_fade_hz": "Hz",
-        "asymmetry": "",
-    }
-    lines = [f"{sig.path}: {len(sig.values)} samples at {sig.sampling_rate_hz:g} Hz"]
-    for key in METRIC_KEYS:
-        value = metrics[key]
-        shown = f"{value:.6g} {units[key]}".rstrip() if value is not None else f"- ({metrics['reasons'][key]})"
-        lines.append(f"  {key:13s} {shown}")
+    loudest = loudest_metrics(events, args.threshold).as_dict()
+    if args.format == "json":  # the loudest event's metrics at the top level, as before; every event under events
+        return json_text(dict(loudest, events=[e.as_dict() for e in events]))
+    rows = [e.row(i) for i, e in enumerate(events, start=1)]
+    if args.format == "csv":
+        return csv_text(EVENT_COLUMNS, rows)
+    where = f"{sig.path}" + (f" ({sig.channel})" if sig.channel else "")
+    lines = [f"{where}: {len(sig.values)} samples at {sig.sampling_rate_hz:g} Hz, {len(events)} squeal event(s)"]
+    if not events:
+        lines.append(f"  {loudest['reasons'][METRIC_KEYS[0]]}")
+        return "\n".join(lines) + "\n"
+    units = {"f_grow_hz": "Hz", "f_bounded_hz": "Hz", "drop_rel": "", "t_bounded_s": "s", "f_fade_hz": "Hz"}
+    units["asymmetry"] = ""
+    for i, e in enumerate(events, start=1):
+        m = e.metrics.as_dict()
+        flags = [
+            w for w, on in (("under way at the start", e.from_record_start), ("to the end", e.to_record_end)) if on
+        ]
+        lines.append(
+            f"event {i}: {e.start_s:.4f} to {e.end_s:.4f} s, peak {e.peak_level:.4g}, {e.center_freq_hz:.1f} Hz"
+            + (f" ({', '.join(flags)})" if flags else "")
+        )
+        for key in METRIC_KEYS:
+            value = m[key]
+            shown = f"{value:.6g} {units[key]}".rstrip() if value is not None else f"- ({m['reasons'][key]})"
+            lines.append(f"  {key:13s} {shown}")
     return "\n".join(lines) + "\n"
 
 

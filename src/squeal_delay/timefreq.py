@@ -15,7 +15,9 @@ Metrics (:func:`tf_metrics`; the definitions are also in docs/timefrequency.md)
 With A(t) the smoothed Hilbert envelope and f(t) the Hilbert instantaneous frequency of the band-passed
 signal (band f_c (1 +- 0.25), f_c the median spectrogram ridge over the frames within 6 dB of the loudest):
 
-* noise floor eta: the 10th percentile of A; a sample is *active* when A > 10 eta.
+* the burst is the loudest squeal event of :mod:`squeal_delay.events`, over its extent; noise floor eta: the
+  mean envelope of the band's broadband noise, estimated across frequency (not from quiet stretches, which a
+  sustained squeal does not have).
 * bounded level A_b: the median of A over the samples with A >= 0.7 max A.
 * plateau: the longest stretch with A >= 0.8 A_b (gaps under 5 ms closed).
 * growth window: the last stretch before the plateau with max(10 eta, 0.05 A_b) <= A <= 0.5 A_b, at least
@@ -61,6 +63,7 @@ __all__ = [
     "timefreq_view",
     "TFMetrics",
     "tf_metrics",
+    "loudest_metrics",
     "COMPARISON_COLUMNS",
     "compare_metrics",
 ]
@@ -309,22 +312,6 @@ class TFMetrics:
         return out
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """(start, stop) index pairs of the True runs of ``mask`` (stop exclusive)."""
-    padded = np.concatenate([[False], mask, [False]])
-    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
-    return list(zip(edges[::2], edges[1::2]))
-
-
-def _close_gaps(mask: np.ndarray, max_gap: int) -> np.ndarray:
-    out = mask.copy()
-    runs = _runs(mask)
-    for (_, stop), (start, _) in zip(runs[:-1], runs[1:]):
-        if start - stop <= max_gap:
-            out[stop:start] = True
-    return out
-
-
 def _power_of_two_scale(x: np.ndarray) -> float:
     """1, or for a signal whose peak lies outside 1e-100..1e100 the power of two that brings it near 1: squared
     in a spectrogram such a signal would overflow or underflow. A power of two scales every result exactly."""
@@ -335,108 +322,34 @@ def _power_of_two_scale(x: np.ndarray) -> float:
 
 
 def tf_metrics(
-    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, band_rel: float = 0.25
+    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, threshold: float | None = None
 ) -> TFMetrics:
-    """The time-frequency metrics of a squeal burst (module docstring); ``x`` sampled at ``sampling_rate_hz``."""
-    from scipy import signal
-    from scipy.ndimage import uniform_filter1d
+    """The time-frequency metrics of the loudest squeal event of ``x`` sampled at ``sampling_rate_hz`` (Hz).
 
-    x = np.asarray(x, dtype=float)
-    scale = _power_of_two_scale(x)
-    if scale != 1.0:
-        m = tf_metrics(x / scale, sampling_rate_hz, window_s, hop_s, band_rel)
-        for key in ("noise_floor", "bounded_level", "baseline"):
-            if key in m.details:
-                m.details[key] *= scale
-        return m
-    fs = float(sampling_rate_hz)
-    values: dict = {}
-    reasons: dict = {}
-    spec = spectrogram(x, fs, window_s, hop_s)
-    f_ridge, p_ridge = ridge(spec, 20.0, 0.45 * fs)
-    loud = p_ridge >= 0.25 * np.max(p_ridge)
-    f_c = float(np.median(f_ridge[loud]))
-    band = bandpass(x, fs, f_c * (1 - band_rel), f_c * (1 + band_rel))
-    analytic = signal.hilbert(band)
-    env = np.abs(analytic)
-    phase = np.unwrap(np.angle(analytic))
-    cycles = max(int(round(2.0 * fs / f_c)), 1)
-    env = uniform_filter1d(env, cycles, mode="nearest")
-    edge = int(round(0.005 * fs))  # filter and transform edge effects
-    env[:edge] = env[-edge:] = np.nan
-    t = np.arange(len(x)) / fs
+    The events and their metrics are :func:`squeal_delay.events.squeal_events`'s; ``details`` adds the event's
+    extent and the number of events. A record without an event has every metric None, with the reason.
+    """
+    from squeal_delay.events import squeal_events
 
-    def window_freq(sl: slice) -> float:
-        return float(np.polyfit(t[sl], phase[sl], 1)[0] / (2.0 * np.pi))
+    return loudest_metrics(squeal_events(x, sampling_rate_hz, window_s, hop_s, threshold), threshold)
 
-    eta = float(np.nanquantile(env, 0.10))
-    a_max = float(np.nanmax(env))
-    a_b = float(np.nanmedian(env[env >= 0.7 * a_max]))
-    min_len = int(round(0.005 * fs))
-    details = {"center_freq_hz": f_c, "noise_floor": eta, "bounded_level": a_b}
 
-    if a_b < 30.0 * eta:
-        for k in METRIC_KEYS:
-            reasons[k] = "no burst: the loudest level is less than 30 times the noise floor"
-        return TFMetrics(values, reasons, details)
-
-    plateau_runs = _runs(_close_gaps(np.nan_to_num(env) >= 0.8 * a_b, min_len))
-    p0, p1 = max(plateau_runs, key=lambda r: r[1] - r[0])
-    details["plateau_s"] = [float(t[p0]), float(t[p1 - 1])]
-    tenth = max((p1 - p0) // 10, 1)
-    change = float(np.nanmean(env[p1 - tenth : p1]) / np.nanmean(env[p0 : p0 + tenth]))
-    if not (1 / 1.15 <= change <= 1.15):
-        why = "no plateau: at its loudest the level is still " + ("rising" if change > 1 else "falling")
-        for k in ("f_bounded_hz", "drop_rel", "t_bounded_s", "asymmetry", "f_fade_hz"):
-            reasons[k] = why
-        values["f_grow_hz"] = window_freq(slice(p0, p1))
-        return TFMetrics(values, reasons, details)
-    mid = slice(p0 + (p1 - p0) // 10, p1 - (p1 - p0) // 10)
-    values["f_bounded_hz"] = window_freq(mid)
-
-    lo, hi = max(10.0 * eta, 0.05 * a_b), 0.5 * a_b
-    rising = [r for r in _runs((env >= lo) & (env <= hi)) if r[1] <= p0 and r[1] - r[0] >= min_len]
-    grow = rising[-1] if rising else None
-    if grow is not None:
-        g = slice(*grow)
-        slope, intercept = np.polyfit(t[g], np.log(env[g]), 1)
-        if slope > 0:
-            values["t_bounded_s"] = float((math.log(a_b) - intercept) / slope)
-            values["f_grow_hz"] = window_freq(g)
-            details["growth_rate_1_s"] = float(slope)
-            details["growth_window_s"] = [float(t[g.start]), float(t[g.stop - 1])]
-        else:
-            grow = None
-    if grow is None:
-        reasons["f_grow_hz"] = reasons["t_bounded_s"] = reasons["drop_rel"] = (
-            "no growth: no stretch of at least 5 ms rising to half the bounded level from above the noise"
+def loudest_metrics(events, threshold: float | None = None) -> TFMetrics:
+    """The metrics of the loudest of ``events`` (:func:`squeal_delay.events.squeal_events`), with its extent and
+    the event count in ``details``; every metric None, with the reason, if there is none."""
+    if not events:
+        why = (
+            "no squeal event: no tonal component 20 dB over the broadband noise"
+            if threshold is None
+            else f"no squeal event: no tonal component reaches the threshold {threshold:g}"
         )
-    else:
-        values["drop_rel"] = (values["f_grow_hz"] - values["f_bounded_hz"]) / values["f_grow_hz"]
-
-    fade_lo = max(10.0 * eta, 0.1 * a_b)
-    falling = [r for r in _runs((env >= fade_lo) & (env <= hi)) if r[0] >= p1 and r[1] - r[0] >= min_len]
-    if falling:
-        fwin = slice(*falling[0])
-        values["f_fade_hz"] = window_freq(fwin)
-        details["fade_window_s"] = [float(t[fwin.start]), float(t[fwin.stop - 1])]
-    else:
-        reasons["f_fade_hz"] = "no fade: after the plateau the level does not spend 5 ms between 0.5x and 0.1x of it"
-
-    quiet = np.nan_to_num(env, nan=np.inf) < max(3.0 * eta, 0.01 * a_b)
-    baseline = float(np.median(x[quiet])) if quiet.any() else float(np.median(x))
-    sos = signal.butter(4, min(3.5 * f_c, 0.45 * fs), btype="lowpass", fs=fs, output="sos")
-    smooth = signal.sosfiltfilt(sos, x) - baseline
-    k = np.nonzero((band[:-1] < 0) & (band[1:] >= 0))[0]
-    k = k[(k >= mid.start) & (k < mid.stop)]
-    if len(k) >= 3:
-        tops = [smooth[a:b].max() for a, b in zip(k[:-1], k[1:])]
-        bottoms = [-smooth[a:b].min() for a, b in zip(k[:-1], k[1:])]
-        values["asymmetry"] = float(np.median(tops) / np.median(bottoms))
-    else:
-        reasons["asymmetry"] = "the plateau holds fewer than three cycles"
-    details["baseline"] = baseline
-    return TFMetrics(values, reasons, details)
+        return TFMetrics({}, {k: why for k in METRIC_KEYS}, {"events": 0})
+    loudest = max(events, key=lambda e: e.peak_level)
+    m = loudest.metrics
+    details = dict(
+        m.details, events=len(events), event_s=[loudest.start_s, loudest.end_s], peak_level=loudest.peak_level
+    )
+    return TFMetrics(m.values, m.reasons, details)
 
 
 #: Columns of :func:`compare_metrics`'s rows.
