@@ -128,9 +128,23 @@ def planned_rules(output: str) -> set[str]:
     return rules
 
 
+@pytest.fixture(scope="module")
+def plans(tmp_path_factory):
+    """The dry run of every figure target, three at a time in one copy (a dry run writes only .snakemake/)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    d = tmp_path_factory.mktemp("plans")
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        procs = pool.map(lambda target: snakemake(d, "-n", "--nolock", target), sorted(FIGURE_TARGETS))
+        return dict(zip(sorted(FIGURE_TARGETS), procs))
+
+
 @pytest.mark.parametrize("target", sorted(FIGURE_TARGETS))
-def test_each_figure_target_plans_just_what_it_needs(workdir, target):
-    proc = snakemake(workdir, "-n", target)
+def test_each_figure_target_plans_just_what_it_needs(plans, target):
+    proc = plans[target]
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert planned_rules(proc.stdout + proc.stderr) == FIGURE_TARGETS[target]
 
