@@ -10,13 +10,8 @@ vectorized over the sheet.
 
 from __future__ import annotations
 
-import csv
-import math
-import re
 from dataclasses import dataclass
-from pathlib import Path
 
-import jsonschema
 import numpy as np
 
 from squeal_delay.model import ModeArrays, ModeParameters
@@ -69,9 +64,6 @@ MAX_SHEET_ROWS = 1_000_000
 #: sheet is ranked by ``squeal-delay propensity`` and its leading modes put in a sheet of their own.
 MAX_PIPELINE_MODES = 200
 
-#: The largest sheet read (a row is about 50 bytes).
-MAX_SHEET_BYTES = 256 * 2**20
-
 
 class ModeSheetError(ValueError):
     """A mode sheet that cannot be used; the message names the file, the row and the column."""
@@ -111,167 +103,15 @@ def _schema() -> dict:
     return load_schema("modes")
 
 
-def _fail(path, problem: str):
-    raise ModeSheetError(f"{path}: {problem}")
-
-
-def _number(text: str):
-    try:
-        value = float(text)
-    except ValueError:
-        return text
-    return value
-
-
-def _quick_checks(schema: dict):
-    """Per-column predicates equivalent to the schema's checks of one cell, or None if the schema uses a
-    keyword they do not cover (then every row goes through jsonschema). A row that passes them all would pass
-    jsonschema; a row that fails one goes through jsonschema for its message."""
-    checks = {}
-    for name, prop in schema["properties"].items():
-        extra = set(prop) - {
-            "type",
-            "description",
-            "minimum",
-            "maximum",
-            "exclusiveMinimum",
-            "exclusiveMaximum",
-            "pattern",
-            "maxLength",
-            "minLength",
-        }
-        if extra:
-            return None
-        if prop.get("type") == "number":
-            lo, hi = prop.get("minimum", -math.inf), prop.get("maximum", math.inf)
-            xlo, xhi = prop.get("exclusiveMinimum", -math.inf), prop.get("exclusiveMaximum", math.inf)
-
-            def check(v, lo=lo, hi=hi, xlo=xlo, xhi=xhi):
-                return type(v) is float and lo <= v <= hi and xlo < v < xhi
-
-        elif prop.get("type") == "string":
-            pattern = re.compile(prop["pattern"]) if "pattern" in prop else None
-            shortest, longest = prop.get("minLength", 0), prop.get("maxLength", math.inf)
-
-            def check(v, pattern=pattern, shortest=shortest, longest=longest):
-                return (
-                    type(v) is str
-                    and shortest <= len(v) <= longest
-                    and (pattern is None or pattern.search(v) is not None)
-                )
-
-        else:
-            return None
-        checks[name] = check
-    return checks
-
-
 def read_mode_sheet(path) -> ModeSheet:
     """Read and check a mode sheet (see the module docstring). Rows are numbered from 1 after the header.
 
     Raises :class:`ModeSheetError` for a missing or empty file, a wrong delimiter, a missing or unknown
     column, a duplicate mode name, text where a number belongs, or a value outside what the schema allows.
     """
-    from squeal_delay.io import decode_utf8, input_file_problem
+    from squeal_delay.sheets import read_sheet
 
-    if str(path).strip() == "":
-        raise ModeSheetError("the mode sheet path is empty: give a tab-separated mode sheet")
-    path = Path(path)
-    problem = input_file_problem(path)
-    if problem is not None and problem != "the file is empty":
-        _fail(path, problem)
-    size = path.stat().st_size
-    if size > MAX_SHEET_BYTES:
-        _fail(path, f"a {size / 2**20:.0f} MB sheet is more than the {MAX_SHEET_BYTES >> 20} MB allowed")
-    text, problem = decode_utf8(path.read_bytes())
-    if problem is not None:
-        _fail(path, problem)
-    lines = [(i + 1, line) for i, line in enumerate(text.splitlines()) if line.strip() and not line.startswith("#")]
-    if not lines:
-        _fail(path, "the sheet is empty: it needs a header line and at least one mode")
-    header_line, header = lines[0]
-    columns = [c.strip() for c in header.split("\t")]
-    if len(columns) == 1:
-        for name, sep in (("commas", ","), ("semicolons", ";"), ("spaces", " ")):
-            if sep in header.strip():
-                _fail(
-                    path,
-                    f"line {header_line}: the header is separated by {name}; a mode sheet is tab-separated "
-                    f"(columns {', '.join(MODE_COLUMNS[:4])} and optionally label)",
-                )
-    schema = _schema()
-    allowed = schema["properties"]
-    unknown = [c for c in columns if c not in allowed]
-    if unknown:
-        _fail(
-            path,
-            f"line {header_line}: unknown column(s) {', '.join(map(repr, unknown))}; allowed: "
-            f"{', '.join(MODE_COLUMNS)}",
-        )
-    missing = [c for c in schema["required"] if c not in columns]
-    if missing:
-        _fail(
-            path,
-            f"line {header_line}: missing column(s) {', '.join(map(repr, missing))}; a mode sheet needs "
-            f"{', '.join(schema['required'])} (and may have label)",
-        )
-    duplicated = sorted({c for c in columns if columns.count(c) > 1})
-    if duplicated:
-        _fail(path, f"line {header_line}: column(s) {', '.join(map(repr, duplicated))} appear more than once")
-    if len(lines) == 1:
-        _fail(path, "the sheet has a header but no mode")
-    if len(lines) - 1 > MAX_SHEET_ROWS:
-        _fail(path, f"{len(lines) - 1} modes, more than the {MAX_SHEET_ROWS} a sheet may hold")
-    validator = jsonschema.Draft202012Validator(schema)
-    quick = _quick_checks(schema)
-    records, seen = [], {}
-    for row, (line_no, line) in enumerate(lines[1:], start=1):
-        cells = next(csv.reader([line], delimiter="\t"))
-        where = f"row {row} (line {line_no})"
-        if len(cells) != len(columns):
-            _fail(path, f"{where}: {len(cells)} cells where the header has {len(columns)} columns (tab-separated)")
-        record = {}
-        for name, cell in zip(columns, cells):
-            cell = cell.strip()
-            if name in ("mode", "label"):
-                record[name] = cell
-            elif cell == "":
-                _fail(path, f"{where}, column '{name}': empty; {allowed[name]['description']}")
-            else:
-                record[name] = _number(cell)
-        passes = (
-            quick is not None
-            and all(quick[k](v) for k, v in record.items() if k in quick)
-            and all(k in quick for k in record)
-        )
-        for error in (
-            [] if passes else sorted(validator.iter_errors(record), key=lambda e: list(map(str, e.absolute_path)))
-        ):
-            column = error.absolute_path[0] if error.absolute_path else None
-            if column is None:
-                _fail(path, f"{where}: {error.message}")
-            shown = record[column]
-            problem = (
-                "text where a number belongs"
-                if isinstance(shown, str) and column not in ("mode", "label")
-                else (error.message)
-            )
-            _fail(
-                path,
-                f"{where}, column '{column}': {shown!r} is not allowed ({problem}); "
-                f"allowed: {allowed[column]['description']}",
-            )
-        for name in ("natural_frequency_hz", "damping_ratio", "coupling_per_s2"):
-            if not math.isfinite(record[name]):
-                _fail(path, f"{where}, column '{name}': {record[name]!r} is not finite")
-        if record["mode"] in seen:
-            _fail(
-                path,
-                f"{where}, column 'mode': {record['mode']!r} is also the name of row {seen[record['mode']]}; "
-                "mode names must be unique",
-            )
-        seen[record["mode"]] = row
-        records.append(record)
+    records = read_sheet(path, _schema(), "mode sheet", "mode", ModeSheetError, MAX_SHEET_ROWS)
     return ModeSheet(
         path=str(path),
         names=tuple(r["mode"] for r in records),
