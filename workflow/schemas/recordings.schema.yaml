@@ -1,0 +1,1 @@
+../../src/squeal_delay/schemas/recordings.schema.yaml
