@@ -94,3 +94,16 @@ def test_a_bad_recording_sheet_is_named_by_row_and_column(tmp_path, rows, proble
     sheet.write_text(rows if rows.startswith("recording") else "recording\n" + rows)
     with pytest.raises(RecordingSheetError, match=problem.replace("(", r"\(").replace(")", r"\)")):
         read_recording_sheet(sheet, mode_names=("m1", "m2"))
+
+
+def test_the_stand_in_campaign_is_deterministic_and_holds_its_stated_events(tmp_path):
+    from squeal_delay.campaign import STAND_IN_CAMPAIGN, write_stand_in_campaign
+
+    text = write_stand_in_campaign(tmp_path / "a")
+    write_stand_in_campaign(tmp_path / "b")
+    for _, file, *_ in STAND_IN_CAMPAIGN:
+        assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
+    (tmp_path / "a" / "recordings.tsv").write_text(text)
+    found = {r.name: recording_event_rows(r) for r in read_recording_sheet(tmp_path / "a" / "recordings.tsv")}
+    for name, _, _, _, spec in STAND_IN_CAMPAIGN:
+        assert [round(e["center_freq_hz"]) for e in found[name]] == [round(e.f_bounded_hz) for e in spec.events]

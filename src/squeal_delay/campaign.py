@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from squeal_delay.signals import EventSpec, RecordSpec
 
 __all__ = [
     "RecordingSheetError",
@@ -23,6 +26,8 @@ __all__ = [
     "CAMPAIGN_COLUMNS",
     "recording_event_rows",
     "match_modes",
+    "STAND_IN_CAMPAIGN",
+    "write_stand_in_campaign",
 ]
 
 #: The most recordings a campaign may hold (one job each).
@@ -175,3 +180,110 @@ def match_modes(rows: list[dict], propensity: dict, given: dict | None = None) -
             }
         out.append(dict(row, **match, mode_given=mode is not None))
     return out
+
+
+# --- the bundled stand-in campaign --------------------------------------------------------------------------
+
+#: The stand-in campaign's recordings: (name, file, channel, label, record). Closed-form events in seeded
+#: noise (:class:`squeal_delay.signals.RecordSpec`), not measurements; each in a format rigs write.
+STAND_IN_CAMPAIGN = (
+    (
+        "dyno_01",
+        "dyno_01.tdms",
+        "Brake/Accel_pad",
+        "dyno, one squeal (TDMS)",
+        RecordSpec((EventSpec(0.35, 0.65, 1730.0, 1690.0),), duration_s=1.0, seed=1),
+    ),
+    (
+        "dyno_02",
+        "dyno_02.flac",
+        "2",
+        "dyno, two squeals at two pitches (24-bit FLAC, channel 2 of 3)",
+        RecordSpec(
+            (EventSpec(0.3, 0.55, 1730.0, 1695.0, 15.0), EventSpec(1.2, 1.6, 3140.0, 3100.0, 25.0)),
+            duration_s=2.0,
+            seed=2,
+        ),
+    ),
+    (
+        "dyno_03",
+        "dyno_03.uff",
+        "Accel pad",
+        "dyno, squealing throughout (UFF 58)",
+        RecordSpec((EventSpec(-1.0, 5.0, 1735.0, 1700.0),), duration_s=1.0, seed=3),
+    ),
+    (
+        "vehicle_01",
+        "vehicle_01.csv",
+        None,
+        "vehicle, no squeal (semicolon CSV, time in ms)",
+        RecordSpec((), duration_s=1.0, seed=4),
+    ),
+    (
+        "vehicle_02",
+        "vehicle_02.wav",
+        "1",
+        "vehicle, squeal to the end of the record (24-bit WAV)",
+        RecordSpec((EventSpec(0.5, 5.0, 2480.0, 2450.0, 10.0),), duration_s=1.0, seed=5),
+    ),
+)
+
+
+def write_stand_in_campaign(folder) -> str:
+    """Write the stand-in campaign's recordings into ``folder``, each with its format's own library, and return
+    its recording sheet's text (paths inside ``folder``). Deterministic: the same bytes on every run."""
+    import soundfile as sf
+    from nptdms import ChannelObject, GroupObject, TdmsWriter
+
+    from squeal_delay.signals import record_signal
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = ["recording\tpath\tchannel\tlabel"]
+    for name, file, channel, label, spec in STAND_IN_CAMPAIGN:
+        x = record_signal(spec)["value"]
+        fs = spec.sampling_rate_hz
+        path = folder / file
+        if file.endswith(".tdms"):
+            props = {"wf_increment": 1.0 / fs, "wf_start_offset": 0.0, "unit_string": "m/s^2"}
+            with TdmsWriter(str(path)) as writer:
+                writer.write_segment(
+                    [
+                        GroupObject("Brake"),
+                        ChannelObject("Brake", "Pressure_bar", np.full(len(x), 12.0), properties=props),
+                        ChannelObject("Brake", "Accel_pad", x, properties=props),
+                    ]
+                )
+        elif file.endswith(".flac"):  # three channels, the squeal on the second, full scale at 40 m/s^2
+            sf.write(str(path), np.stack([0.2 * x, x, 0.5 * x], axis=1) / 40.0, int(fs), subtype="PCM_24")
+        elif file.endswith(".wav"):
+            sf.write(str(path), x / 40.0, int(fs), subtype="PCM_24")
+        elif file.endswith(".uff"):
+            import pyuff
+
+            t = np.arange(len(x)) / fs
+            data = pyuff.prepare_58(
+                func_type=1,
+                rsp_node=1,
+                rsp_dir=3,
+                ref_node=0,
+                ref_dir=0,
+                id1="Accel pad",
+                data=x,
+                x=t,
+                abscissa_spacing=1,
+                abscissa_inc=1.0 / fs,
+                abscissa_min=0.0,
+                ord_data_type=4,
+                orddenom_spec_data_type=0,
+                abscissa_spec_data_type=17,
+                ordinate_spec_data_type=12,
+                z_axis_spec_data_type=0,
+            )
+            pyuff.UFF(str(path)).write_sets([data], mode="overwrite")
+        elif file.endswith(".csv"):  # as German Excel writes it: semicolons, decimal commas, time in ms
+            t_ms = np.arange(len(x)) / fs * 1000.0
+            rows = "".join(f"{a:.6f};{b:.9f}\n".replace(".", ",") for a, b in zip(t_ms, x))
+            path.write_text("Zeit [ms];Beschleunigung [m/s2]\n" + rows, encoding="utf-8")
+        lines.append(f"{name}\t{path.as_posix()}\t{channel or ''}\t{label}")
+    return "\n".join(lines) + "\n"
