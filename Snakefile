@@ -19,6 +19,7 @@ include: "workflow/rules/simulation.smk"
 include: "workflow/rules/disappearance.smk"
 include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/campaign.smk"
 include: "workflow/rules/scorecard.smk"
 include: "workflow/rules/report.smk"
 
@@ -50,5 +51,6 @@ rule all:
         rules.tf_comparison.output,
         rules.map_amplitude.output,
         rules.map_frequency.output,
+        rules.campaign.input,
         rules.scorecard.output,
         "results/report/report.html",

@@ -138,5 +138,15 @@ paper:
   table1: data/paper/table1.csv
   rekasius_pairs: data/paper/rekasius_pairs.csv
 
+# A test campaign: the squeal events of every recording of a recording sheet (one job each), matched to the
+# mode sheet's onset frequencies. sheet: null runs the bundled stand-in campaign (five closed-form records in
+# five formats, written at build time; see data/campaign/README.md).
+campaign:
+  sheet: null
+  threshold: null
+  threads_per_job: 1
+  mem_mb_per_job: 2000
+  runtime_min_per_job: 10
+
 report:
   title: "squeal-delay: reproduction of Chen et al. (2008)"

@@ -27,6 +27,7 @@ PATTERNS = (
     "modes/*.csv",
     "modes/*/*.csv",
     "modes/*/*.json",
+    "recordings/*.csv",
 )
 REL, ABS = 1e-6, 1e-12
 

@@ -115,6 +115,8 @@ FIGURE_TARGETS = {
     "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
     "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
+    "fig_campaign": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign"},
+    "fig_campaign_drops": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign_drops"},
 }
 
 
@@ -331,3 +333,26 @@ def test_a_damaged_intermediate_is_rebuilt_not_trusted(workdir):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "removed, so that its rule rebuilds it" in proc.stdout + proc.stderr
     assert table.read_bytes() == whole
+
+
+def test_the_stand_in_campaign_builds_with_its_events(workdir):
+    proc = snakemake(workdir, "results/recordings/events.csv")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    import csv
+
+    with open(workdir / "results/recordings/events.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    found = [(r["recording"], round(float(r["center_freq_hz"]))) for r in rows]
+    assert found == [("dyno_01", 1690), ("dyno_02", 1695), ("dyno_02", 3100), ("dyno_03", 1700), ("vehicle_02", 2450)]
+    assert all(r["mode"] for r in rows)  # each matched to a mode of the bundled mode sheet
+
+
+def test_a_bad_recording_sheet_stops_before_any_job(workdir):
+    (workdir / "rec.tsv").write_text("recording\tpath\na\tnowhere.wav\n")
+    proc = snakemake(workdir, "-n", "--config", "campaign={sheet: rec.tsv}")
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "campaign.sheet" in message and "nowhere.wav: file not found" in message
+    (workdir / "rec.tsv").write_text("recording\tpath\tmode\na\tconfig/config.yaml\tm9\n")
+    proc = snakemake(workdir, "-n", "--config", "campaign={sheet: rec.tsv}")
+    assert proc.returncode != 0 and "'m9' is not a mode of the mode sheet" in proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()

@@ -28,6 +28,8 @@ __all__ = [
     "match_modes",
     "STAND_IN_CAMPAIGN",
     "write_stand_in_campaign",
+    "gather_event_tables",
+    "read_campaign_table",
 ]
 
 #: The most recordings a campaign may hold (one job each).
@@ -287,3 +289,35 @@ def write_stand_in_campaign(folder) -> str:
             path.write_text("Zeit [ms];Beschleunigung [m/s2]\n" + rows, encoding="utf-8")
         lines.append(f"{name}\t{path.as_posix()}\t{channel or ''}\t{label}")
     return "\n".join(lines) + "\n"
+
+
+def gather_event_tables(paths) -> list[dict]:
+    """The rows of every recording's event table (:data:`RECORDING_EVENT_COLUMNS`), in the order of ``paths``,
+    typed: numbers as floats (None where empty), flags as booleans. Only the small tables are read."""
+    import csv
+
+    text_columns = {"recording", "label"}
+    flags = {"from_record_start", "to_record_end"}
+    rows = []
+    for path in paths:
+        with open(path, newline="", encoding="utf-8") as handle:
+            for raw in csv.DictReader(handle):
+                row = {}
+                for k, v in raw.items():
+                    if k in text_columns:
+                        row[k] = v
+                    elif k in flags:
+                        row[k] = v == "true"
+                    elif k == "event":
+                        row[k] = int(v)
+                    else:
+                        row[k] = float(v) if v != "" else None
+                rows.append(row)
+    return rows
+
+
+def read_campaign_table(path):
+    """The campaign table (:data:`CAMPAIGN_COLUMNS`) as a pandas DataFrame, text kept as text."""
+    import pandas as pd
+
+    return pd.read_csv(path, keep_default_na=False, na_values=[""], dtype={"recording": str, "label": str, "mode": str})

@@ -537,3 +537,57 @@ def plot_propensity(csv_path, shown: int = 30):
         ax_f.set_title(f"(b) pitch at onset ({int(ok.sum())} modes)", fontsize=9)
         fig.tight_layout()
     return fig
+
+
+def plot_campaign_frequency(events, propensity: dict):
+    """Each squeal event's centre frequency against its recording (one row of dots per recording, marker size
+    by peak level), with the mode sheet's onset frequencies drawn across: which mode each event is."""
+    import numpy as np
+
+    names = list(dict.fromkeys(events["recording"])) if len(events) else []
+    onset = np.asarray(propensity["onset_freq_hz"], dtype=float)
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.5, max(2.8, 1.4 + 0.3 * len(names))))
+        for f, mode in zip(onset, propensity["mode"]):
+            if np.isfinite(f):
+                ax.axvline(f, color="0.6", lw=0.8, ls="--")
+                ax.annotate(
+                    plain(mode),
+                    (f, 1.0),
+                    xycoords=("data", "axes fraction"),
+                    fontsize=6.5,
+                    rotation=90,
+                    va="top",
+                    ha="right",
+                    color="0.4",
+                )
+        if len(events):
+            y = np.array([names.index(r) for r in events["recording"]])
+            level = np.asarray(events["peak_level"], dtype=float)
+            size = 15 + 60 * level / max(float(np.max(level)), 1e-300)
+            ax.scatter(events["center_freq_hz"], y, s=size, color="C0", zorder=3)
+        ax.set_yticks(range(len(names)), [plain(n) for n in names], fontsize=7)
+        ax.set_ylim(-0.7, max(len(names), 1) - 0.3)
+        ax.invert_yaxis()
+        ax.set_xlabel("event centre frequency (Hz); dashed: onset frequency of each mode of the mode sheet")
+        ax.set_title(f"{len(events)} squeal events in {len(names)} recordings with squeal", fontsize=9)
+        fig.tight_layout()
+    return fig
+
+
+def plot_campaign_drops(events):
+    """The distribution of the relative frequency drop from growth to the bounded squeal (Sec. 5's drop), over
+    the events that show both."""
+    import numpy as np
+
+    drops = np.asarray(events["drop_rel"], dtype=float) * 100 if len(events) else np.zeros(0)
+    drops = drops[np.isfinite(drops)]
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(5.5, 3.0))
+        if len(drops):
+            ax.hist(drops, bins=max(5, min(40, len(drops))), color="C0")
+        ax.set_xlabel("frequency drop, growth to bounded (%)")
+        ax.set_ylabel("events")
+        ax.set_title(f"{len(drops)} events show growth and a plateau", fontsize=9)
+        fig.tight_layout()
+    return fig

@@ -541,6 +541,18 @@ class ModeSheetSpec:
 
 
 @dataclass(frozen=True)
+class CampaignSpec:
+    """A test campaign: the recording sheet (None: the bundled stand-in), the detection threshold (None:
+    relative) and each recording job's resources."""
+
+    sheet: str | None
+    threshold: float | None
+    threads_per_job: int
+    mem_mb_per_job: int
+    runtime_min_per_job: int
+
+
+@dataclass(frozen=True)
 class PipelineSpecs:
     """Everything the pipeline is configured to do, typed; ``config`` is the validated configuration."""
 
@@ -554,6 +566,7 @@ class PipelineSpecs:
     timefreq: TimeFreqSpec
     maps: MapJobsSpec
     mode_sheet: ModeSheetSpec
+    campaign: CampaignSpec
     paper_table1: str
     paper_rekasius_pairs: str
     report_title: str
@@ -691,6 +704,7 @@ def build_specs(config: dict) -> PipelineSpecs:
         timefreq=timefreq,
         maps=maps,
         mode_sheet=mode_sheet,
+        campaign=CampaignSpec(**c["campaign"]),
         paper_table1=c["paper"]["table1"],
         paper_rekasius_pairs=c["paper"]["rekasius_pairs"],
         report_title=c["report"]["title"],

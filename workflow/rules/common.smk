@@ -9,6 +9,12 @@ from snakemake.exceptions import WorkflowError
 from snakemake.logging import logger
 
 try:
+    from squeal_delay.campaign import (
+        STAND_IN_CAMPAIGN,
+        Recording,
+        RecordingSheetError,
+        read_recording_sheet,
+    )
     from squeal_delay.integrity import damaged_files
     from squeal_delay.modesheet import (
         MAX_PIPELINE_MODES,
@@ -82,6 +88,35 @@ def remove_damaged_outputs(root="results"):
 
 
 remove_damaged_outputs()
+
+
+STAND_IN_FOLDER = "results/campaign/stand_in"
+if (
+    SPECS.campaign.sheet is None
+):  # the bundled stand-in campaign, written by rule campaign_stand_in
+    RECORDINGS = {
+        name: Recording(name, f"{STAND_IN_FOLDER}/{file}", channel, label=label)
+        for name, file, channel, label, _ in STAND_IN_CAMPAIGN
+    }
+else:
+    try:
+        RECORDINGS = {
+            r.name: r
+            for r in read_recording_sheet(
+                SPECS.campaign.sheet, mode_names=MODE_SHEET.names
+            )
+        }
+    except RecordingSheetError as err:
+        raise WorkflowError(f"Invalid configuration: campaign.sheet: {err}") from None
+    for _r in RECORDINGS.values():
+        from squeal_delay.io import input_file_problem
+
+        _problem = input_file_problem(_r.path)
+        if _problem is not None:
+            raise WorkflowError(
+                f"Invalid configuration: campaign.sheet: {SPECS.campaign.sheet}: recording "
+                f"{_r.name!r}: {_r.path}: {_problem}"
+            )
 
 
 def specs(*names, **extra):

@@ -96,6 +96,31 @@ rule notebook_modes:
         "../scripts/run_notebook.py"
 
 
+rule notebook_campaign:
+    input:
+        notebook="notebooks/campaign.ipynb",
+        events_csv="results/recordings/events.csv",
+        figures=[
+            "results/figures/fig_campaign.png",
+            "results/figures/fig_campaign_drops.png",
+        ],
+    output:
+        "results/notebooks/campaign.ipynb",
+    log:
+        "results/logs/notebook_campaign.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
+        | {
+            "sheet_path": SPECS.campaign.sheet or "(the bundled stand-in campaign)",
+            "recordings": len(RECORDINGS),
+        },
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule notebook_simulation:
     input:
         notebook="notebooks/simulation.ipynb",
@@ -186,6 +211,7 @@ rule report:
                 "simulation",
                 "disappearance",
                 "timefrequency",
+                "campaign",
                 "maps",
             ],
         ),

@@ -307,6 +307,26 @@ properties:
         maxLength: 4096
         default: data/paper/rekasius_pairs.csv
         description: path of the transcribed (omega, T) pairs
+  campaign:
+    type: object
+    description: a test campaign (Sec. 5 for many recordings) - the squeal events of every recording of a recording sheet
+    additionalProperties: false
+    default: {}
+    properties:
+      sheet:
+        type: [string, "null"]
+        minLength: 1
+        maxLength: 4096
+        default: null
+        description: "recording sheet, tab-separated (see workflow/schemas/recordings.schema.yaml); null: the bundled stand-in campaign, written at build time"
+      threshold:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+        description: "absolute detection threshold, the tonal amplitude in the recordings' unit; null: 20 dB over the broadband noise of each recording"
+      threads_per_job: {type: integer, minimum: 1, maximum: 64, default: 1, description: "threads per recording job, 1..64"}
+      mem_mb_per_job: {type: integer, minimum: 100, maximum: 1000000, default: 2000, description: "memory per recording job in MB"}
+      runtime_min_per_job: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "runtime per recording job in minutes"}
   report:
     type: object
     additionalProperties: false

@@ -1,0 +1,9 @@
+"""Rule campaign_stand_in: the bundled stand-in campaign's recordings and their recording sheet."""
+
+from pathlib import Path
+
+from squeal_delay.campaign import write_stand_in_campaign
+from squeal_delay.io import redirect_output, write_text
+
+with redirect_output(snakemake.log[0]):
+    write_text(snakemake.output.sheet, write_stand_in_campaign(Path(snakemake.output.sheet).parent))

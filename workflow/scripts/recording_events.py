@@ -1,0 +1,11 @@
+"""Rule recording_events: the squeal events of one recording of the campaign (one row each)."""
+
+from squeal_delay.campaign import RECORDING_EVENT_COLUMNS, recording_event_rows
+from squeal_delay.io import redirect_output, write_csv
+
+with redirect_output(snakemake.log[0]):
+    s = snakemake.params.specs
+    tf, recording = s["timefreq"], s["recording"]
+    rows = recording_event_rows(recording, tf.metrics_window_s, tf.hop_s, s["campaign"].threshold)
+    write_csv(snakemake.output[0], RECORDING_EVENT_COLUMNS, rows)
+    print(f"{recording.name}: {len(rows)} event(s)")
