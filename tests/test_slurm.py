@@ -118,3 +118,25 @@ def test_a_killed_shard_job_is_rerun_alone_and_nothing_is_half_written(tmp_path)
     assert (work / "results/maps/propensity_map.parquet").read_bytes() == (
         local / "results/maps/propensity_map.parquet"
     ).read_bytes()
+
+
+def test_the_campaign_through_slurm_equals_the_local_campaign(tmp_path):
+    """One SLURM job per recording (resources from campaign.*), gathered: the same table as a local run."""
+    config = "campaign: {threads_per_job: 1, mem_mb_per_job: 500, runtime_min_per_job: 5}\n"
+    env = dict(os.environ, PATH=f"{SNAKEMAKE.parent}{os.pathsep}{os.environ['PATH']}")
+    target = "results/recordings/events.csv"
+    runs = {}
+    for name, args in (("local", ["--cores", "2"]), ("slurm", SLURM_ARGS)):
+        work = copy_tree(tmp_path / name, config)
+        proc = subprocess.run(
+            [str(SNAKEMAKE), target, "--configfile", "run.yaml", *args],
+            cwd=work,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+        runs[name] = (work, proc.stdout + proc.stderr)
+    assert runs["slurm"][1].count("rule recording_events:") == 5
+    assert (runs["slurm"][0] / target).read_bytes() == (runs["local"][0] / target).read_bytes()
