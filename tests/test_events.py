@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from squeal_delay.events import squeal_events
@@ -133,3 +134,13 @@ def test_the_simulated_squeal_grows_at_the_rightmost_root_frequency(tmp_path):
     m = event.metrics.values
     assert m["f_grow_hz"] == pytest.approx(f_root, rel=2e-3)
     assert event.to_record_end and m["f_bounded_hz"] < m["f_grow_hz"]  # the drop Sec. 4.2.1 describes
+
+
+def test_two_tones_at_once_are_two_events_and_a_slow_trend_or_low_tone_is_none():
+    fs = 25600.0
+    t = np.arange(int(2 * fs)) / fs
+    noise = 0.01 * np.random.default_rng(0).standard_normal(len(t))
+    both = squeal_events(np.sin(2 * np.pi * 1700 * t) + np.sin(2 * np.pi * 3100 * t) + noise, fs)
+    assert sorted(round(e.center_freq_hz) for e in both) == [1700, 3100]
+    for slow in (np.sin(t), np.sin(2 * np.pi * 30 * t) + noise, 5 * t + noise):  # a trend, a groan, a ramp
+        assert squeal_events(slow, fs) == []

@@ -250,6 +250,8 @@ CLI_CASES = [
     (["tf-metrics", "{d}/mic.flac", "--channel", "3"], "no channel 3; the file has 2"),
     (["tf-metrics", "{d}/mic.flac", "--sampling-rate-hz", "48000"], "disagrees with the file's 25600 Hz"),
     (["tf-metrics", "{d}/text.uff"], "text.uff"),
+    (["tf-metrics", "{d}/good.wav", "--threshold", "0"], "--threshold"),
+    (["tf-metrics", "{d}/good.wav", "--threshold", "nan"], "--threshold"),
     (["tf-metrics", "/dev/zero", "--sampling-rate-hz", "1"], "/dev/zero: not a regular file"),
     (["tf-metrics", "{d}"], "is a folder"),
     (["tf-metrics", "{d}/semicolons.csv"], "semicolons.csv (v): 0.002 s long"),
@@ -408,6 +410,9 @@ CONFIG_CASES = [
     (["--config", "timefreq={signal: {path: data}}"], "data: is a folder"),
     (["--config", "mode_sheet=config"], "config: is a folder"),
     (["--configfile", "long_text.yaml"], "characters of text"),
+    (["--config", "campaign={sheet: nowhere.tsv}"], "campaign.sheet: nowhere.tsv: file not found"),
+    (["--config", "campaign={threshold: -1}"], "campaign.threshold"),
+    (["--config", "campaign={mem_mb_per_job: 10}"], "campaign.mem_mb_per_job"),
 ]
 
 

@@ -8,13 +8,14 @@ narrow peak and the rig's broadband noise is everywhere.
 Detection (:func:`squeal_events`; the definitions are also in docs/timefrequency.md)
 ------------------------------------------------------------------------------------
 1. Spectrogram (Hann window ``window_s``, hop ``hop_s``). In each frame the tonal peak P is the largest power
-   density between max(20 Hz, 3 / window_s) and 0.45 fs (the mean removed); the broadband floor N is the
+   density between max(200 Hz, 5 / window_s) and 0.45 fs, the signal high-passed at 100 Hz; the broadband floor N is the
    median over frames of each frame's median power density over that range, robust to the tonal peaks, which
    occupy few bins.
 2. A frame is *tonal* when P >= 100 N (20 dB: the largest of some 600 independent noise bins lies about
-   10 dB over their median) and P >= 1e-8 of the record's largest P (so the round-off tail of a noise-free
-   simulation is not an event). With an absolute ``threshold`` (the signal's unit, the amplitude of the
-   tonal component) a frame is tonal when its peak amplitude sqrt(2 P ENBW) reaches it instead.
+   10 dB over their median), P >= 1e-8 of the record's largest P (so the round-off tail of a noise-free
+   simulation is not an event) and the tone's power P ENBW is at least 1e-8 of the record's variance. With an
+   absolute ``threshold`` (the signal's unit, the amplitude of the tonal component) a frame is tonal when its
+   peak amplitude sqrt(2 P ENBW) reaches it instead.
 3. Tonal frames in a row, gaps of up to two frames closed, form a candidate; a jump of the ridge frequency by
    more than 10% between neighbouring tonal frames starts a new one. Candidates shorter than two frames
    are dropped.
@@ -46,6 +47,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["DEFAULT_PROMINENCE", "SquealEvent", "EVENT_COLUMNS", "squeal_events", "burst_metrics"]
+
+#: The lowest frequency searched (Hz): squeal is a tone of kilohertz; below a few hundred hertz brakes groan and
+#: moan, and a window's leakage of a slow trend or a low tone would stand out of the noise like a squeal.
+MIN_FREQUENCY_HZ = 200.0
 
 #: A tonal frame's peak over the broadband floor (power ratio): 20 dB.
 DEFAULT_PROMINENCE = 100.0
@@ -283,19 +288,23 @@ def squeal_events(
             out.append(replace(e, peak_level=e.peak_level * scale, metrics=metrics))
         return out
     fs = float(sampling_rate_hz)
-    # the record's mean removed, and the search kept three resolution bins (3 / window_s) off zero frequency:
-    # an offset's leakage would otherwise stand out of the noise like a tone
-    spec = spectrogram(x - np.mean(x), fs, window_s, hop_s, zero_pad=2)
-    f_lo, f_hi = max(20.0, 3.0 / window_s), 0.45 * fs
+    # high-passed at half the lowest frequency searched (4th-order Butterworth, both ways): trends and slow
+    # vibration leak through a window into every bin and would stand out of the noise like a tone
+    sos = signal.butter(4, 0.5 * MIN_FREQUENCY_HZ, btype="highpass", fs=fs, output="sos")
+    spec = spectrogram(signal.sosfiltfilt(sos, x), fs, window_s, hop_s, zero_pad=2)
+    f_lo, f_hi = max(MIN_FREQUENCY_HZ, 5.0 / window_s), 0.45 * fs
     inside = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
     f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
     floor_psd = float(np.median(np.median(spec.power[inside], axis=0)))
+    enbw_hz = 1.5 / window_s  # Hann window: a tone of amplitude a has peak density a^2 / 2 / ENBW
     if threshold is not None:
-        enbw_hz = 1.5 / window_s  # Hann window
         tonal = np.sqrt(2.0 * p_ridge * enbw_hz) >= threshold
     else:
         top = float(np.max(p_ridge)) if len(p_ridge) else 0.0
-        tonal = (p_ridge >= prominence * floor_psd) & (p_ridge >= 1e-8 * top) & (p_ridge > 0)
+        # and the tone must hold at least 1e-8 of the record's power (-80 dB): a noise-free record's leakage from
+        # below the band is not a squeal
+        total = float(np.var(x))
+        tonal = (p_ridge >= prominence * floor_psd) & (p_ridge >= 1e-8 * top) & (p_ridge * enbw_hz >= 1e-8 * total)
     tonal = _close_gaps(tonal, 2) & (p_ridge > 0)
     candidates = []
     for a, b in _runs(tonal):
@@ -374,10 +383,12 @@ def squeal_events(
     found.sort(key=lambda e: e[0])
     merged: list = []
     for e in found:  # overlapping extents at the same frequency are one event, the louder's (a tail is not one)
-        if merged and e[0] < merged[-1][1] and abs(e[4] - merged[-1][4]) <= 0.1 * merged[-1][4]:
-            merged[-1] = e if e[3] > merged[-1][3] else merged[-1]
-        else:
+        same = [k for k, m in enumerate(merged) if e[0] < m[1] and m[0] < e[1] and abs(e[4] - m[4]) <= 0.1 * m[4]]
+        if not same:
             merged.append(e)
+        elif e[3] > merged[same[0]][3]:
+            merged[same[0]] = e
+    merged.sort(key=lambda e: e[0])
 
     events = []
     for lo, hi, _, a_pk, f_c, band, env, phase, eta in merged:
