@@ -144,3 +144,11 @@ def test_two_tones_at_once_are_two_events_and_a_slow_trend_or_low_tone_is_none()
     assert sorted(round(e.center_freq_hz) for e in both) == [1700, 3100]
     for slow in (np.sin(t), np.sin(2 * np.pi * 30 * t) + noise, 5 * t + noise):  # a trend, a groan, a ramp
         assert squeal_events(slow, fs) == []
+
+
+def test_a_rate_too_low_for_squeal_is_refused_with_the_reason():
+    noise = np.random.default_rng(1).standard_normal(3000)
+    with pytest.raises(ValueError, match="a sampling rate of 300 Hz cannot show squeal"):
+        squeal_events(noise, 300.0)
+    with pytest.raises(ValueError, match="time column in ms"):
+        squeal_events(noise, 25.6)  # a 0.05 s window of 1.3 samples

@@ -560,6 +560,8 @@ def _run_tf_metrics(args) -> str:
         )
     except SignalError as err:
         raise UsageError(err.option or "FILE", str(err)) from None
+    if sig.duration_s > 20:  # about 0.04 s of work a second of signal: say so where it takes a while
+        print(f"searching {sig.duration_s:.0f} s of signal for squeal events ...", file=sys.stderr, flush=True)
     try:
         events = squeal_events(sig.values, sig.sampling_rate_hz, window_s=args.window_s, threshold=args.threshold)
     except ValueError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit

@@ -264,7 +264,14 @@ def squeal_events(
     from scipy import signal
     from scipy.ndimage import uniform_filter1d
 
-    from squeal_delay.timefreq import TFMetrics, _power_of_two_scale, bandpass, ridge, spectrogram
+    from squeal_delay.timefreq import (
+        TFMetrics,
+        _power_of_two_scale,
+        bandpass,
+        check_spectrogram_size,
+        ridge,
+        spectrogram,
+    )
 
     x = np.asarray(x, dtype=float)
     scale = _power_of_two_scale(x)  # a signal near the floating-point limits, squared, would over- or underflow
@@ -288,11 +295,17 @@ def squeal_events(
             out.append(replace(e, peak_level=e.peak_level * scale, metrics=metrics))
         return out
     fs = float(sampling_rate_hz)
+    check_spectrogram_size(len(x), fs, window_s, hop_s)  # a window the rate cannot fill: a time column in ms?
+    f_lo, f_hi = max(MIN_FREQUENCY_HZ, 5.0 / window_s), 0.45 * fs
+    if not f_lo < f_hi:
+        raise ValueError(
+            f"a sampling rate of {fs:g} Hz cannot show squeal: the search runs from {f_lo:g} Hz to 0.45 times the "
+            "rate (is the rate right? a time column in ms rather than s gives a rate 1000 times too low)"
+        )
     # high-passed at half the lowest frequency searched (4th-order Butterworth, both ways): trends and slow
     # vibration leak through a window into every bin and would stand out of the noise like a tone
     sos = signal.butter(4, 0.5 * MIN_FREQUENCY_HZ, btype="highpass", fs=fs, output="sos")
     spec = spectrogram(signal.sosfiltfilt(sos, x), fs, window_s, hop_s, zero_pad=2)
-    f_lo, f_hi = max(MIN_FREQUENCY_HZ, 5.0 / window_s), 0.45 * fs
     inside = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
     f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
     floor_psd = float(np.median(np.median(spec.power[inside], axis=0)))
