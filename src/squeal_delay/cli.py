@@ -578,21 +578,26 @@ def _run_tf_metrics(args) -> str:
     if not events:
         lines.append(f"  {loudest['reasons'][METRIC_KEYS[0]]}")
         return "\n".join(lines) + "\n"
-    units = {"f_grow_hz": "Hz", "f_bounded_hz": "Hz", "drop_rel": "", "t_bounded_s": "s", "f_fade_hz": "Hz"}
-    units["asymmetry"] = ""
+    heads = ["event", "start_s", "end_s", "peak", "center_hz", *METRIC_KEYS]
+    table, notes = [], []
     for i, e in enumerate(events, start=1):
         m = e.metrics.as_dict()
+        cells = [str(i), f"{e.start_s:.4f}", f"{e.end_s:.4f}", f"{e.peak_level:.4g}", f"{e.center_freq_hz:.1f}"]
+        cells += ["-" if m[k] is None else f"{m[k]:.6g}" for k in METRIC_KEYS]
+        table.append(cells)
         flags = [
             w for w, on in (("under way at the start", e.from_record_start), ("to the end", e.to_record_end)) if on
         ]
-        lines.append(
-            f"event {i}: {e.start_s:.4f} to {e.end_s:.4f} s, peak {e.peak_level:.4g}, {e.center_freq_hz:.1f} Hz"
-            + (f" ({', '.join(flags)})" if flags else "")
-        )
-        for key in METRIC_KEYS:
-            value = m[key]
-            shown = f"{value:.6g} {units[key]}".rstrip() if value is not None else f"- ({m['reasons'][key]})"
-            lines.append(f"  {key:13s} {shown}")
+        if flags:
+            notes.append(f"event {i}: {', '.join(flags)} of the record")
+        for why in dict.fromkeys(m["reasons"].values()):  # each reason once, with the metrics it explains
+            keys = [k for k in METRIC_KEYS if m["reasons"].get(k) == why]
+            notes.append(f"event {i}: no {', '.join(keys)}: {why}")
+    widths = [max(len(h), *(len(r[j]) for r in table)) for j, h in enumerate(heads)]
+    lines.append("  ".join(h.rjust(w) for h, w in zip(heads, widths)))
+    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in table]
+    if notes:
+        lines += [""] + notes
     return "\n".join(lines) + "\n"
 
 
