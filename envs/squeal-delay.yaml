@@ -19,6 +19,7 @@ dependencies:
   - pyarrow=26.0.1
   - pyyaml=6.0.4
   - jsonschema=4.26.0
+  - threadpoolctl=3.8.0
   - nptdms=1.13.0
   - asammdf=8.8.28
   - snakemake=9.27.1

@@ -239,3 +239,88 @@ def test_propensity_bad_sheet_exits_2_and_writes_nothing(tmp_path, content, frag
     assert proc.returncode == 2 and proc.stdout == ""
     assert fragment in proc.stderr and "Traceback" not in proc.stderr
     assert sorted(tmp_path.iterdir()) == before
+
+
+# --- orbit, orbit-branch -----------------------------------------------------------------------------------------
+
+CONTACT_ARGS = ["--contact-separation", "--normal-force", "50"]
+
+
+def test_orbit_json_has_the_keys_and_the_issues_values(capsys, tmp_path):
+    wave = tmp_path / "cycle.csv"
+    out = run(
+        ["orbit", *PAPER_ARGS, "--delay", "0.0003", *CONTACT_ARGS, "--format", "json", "--waveform", str(wave)], capsys
+    )
+    data = json.loads(out)
+    for key in (
+        "status",
+        "period_s",
+        "freq_hz",
+        "x_max_m",
+        "x_min_m",
+        "open_fraction",
+        "floquet_max_abs",
+        "trivial_multiplier_error",
+        "stable",
+    ):
+        assert key in data
+    assert data["status"] == "orbit" and data["stable"] is True
+    assert data["x_max_m"] == pytest.approx(1.2221e-5, rel=5e-5) and data["freq_hz"] == pytest.approx(
+        1689.06, abs=0.005
+    )
+    assert data["period_s"] == pytest.approx(1 / data["freq_hz"], rel=1e-14)
+    rows = list(csv.DictReader(wave.open()))
+    x = np.array([float(r["x_m"]) for r in rows])
+    t = np.array([float(r["t_s"]) for r in rows])
+    assert x.max() == pytest.approx(data["x_max_m"], rel=1e-3) and t[-1] < data["period_s"]
+
+
+@pytest.mark.parametrize("delay, status", [("0.00029", "no_orbit_equilibrium_stable"), ("0.0005", "unbounded")])
+def test_orbit_status_outside_the_band(capsys, delay, status):
+    data = json.loads(run(["orbit", *PAPER_ARGS, "--delay", delay, *CONTACT_ARGS, "--format", "json"], capsys))
+    assert data["status"] == status and data["x_max_m"] is None and data["stable"] is None
+
+
+def test_orbit_table_reads_like_a_sentence(capsys):
+    out = run(["orbit", *PAPER_ARGS, "--delay", "0.0003", *CONTACT_ARGS], capsys)
+    assert "status: orbit, stable" in out and "frequency: 1689.0598" in out and "describing function" in out
+
+
+def test_orbit_branch_csv_rows_and_bifurcation_lines(capsys):
+    import pandas as pd
+
+    out = run(["orbit-branch", *PAPER_ARGS, "--delay-from", "0.00028", "--delay-to", "0.00032", *CONTACT_ARGS], capsys)
+    assert out.splitlines()[0] == (
+        "delay_s,period_s,freq_hz,x_max_m,x_min_m,open_fraction,floquet_max_abs,stable,df_x_max_m,coupling_per_s2,branch"
+    )
+    table = pd.read_csv(io.StringIO(out), comment="#")
+    assert table["delay_s"].between(0.00028, 0.00032).all() and table["stable"].all()
+    assert table["x_max_m"].is_monotonic_increasing  # the amplitude grows towards the edge
+    notes = [line for line in out.splitlines() if line.startswith("#")]
+    assert any("edge at delay_s=0.000310436" in n for n in notes)
+    assert any("describing function puts its edge at" in n for n in notes)
+
+
+def test_orbit_branch_in_coupling_with_evenly_spaced_points(capsys):
+    import pandas as pd
+
+    out = run(
+        [
+            "orbit-branch",
+            *PAPER_ARGS,
+            "--delay",
+            "0.0003",
+            "--coupling-from",
+            "2e7",
+            "--coupling-to",
+            "4e7",
+            "--points",
+            "20",
+            *CONTACT_ARGS,
+        ],
+        capsys,
+    )
+    table = pd.read_csv(io.StringIO(out), comment="#")
+    assert len(table) == 20 and (table["delay_s"] == 0.0003).all()
+    steps = np.diff(table["coupling_per_s2"])
+    assert np.allclose(steps, steps[0], rtol=1e-9)

@@ -5,6 +5,8 @@
 ``squeal-delay simulate``   time response, linear or with contact separation (Sec. 4.1, 4.2)
 ``squeal-delay tf-metrics`` time-frequency metrics of a signal file (Sec. 5)
 ``squeal-delay propensity`` regime, tau* and onset frequency of every mode of a mode sheet (Sec. 3.2-3.4)
+``squeal-delay orbit``      the squeal limit cycle at one delay: amplitude, pitch, Floquet stability (Sec. 4.2.1)
+``squeal-delay orbit-branch`` the branch of limit cycles over the delay or the coupling, and the band's edges
 
 Defaults are the config schema's (``squeal_delay/schemas/config.schema.yaml``), the pipeline's only source.
 
@@ -304,7 +306,91 @@ def build_parser() -> argparse.ArgumentParser:
         help="output format (default: table; csv and json carry full double precision)",
     )
     p.set_defaults(handler=_run_propensity)
+
+    p = sub.add_parser(
+        "orbit",
+        help="the squeal limit cycle at one delay, as a periodic orbit, with its Floquet stability (Sec. 4.2.1)",
+        description="The periodic orbit of Eq. (1) with contact separation at one delay, computed directly by "
+        "collocation on a mesh through the switching times (not by simulation): period, frequency, largest and "
+        "smallest displacement, the fraction of the period the contact is open, and the Floquet multipliers. "
+        "status is orbit, no_orbit_equilibrium_stable (no squeal) or unbounded (separation cannot bound it).",
+    )
+    _add_mode_options(p, with_format=False)
+    p.add_argument("--delay", required=True, type=_bounded("positive", "s"), metavar="TAU", help="delay tau, s (> 0)")
+    _add_contact_options(p)
+    p.add_argument(
+        "--waveform", metavar="FILE", help="also write one period of the orbit (t_s, x_m) to a .csv or .parquet file"
+    )
+    p.add_argument(
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
+        help="output format (default: table; csv and json carry full double precision)",
+    )
+    p.set_defaults(handler=_run_orbit)
+
+    p = sub.add_parser(
+        "orbit-branch",
+        help="the branches of squeal limit cycles over the delay or the coupling, with their bifurcations (CSV)",
+        description="Pseudo-arclength continuation of the periodic orbits from their births at the crossings of the "
+        "stability chart to where the bounded squeal ends (amplitude -> infinity, or a loss of stability), over "
+        "the delay (--delay-from/--delay-to) or over k_n at one delay (--coupling-from/--coupling-to with --delay). "
+        "Prints CSV rows, then a comment line (#) per branch and per bifurcation, with the describing function's "
+        "prediction of the edge.",
+    )
+    _add_mode_options(p, with_format=False)
+    for flag, unit, text in (
+        ("--delay-from", "s", "first delay of the range, s (> 0)"),
+        ("--delay-to", "s", "last delay of the range, s (> --delay-from)"),
+        ("--delay", "s", "the fixed delay of a coupling branch, s (> 0)"),
+    ):
+        p.add_argument(flag, type=_bounded("positive", unit), metavar="TAU", help=text)
+    for flag, text in (
+        ("--coupling-from", "first k_n of a coupling branch, 1/s^2"),
+        ("--coupling-to", "last k_n of a coupling branch, 1/s^2 (> --coupling-from)"),
+    ):
+        p.add_argument(flag, type=_schema_range("mode", "coupling_per_s2")[0], metavar="K", help=text)
+    _add_contact_options(p)
+    p.add_argument(
+        "--points",
+        type=_whole(2, 5000),
+        metavar="N",
+        help="give every branch at N evenly spaced values of the parameter (2..5000; default: the continuation's "
+        "own points, closer where the orbit changes fast)",
+    )
+    p.set_defaults(handler=_run_orbit_branch)
     return parser
+
+
+def _whole(low: int, high: int):
+    def convert(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number {low}..{high}, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be a whole number {low}..{high}, got {text!r}")
+        return value
+
+    convert.__name__ = "whole number"
+    return convert
+
+
+def _add_contact_options(parser: argparse.ArgumentParser) -> None:
+    """Contact separation, as ``simulate`` takes it; required here: without it no orbit is bounded."""
+    contact = parser.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
+    contact.add_argument(
+        "--contact-separation", action="store_true", help="friction vanishes when the contact opens (required)"
+    )
+    mu, mass = (schema_default(f"simulation.contact.{k}") for k in ("friction_coefficient", "modal_mass_kg"))
+    for flag, key, metavar, text in (
+        ("--normal-force", "normal_force_N", "N0", "preload N0, N (required)"),
+        ("--friction-coefficient", "friction_coefficient", "MU", f"mu (default {mu:g})"),
+        ("--modal-mass", "modal_mass_kg", "M", f"m, kg (default {mass:g})"),
+    ):
+        convert, allowed = _schema_range("simulation.contact", key)
+        text = text.replace("(", f"({allowed}, ") if "(" in text else f"{text} ({allowed})"
+        contact.add_argument(flag, type=convert, metavar=metavar, help=text)
 
 
 def _mode(args) -> ModeParameters:
@@ -440,7 +526,192 @@ _VALUE_OPTIONS = {
     "--normal-force",
     "--friction-coefficient",
     "--modal-mass",
+    "--delay-from",
+    "--delay-to",
+    "--coupling-from",
+    "--coupling-to",
+    "--points",
 }
+
+
+def _contact(args):
+    from squeal_delay.simulate import ContactSeparation
+
+    if not args.contact_separation:
+        raise UsageError(
+            "--contact-separation",
+            "is required: without contact separation Eq. (1) is linear, and no orbit bounds the squeal "
+            "(give --contact-separation --normal-force N0)",
+        )
+    if args.normal_force is None:
+        raise UsageError("--normal-force", "is required with --contact-separation")
+    mu, mass = args.friction_coefficient, args.modal_mass
+    return ContactSeparation(
+        args.normal_force,
+        schema_default("simulation.contact.friction_coefficient") if mu is None else mu,
+        schema_default("simulation.contact.modal_mass_kg") if mass is None else mass,
+    )
+
+
+def _progress(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def _run_orbit(args) -> str:
+    from squeal_delay.io import TABLE_FORMATS, write_columns
+    from squeal_delay.orbits import periodic_orbit
+
+    contact = _contact(args)
+    if args.waveform is not None:
+        _check_output_file("--waveform", args.waveform, TABLE_FORMATS)
+    try:
+        orbit = periodic_orbit(_mode(args), args.delay, contact, progress=_progress)
+    except ValueError as err:
+        raise UsageError("--delay", str(err)) from None
+    if args.waveform is not None:
+        if orbit.point is None:
+            raise UsageError("--waveform", f"no orbit to write: the status at this delay is {orbit.status}")
+        write_columns(args.waveform, {"t_s": orbit.t_s, "x_m": orbit.x_m})
+    data = orbit.as_dict()
+    if args.format == "json":
+        return json_text(data)
+    if args.format == "csv":
+        columns = [k for k in data if k != "multipliers"]
+        return csv_text(columns, [data])
+    mode = _mode(args)
+    head = (
+        f"Orbit at tau = {args.delay:g} s (f_n = {mode.natural_frequency_hz:g} Hz, zeta = {mode.damping_ratio:g}, "
+        f"k_n = {mode.coupling_per_s2:g} 1/s^2; N0 = {contact.normal_force_N:g} N, mu = "
+        f"{contact.friction_coefficient:g}, m = {contact.modal_mass_kg:g} kg)"
+    )
+    lines = [head, f"  unstable roots of the equilibrium: {orbit.unstable_roots}"]
+    p = orbit.point
+    if p is None:
+        why = {
+            "no_orbit_equilibrium_stable": "no orbit: the equilibrium is stable at this delay, the vibration decays",
+            "unbounded": "unbounded: the equilibrium is unstable and no branch of orbits reaches this delay, so "
+            "contact separation cannot bound the growth",
+        }[orbit.status]
+        lines.append(f"  status: {why}")
+        if orbit.df_x_max_m is not None:
+            lines.append(f"  (the describing function wrongly predicts an orbit with x_max = {orbit.df_x_max_m:.5g} m)")
+        return "\n".join(lines) + "\n"
+    settles = "stable: the squeal settles on it" if p.stable else "unstable: the squeal does not settle on it"
+    lines += [
+        f"  status: orbit, {settles}",
+        f"  frequency: {p.freq_hz:.10g} Hz (period {p.period_s:.10g} s)",
+        f"  x_max = {p.x_max_m:.8g} m, x_min = {p.x_min_m:.8g} m",
+        f"  contact open {100 * p.open_fraction:.2f} % of the period",
+        f"  Floquet: largest |multiplier| but the trivial one = {p.floquet_max_abs:.8f} "
+        f"({'< 1, stable' if p.stable else '>= 1, unstable'}); trivial multiplier off 1 by "
+        f"{p.trivial_multiplier_error:.1e}",
+    ]
+    if orbit.df_x_max_m is not None:
+        lines.append(
+            f"  describing function: x_max = {orbit.df_x_max_m:.5g} m "
+            f"({100 * (orbit.df_x_max_m / p.x_max_m - 1):+.1f} % off the orbit's)"
+        )
+    else:
+        lines.append("  describing function: predicts no orbit here (wrongly)")
+    return "\n".join(lines) + "\n"
+
+
+def _check_output_file(option: str, path: str, endings) -> None:
+    out = Path(path)
+    if out.suffix.lower() not in endings:
+        raise UsageError(option, f"the file ending must be one of {', '.join(endings)}, got {path!r}")
+    if out.is_dir():
+        raise UsageError(option, f"{path!r} is a folder; give a file name")
+    if not out.resolve().parent.is_dir():
+        raise UsageError(option, f"the folder of {path!r} does not exist")
+    if not os.access(out.resolve().parent, os.W_OK):
+        raise UsageError(option, f"cannot write into the folder of {path!r}")
+
+
+def _run_orbit_branch(args) -> str:
+    from squeal_delay.orbits import (
+        BRANCH_COLUMNS,
+        band_end,
+        branch_rows,
+        coupling_branches,
+        describing_function_edge,
+        orbit_branches,
+    )
+
+    contact = _contact(args)
+    mode = _mode(args)
+    delay_range = args.delay_from is not None or args.delay_to is not None
+    coupling_range = args.coupling_from is not None or args.coupling_to is not None
+    if delay_range and coupling_range:
+        raise UsageError("--coupling-from", "give either --delay-from/--delay-to or --coupling-from/--coupling-to")
+    if not delay_range and not coupling_range:
+        raise UsageError("--delay-from", "is required (with --delay-to), or --coupling-from/--coupling-to with --delay")
+    if delay_range:
+        for flag, value in (("--delay-from", args.delay_from), ("--delay-to", args.delay_to)):
+            if value is None:
+                raise UsageError(
+                    flag, "is required with " + ("--delay-to" if flag == "--delay-from" else "--delay-from")
+                )
+        if args.delay is not None:
+            raise UsageError("--delay", "only applies to a coupling branch (--coupling-from/--coupling-to)")
+        if not args.delay_to > args.delay_from:
+            raise UsageError("--delay-to", f"must be > --delay-from ({args.delay_from:g} s), got {args.delay_to:g}")
+        unit, name = "s", "delay_s"
+    else:
+        for flag, value in (("--coupling-from", args.coupling_from), ("--coupling-to", args.coupling_to)):
+            if value is None:
+                raise UsageError(flag, "is required with the other of --coupling-from/--coupling-to")
+        if args.delay is None:
+            raise UsageError("--delay", "is required with --coupling-from/--coupling-to")
+        if not args.coupling_to > args.coupling_from:
+            raise UsageError(
+                "--coupling-to", f"must be > --coupling-from ({args.coupling_from:g}), got {args.coupling_to:g}"
+            )
+        unit, name = "1/s^2", "coupling_per_s2"
+    lo, hi = (args.delay_from, args.delay_to) if delay_range else (args.coupling_from, args.coupling_to)
+    try:
+        if delay_range:
+            branches = orbit_branches(mode, contact, args.delay_from, args.delay_to, progress=_progress)
+        else:
+            branches = coupling_branches(
+                mode, contact, args.delay, args.coupling_from, args.coupling_to, progress=_progress
+            )
+    except ValueError as err:
+        raise UsageError("--delay-to" if delay_range else "--delay", str(err)) from None
+    rows = [
+        r
+        for r in branch_rows(branches, mode, contact, args.points, (lo, hi))
+        if lo <= r[name] <= hi and math.isfinite(r["x_max_m"])
+    ]
+    text = csv_text((*BRANCH_COLUMNS, "coupling_per_s2", "branch"), rows)
+    notes = []
+    if not branches:
+        notes.append("# no branch of orbits in this range: the equilibrium is stable or no crossing feeds it")
+    for i, b in enumerate(branches, start=1):
+        value_of = (lambda p: p.delay_s) if delay_range else (lambda p: p.coupling_per_s2)
+        notes.append(
+            f"# branch {i}: born at {name}={b.birth:.12g} (a crossing at {b.birth_freq_hz:.10g} Hz), "
+            f"{'stable' if b.points and b.points[0].stable else 'unstable'} at birth; continuation ends: {b.end}"
+        )
+        for bif in b.bifurcations:
+            extra = (
+                "" if bif.multiplier is None else f", multiplier={bif.multiplier.real:.10g}{bif.multiplier.imag:+.10g}j"
+            )
+            what = "amplitude -> infinity" if bif.kind == "edge" else f"x_max_m={bif.point.x_max_m:.10g}"
+            notes.append(
+                f"# branch {i}: {bif.kind} at {name}={value_of(bif.point):.12g}, freq_hz={bif.point.freq_hz:.10g}, "
+                f"{what}{extra}"
+            )
+        kind, point = band_end(b)
+        df = describing_function_edge(b, mode)
+        if point is not None and kind != "unstable" and df is not None:
+            end = value_of(point)
+            notes.append(
+                f"# branch {i}: bounded band {name} from {b.birth:.12g} to {end:.12g} ({kind}); the describing "
+                f"function puts its edge at {df:.12g} {unit}, off by {df - end:+.6g} {unit} "
+                f"({100 * (df - end) / abs(end - b.birth):+.1f} % of the band's width)"
+            )
+    return text + "\n".join(notes) + "\n"
 
 
 class UsageError(ValueError):
