@@ -46,6 +46,7 @@ bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench
 	$(BIN)/python benchmarks/bench_maps.py
 	$(BIN)/python benchmarks/bench_modes.py
 	$(BIN)/python benchmarks/bench_campaign.py
+	$(BIN)/python benchmarks/bench_orbits.py
 
 test-slurm: setup ## the map through a single-node SLURM cluster started (and stopped) here; needs root
 	tests/slurm/cluster.sh start

@@ -19,6 +19,7 @@ include: "workflow/rules/simulation.smk"
 include: "workflow/rules/disappearance.smk"
 include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/orbits.smk"
 include: "workflow/rules/campaign.smk"
 include: "workflow/rules/scorecard.smk"
 include: "workflow/rules/report.smk"
@@ -51,6 +52,7 @@ rule all:
         rules.tf_comparison.output,
         rules.map_amplitude.output,
         rules.map_frequency.output,
+        rules.orbits.input,
         rules.campaign.input,
         rules.scorecard.output,
         "results/report/report.html",

@@ -138,6 +138,19 @@ paper:
   table1: data/paper/table1.csv
   rekasius_pairs: data/paper/rekasius_pairs.csv
 
+# Squeal limit cycles as periodic orbits (beyond the paper; squeal_delay.orbits), at `mode` with the contact
+# constants of simulation.contact: branches from their births at the chart's crossings to the end of the bounded
+# band, continued in tau and in k_n (at simulation.contact.delay_s), each orbit with its Floquet multipliers.
+orbits:
+  delay_from_s: 0.00025
+  delay_to_s: 0.0012
+  coupling_from: 5.0e+5       # 1/s^2
+  coupling_to: 1.2e+8
+  points: 120                 # evenly spaced orbits per branch in the tables and figures
+  check_points: 8             # long simulations per bounded band (the figures' dots)
+  check_duration_s: 4.0       # run length cap of those simulations
+  check_dt_s: 1.0e-6          # and their step: at the pipeline's 1e-5 s the kink of max() makes settled peaks jitter by 1e-4
+
 # A test campaign: the squeal events of every recording of a recording sheet (one job each), matched to the
 # mode sheet's onset frequencies. sheet: null runs the bundled stand-in campaign (five closed-form records in
 # five formats, written at build time; see data/campaign/README.md).

@@ -28,6 +28,8 @@ PATTERNS = (
     "modes/*/*.csv",
     "modes/*/*.json",
     "recordings/*.csv",
+    "orbits/*.csv",
+    "orbits/*.json",
 )
 REL, ABS = 1e-6, 1e-12
 

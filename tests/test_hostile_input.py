@@ -502,6 +502,10 @@ def workdir(tmp_path_factory):
 
 
 CONFIG_CASES = [
+    (["--config", "orbits={delay_from_s: 0.001, delay_to_s: 0.0005}"], "'orbits'"),
+    (["--config", "orbits={delay_to_s: 0.05}"], "orbits.delay_to_s"),
+    (["--config", "orbits={check_dt_s: 1.0e-9, check_duration_s: 60}"], "orbits.check_duration_s"),
+    (["--config", "orbits={coupling_from: 1.0e+8, coupling_to: 1.0e+6}"], "'orbits'"),
     (["--config", "mode={natural_frequency_hz: 1.0e+6}"], "simulation.dt_s"),
     (["--config", "charts={tau_points: 20000, parameter_points: 20000}"], "'charts'"),
     (["--config", "modes={chart_tau_points: 20000, chart_coupling_points: 20000}"], "'modes'"),

@@ -12,6 +12,8 @@ from squeal_delay.maps import (
     gather_shards,
     map_axes,
     map_cells,
+    map_orbit_cells,
+    orbit_map_summary,
     rightmost_growth_rates,
     shard_range,
 )
@@ -144,3 +146,67 @@ def test_shard_ranges_cover_every_cell_once():
     assert cells == list(range(SMALL.points * SMALL.tau_points))
     with pytest.raises(ValueError):
         shard_range(SMALL, 5, 5)
+
+
+# --- the map's cells as periodic orbits --------------------------------------------------------------------------
+
+BAND = replace(
+    DEFAULT_MAP,
+    points=4,
+    start=2.5e7,
+    stop=3.5e7,
+    spacing="linear",
+    tau_min_s=0.00029,
+    tau_max_s=0.00032,
+    tau_points=8,
+    max_duration_s=3.0,
+)
+
+
+@pytest.fixture(scope="module")
+def band_cells():
+    cells = range(BAND.points * BAND.tau_points)
+    return map_cells(BAND, PAPER_MODE, CONTACT, PULSE, cells), map_orbit_cells(BAND, PAPER_MODE, CONTACT, cells)
+
+
+def test_every_settled_cell_has_its_stable_orbit(band_cells):
+    """Where the simulation settled, the orbit computation finds a stable orbit of the same amplitude and pitch
+    (to the simulation's settling tolerance); where the chart is stable it finds none."""
+    sim, orb = band_cells
+    bounded = sim["status"] == "bounded"
+    assert bounded.sum() >= 8
+    assert (orb["orbit_status"][bounded] == "stable orbit").all()
+    assert np.allclose(sim["amplitude_m"][bounded], orb["orbit_amplitude_m"][bounded], rtol=0.05)
+    assert np.allclose(sim["freq_hz"][bounded], orb["orbit_freq_hz"][bounded], rtol=2e-3)
+    stable = sim["unstable_roots"] == 0
+    assert (orb["orbit_status"][stable] == "equilibrium stable").all()
+    summary = orbit_map_summary(sim, orb)
+    assert summary["simulated_bounded_without_stable_orbit"] == 0
+    assert sum(summary["simulation_vs_orbit"].values()) == summary["cells"]
+    ns = summary["not_settled"]
+    assert ns["slowly_attracting_stable_orbit"] + ns["no_stable_orbit"] + ns["other"] == ns["cells"]
+
+
+def test_cells_past_the_band_edge_have_no_stable_orbit(band_cells):
+    """Past the exact edge (0.000310436 s at k_n = 3e7, squeal_delay.orbits) the simulations grow unbounded."""
+    sim, orb = band_cells
+    grew = sim["status"] == "unbounded"
+    assert grew.any()
+    assert not (orb["orbit_status"][grew] == "stable orbit").any()
+
+
+def test_a_preload_map_scales_one_row_of_orbits():
+    """Rows of a preload map differ only in N0, which scales the orbit; checked against a direct computation."""
+    from squeal_delay.orbits import periodic_orbit
+
+    spec = replace(BAND, parameter="normal_force", start=10.0, stop=200.0, points=3, tau_points=3)
+    cols = map_orbit_cells(spec, PAPER_MODE, CONTACT, range(9))
+    _, delays = map_axes(spec)
+    for cell in range(9):
+        i, j = divmod(cell, 3)
+        force = map_axes(spec)[0][i]
+        direct = periodic_orbit(PAPER_MODE, delays[j], ContactSeparation(force, 0.3, 0.1)).point
+        if direct is None:
+            assert cols["orbit_status"][cell] != "stable orbit"
+            continue
+        assert cols["orbit_amplitude_m"][cell] == pytest.approx(max(direct.x_max_m, -direct.x_min_m), rel=1e-9)

@@ -138,7 +138,8 @@ def test_describing_function_edge_is_the_half_coupling_crossing_and_wrong():
     half = ModeParameters(1500.0, 0.005, 1.5e7)
     assert df == pytest.approx(minimum_destabilizing_delay(half), rel=1e-12)
     (row,) = orbits.band_edge_rows([branch], PAPER_MODE)
-    assert row["end"] == "edge" and row["df_edge_error"] == pytest.approx(row["end_value"] - df)
+    assert row["end"] == "edge" and row["df_edge_error"] == pytest.approx(df - row["end_value"])
+    assert row["band_start_kind"] == "birth" and row["band_start"] == pytest.approx(branch.points[0].delay_s)
     assert abs(row["df_edge_error"]) > 1e-6  # the describing function misplaces the edge by microseconds
 
 
@@ -272,3 +273,23 @@ def test_bad_arguments_are_refused_with_the_limit():
         orbits.periodic_orbit(PAPER_MODE, -1.0, CONTACT)
     with pytest.raises(ValueError, match="0 < start < stop"):
         orbits.orbit_branches(PAPER_MODE, CONTACT, 0.0004, 0.0003)
+
+
+def test_a_branch_born_unstable_gains_stability_at_a_torus_bifurcation():
+    """On the paper's third lobe the branch born at 1.444 ms is unstable (the equilibrium has other unstable
+    roots) until a torus bifurcation at 1.4927 ms, then stable up to its edge. A simulation between birth and
+    torus grows without bound; one past the torus settles on the orbit's amplitude."""
+    (branch,) = [b for b in orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00144, 0.00145) if b.birth < 0.00145]
+    start_kind, start, end_kind, end = orbits.stable_band(branch)
+    assert not branch.points[0].stable and start_kind == "torus" and end_kind == "edge"
+    torus = next(f for f in branch.bifurcations if f.kind == "torus")
+    assert abs(abs(torus.multiplier) - 1) < 1e-6 and abs(torus.multiplier.imag) > 0.1
+    before, after = 0.5 * (branch.birth + start.delay_s), 0.5 * (start.delay_s + end.delay_s)
+    pulse = Excitation(2.0 * 5e-6 * PAPER_MODE.natural_frequency_rad_s / 1e-4, 1e-3, 1e-4)
+    grew = simulate(PAPER_MODE, before, 1.0, 1e-6, "hermite", pulse, CONTACT)
+    assert np.max(np.abs(grew.x_m)) > 1e6 * 5e-6
+    orbit = orbits.periodic_orbit(PAPER_MODE, after, CONTACT).point
+    assert orbit.stable
+    x_max, _, freq, spread = settled_cycle(PAPER_MODE, after, CONTACT, orbit.floquet_max_abs, dt=1e-6)
+    assert spread < 1e-5
+    assert x_max == pytest.approx(orbit.x_max_m, rel=1e-5) and freq == pytest.approx(orbit.freq_hz, rel=1e-7)

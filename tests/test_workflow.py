@@ -117,6 +117,9 @@ FIGURE_TARGETS = {
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
     "fig_campaign": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign"},
     "fig_campaign_drops": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign_drops"},
+    "fig_orbit_delay": {"orbit_branch_delay", "orbit_checks", "fig_orbit_delay"},
+    "fig_orbit_coupling": {"orbit_branch_coupling", "orbit_checks", "fig_orbit_coupling"},
+    "fig_map_orbits": {"map_shard", "map_gather", "map_orbit_shard", "map_orbits", "fig_map_orbits"},
 }
 
 

@@ -631,11 +631,11 @@ def _check_output_file(option: str, path: str, endings) -> None:
 def _run_orbit_branch(args) -> str:
     from squeal_delay.orbits import (
         BRANCH_COLUMNS,
-        band_end,
         branch_rows,
         coupling_branches,
         describing_function_edge,
         orbit_branches,
+        stable_band,
     )
 
     contact = _contact(args)
@@ -702,15 +702,20 @@ def _run_orbit_branch(args) -> str:
                 f"# branch {i}: {bif.kind} at {name}={value_of(bif.point):.12g}, freq_hz={bif.point.freq_hz:.10g}, "
                 f"{what}{extra}"
             )
-        kind, point = band_end(b)
+        band = stable_band(b) if b.points else None
+        if band is None:
+            notes.append(f"# branch {i}: no stable orbit: no bounded squeal on this branch")
+            continue
+        start_kind, start, kind, point = band
+        first, end = value_of(start), value_of(point)
+        line = f"# branch {i}: bounded band {name} from {first:.12g} ({start_kind}) to {end:.12g} ({kind})"
         df = describing_function_edge(b, mode)
-        if point is not None and kind != "unstable" and df is not None:
-            end = value_of(point)
-            notes.append(
-                f"# branch {i}: bounded band {name} from {b.birth:.12g} to {end:.12g} ({kind}); the describing "
-                f"function puts its edge at {df:.12g} {unit}, off by {df - end:+.6g} {unit} "
-                f"({100 * (df - end) / abs(end - b.birth):+.1f} % of the band's width)"
+        if df is not None and start_kind == "birth":
+            line += (
+                f"; the describing function puts its edge at {df:.12g} {unit}, off by {df - end:+.6g} {unit} "
+                f"({100 * (df - end) / abs(end - first):+.1f} % of the band's width)"
             )
+        notes.append(line)
     return text + "\n".join(notes) + "\n"
 
 

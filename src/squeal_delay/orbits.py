@@ -57,11 +57,13 @@ from threadpoolctl import ThreadpoolController
 
 #: Polynomial degree m on every mesh interval, and the number of intervals per period.
 DEGREE = 6
-INTERVALS = 16
+INTERVALS = 12
 #: How many generations of the switching times' images (s_i + l tau, l = 1..LEVELS) are mesh points.
 LEVELS = 3
 #: Newton stops when the update is below this (in the scaled unknowns, all of order 1).
 NEWTON_TOL = 1e-12
+#: ... or when the residual (scaled equations, terms of order 1 to 40) is below this before a step.
+RESIDUAL_TOL = 1e-11
 #: The mesh has settled when no breakpoint moves by more than this (of the period) between two Newton solves.
 #: Near a birth the switching times move by 1e-12 for a rounding-level change of eps (w crosses -eps almost
 #: tangentially there), so a tighter bound is never met; a breakpoint off the kink by 1e-10 T changes the
@@ -157,6 +159,13 @@ class _Mesh:
         pts = (self.breaks[:-1, None] + h[:, None] * g[None, :]).ravel()
         return pts, np.repeat(np.arange(self.intervals), self.degree)
 
+    @functools.cached_property
+    def collocation(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(points, their intervals, value matrix E, derivative matrix D) at the collocation points."""
+        c, j = self.collocation_points()
+        E, D = self.evaluation(c, j)
+        return c, j, E, D
+
     def evaluation(self, points, intervals=None, periodic: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """Matrices (len(points) x N) giving the piecewise polynomial's values and u-derivatives at ``points``.
 
@@ -215,8 +224,7 @@ def _residual(s: _State, zeta: float, jacobian: bool = True):
     w (N), v (N) and the scalars in :data:`_SCALARS` order (4)."""
     mesh, w, v, T, eps, tau, k = s.mesh, s.w, s.v, s.period, s.eps, s.delay, s.coupling
     n = mesh.size
-    c, j = mesh.collocation_points()
-    E, D = mesh.evaluation(c, j)
+    c, j, E, D = mesh.collocation
     P, Pd = mesh.evaluation(c - tau / T)
     wd = P @ w
     closed = wd > -eps
@@ -255,6 +263,8 @@ def _newton(s: _State, zeta: float, free: tuple[str, ...], extra=None, max_iter:
     cols = np.concatenate([np.arange(2 * n), [2 * n + _SCALARS.index(f) for f in free]])
     for _ in range(max_iter):
         r, J = _residual(s, zeta)
+        if extra is None and np.max(np.abs(r)) < RESIDUAL_TOL:  # converged: no solve needed to see it
+            return s
         A = J[:, cols]
         if extra is not None:  # a linear condition on the free scalars (the continuation's arclength)
             row, target = extra
@@ -285,11 +295,6 @@ def _with_unknowns(s: _State, free: tuple[str, ...], x: np.ndarray) -> _State:
     return replace(s, w=x[:n], v=x[n : 2 * n], **{f: float(x[2 * n + i]) for i, f in enumerate(free)})
 
 
-def _point_values(mesh: _Mesh, coef: np.ndarray, u: float) -> tuple[float, float]:
-    value, deriv = mesh.evaluation(np.array([u]))
-    return float(value[0] @ coef), float(deriv[0] @ coef)
-
-
 def _crossings(s: _State, level: float, samples: int = 6) -> np.ndarray:
     """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level), refined by Newton."""
     mesh = s.mesh
@@ -306,7 +311,7 @@ def _crossings(s: _State, level: float, samples: int = 6) -> np.ndarray:
         fa, fb = f[i], f_next[i]
         u = a + (b - a) * fa / (fa - fb) if fa != fb else a
         for _ in range(20):  # Newton, kept inside [a, b]
-            val, der = _point_values(mesh, s.w, u % 1.0)
+            val, der = _local(mesh, s.w, u % 1.0)
             val -= level
             step = val / der if der != 0 else 0.0
             u_new = min(max(u - step, a), b)
@@ -348,11 +353,13 @@ def _remesh(s: _State, mesh: _Mesh) -> _State:
     return replace(s, mesh=mesh, w=value @ s.w, v=value @ s.v)
 
 
-def _solve(s: _State, zeta: float, free: tuple[str, ...], extra=None, levels: int = LEVELS, intervals=INTERVALS):
+def _solve(
+    s: _State, zeta: float, free: tuple[str, ...], extra=None, levels: int = LEVELS, intervals=INTERVALS, max_iter=30
+):
     """Newton on a fixed mesh, then the mesh moved to the new switching times, until they stop moving."""
     counts = None
     for _ in range(25):
-        s = _newton(s, zeta, free, extra)
+        s = _newton(s, zeta, free, extra, max_iter=max_iter)
         mesh, counts = _mesh_through(_required_points(s, levels), intervals, s.mesh.degree, counts)
         if len(mesh.breaks) == len(s.mesh.breaks) and np.max(np.abs(mesh.breaks - s.mesh.breaks)) < MESH_TOL:
             return s
@@ -376,8 +383,7 @@ def _monodromy(s: _State, zeta: float) -> tuple[np.ndarray, np.ndarray]:
     e0 = first_interval * m  # first history node, extended index (period -K)
     hist = np.arange(e0, K * n + 1)  # z at these extended nodes (the last is u = 0)
     nh = len(hist) + 1  # plus z_u(0)
-    c, j = mesh.collocation_points()
-    E, D = mesh.evaluation(c, j)  # periodic columns: node n is node 0
+    c, j, E, D = mesh.collocation  # periodic columns: node n is node 0
     # the same on [0, 1] with the last interval's end as node n (not wrapped to node 0)
     Ecol = _nonperiodic(E, j, m, n)
     Dcol = _nonperiodic(D, j, m, n)
@@ -449,7 +455,12 @@ def _multipliers(s: _State, zeta: float) -> tuple[np.ndarray, int]:
     if len(U) <= DENSE_EIG_MAX:
         mu = scipy.linalg.eigvals(U, check_finite=False)
     else:
-        mu = scipy.sparse.linalg.eigs(U, k=10, which="LM", tol=1e-14, return_eigenvectors=False, v0=np.ones(len(U)))
+        try:
+            mu = scipy.sparse.linalg.eigs(
+                U, k=10, which="LM", tol=1e-14, return_eigenvectors=False, v0=np.ones(len(U)), maxiter=5000
+            )
+        except scipy.sparse.linalg.ArpackNoConvergence:  # clustered multipliers: the dense solve always works
+            mu = scipy.linalg.eigvals(U, check_finite=False)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     rq = (trivial @ (U @ trivial)) / (trivial @ trivial)
     return mu, int(np.argmin(np.abs(mu - rq)))
@@ -479,23 +490,21 @@ def _phase(omega: float, zeta: float, delay: float) -> float:
 def _critical_frequencies(zeta: float, coupling_abs: float, delay: float, sign: float) -> list[float]:
     """Scaled frequencies W > 0 at which (1 - W^2 + 2 i zeta W) exp(i W tau) is real with the sign of the
     coupling and modulus at most ``coupling_abs``: where a linear system with a smaller coupling of that sign
-    is critical at this delay."""
-    import scipy.optimize
-
+    is critical at this delay. The phase increases with W, so each target 2 pi l (or pi + 2 pi l) has one root,
+    found by bisection for all targets at once."""
     w_max = math.sqrt(1.0 + coupling_abs) + 2 * zeta + 1e-9
     top = _phase(w_max, zeta, delay)
-    out = []
-    l = 0
-    while True:
-        target = (2 * math.pi * l) if sign > 0 else (math.pi + 2 * math.pi * l)
-        l += 1
-        if target > top:
-            break
-        if target <= 0:
-            continue  # W = 0: the static root, no oscillation
-        w = scipy.optimize.brentq(lambda x, g=target: _phase(x, zeta, delay) - g, 1e-12, w_max, xtol=1e-15)
-        out.append(w)
-    return out
+    targets = np.arange(math.pi if sign < 0 else 2 * math.pi, top, 2 * math.pi)  # W = 0 is the static root
+    if len(targets) == 0:
+        return []
+    lo = np.full(len(targets), 1e-12)
+    hi = np.full(len(targets), w_max)
+    for _ in range(64):
+        mid = 0.5 * (lo + hi)
+        below = np.arctan2(2 * zeta * mid, 1 - mid * mid) + mid * delay < targets
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return [float(w) for w in 0.5 * (lo + hi)]
 
 
 def _df_guesses(zeta: float, coupling: float, delay: float) -> list[tuple[float, float]]:
@@ -605,30 +614,40 @@ class _Scale:
         return math.copysign(self.floor_m_s2 / abs(coupling_per_s2), coupling_per_s2)
 
 
+def _local(mesh: _Mesh, coef: np.ndarray, u: float) -> tuple[float, float]:
+    """w and w_u at one point, from its interval's m + 1 nodes only."""
+    j = min(max(int(np.searchsorted(mesh.breaks, u, side="right")) - 1, 0), mesh.intervals - 1)
+    h = mesh.breaks[j + 1] - mesh.breaks[j]
+    x = _lobatto_nodes(mesh.degree)
+    values, derivs = _lagrange(x, _bary_weights(x), np.array([(u - mesh.breaks[j]) / h]))
+    c = coef[(j * mesh.degree + np.arange(mesh.degree + 1)) % mesh.size]
+    return float(values[0] @ c), float(derivs[0] @ c) / h
+
+
 def _extremes(s: _State) -> tuple[float, float]:
-    """Largest and smallest w over the period: the samples' extremes refined by Newton on w_u = 0."""
+    """Largest and smallest w over the period: the samples' extremes refined by the secant method on w_u = 0
+    inside the sample spacing around them."""
     mesh = s.mesh
-    pts = np.linspace(0.0, 1.0, 12 * mesh.size, endpoint=False)
-    value, _ = mesh.evaluation(pts)
-    ws = value @ s.w
+    pts = np.linspace(0.0, 1.0, 8 * mesh.size, endpoint=False)
+    ws = mesh.evaluation(pts)[0] @ s.w
+    step = pts[1]
     out = []
     for i in (int(np.argmax(ws)), int(np.argmin(ws))):
-        u = pts[i]
+        a, b = pts[i] - step, pts[i] + step
+        da, db = _local(mesh, s.w, a % 1.0)[1], _local(mesh, s.w, b % 1.0)[1]
         best = ws[i]
-        for _ in range(8):
-            val, der = mesh.evaluation(np.array([u]))
-            _, dd = mesh.evaluation(np.array([u]) + 1e-7)
-            vu = float(der[0] @ s.w)
-            vuu = (float(dd[0] @ s.w) - vu) / 1e-7
-            if vuu == 0:
-                break
-            u_new = u - vu / vuu
-            if abs(u_new - u) > 2.0 / mesh.size:
-                break
-            u = u_new % 1.0
-            best = float(mesh.evaluation(np.array([u]))[0][0] @ s.w)
-            if abs(vu) < 1e-14:
-                break
+        if da * db < 0:
+            for _ in range(40):  # regula falsi (Illinois) on the derivative
+                c = b - db * (b - a) / (db - da)
+                wc, dc = _local(mesh, s.w, c % 1.0)
+                best = wc
+                if abs(dc) < 1e-13 or b - a < 1e-15:
+                    break
+                if dc * db < 0:
+                    a, da = b, db
+                else:
+                    da *= 0.5
+                b, db = c, dc
         out.append(best)
     return max(out[0], ws.max()), min(out[1], ws.min())
 
@@ -1168,6 +1187,8 @@ BAND_COLUMNS = (
     "birth",
     "birth_freq_hz",
     "stable_at_birth",
+    "band_start_kind",
+    "band_start",
     "end",
     "end_value",
     "end_freq_hz",
@@ -1202,37 +1223,72 @@ def describing_function_edge(branch: Branch, mode, delay_s: float | None = None)
     return max(earlier) if earlier else None
 
 
+def stable_band(branch: Branch):
+    """The first stretch of a branch where its orbits are stable, the bounded squeal: ``(start_kind, start,
+    end_kind, end)`` with the kinds ``birth``, a bifurcation's kind (``torus``, ``fold``, ``period_doubling``),
+    ``edge`` or the continuation's end, and the OrbitPoints there; None if no orbit of the branch is stable.
+
+    A branch born unstable (its equilibrium has other unstable roots) may become stable at a bifurcation: its
+    band starts there."""
+    pts = branch.points
+    value = (lambda p: p.delay_s) if branch.parameter == "delay" else (lambda p: p.coupling_per_s2)
+
+    def located(k):  # the bifurcation located between points k - 1 and k
+        lo, hi = sorted((value(pts[k - 1]), value(pts[k])))
+        pad = 1e-9 * max(abs(lo), abs(hi))
+        for f in branch.bifurcations:
+            if f.kind != "edge" and lo - pad <= value(f.point) <= hi + pad:
+                return f.kind, f.point
+        return "stability change", pts[k]
+
+    first = next((k for k, p in enumerate(pts) if p.stable and p.eps > 0), None)
+    if first is None:
+        return None
+    start_kind, start = ("birth", pts[0]) if first == 0 else located(first)
+    for k in range(first, len(pts)):
+        if pts[k].eps == 0:
+            return start_kind, start, "edge", pts[k]
+        if not pts[k].stable:
+            return (start_kind, start, *located(k))
+    return start_kind, start, branch.end, pts[-1]
+
+
 def band_end(branch: Branch) -> tuple[str, OrbitPoint | None]:
-    """Where the bounded, stable squeal of a branch ends: its first loss of stability (a bifurcation of a
-    stable orbit), else its edge; ``("unstable", first point)`` if it is unstable from its birth on."""
+    """Where the bounded, stable squeal of a branch ends (:func:`stable_band`); ``("unstable", first point)`` if
+    no orbit of the branch is stable."""
     if not branch.points:
         return "failed", None
-    if not branch.points[0].stable:
+    band = stable_band(branch)
+    if band is None:
         return "unstable", branch.points[0]
-    for b in branch.bifurcations:
-        return b.kind, b.point
-    return branch.end, branch.points[-1]
+    return band[2], band[3]
 
 
 def band_edge_rows(branches, mode) -> list[dict]:
-    """One row per branch (:data:`BAND_COLUMNS`): the birth, where the stable squeal ends and how, and the
-    describing function's edge with its error (end - df_edge, in the parameter's unit, and relative to the
-    band's exact width)."""
+    """One row per branch (:data:`BAND_COLUMNS`): the birth, where the stable squeal starts and ends and how
+    (:func:`stable_band`), and the describing function's edge with its error (df_edge - end, in the parameter's
+    unit, and relative to the band's exact width; for a band that starts at its birth)."""
     rows = []
     for b in branches:
         kind, point = band_end(b)
-        value = None
+        band = stable_band(b) if b.points else None
+        value = start = None
         if point is not None:
             value = point.delay_s if b.parameter == "delay" else point.coupling_per_s2
+        if band is not None:
+            start = band[1].delay_s if b.parameter == "delay" else band[1].coupling_per_s2
         df = describing_function_edge(b, mode)
-        err = None if (df is None or value is None or kind == "unstable") else value - df
-        width = None if value is None else value - b.birth
+        born = band is not None and band[0] == "birth"  # the describing function's edge is that of a band from birth
+        err = None if (df is None or value is None or not born) else df - value
+        width = None if value is None or start is None else value - start
         rows.append(
             {
                 "parameter": b.parameter,
                 "birth": b.birth,
                 "birth_freq_hz": b.birth_freq_hz,
                 "stable_at_birth": bool(b.points and b.points[0].stable),
+                "band_start_kind": None if band is None else band[0],
+                "band_start": start,
                 "end": kind,
                 "end_value": value,
                 "end_freq_hz": None if point is None else point.freq_hz,
@@ -1301,3 +1357,288 @@ def _resampled(branch: Branch, scale: _Scale, count: int, within=None) -> list[O
         except OrbitSolveError:
             continue
     return out
+
+
+# --- orbits over a row of delays (the propensity map) -------------------------------------------------------------
+
+
+@_one_blas_thread
+def orbits_along_delays(mode, contact, delays_s, unstable_roots) -> list[OrbitPoint | None]:
+    """The orbit at each of a row of increasing delays (s) with the given unstable-root counts, or None where
+    the equilibrium is stable or no orbit is found.
+
+    The row is swept left to right: every unstable delay is started from its left neighbour's orbits (which
+    follows a branch past where the describing function stops predicting one, near the band's edges) and from
+    the describing function's guesses of branches not found yet; then right to left from the right neighbour's.
+    The stable orbit is kept where there is one (the most stable of several), else the least unstable."""
+    scale = _Scale.of(mode, contact)
+    delays = np.asarray(delays_s, dtype=float)
+    found: list[list[_State]] = [[] for _ in delays]
+
+    def known(idx, period):
+        return any(abs(t.period - period) < 2e-2 * period for t in found[idx])
+
+    def attempt(idx, start, max_iter):
+        try:
+            new = _solve(start, scale.zeta, ("period", "eps"), max_iter=max_iter)
+        except OrbitSolveError:
+            return
+        if not any(_same_orbit(t, new) for t in found[idx]):
+            found[idx].append(new)
+
+    for direction in (1, -1):
+        order = range(len(delays)) if direction == 1 else range(len(delays) - 1, -1, -1)
+        for idx in order:
+            if unstable_roots[idx] == 0:
+                continue
+            tau = scale.omega_n * delays[idx]
+            prev = idx - direction
+            if 0 <= prev < len(delays):
+                for s in list(found[prev]):
+                    if not known(idx, s.period):
+                        attempt(idx, replace(s, delay=tau), 12)
+            if direction == 1:
+                for period, eps in _df_guesses(scale.zeta, scale.k, tau):
+                    if not known(idx, period):
+                        attempt(idx, _start(period, eps, tau, scale.k), 30)
+    out: list[OrbitPoint | None] = []
+    for states in found:
+        if not states:
+            out.append(None)
+            continue
+        points = [_summary(s, scale) for s in states]
+        out.append(min(points, key=lambda p: (not p.stable, p.floquet_max_abs)))
+    return out
+
+
+def _same_orbit(a: _State, b: _State) -> bool:
+    """Whether two solved states are one orbit (same period and amplitude to 1e-7)."""
+    return abs(a.period - b.period) <= 1e-7 * a.period and abs(a.eps - b.eps) <= 1e-7 * max(a.eps, 1e-3)
+
+
+# --- for the pipeline: a branch's description, and long simulations inside its band -----------------------------
+
+#: Columns of :func:`band_checks`.
+CHECK_COLUMNS = (
+    "branch",
+    "parameter_value",
+    "status",
+    "amplitude_m",
+    "freq_hz",
+    "t_end_s",
+    "orbit_amplitude_m",
+    "orbit_freq_hz",
+    "orbit_floquet_max_abs",
+)
+
+
+#: Columns of the band-edge table (keys of :func:`branch_meta`).
+EDGE_TABLE_COLUMNS = (
+    "parameter",
+    "branch",
+    "birth",
+    "birth_freq_hz",
+    "stable_at_birth",
+    "band_start_kind",
+    "band_start",
+    "band_end",
+    "band_end_value",
+    "band_end_freq_hz",
+    "df_edge",
+    "df_edge_error",
+    "df_edge_error_rel",
+    "largest_trivial_multiplier_error",
+)
+
+
+def branch_meta(branches, mode) -> list[dict]:
+    """What the pipeline records of each branch beside its rows: birth, bifurcations, end, the band's end and the
+    describing function's edge (JSON-ready)."""
+    out = []
+    for (i, b), row in zip(enumerate(branches, start=1), band_edge_rows(branches, mode)):
+        value = (lambda p: p.delay_s) if b.parameter == "delay" else (lambda p: p.coupling_per_s2)
+        out.append(
+            {
+                "branch": i,
+                "parameter": b.parameter,
+                "birth": b.birth,
+                "birth_freq_hz": b.birth_freq_hz,
+                "end": b.end,
+                "orbits": len(b.points),
+                "stable_at_birth": row["stable_at_birth"],
+                "band_start_kind": row["band_start_kind"],
+                "band_start": row["band_start"],
+                "band_end": row["end"],
+                "band_end_value": row["end_value"],
+                "band_end_freq_hz": row["end_freq_hz"],
+                "df_edge": row["df_edge"],
+                "df_edge_error": row["df_edge_error"],
+                "df_edge_error_rel": row["df_edge_error_rel"],
+                "largest_trivial_multiplier_error": max((p.trivial_multiplier_error for p in b.points), default=None),
+                "bifurcations": [
+                    {
+                        "kind": f.kind,
+                        "value": value(f.point),
+                        "freq_hz": f.point.freq_hz,
+                        "multiplier": None if f.multiplier is None else [f.multiplier.real, f.multiplier.imag],
+                    }
+                    for f in b.bifurcations
+                ],
+            }
+        )
+    return out
+
+
+def band_checks(mode, contact, meta, count: int, dt_s: float, duration_s: float, excitation, delay_s=None):
+    """Long simulations (the map's engine, :func:`squeal_delay.simulate.simulate_summaries`) at ``count`` evenly
+    spaced parameter values inside the stable band of every branch of ``meta`` (:func:`branch_meta`) that has
+    one, beside the orbit there (:func:`periodic_orbit`). A coupling branch is at the fixed ``delay_s``.
+
+    The run settles when four 5 ms windows agree to 1e-5 (which needs a step well below the pipeline's 1e-5 s:
+    the kink of max() makes the engine's settled peaks jitter by about 1e-4 there, 1e-6 at 1e-6 s); the bound is
+    1e6 times the opening amplitude (so that the large orbits near the band's edge are not taken for unbounded
+    growth)."""
+    from squeal_delay.model import ModeArrays, ModeParameters
+    from squeal_delay.simulate import STATUS, simulate_summaries
+
+    rows = []
+    floor = contact.friction_coefficient * contact.normal_force_N / contact.modal_mass_kg
+    for b in meta:
+        if b["band_start"] is None or b["band_end"] in ("unstable", "failed") or count == 0:
+            continue
+        values = b["band_start"] + (b["band_end_value"] - b["band_start"]) * (np.arange(count) + 0.5) / count
+        if b["parameter"] == "delay":
+            delays = values
+            modes = [mode] * count
+        else:
+            delays = np.full(count, delay_s)
+            modes = [ModeParameters(mode.natural_frequency_hz, mode.damping_ratio, float(v)) for v in values]
+        arrays = ModeArrays.of(*modes)
+        res = simulate_summaries(
+            arrays,
+            np.full(count, -floor),
+            delays,
+            np.full(count, duration_s),
+            dt_s,
+            excitation,
+            1e6 * floor / np.abs(arrays.coupling_per_s2),
+            0.005,
+            1e-5,
+        )
+        for k, v in enumerate(values):
+            p = periodic_orbit(modes[k], float(delays[k]), contact).point
+            rows.append(
+                {
+                    "branch": b["branch"],
+                    "parameter_value": float(v),
+                    "status": STATUS[int(res["status"][k])],
+                    "amplitude_m": float(res["amplitude_m"][k]),
+                    "freq_hz": float(res["freq_hz"][k]),
+                    "t_end_s": float(res["t_end_s"][k]),
+                    "orbit_amplitude_m": None if p is None else max(p.x_max_m, -p.x_min_m),
+                    "orbit_freq_hz": None if p is None else p.freq_hz,
+                    "orbit_floquet_max_abs": None if p is None else p.floquet_max_abs,
+                }
+            )
+    return rows
+
+
+# --- the edges of the bounded bands over a coupling axis -----------------------------------------------------------
+
+#: Columns of :func:`band_edges_over_coupling`.
+AXIS_EDGE_COLUMNS = (
+    "coupling_per_s2",
+    "birth_delay_s",
+    "birth_freq_hz",
+    "direction",
+    "stable_at_birth",
+    "end",
+    "edge_delay_s",
+    "edge_freq_hz",
+    "df_edge_delay_s",
+)
+
+
+@_one_blas_thread
+def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max_s: float, progress=None) -> list[dict]:
+    """For every k_n of ``couplings`` (1/s^2, in order), every branch born at a crossing in [tau_min_s, tau_max_s]
+    and where it ends with infinite amplitude (eps = 0, solved directly), beside the describing function's edge.
+
+    The edge of a branch is continued from one k_n to the next (one Newton solve from the previous edge); a
+    branch seen for the first time is traced from its birth. The edge is the band's end unless the orbit loses
+    stability before it (a fold, period doubling or torus: ``orbit-branch`` lists those). ``direction`` says on
+    which side of its birth the branch lies (``up``: larger delays); ``stable_at_birth`` whether the equilibrium
+    has no other unstable root there (else the orbit is born unstable); ``end`` is ``edge``, or where a branch that
+    does not reach eps = 0 ends (``birth``: at another crossing, the whole lobe between them bounded)."""
+    from squeal_delay.model import ModeParameters
+    from squeal_delay.stability import analyse
+
+    check_delay_periods(tau_max_s, mode.natural_frequency_hz)
+    rows = []
+    previous: dict = {}
+    for n, kn in enumerate(couplings):
+        m = ModeParameters(mode.natural_frequency_hz, mode.damping_ratio, float(kn))
+        scale = _Scale.of(m, contact)
+        crossings = [c for c in analyse(m, tau_max_s).crossings if c.delay_s >= tau_min_s]
+        half = {
+            c.delay_s: c
+            for c in analyse(
+                ModeParameters(mode.natural_frequency_hz, mode.damping_ratio, float(kn) / 2), 2 * tau_max_s + 1e-3
+            ).crossings
+        }
+        current = {}
+        families = sorted({round(c.omega_rad_s, 6) for c in crossings}, reverse=True)
+        for c in crossings:
+            key = (families.index(round(c.omega_rad_s, 6)), c.root_tendency, c.sequence_index)
+            edge, end = None, "failed"
+            if key in previous:
+                try:
+                    edge = _solve(replace(previous[key], coupling=scale.k), scale.zeta, ("period", "delay"))
+                    end = "edge"
+                except OrbitSolveError:
+                    edge = None
+            if edge is None:
+                try:
+                    start = _birth_state(scale, "delay", c.delay_s, c.omega_rad_s, 0.0)
+                    states, _, _, end = _continue(
+                        start,
+                        scale,
+                        "delay",
+                        0.0,
+                        2 * tau_max_s * scale.omega_n,
+                        max_step=0.4,
+                        first_step=0.05,
+                        summaries=False,
+                    )
+                    edge = states[-1] if end == "edge" else None
+                except OrbitSolveError:
+                    edge, end = None, "failed"
+            rightward = c.unstable_after > c.unstable_before
+            if rightward:
+                df = min(
+                    (t for t, h in half.items() if t > c.delay_s and h.unstable_after > h.unstable_before), default=None
+                )
+            else:
+                df = max(
+                    (t for t, h in half.items() if t < c.delay_s and h.unstable_after < h.unstable_before), default=None
+                )
+            if edge is not None:
+                current[key] = edge
+            rows.append(
+                {
+                    "coupling_per_s2": float(kn),
+                    "birth_delay_s": c.delay_s,
+                    "birth_freq_hz": c.freq_hz,
+                    "direction": "up" if rightward else "down",
+                    # born from an equilibrium with no other unstable root: the orbit is stable at its birth
+                    "stable_at_birth": (c.unstable_after if rightward else c.unstable_before) == 2,
+                    "end": end,
+                    "edge_delay_s": None if edge is None else edge.delay / scale.omega_n,
+                    "edge_freq_hz": None if edge is None else scale.omega_n / edge.period,
+                    "df_edge_delay_s": df,
+                }
+            )
+        previous = current
+        if progress is not None and (n + 1) % 20 == 0:
+            progress(f"{n + 1}/{len(couplings)} couplings")
+    return rows

@@ -31,6 +31,8 @@ __all__ = [
     "plot_timefreq",
     "plot_map",
     "plot_propensity",
+    "plot_orbit_branch",
+    "plot_map_orbits",
 ]
 
 #: rcParams applied to every figure of the project.
@@ -589,5 +591,134 @@ def plot_campaign_drops(events):
         ax.set_xlabel("frequency drop, growth to bounded (%)")
         ax.set_ylabel("events")
         ax.set_title(f"{len(drops)} events show growth and a plateau", fontsize=9)
+        fig.tight_layout()
+    return fig
+
+
+def _segments(mask):
+    """Index ranges [a, b) of the runs of True in ``mask``."""
+    import numpy as np
+
+    m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]])
+    edges = np.flatnonzero(m[1:] != m[:-1])
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
+    """The branches of periodic orbits over the delay (ms) or k_n: peak |x| (log scale) and frequency; stable
+    orbits solid, unstable dashed, the describing function's amplitude dashed grey, long simulations as dots,
+    each band's end (amplitude -> infinity or a bifurcation) dotted."""
+    import json
+
+    import numpy as np
+
+    rows = pd.read_csv(rows_csv)
+    meta = json.loads(Path(meta_json).read_text())
+    checks = pd.read_csv(checks_csv)
+    key, scale, label = (
+        ("delay_s", 1e3, "delay tau (ms)") if parameter == "delay" else ("coupling_per_s2", 1.0, "k_n (1/s^2)")
+    )
+    with plt.rc_context(STYLE):
+        fig, (ax_a, ax_f) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
+        for i, b in enumerate(meta):
+            part = rows[rows["branch"] == b["branch"]].sort_values(key)
+            if part.empty:
+                continue
+            x = part[key].to_numpy() * scale
+            amp = np.maximum(part["x_max_m"].to_numpy(), -part["x_min_m"].to_numpy()) * 1e6
+            stable = part["stable"].to_numpy(dtype=bool)
+            color = f"C{i % 10}"
+            name = f"born at {b['birth'] * scale:.6g} ({b['birth_freq_hz']:.0f} Hz)"
+            for flag, style in ((True, "-"), (False, "--")):
+                for a, e in _segments(stable == flag):
+                    lo, hi = max(a - 1, 0) if flag is False else a, e
+                    ax_a.plot(x[lo:hi], amp[lo:hi], color=color, ls=style, lw=1.2, label=name if flag else None)
+                    ax_f.plot(x[lo:hi], part["freq_hz"].to_numpy()[lo:hi], color=color, ls=style, lw=1.2)
+                    name = None
+            df = part["df_x_max_m"].to_numpy(dtype=float) * 1e6
+            ax_a.plot(x, df, color="0.55", ls="--", lw=0.9, label="describing function" if i == 0 else None)
+            if b["band_end_value"] is not None:
+                for ax in (ax_a, ax_f):
+                    ax.axvline(b["band_end_value"] * scale, color=color, ls=":", lw=0.8)
+            dots = checks[checks["branch"] == b["branch"]]
+            if not dots.empty:
+                ax_a.plot(
+                    dots["parameter_value"] * scale,
+                    dots["amplitude_m"] * 1e6,
+                    "o",
+                    ms=3.5,
+                    color="k",
+                    label="long simulation" if i == 0 else None,
+                )
+                ax_f.plot(dots["parameter_value"] * scale, dots["freq_hz"], "o", ms=3.5, color="k")
+        ax_a.set_yscale("log")
+        ax_a.set_ylabel("peak |x| of the orbit (um)")
+        ax_f.set_ylabel("frequency (Hz)")
+        ax_f.set_xlabel(label)
+        if parameter == "coupling":
+            ax_f.set_xscale("log")
+        ax_a.legend(loc="best", fontsize=7)
+        ax_a.set_title(
+            "Limit cycles as periodic orbits: stable solid, unstable dashed; dotted: end of the bounded band",
+            fontsize=9,
+        )
+        fig.tight_layout()
+    return fig
+
+
+#: The categories of :func:`plot_map_orbits`, in drawing order: (label, simulation statuses, orbit statuses).
+ORBIT_MAP_CATEGORIES = (
+    ("stable orbit, simulation bounded", ("bounded",), ("stable orbit",)),
+    ("stable orbit, simulation not settled (slow)", ("not settled",), ("stable orbit",)),
+    ("stable orbit above the simulations' bound", ("unbounded",), ("stable orbit",)),
+    ("no stable orbit, simulation unbounded", ("unbounded",), ("no orbit", "unstable orbit")),
+    ("no stable orbit, simulation not settled", ("not settled",), ("no orbit", "unstable orbit")),
+    ("no stable orbit, simulation bounded", ("bounded",), ("no orbit", "unstable orbit", "not computed")),
+)
+
+
+def plot_map_orbits(map_parquet, orbit_parquet, parameter: str, spacing: str):
+    """The propensity map's cells by what the orbit computation and the simulation say, side by side."""
+    import numpy as np
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from squeal_delay.io import read_columns
+
+    data = read_columns(map_parquet)
+    orbits = read_columns(orbit_parquet)
+    delays = np.unique(data["delay_s"])
+    values = np.unique(data["parameter_value"])
+    shape = (len(values), len(delays))
+    sim = np.asarray(data["status"])
+    orb = np.asarray(orbits["orbit_status"])
+    cat = np.full(len(sim), np.nan)
+    for k, (_, s_ok, o_ok) in enumerate(ORBIT_MAP_CATEGORIES):
+        cat[np.isin(sim, s_ok) & np.isin(orb, o_ok)] = k
+    colors = ["#2a9d8f", "#e9c46a", "#f4a261", "#555555", "#9b5de5", "#e63946"]
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.0, 5.4))
+        ax.pcolormesh(
+            delays * 1e3,
+            values,
+            cat.reshape(shape),
+            cmap=ListedColormap(colors),
+            vmin=-0.5,
+            vmax=len(colors) - 0.5,
+            shading="nearest",
+            rasterized=True,
+        )
+        counts = [int(np.sum(cat == k)) for k in range(len(colors))]
+        handles = [
+            Patch(color=c, label=f"{name} ({n})")
+            for c, (name, _, _), n in zip(colors, ORBIT_MAP_CATEGORIES, counts)
+            if n
+        ]
+        handles.append(Patch(facecolor="white", edgecolor="0.6", label="equilibrium stable"))
+        ax.legend(handles=handles, loc="lower left", fontsize=7, frameon=True)
+        ax.set_ylabel("integrated coefficient k_n (1/s^2)" if parameter == "coupling" else "preload N0 (N)")
+        ax.set_yscale("log" if spacing == "log" else "linear")
+        ax.set_xlabel("delay tau (ms)")
+        ax.set_title("Each cell's periodic orbit beside its simulation", fontsize=9)
         fig.tight_layout()
     return fig

@@ -317,6 +317,14 @@ def _cross_checks(c: dict) -> None:
     _check(m["tau_min_s"] < m["tau_max_s"], "maps", "tau_min_s must be < tau_max_s")
     _check(m["tau_min_s"] >= dt * (1 - 1e-12), "maps.tau_min_s", f"must be >= simulation.dt_s ({dt:g} s)")
     _check(m["min_duration_s"] <= m["max_duration_s"], "maps", "min_duration_s must be <= max_duration_s")
+    o = c["orbits"]
+    _check(o["delay_from_s"] < o["delay_to_s"], "orbits", "delay_from_s must be < delay_to_s")
+    _check(o["coupling_from"] < o["coupling_to"], "orbits", "coupling_from must be < coupling_to")
+    _check(
+        o["check_duration_s"] / o["check_dt_s"] <= 2e8,
+        "orbits.check_duration_s",
+        f"{o['check_duration_s'] / o['check_dt_s']:.3g} steps of orbits.check_dt_s per check run; at most 2e8",
+    )
 
 
 def _check_finite(value, where: str) -> None:
@@ -530,6 +538,24 @@ class MapJobsSpec:
 
 
 @dataclass(frozen=True)
+class OrbitsSpec:
+    """The branches of periodic orbits (squeal_delay.orbits): in tau over [delay_from_s, delay_to_s], in k_n over
+    [coupling_from, coupling_to] at ``delay_s``, with ``contact``; ``points`` orbits per branch, and
+    ``check_points`` long simulations (at most ``check_duration_s``, step ``check_dt_s``) per bounded band."""
+
+    delay_from_s: float
+    delay_to_s: float
+    coupling_from: float
+    coupling_to: float
+    points: int
+    check_points: int
+    check_duration_s: float
+    check_dt_s: float
+    delay_s: float
+    contact: ContactSeparation
+
+
+@dataclass(frozen=True)
 class ModeSheetSpec:
     """The mode sheet and how each of its modes is analysed."""
 
@@ -565,6 +591,7 @@ class PipelineSpecs:
     disappearance: DisappearanceSpec
     timefreq: TimeFreqSpec
     maps: MapJobsSpec
+    orbits: OrbitsSpec
     mode_sheet: ModeSheetSpec
     campaign: CampaignSpec
     paper_table1: str
@@ -691,6 +718,11 @@ def build_specs(config: dict) -> PipelineSpecs:
         values, _ = map_axes(maps.map)
         rows = ModeArrays.of(mode).with_coupling(values)
         _build("maps.stop", check_resolved, rows, s["dt_s"])
+    from squeal_delay.orbits import check_delay_periods
+
+    # the orbit solver's reach (after the step's check: a mode the step cannot resolve is the first problem)
+    for key, delay in (("orbits.delay_to_s", c["orbits"]["delay_to_s"]), ("simulation.contact.delay_s", ct["delay_s"])):
+        _build(key, check_delay_periods, delay, mode.natural_frequency_hz)
     ms = c["modes"]
     mode_sheet = ModeSheetSpec(path=c["mode_sheet"], **ms)
     return PipelineSpecs(
@@ -703,6 +735,7 @@ def build_specs(config: dict) -> PipelineSpecs:
         disappearance=disappearance,
         timefreq=timefreq,
         maps=maps,
+        orbits=OrbitsSpec(**c["orbits"], delay_s=ct["delay_s"], contact=contact),
         mode_sheet=mode_sheet,
         campaign=CampaignSpec(**c["campaign"]),
         paper_table1=c["paper"]["table1"],

@@ -199,6 +199,31 @@ rule notebook_maps:
         "../scripts/run_notebook.py"
 
 
+rule notebook_orbits:
+    input:
+        notebook="notebooks/orbits.ipynb",
+        edges_csv="results/tables/orbit_band_edges.csv",
+        delay_json="results/orbits/branch_delay.json",
+        checks_delay_csv="results/orbits/checks_delay.csv",
+        checks_coupling_csv="results/orbits/checks_coupling.csv",
+        map_json="results/maps/orbit_vs_simulation.json",
+        map_edges_json="results/maps/band_edges_vs_simulation.json",
+        figures=list(
+            figures("fig_orbit_delay", "fig_orbit_coupling", "fig_map_orbits").values()
+        ),
+    output:
+        "results/notebooks/orbits.ipynb",
+    log:
+        "results/logs/notebook_orbits.log",
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        parameters=notebook_parameters,
+    script:
+        "../scripts/run_notebook.py"
+
+
 rule report:
     input:
         notebooks=expand(
@@ -213,6 +238,7 @@ rule report:
                 "timefrequency",
                 "campaign",
                 "maps",
+                "orbits",
             ],
         ),
     output:

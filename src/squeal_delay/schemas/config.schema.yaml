@@ -307,6 +307,20 @@ properties:
         maxLength: 4096
         default: data/paper/rekasius_pairs.csv
         description: path of the transcribed (omega, T) pairs
+  orbits:
+    type: object
+    description: squeal limit cycles as periodic orbits (squeal_delay.orbits) at the mode and the contact of simulation.contact
+    additionalProperties: false
+    default: {}
+    properties:
+      delay_from_s: {type: number, exclusiveMinimum: 0, default: 0.00025, description: "first delay of the branch in tau, s, > 0"}
+      delay_to_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.0012, description: "last delay of the branch in tau, s, > delay_from_s and at most 12 periods of the mode"}
+      coupling_from: {type: number, minimum: -1.0e+14, maximum: 1.0e+14, default: 5.0e+5, description: "first k_n of the branch in k_n (at simulation.contact.delay_s), 1/s^2"}
+      coupling_to: {type: number, minimum: -1.0e+14, maximum: 1.0e+14, default: 1.2e+8, description: "last k_n of the branch in k_n, 1/s^2, > coupling_from"}
+      points: {type: integer, minimum: 2, maximum: 2000, default: 120, description: "evenly spaced orbits per branch in the tables and figures, 2..2000"}
+      check_points: {type: integer, minimum: 0, maximum: 200, default: 8, description: "long simulations per bounded band, the figures' dots, 0..200"}
+      check_duration_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 4.0, description: "longest of those simulations, s"}
+      check_dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4, default: 1.0e-6, description: "their step, s (smaller than simulation.dt_s: the kink of max() limits the engine's accuracy)"}
   campaign:
     type: object
     description: a test campaign (Sec. 5 for many recordings) - the squeal events of every recording of a recording sheet

@@ -1,0 +1,10 @@
+"""Rule fig_map_orbits: the propensity map's cells by what the orbit computation and the simulation say."""
+
+from squeal_delay.io import redirect_output
+from squeal_delay.plotting import plot_map_orbits, save_figure
+
+with redirect_output(snakemake.log[0]):
+    spec = snakemake.params.specs["maps"].map
+    save_figure(
+        plot_map_orbits(snakemake.input.map, snakemake.input.orbits, spec.parameter, spec.spacing), snakemake.output[0]
+    )

@@ -1,0 +1,9 @@
+"""Rules fig_orbit_delay, fig_orbit_coupling: the branches of periodic orbits with the describing function and
+long simulations."""
+
+from squeal_delay.io import redirect_output
+from squeal_delay.plotting import plot_orbit_branch, save_figure
+
+with redirect_output(snakemake.log[0]):
+    i = snakemake.input
+    save_figure(plot_orbit_branch(i.table, i.meta, i.checks, snakemake.params.parameter), snakemake.output[0])

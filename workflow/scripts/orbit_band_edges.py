@@ -1,0 +1,11 @@
+"""Rule orbit_band_edges: where each bounded band ends, exactly (continuation) and by the describing function."""
+
+import json
+from pathlib import Path
+
+from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.orbits import EDGE_TABLE_COLUMNS
+
+with redirect_output(snakemake.log[0]):
+    rows = [row for path in snakemake.input for row in json.loads(Path(path).read_text())]
+    write_csv(snakemake.output[0], EDGE_TABLE_COLUMNS, rows)

@@ -1,0 +1,17 @@
+"""Rules orbit_checks_delay, orbit_checks_coupling: long simulations inside each bounded band, beside the orbits
+(the dots of the branch figures)."""
+
+import json
+from pathlib import Path
+
+from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.orbits import CHECK_COLUMNS, band_checks
+
+with redirect_output(snakemake.log[0]):
+    s = snakemake.params.specs
+    o, sim = s["orbits"], s["simulation"]
+    meta = json.loads(Path(snakemake.input.meta).read_text())
+    rows = band_checks(
+        s["mode"], o.contact, meta, o.check_points, o.check_dt_s, o.check_duration_s, sim.excitation, o.delay_s
+    )
+    write_csv(snakemake.output[0], CHECK_COLUMNS, rows)
