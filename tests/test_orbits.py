@@ -139,7 +139,7 @@ def test_describing_function_edge_is_the_half_coupling_crossing_and_wrong():
     assert df == pytest.approx(minimum_destabilizing_delay(half), rel=1e-12)
     (row,) = orbits.band_edge_rows([branch], PAPER_MODE)
     assert row["end"] == "edge" and row["df_edge_error"] == pytest.approx(df - row["end_value"])
-    assert row["band_start_kind"] == "birth" and row["band_start"] == pytest.approx(branch.points[0].delay_s)
+    assert row["band_start_kind"] == "birth" and row["band_start"] == branch.birth
     assert abs(row["df_edge_error"]) > 1e-6  # the describing function misplaces the edge by microseconds
 
 

@@ -119,7 +119,7 @@ FIGURE_TARGETS = {
     "fig_campaign_drops": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign_drops"},
     "fig_orbit_delay": {"orbit_branch_delay", "orbit_checks", "fig_orbit_delay"},
     "fig_orbit_coupling": {"orbit_branch_coupling", "orbit_checks", "fig_orbit_coupling"},
-    "fig_map_orbits": {"map_shard", "map_gather", "map_orbit_shard", "map_orbits", "fig_map_orbits"},
+    "fig_map_orbits": {"map_shard", "map_gather", "map_orbit_shard", "map_band_edges", "map_orbits", "fig_map_orbits"},
 }
 
 

@@ -567,7 +567,7 @@ def _run_orbit(args) -> str:
     try:
         orbit = periodic_orbit(_mode(args), args.delay, contact, progress=_progress)
     except ValueError as err:
-        raise UsageError("--delay", str(err)) from None
+        raise UsageError("--coupling" if "|k_n|" in str(err) else "--delay", str(err)) from None
     if args.waveform is not None:
         if orbit.point is None:
             raise UsageError("--waveform", f"no orbit to write: the status at this delay is {orbit.status}")
@@ -677,7 +677,14 @@ def _run_orbit_branch(args) -> str:
                 mode, contact, args.delay, args.coupling_from, args.coupling_to, progress=_progress
             )
     except ValueError as err:
-        raise UsageError("--delay-to" if delay_range else "--delay", str(err)) from None
+        text = str(err)
+        if "range of k_n" in text:
+            option = "--coupling-from"
+        elif "|k_n|" in text:
+            option = "--coupling"
+        else:
+            option = "--delay-to" if delay_range else "--delay"
+        raise UsageError(option, text) from None
     rows = [
         r
         for r in branch_rows(branches, mode, contact, args.points, (lo, hi))
@@ -707,7 +714,7 @@ def _run_orbit_branch(args) -> str:
             notes.append(f"# branch {i}: no stable orbit: no bounded squeal on this branch")
             continue
         start_kind, start, kind, point = band
-        first, end = value_of(start), value_of(point)
+        first, end = (b.birth if start_kind == "birth" else value_of(start)), value_of(point)
         line = f"# branch {i}: bounded band {name} from {first:.12g} ({start_kind}) to {end:.12g} ({kind})"
         df = describing_function_edge(b, mode)
         if df is not None and start_kind == "birth":

@@ -324,7 +324,8 @@ ORBIT_MAP_COLUMNS = (
 def map_orbit_cells(spec: MapSpec, base: ModeParameters, contact: ContactSeparation, cells: range) -> dict:
     """The periodic orbit of every given cell, computed directly (:func:`squeal_delay.orbits.orbits_along_delays`,
     row by row): ``orbit_status`` is ``equilibrium stable``, ``stable orbit``, ``unstable orbit``, ``no orbit`` or
-    ``not computed`` (an unstable cell whose delay is past :data:`squeal_delay.orbits.MAX_DELAY_PERIODS`);
+    ``not computed`` (an unstable cell whose delay is past :data:`squeal_delay.orbits.MAX_DELAY_PERIODS`, or whose
+    |k_n| >= omega_n^2, outside the orbit solver's domain);
     the amplitude is max(x_max, -x_min) as the simulations' ``amplitude_m``; ``orbit_settle_s`` the time a
     simulation needs to come within the map's ``tol`` of a stable orbit from a unit distance (periods times
     ln(tol) / ln(floquet_max_abs)).
@@ -348,6 +349,7 @@ def map_orbit_cells(spec: MapSpec, base: ModeParameters, contact: ContactSeparat
         row_contact = ContactSeparation(float(force[row]), contact.friction_coefficient, contact.modal_mass_kg)
         counts = unstable_count_grid(delays[j[sel]], ModeArrays.of(mode))[0]
         beyond = delays[j[sel]] * base.natural_frequency_hz > MAX_DELAY_PERIODS  # past the orbit solver's reach
+        beyond |= abs(kn) >= mode.natural_frequency_rad_s**2  # outside its domain (orbits.check_orbit_coupling)
         status[sel[beyond & (counts > 0)]] = "not computed"
         counts = np.where(beyond, 0, counts)
         key = (kn, tuple(j[sel]))

@@ -101,6 +101,20 @@ def _lobatto_nodes(m: int) -> np.ndarray:
     return 0.5 * (1.0 - np.cos(np.pi * np.arange(m + 1) / m))
 
 
+@functools.cache
+def _lobatto_weights(m: int) -> np.ndarray:
+    return _bary_weights(_lobatto_nodes(m))
+
+
+@functools.cache
+def _sample_basis(m: int, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Local coordinates of ``samples`` evenly spaced points of an interval (its end excluded), and the Lagrange
+    basis values there ((m + 1) x samples): w at those points of every interval is w_local @ basis."""
+    theta = np.arange(samples) / samples
+    values, _ = _lagrange(_lobatto_nodes(m), _lobatto_weights(m), theta)
+    return theta, values.T
+
+
 def _bary_weights(x: np.ndarray) -> np.ndarray:
     diff = x[:, None] - x[None, :]
     np.fill_diagonal(diff, 1.0)
@@ -181,7 +195,7 @@ class _Mesh:
         h = np.diff(self.breaks)[j]
         theta = (pts - self.breaks[j]) / h
         x = _lobatto_nodes(self.degree)
-        values, derivs = _lagrange(x, _bary_weights(x), theta)
+        values, derivs = _lagrange(x, _lobatto_weights(self.degree), theta)
         cols = (j[:, None] * self.degree + np.arange(self.degree + 1)[None, :]) % self.size
         value = np.zeros((len(pts), self.size))
         deriv = np.zeros((len(pts), self.size))
@@ -295,14 +309,20 @@ def _with_unknowns(s: _State, free: tuple[str, ...], x: np.ndarray) -> _State:
     return replace(s, w=x[:n], v=x[n : 2 * n], **{f: float(x[2 * n + i]) for i, f in enumerate(free)})
 
 
+def _sampled(mesh: _Mesh, coef: np.ndarray, per_interval: int) -> tuple[np.ndarray, np.ndarray]:
+    """(points, values) of the piecewise polynomial at ``per_interval`` evenly spaced points of every interval."""
+    theta, basis = _sample_basis(mesh.degree, per_interval)
+    cols = (np.arange(mesh.intervals)[:, None] * mesh.degree + np.arange(mesh.degree + 1)[None, :]) % mesh.size
+    h = np.diff(mesh.breaks)
+    pts = (mesh.breaks[:-1, None] + h[:, None] * theta[None, :]).ravel()
+    return pts, (coef[cols] @ basis).ravel()
+
+
 def _crossings(s: _State, level: float, samples: int = 6) -> np.ndarray:
     """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level), refined by Newton."""
     mesh = s.mesh
-    h = np.diff(mesh.breaks)
-    theta = np.linspace(0.0, 1.0, samples * mesh.degree + 1)[:-1]
-    pts = (mesh.breaks[:-1, None] + h[:, None] * theta[None, :]).ravel()
-    value, _ = mesh.evaluation(pts)
-    f = value @ s.w - level
+    pts, values = _sampled(mesh, s.w, samples * mesh.degree)
+    f = values - level
     f_next = np.roll(f, -1)
     idx = np.nonzero((f > 0) != (f_next > 0))[0]
     out = []
@@ -499,12 +519,17 @@ def _critical_frequencies(zeta: float, coupling_abs: float, delay: float, sign: 
         return []
     lo = np.full(len(targets), 1e-12)
     hi = np.full(len(targets), w_max)
-    for _ in range(64):
+    for _ in range(26):  # bisection to 2^-26 of the bracket, then Newton (the phase is smooth and increasing)
         mid = 0.5 * (lo + hi)
         below = np.arctan2(2 * zeta * mid, 1 - mid * mid) + mid * delay < targets
         lo = np.where(below, mid, lo)
         hi = np.where(below, hi, mid)
-    return [float(w) for w in 0.5 * (lo + hi)]
+    w = 0.5 * (lo + hi)
+    for _ in range(4):
+        f = np.arctan2(2 * zeta * w, 1 - w * w) + w * delay - targets
+        df = 2 * zeta * (1 + w * w) / ((1 - w * w) ** 2 + 4 * zeta * zeta * w * w) + delay
+        w = np.clip(w - f / df, lo, hi)
+    return [float(x) for x in w]
 
 
 def _df_guesses(zeta: float, coupling: float, delay: float) -> list[tuple[float, float]]:
@@ -619,7 +644,7 @@ def _local(mesh: _Mesh, coef: np.ndarray, u: float) -> tuple[float, float]:
     j = min(max(int(np.searchsorted(mesh.breaks, u, side="right")) - 1, 0), mesh.intervals - 1)
     h = mesh.breaks[j + 1] - mesh.breaks[j]
     x = _lobatto_nodes(mesh.degree)
-    values, derivs = _lagrange(x, _bary_weights(x), np.array([(u - mesh.breaks[j]) / h]))
+    values, derivs = _lagrange(x, _lobatto_weights(mesh.degree), np.array([(u - mesh.breaks[j]) / h]))
     c = coef[(j * mesh.degree + np.arange(mesh.degree + 1)) % mesh.size]
     return float(values[0] @ c), float(derivs[0] @ c) / h
 
@@ -628,9 +653,8 @@ def _extremes(s: _State) -> tuple[float, float]:
     """Largest and smallest w over the period: the samples' extremes refined by the secant method on w_u = 0
     inside the sample spacing around them."""
     mesh = s.mesh
-    pts = np.linspace(0.0, 1.0, 8 * mesh.size, endpoint=False)
-    ws = mesh.evaluation(pts)[0] @ s.w
-    step = pts[1]
+    pts, ws = _sampled(mesh, s.w, 8 * mesh.degree)
+    step = float(np.max(np.diff(mesh.breaks))) / (8 * mesh.degree)
     out = []
     for i in (int(np.argmax(ws)), int(np.argmin(ws))):
         a, b = pts[i] - step, pts[i] + step
@@ -984,6 +1008,7 @@ def orbit_branches(
     if not (math.isfinite(start_s) and math.isfinite(stop_s) and 0 < start_s < stop_s):
         raise ValueError(f"need 0 < start < stop, got {start_s!r}, {stop_s!r}")
     check_delay_periods(stop_s, mode.natural_frequency_hz)
+    check_orbit_coupling(mode)
     scale = _Scale.of(mode, contact)
     longest = MAX_DELAY_PERIODS / mode.natural_frequency_hz
     births = [(t, w) for t, w in _births_in_delay(mode, start_s, stop_s) if t <= longest]
@@ -1013,14 +1038,20 @@ def coupling_branches(
     mode, contact, delay_s: float, start: float, stop: float, max_step: float = 0.05, progress=None
 ) -> list[Branch]:
     """Every branch of orbits over the coupling k_n in [start, stop] (1/s^2) at a fixed delay (s): born where
-    the linear model is critical at that delay, continued in k_n. ``mode``'s own coupling is not used."""
+    the linear model is critical at that delay, continued in k_n. ``mode``'s own coupling is not used. The range
+    is clipped to the solver's domain |k_n| < omega_n^2 (:func:`check_orbit_coupling`)."""
     if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
         raise ValueError(f"need start < stop, got {start!r}, {stop!r}")
     if not (math.isfinite(delay_s) and delay_s > 0):
         raise ValueError(f"delay_s must be a finite number > 0, got {delay_s!r}")
     check_delay_periods(delay_s, mode.natural_frequency_hz)
     scale = _Scale.of(mode, contact)
-    reach = max(abs(start), abs(stop)) * 2.0
+    wn2 = scale.omega_n**2
+    if max(abs(start), abs(stop)) >= wn2:  # the solver's domain: |k_n| < omega_n^2 (check_orbit_coupling)
+        start, stop = max(start, -wn2 * (1 - 1e-9)), min(stop, wn2 * (1 - 1e-9))
+        if not start < stop:
+            raise ValueError(f"the range of k_n lies outside |k_n| < omega_n^2 = {wn2:.6g} 1/s^2, the solver's domain")
+    reach = min(max(abs(start), abs(stop)) * 2.0, wn2 * (1 - 1e-9))
     out = []
     # a branch runs from its birth towards larger |k_n|: births beyond the range, or of the other sign, never reach it
     births = [
@@ -1104,6 +1135,23 @@ def _df_x_max(scale: _Scale, delay_s: float, freq_hz: float | None = None) -> fl
 MAX_DELAY_PERIODS = 12.0
 
 
+def check_orbit_coupling(mode) -> None:
+    """Refuse |k_n| >= omega_n^2. For k_n >= omega_n^2 a real root s > 0 exists at every delay (the model diverges
+    statically, not in squeal); for k_n <= -omega_n^2 the describing function's orbits have frequencies near
+    sqrt(|k_n|) rad/s, far above the mode's, whose delay spans more periods than the solver takes."""
+    wn2 = mode.natural_frequency_rad_s**2
+    if abs(mode.coupling_per_s2) >= wn2:
+        raise ValueError(
+            f"|k_n| = {abs(mode.coupling_per_s2):g} 1/s^2 is not below omega_n^2 = {wn2:.6g} 1/s^2: "
+            + (
+                "a real root s > 0 at every delay (static divergence, not a squeal cycle)"
+                if mode.coupling_per_s2 > 0
+                else "its orbits would oscillate far above the mode's frequency"
+            )
+            + "; the orbit solver takes |k_n| < omega_n^2"
+        )
+
+
 def check_delay_periods(delay_s: float, natural_frequency_hz: float) -> None:
     """Refuse a delay of more than :data:`MAX_DELAY_PERIODS` natural periods, saying the largest allowed."""
     periods = delay_s * natural_frequency_hz
@@ -1129,6 +1177,7 @@ def periodic_orbit(mode, delay_s: float, contact, points: int = 256, progress=No
     if not (math.isfinite(delay_s) and delay_s > 0):
         raise ValueError(f"delay_s must be a finite number > 0, got {delay_s!r}")
     check_delay_periods(delay_s, mode.natural_frequency_hz)
+    check_orbit_coupling(mode)
     count = int(analyse(mode, delay_s).unstable_count(delay_s))
     if count == 0:
         return Orbit("no_orbit_equilibrium_stable", delay_s, 0, method="direct method: no unstable root")
@@ -1275,8 +1324,14 @@ def band_edge_rows(branches, mode) -> list[dict]:
         value = start = None
         if point is not None:
             value = point.delay_s if b.parameter == "delay" else point.coupling_per_s2
-        if band is not None:
-            start = band[1].delay_s if b.parameter == "delay" else band[1].coupling_per_s2
+        if band is not None:  # a band from the birth starts at the crossing itself
+            start = (
+                b.birth
+                if band[0] == "birth"
+                else band[1].delay_s
+                if b.parameter == "delay"
+                else band[1].coupling_per_s2
+            )
         df = describing_function_edge(b, mode)
         born = band is not None and band[0] == "birth"  # the describing function's edge is that of a band from birth
         err = None if (df is None or value is None or not born) else df - value
@@ -1396,11 +1451,11 @@ def orbits_along_delays(mode, contact, delays_s, unstable_roots) -> list[OrbitPo
             if 0 <= prev < len(delays):
                 for s in list(found[prev]):
                     if not known(idx, s.period):
-                        attempt(idx, replace(s, delay=tau), 12)
+                        attempt(idx, replace(s, delay=tau), 6)
             if direction == 1:
                 for period, eps in _df_guesses(scale.zeta, scale.k, tau):
                     if not known(idx, period):
-                        attempt(idx, _start(period, eps, tau, scale.k), 30)
+                        attempt(idx, _start(period, eps, tau, scale.k), 12)
     out: list[OrbitPoint | None] = []
     for states in found:
         if not states:
@@ -1569,7 +1624,8 @@ def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max
     stability before it (a fold, period doubling or torus: ``orbit-branch`` lists those). ``direction`` says on
     which side of its birth the branch lies (``up``: larger delays); ``stable_at_birth`` whether the equilibrium
     has no other unstable root there (else the orbit is born unstable); ``end`` is ``edge``, or where a branch that
-    does not reach eps = 0 ends (``birth``: at another crossing, the whole lobe between them bounded)."""
+    does not reach eps = 0 ends (``birth``: at another crossing, the whole lobe between them bounded). Couplings
+    with |k_n| >= omega_n^2 are skipped (:func:`check_orbit_coupling`)."""
     from squeal_delay.model import ModeParameters
     from squeal_delay.stability import analyse
 
@@ -1578,6 +1634,9 @@ def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max
     previous: dict = {}
     for n, kn in enumerate(couplings):
         m = ModeParameters(mode.natural_frequency_hz, mode.damping_ratio, float(kn))
+        if abs(kn) >= m.natural_frequency_rad_s**2:  # outside the solver's domain (check_orbit_coupling)
+            previous = {}
+            continue
         scale = _Scale.of(m, contact)
         crossings = [c for c in analyse(m, tau_max_s).crossings if c.delay_s >= tau_min_s]
         half = {
@@ -1642,3 +1701,18 @@ def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max
         if progress is not None and (n + 1) % 20 == 0:
             progress(f"{n + 1}/{len(couplings)} couplings")
     return rows
+
+
+def read_axis_edges(path) -> list[dict]:
+    """The rows of a :data:`AXIS_EDGE_COLUMNS` CSV as :func:`band_edges_over_coupling` returned them."""
+    import csv
+
+    text = {"direction", "end"}
+    with open(path, newline="", encoding="utf-8") as handle:
+        return [
+            {
+                k: None if v == "" else v if k in text else (v == "true") if k == "stable_at_birth" else float(v)
+                for k, v in row.items()
+            }
+            for row in csv.DictReader(handle)
+        ]

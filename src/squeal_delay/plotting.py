@@ -673,7 +673,8 @@ ORBIT_MAP_CATEGORIES = (
     ("stable orbit above the simulations' bound", ("unbounded",), ("stable orbit",)),
     ("no stable orbit, simulation unbounded", ("unbounded",), ("no orbit", "unstable orbit")),
     ("no stable orbit, simulation not settled", ("not settled",), ("no orbit", "unstable orbit")),
-    ("no stable orbit, simulation bounded", ("bounded",), ("no orbit", "unstable orbit", "not computed")),
+    ("no stable orbit, simulation bounded", ("bounded",), ("no orbit", "unstable orbit")),
+    ("not computed (|k_n| >= omega_n^2)", ("bounded", "not settled", "unbounded"), ("not computed",)),
 )
 
 
@@ -695,7 +696,7 @@ def plot_map_orbits(map_parquet, orbit_parquet, parameter: str, spacing: str):
     cat = np.full(len(sim), np.nan)
     for k, (_, s_ok, o_ok) in enumerate(ORBIT_MAP_CATEGORIES):
         cat[np.isin(sim, s_ok) & np.isin(orb, o_ok)] = k
-    colors = ["#2a9d8f", "#e9c46a", "#f4a261", "#555555", "#9b5de5", "#e63946"]
+    colors = ["#2a9d8f", "#e9c46a", "#f4a261", "#555555", "#9b5de5", "#e63946", "#a8c5da"]
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(7.0, 5.4))
         ax.pcolormesh(

@@ -6,6 +6,7 @@ rule map_shard:
         "results/maps/shards/shard_{shard}.parquet",
     log:
         "results/logs/map_shard_{shard}.log",
+    priority: 10
     conda:
         CONDA_ENV
     threads: SPECS.maps.threads_per_shard

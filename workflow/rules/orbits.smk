@@ -108,6 +108,7 @@ rule map_orbit_shard:
         "results/maps/orbit_shards/shard_{shard}.parquet",
     log:
         "results/logs/map_orbit_shard_{shard}.log",
+    priority: 10
     conda:
         CONDA_ENV
     threads: 1
@@ -128,27 +129,28 @@ rule map_orbits:
             shard=range(SPECS.maps.shards),
         ),
         map="results/maps/propensity_map.parquet",
+        edges="results/maps/band_edges.csv",
     output:
         table="results/maps/orbit_map.parquet",
         summary="results/maps/orbit_vs_simulation.json",
+        edges="results/maps/band_edges_vs_simulation.json",
     log:
         "results/logs/map_orbits.log",
     conda:
         CONDA_ENV
     params:
         library=LIBRARY,
+        parameter=SPECS.maps.map.parameter,
     script:
         "../scripts/map_orbits.py"
 
 
 rule map_band_edges:
-    input:
-        "results/maps/propensity_map.parquet",
     output:
-        table="results/maps/band_edges.csv",
-        summary="results/maps/band_edges_vs_simulation.json",
+        "results/maps/band_edges.csv",
     log:
         "results/logs/map_band_edges.log",
+    priority: 10
     conda:
         CONDA_ENV
     params:

@@ -1,9 +1,16 @@
-"""Rule map_orbits: join the orbit shards, and set the orbits beside the simulations cell by cell."""
+"""Rule map_orbits: join the orbit shards, and set the orbits and the exact band edges beside the simulations."""
 
 from squeal_delay.io import read_columns, redirect_output, write_columns, write_json
-from squeal_delay.maps import gather_shards, orbit_map_summary
+from squeal_delay.maps import band_edges_vs_map, gather_shards, orbit_map_summary
+from squeal_delay.orbits import read_axis_edges
 
 with redirect_output(snakemake.log[0]):
-    orbits = gather_shards(list(snakemake.input.shards))
-    write_columns(snakemake.output.table, orbits)
-    write_json(snakemake.output.summary, orbit_map_summary(read_columns(snakemake.input.map), orbits))
+    i, o = snakemake.input, snakemake.output
+    orbits = gather_shards(list(i.shards))
+    sim = read_columns(i.map)
+    write_columns(o.table, orbits)
+    write_json(o.summary, orbit_map_summary(sim, orbits))
+    if snakemake.params.parameter == "coupling":
+        write_json(o.edges, band_edges_vs_map(read_axis_edges(i.edges), sim))
+    else:
+        write_json(o.edges, {"note": "a preload map: the edges do not depend on N0 (one row, at the mode's k_n)"})

@@ -2,17 +2,33 @@
 contact, as evenly spaced orbits (CSV) and a description of each branch (JSON)."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json
-from squeal_delay.orbits import BRANCH_COLUMNS, branch_meta, branch_rows, coupling_branches, orbit_branches
+from squeal_delay.orbits import (
+    BRANCH_COLUMNS,
+    branch_meta,
+    branch_rows,
+    check_orbit_coupling,
+    coupling_branches,
+    orbit_branches,
+)
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs
     o, mode = s["orbits"], s["mode"]
     if s["parameter"] == "delay":
         within = (o.delay_from_s, o.delay_to_s)
-        branches = orbit_branches(mode, o.contact, *within, progress=print)
+        try:
+            check_orbit_coupling(mode)
+            branches = orbit_branches(mode, o.contact, *within, progress=print)
+        except ValueError as err:  # a mode outside the orbit solver's domain: no branch, and the log says why
+            print(f"no branches in delay: {err}")
+            branches = []
     else:
         within = (o.coupling_from, o.coupling_to)
-        branches = coupling_branches(mode, o.contact, o.delay_s, *within, progress=print)
+        try:
+            branches = coupling_branches(mode, o.contact, o.delay_s, *within, progress=print)
+        except ValueError as err:
+            print(f"no branches in k_n: {err}")
+            branches = []
     rows = branch_rows(branches, mode, o.contact, o.points, within)
     write_csv(snakemake.output.table, (*BRANCH_COLUMNS, "coupling_per_s2", "branch"), rows)
     write_json(snakemake.output.meta, branch_meta(branches, mode))
