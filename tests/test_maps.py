@@ -8,14 +8,17 @@ from scipy.integrate import quad
 
 from squeal_delay.io import write_columns
 from squeal_delay.maps import (
+    deal_by_cost,
     describing_function,
     gather_shards,
     map_axes,
     map_cells,
     map_orbit_cells,
+    map_plan,
     orbit_map_summary,
     rightmost_growth_rates,
     shard_range,
+    simulate_plan,
 )
 from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.simulate import ContactSeparation, Excitation, simulate, simulate_summaries
@@ -107,17 +110,46 @@ def test_unstable_cells_end_bounded_unbounded_or_flagged():
 
 
 def test_the_joined_map_does_not_depend_on_the_shard_count(tmp_path):
-    joined = []
+    """Shards dealt by run length (the pipeline's map_plan and map_shard) or contiguous ranges: one map."""
+    whole = map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, range(SMALL.points * SMALL.tau_points))
     for shards in (1, 3, 7):
-        paths = []
+        plan = map_plan(SMALL, PAPER_MODE, CONTACT, PULSE, shards)
+        paths, ranged = [], []
         for s in range(shards):
+            mine = plan["shard"] == s
             path = tmp_path / f"{shards}_{s}.parquet"
-            write_columns(path, map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, shard_range(SMALL, s, shards)))
+            write_columns(path, simulate_plan(SMALL, PAPER_MODE, CONTACT, PULSE, {k: v[mine] for k, v in plan.items()}))
             paths.append(path)
-        joined.append(gather_shards(paths))
-    for other in joined[1:]:
-        for key in joined[0]:
-            np.testing.assert_array_equal(other[key], joined[0][key])
+            path = tmp_path / f"{shards}_{s}_range.parquet"
+            write_columns(path, map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, shard_range(SMALL, s, shards)))
+            ranged.append(path)
+        for joined in (gather_shards(paths), gather_shards(ranged)):
+            assert list(joined) == list(whole)
+            for key in whole:
+                np.testing.assert_array_equal(joined[key], whole[key])
+
+
+def test_shards_dealt_by_cost_are_balanced():
+    rng = np.random.default_rng(1)
+    cost = np.concatenate([rng.lognormal(0.0, 1.5, 5000), np.zeros(3000)])
+    for shards in (2, 4, 7):
+        dealt = deal_by_cost(cost, shards)
+        loads = np.bincount(dealt, weights=cost, minlength=shards)
+        assert set(dealt.tolist()) == set(range(shards))
+        # the longest-processing-time rule: no shard above the mean by more than the largest item
+        assert loads.max() <= loads.mean() + cost.max()
+        assert loads.max() / loads.mean() < 1.01  # many small items: nearly equal
+        free = np.bincount(dealt[cost == 0], minlength=shards)  # the cells not simulated, spread evenly
+        assert free.max() - free.min() <= 1
+    # contiguous ranges of the default map would not be: its unstable cells are in the first rows
+    plan = map_plan(DEFAULT_MAP, PAPER_MODE, CONTACT, PULSE, 4)
+    loads = np.bincount(plan["shard"], weights=plan["max_duration_s"], minlength=4)
+    assert loads.max() / loads.mean() < 1.001
+    ranges = [
+        plan["max_duration_s"][shard_range(DEFAULT_MAP, s, 4).start : shard_range(DEFAULT_MAP, s, 4).stop].sum()
+        for s in range(4)
+    ]
+    assert max(ranges) / np.mean(ranges) > 1.3
 
 
 def test_amplitude_scales_with_the_preload():

@@ -150,7 +150,10 @@ def test_changing_delay_matches_until_it_changes_and_converges_after():
     ]
     early = run(sched, 0.08)
     k = int(0.03 / 1e-5)
-    np.testing.assert_array_equal(early.x_m[: k + 1], const.x_m[: k + 1])
+    # equal to rounding: a changing delay is located from t at every step (an error of n ulp in the position),
+    # a constant one at fixed offsets computed once
+    scale = np.max(np.abs(const.x_m[: k + 1]))
+    np.testing.assert_allclose(early.x_m[: k + 1], const.x_m[: k + 1], rtol=0, atol=1e-11 * scale)
     e1 = np.max(np.abs(runs[0] - runs[1][::2]))
     e2 = np.max(np.abs(runs[1][::2] - runs[2][::4]))
     assert 10 < e1 / e2 < 24  # fourth order: 16

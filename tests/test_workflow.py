@@ -110,8 +110,8 @@ FIGURE_TARGETS = {
     "fig21": {"fig21"},
     "fig22": {"simulate_disappearance", "tf_metrics_simulation", "fig22"},
     "fig23": {"tf_metrics_signal", "fig23"},
-    "map_amplitude": {"map_shard", "map_gather", "map_amplitude"},
-    "map_frequency": {"map_shard", "map_gather", "map_frequency"},
+    "map_amplitude": {"map_plan", "map_shard", "map_gather", "map_amplitude"},
+    "map_frequency": {"map_plan", "map_shard", "map_gather", "map_frequency"},
     "chart_tau_coupling": {"stability_chart", "chart_tau_coupling"},
     "chart_tau_frequency": {"stability_chart", "chart_tau_frequency"},
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
@@ -119,7 +119,15 @@ FIGURE_TARGETS = {
     "fig_campaign_drops": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign_drops"},
     "fig_orbit_delay": {"orbit_branch_delay", "orbit_checks", "fig_orbit_delay"},
     "fig_orbit_coupling": {"orbit_branch_coupling", "orbit_checks", "fig_orbit_coupling"},
-    "fig_map_orbits": {"map_shard", "map_gather", "map_orbit_shard", "map_band_edges", "map_orbits", "fig_map_orbits"},
+    "fig_map_orbits": {
+        "map_plan",
+        "map_shard",
+        "map_gather",
+        "map_orbit_shard",
+        "map_band_edges",
+        "map_orbits",
+        "fig_map_orbits",
+    },
 }
 
 

@@ -46,6 +46,10 @@ __all__ = [
     "map_axes",
     "cell_count",
     "shard_range",
+    "PLAN_COLUMNS",
+    "deal_by_cost",
+    "map_plan",
+    "simulate_plan",
     "rightmost_growth_rates",
     "map_cells",
     "map_crossing_curves",
@@ -168,10 +172,9 @@ def rightmost_growth_rates(modes: ModeArrays, delays, counts=None) -> np.ndarray
     omega = np.sqrt(w_plus)
     with np.errstate(invalid="ignore"):
         phase = 2.0 * np.arctan(omega * rekasius_T(omega, wn2, n, kn))
-    tracks: list[np.ndarray] = []
     real_root = np.where(kn > wn2, -n + np.sqrt(np.maximum(n * n - wn2 + kn, 0.0)), np.nan) + 0j
-    if np.any(np.isfinite(real_root)):
-        tracks.append(real_root)
+    # the tracks, one row each (NaN where a row has no such track), Newton-stepped together
+    tracks = real_root[None, :] if np.any(np.isfinite(real_root)) else np.empty((0, rows), dtype=complex)
     sigma = np.full((rows, cols), np.nan)
     started = np.zeros(rows, dtype=np.int64)  # crossings of omega_+ started so far per row
     for j, tau in enumerate(delays):
@@ -180,33 +183,69 @@ def rightmost_growth_rates(modes: ModeArrays, delays, counts=None) -> np.ndarray
             due = np.where(np.isfinite(omega), np.ceil((omega * tau - phase) / (2 * np.pi)), 0)
         due = np.maximum(due - np.where(phase < 0, 1, 0), 0).astype(np.int64)
         while np.any(due > started):
-            new = np.where(due > started, 1j * omega, np.nan)
-            tracks.append(new.astype(complex))
+            new = np.where(due > started, 1j * omega, np.nan).astype(complex)
+            tracks = np.concatenate([tracks, new[None, :]])
             started = started + (due > started)
         best = np.full(rows, -np.inf)
-        for k, s in enumerate(tracks):
-            ok = np.isfinite(s)
-            if not ok.any():
-                continue
+        if len(tracks):
+            ok = np.isfinite(tracks)
+            s = tracks
             with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
                 for _ in range(8):  # Newton on F(s) = s^2 + 2 n s + wn2 - kn exp(-tau s)
                     e = np.exp(-tau * s)
                     f = s * s + 2 * n * s + wn2 - kn * e
                     df = 2 * s + 2 * n + kn * tau * e
                     s = np.where(ok, s - f / df, s)
-            tracks[k] = s
-            best = np.where(ok & (s.real > best), s.real, best)
+            tracks = s
+            best = np.max(np.where(ok & ~np.isnan(s.real), s.real, -np.inf), axis=0)
         sigma[:, j] = np.where(counts[:, j] > 0, best, np.nan)
     return sigma
 
 
-def map_cells(
-    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, cells: range
+PLAN_COLUMNS = (
+    "cell",
+    "delay_s",
+    "parameter_value",
+    "unstable_roots",
+    "unstable_roots_half_coupling",
+    "predicted",
+    "growth_rate_1_s",
+    "max_duration_s",
+    "shard",
+)
+
+
+def deal_by_cost(cost, shards: int) -> np.ndarray:
+    """The shard (0-based) of each item: the costliest first, each to the shard with the least cost so far
+    (fewest items, then lowest number, on ties): the longest-processing-time rule, so that no shard's total
+    exceeds the mean by more than its largest item. Items of no cost are dealt round-robin."""
+    import heapq
+
+    if shards < 1:
+        raise ValueError(f"need shards >= 1, got {shards}")
+    cost = np.asarray(cost, dtype=float)
+    dealt = np.empty(len(cost), dtype=np.int64)
+    heap = [(0.0, 0, s) for s in range(shards)]
+    order = np.argsort(-cost, kind="stable")
+    costly = order[cost[order] > 0]
+    for k in costly:
+        load, items, shard = heapq.heappop(heap)
+        dealt[k] = shard
+        heapq.heappush(heap, (load + float(cost[k]), items + 1, shard))
+    free = np.sort(order[len(costly) :])  # items of no cost, in order, round-robin
+    dealt[free] = np.arange(len(free)) % shards
+    return dealt
+
+
+def map_plan(
+    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, shards: int = 1, cells=None
 ) -> dict[str, np.ndarray]:
-    """Simulate the given cells (a shard) and return the map's columns (:data:`MAP_COLUMNS`) for them."""
+    """The map's cells before simulation (:data:`PLAN_COLUMNS`): the exact unstable-root counts at k_n and k_n / 2,
+    the prediction, the growth rate, the run length each unstable cell is given (module docstring), and its
+    shard, dealt by that run length (:func:`deal_by_cost`). ``cells`` defaults to all of them."""
     values, delays = map_axes(spec)
     modes, force = _map_rows(spec, base, contact, values)
-    idx = np.asarray(cells, dtype=np.int64)
+    idx = np.arange(cell_count(spec), dtype=np.int64) if cells is None else np.asarray(cells, dtype=np.int64)
     i, j = idx // spec.tau_points, idx % spec.tau_points
     rows = np.unique(i)
     counts = unstable_count_grid(delays, modes[rows])
@@ -215,13 +254,7 @@ def map_cells(
     r = np.searchsorted(rows, i)
     count, count_half, sigma = counts[r, j], half[r, j], sig[r, j]
     predicted = np.where(count == 0, "stable", np.where(count_half == 0, "bounded", "unbounded"))
-    cell_modes = modes[i]
-    kn = cell_modes.coupling_per_s2
-    floors = -contact.friction_coefficient * force[i] / contact.modal_mass_kg
-    kappa = kn * contact.modal_mass_kg / contact.friction_coefficient
-    x_sep = force[i] / np.abs(kappa)  # amplitude at which the contact opens
-    x_bound = spec.bound_factor * x_sep
-    x_pulse = abs(excitation.amplitude_m_s2) * excitation.width_s / np.sqrt(cell_modes.omega_n_sq)
+    x_bound, x_pulse = _run_bounds(spec, contact, excitation, modes, force, i)
     with np.errstate(divide="ignore", invalid="ignore"):
         # three times the linear e-folding count to the bound: the growth slows once the contact opens
         wanted = excitation.start_s + excitation.width_s + 3.0 * (np.log(x_bound / x_pulse) + 5.0) / sigma
@@ -229,9 +262,6 @@ def map_cells(
         count > 0,
         np.clip(np.nan_to_num(wanted, nan=spec.max_duration_s), spec.min_duration_s, spec.max_duration_s),
         0.0,
-    )
-    result = simulate_summaries(
-        cell_modes, floors, delays[j], duration, spec.dt_s, excitation, x_bound, spec.window_s, spec.tol
     )
     return {
         "cell": idx,
@@ -242,13 +272,56 @@ def map_cells(
         "predicted": predicted,
         "growth_rate_1_s": sigma,
         "max_duration_s": duration,
-        "status": np.array([STATUS[int(s)] for s in result["status"]]),
-        "amplitude_m": result["amplitude_m"],
-        "freq_hz": result["freq_hz"],
-        "asymmetry": result["asymmetry"],
-        "t_bounded_s": result["t_bounded_s"],
-        "t_end_s": result["t_end_s"],
+        "shard": deal_by_cost(duration, shards),
     }
+
+
+def _run_bounds(spec, contact, excitation, modes, force, i):
+    """The bound past which a run of row i is unbounded, and the pulse's displacement scale (m)."""
+    kn = modes.coupling_per_s2[i]
+    kappa = kn * contact.modal_mass_kg / contact.friction_coefficient
+    x_sep = force[i] / np.abs(kappa)  # amplitude at which the contact opens
+    x_pulse = abs(excitation.amplitude_m_s2) * excitation.width_s / np.sqrt(modes.omega_n_sq[i])
+    return spec.bound_factor * x_sep, x_pulse
+
+
+def simulate_plan(
+    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, plan: dict
+) -> dict[str, np.ndarray]:
+    """Simulate the cells of ``plan`` (rows of :func:`map_plan`, a shard's say) and return the map's columns
+    (:data:`MAP_COLUMNS`) for them, in the plan's order."""
+    values, delays = map_axes(spec)
+    modes, force = _map_rows(spec, base, contact, values)
+    idx = np.asarray(plan["cell"], dtype=np.int64)
+    i = idx // spec.tau_points
+    cell_modes = modes[i]
+    floors = -contact.friction_coefficient * force[i] / contact.modal_mass_kg
+    x_bound, _ = _run_bounds(spec, contact, excitation, modes, force, i)
+    duration = np.asarray(plan["max_duration_s"], dtype=float)
+    result = simulate_summaries(
+        cell_modes,
+        floors,
+        np.asarray(plan["delay_s"]),
+        duration,
+        spec.dt_s,
+        excitation,
+        x_bound,
+        spec.window_s,
+        spec.tol,
+    )
+    columns = {name: np.asarray(plan[name]) for name in PLAN_COLUMNS if name != "shard"}
+    columns.update(
+        status=np.array([STATUS[int(s)] for s in result["status"]]),
+        **{name: result[name] for name in ("amplitude_m", "freq_hz", "asymmetry", "t_bounded_s", "t_end_s")},
+    )
+    return columns
+
+
+def map_cells(
+    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, cells
+) -> dict[str, np.ndarray]:
+    """Plan and simulate the given cells and return the map's columns (:data:`MAP_COLUMNS`) for them."""
+    return simulate_plan(spec, base, contact, excitation, map_plan(spec, base, contact, excitation, 1, cells))
 
 
 def map_crossing_curves(spec: MapSpec, base: ModeParameters) -> list[tuple[float, int, int, np.ndarray]]:

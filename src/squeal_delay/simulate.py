@@ -25,7 +25,8 @@ with kappa = k_n m / mu (the model stated in the issue; the paper only says fric
 normal force unloads to zero). The excitation p is a rectangular acceleration pulse (two steps) or, for
 convergence studies, a smooth bump of the same amplitude, start and width.
 
-The stepping runs in one compiled (numba) call; nothing is done in Python per step.
+The stepping runs in one compiled (numba) call (:mod:`squeal_delay.engine`, :mod:`squeal_delay.batched`,
+imported only when a run is integrated); nothing is done in Python per step.
 """
 
 from __future__ import annotations
@@ -33,7 +34,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from squeal_delay.model import ModeArrays, ModeParameters
@@ -217,162 +217,6 @@ class SimulationResult:
         return out
 
 
-# --- the compiled kernel ---------------------------------------------------------------------------------
-
-
-@numba.njit(cache=True, inline="always")
-def _pulse(t, amp, start, width, shape):
-    if shape == 0:
-        return amp if (t >= start and t < start + width) else 0.0
-    u = 2.0 * (t - start) / width - 1.0
-    if u <= -1.0 or u >= 1.0:
-        return 0.0
-    return amp * math.exp(1.0 - 1.0 / (1.0 - u * u))
-
-
-@numba.njit(cache=True, inline="always")
-def _step_pulse(t, dt, amp, start, width, shape):
-    """The pulse at the stages of the step from t: (start, middle, end) values.
-
-    A rectangular pulse is held at its value at the middle of the step for all stages, so its edges fall on
-    the step grid (rounded to the nearest step) and each step integrates a constant force: no O(dt) error
-    from sampling a jump at a stage. A smooth pulse is sampled at the stage times.
-    """
-    if shape == 0:
-        p = _pulse(t + 0.5 * dt, amp, start, width, shape)
-        return p, p, p
-    return (
-        _pulse(t, amp, start, width, shape),
-        _pulse(t + 0.5 * dt, amp, start, width, shape),
-        _pulse(t + dt, amp, start, width, shape),
-    )
-
-
-@numba.njit(cache=True, inline="always")
-def _delay(t, knot_t, knot_d):
-    m = knot_t.shape[0]
-    if m == 1 or t <= knot_t[0]:
-        return knot_d[0]
-    if t >= knot_t[m - 1]:
-        return knot_d[m - 1]
-    lo = 0
-    hi = m - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if knot_t[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    w = (t - knot_t[lo]) / (knot_t[hi] - knot_t[lo])
-    return knot_d[lo] + w * (knot_d[hi] - knot_d[lo])
-
-
-@numba.njit(cache=True, inline="always")
-def _delayed_x(pos, x, v, dt, known, kind, mask):
-    """x at time pos * dt from the stored history (zero before t = 0), steps 0..known stored.
-
-    The history is read at index ``j & mask``: ``mask = -1`` for a full array (index j itself), ``2**k - 1``
-    for a ring buffer of length 2**k holding the latest steps. ``kind`` 0 is cubic Hermite interpolation from
-    x and v on the step that holds the delayed time (O(dt^4)); 1 is linear interpolation of x (Simulink's
-    Transport Delay, O(dt^2)).
-    """
-    if pos <= 0.0:
-        return 0.0
-    j = int(math.floor(pos))
-    if j >= known:  # only by rounding when tau is within an ulp of dt
-        return x[known & mask]
-    th = pos - j
-    a = j & mask
-    b = (j + 1) & mask
-    x0 = x[a]
-    x1 = x[b]
-    if kind == 1:
-        return x0 + th * (x1 - x0)
-    om = 1.0 - th
-    return (
-        (1.0 + 2.0 * th) * om * om * x0
-        + th * om * om * dt * v[a]
-        + th * th * (3.0 - 2.0 * th) * x1
-        - th * th * om * dt * v[b]
-    )
-
-
-@numba.njit(cache=True, inline="always")
-def _feedback(xd, kn, floor):
-    f = kn * xd
-    return f if f > floor else floor
-
-
-@numba.njit(cache=True, inline="always")
-def _rk4_step(xn, vn, dt, wn2, two_n, f0, fh, f1, p0, ph, p1):
-    """One classical RK4 step of x'' = -2n x' - omega_n^2 x + f + p, the delayed feedback f and the pulse p
-    given at the step's start (f0, p0), middle (fh, ph) and end (f1, p1). Returns (x, v) at the step's end and
-    the acceleration at its start."""
-    k1v = -two_n * vn - wn2 * xn + f0 + p0
-    x2 = xn + 0.5 * dt * vn
-    v2 = vn + 0.5 * dt * k1v
-    k2v = -two_n * v2 - wn2 * x2 + fh + ph
-    x3 = xn + 0.5 * dt * v2
-    v3 = vn + 0.5 * dt * k2v
-    k3v = -two_n * v3 - wn2 * x3 + fh + ph
-    x4 = xn + dt * v3
-    v4 = vn + dt * k3v
-    k4v = -two_n * v4 - wn2 * x4 + f1 + p1
-    x_new = xn + dt / 6.0 * (vn + 2.0 * v2 + 2.0 * v3 + v4)
-    v_new = vn + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
-    return x_new, v_new, k1v
-
-
-@numba.njit(cache=True)
-def _integrate(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, kind, amp, start, width, shape, x, v, a):
-    """RK4 over n_steps of Eq. (1) with delayed feedback; fills x, v, a (length n_steps + 1)."""
-    x[0] = 0.0
-    v[0] = 0.0
-    inv_dt = 1.0 / dt
-    f0 = _feedback(_delayed_x(-_delay(0.0, knot_t, knot_d) * inv_dt, x, v, dt, 0, kind, -1), kn, floor)
-    for n in range(n_steps):
-        t = n * dt
-        th = t + 0.5 * dt
-        t1 = t + dt
-        fh = _feedback(_delayed_x((th - _delay(th, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind, -1), kn, floor)
-        f1 = _feedback(_delayed_x((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, dt, n, kind, -1), kn, floor)
-        p0, ph, p1 = _step_pulse(t, dt, amp, start, width, shape)
-        x[n + 1], v[n + 1], a[n] = _rk4_step(x[n], v[n], dt, wn2, two_n, f0, fh, f1, p0, ph, p1)
-        # the delayed value at t_{n+1} is the same whether seen from this step's end or the next's start
-        f0 = f1
-    p_end = _step_pulse(n_steps * dt, dt, amp, start, width, shape)[0]
-    a[n_steps] = -two_n * v[n_steps] - wn2 * x[n_steps] + f0 + p_end
-
-
-@numba.njit(cache=True, parallel=True)
-def _integrate_many(n_steps, dt, wn2, two_n, kn, floor, delay, kind, amp, start, width, shape, x_out):
-    """Many trajectories with constant delays in one call (threads over trajectories); fills x_out."""
-    m = wn2.shape[0]
-    for i in numba.prange(m):
-        knot_t = np.zeros(1)
-        knot_d = np.full(1, delay[i])
-        v = np.empty(n_steps + 1)
-        a = np.empty(n_steps + 1)
-        _integrate(
-            n_steps,
-            dt,
-            wn2[i],
-            two_n[i],
-            kn[i],
-            floor[i],
-            knot_t,
-            knot_d,
-            kind,
-            amp[i],
-            start,
-            width,
-            shape,
-            x_out[i],
-            v,
-            a,
-        )
-
-
 # --- the Python API --------------------------------------------------------------------------------------
 
 
@@ -471,9 +315,13 @@ def simulate(
     if history not in HISTORY_KINDS:
         raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
+    if schedule.is_constant:  # one knot: the engine reads the history at fixed offsets
+        schedule = DelaySchedule.constant(schedule.delays_s[0])
     x = np.empty(steps + 1)
     v = np.empty(steps + 1)
     a = np.empty(steps + 1)
+    from squeal_delay.engine import _integrate
+
     _integrate(
         steps,
         float(dt_s),
@@ -533,6 +381,26 @@ def simulate_ensemble(
             raise ValueError(f"friction_floors_m_s2 must have one value per mode ({count}), got shape {floor.shape}")
     amp = np.full(count, excitation.amplitude_m_s2)
     out = np.empty((count, steps + 1))
+    if history == "hermite":
+        from squeal_delay.batched import ensemble_batched
+
+        ensemble_batched(
+            steps,
+            float(dt_s),
+            np.ascontiguousarray(modes.omega_n_sq),
+            np.ascontiguousarray(2.0 * modes.damping_rate_1_s),
+            np.ascontiguousarray(modes.coupling_per_s2),
+            floor,
+            np.ascontiguousarray(delays),
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            _SHAPES[excitation.shape],
+            out,
+        )
+        return out
+    from squeal_delay.engine import _integrate_many
+
     _integrate_many(
         steps,
         float(dt_s),
@@ -557,129 +425,6 @@ def simulate_ensemble(
 STATUS = {0: "not simulated", 1: "bounded", 2: "unbounded", 3: "decayed", 4: "not settled"}
 
 
-@numba.njit(cache=True)
-def _summary_run(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, x_bound, tol, out):
-    """One run with a constant delay and contact separation, stopped once settled, unbounded or decayed.
-
-    Fills out = [status, amplitude, frequency, asymmetry, t_bounded, t_end]; see :func:`simulate_summaries`.
-    """
-    ring = 1  # a ring buffer of 2**k steps, at least the delay plus a margin: index & (ring - 1)
-    while ring < int(math.ceil(delay / dt)) + 4:
-        ring *= 2
-    mask = ring - 1
-    x = np.zeros(ring)
-    v = np.zeros(ring)
-    n_windows = max_steps // window + 1
-    amps = np.zeros(n_windows)
-    inv_dt = 1.0 / dt
-    f0 = 0.0
-    xn = 0.0
-    vn = 0.0
-    wmax = 0.0
-    wmin = 0.0
-    last_max = 0.0
-    last_min = 0.0
-    n_cross = 0
-    t_first = 0.0
-    t_last = 0.0
-    c_first = 0.0
-    c_last = 0.0
-    c_n = 0
-    k = 0
-    status = 4
-    peak_ever = 0.0
-    n = 0
-    while n < max_steps:
-        t = n * dt
-        th = t + 0.5 * dt
-        t1 = t + dt
-        fh = _feedback(_delayed_x((th - delay) * inv_dt, x, v, dt, n, 0, mask), kn, floor)
-        f1 = _feedback(_delayed_x((t1 - delay) * inv_dt, x, v, dt, n, 0, mask), kn, floor)
-        p0, ph, p1 = _step_pulse(t, dt, amp, start, width, 0)
-        xnew, vnew, _ = _rk4_step(xn, vn, dt, wn2, two_n, f0, fh, f1, p0, ph, p1)
-        if xn < 0.0 and xnew >= 0.0:  # an upward zero crossing, timed by linear interpolation
-            tc = t + dt * (-xn) / (xnew - xn)
-            if n_cross == 0:
-                t_first = tc
-            t_last = tc
-            n_cross += 1
-        n += 1
-        x[n & mask] = xnew
-        v[n & mask] = vnew
-        xn = xnew
-        vn = vnew
-        f0 = f1
-        if xn > wmax:
-            wmax = xn
-        if xn < wmin:
-            wmin = xn
-        a_now = max(wmax, -wmin)
-        if a_now > peak_ever:
-            peak_ever = a_now
-        if not (abs(xn) <= x_bound):  # also catches NaN
-            status = 2
-            break
-        if n % window == 0:
-            amps[k] = a_now
-            last_max, last_min = wmax, wmin
-            c_first, c_last, c_n = t_first, t_last, n_cross
-            k += 1
-            wmax = 0.0
-            wmin = 0.0
-            n_cross = 0
-            if n * dt > start + width + 2.0 * delay and k >= 5:
-                a4, a3, a2, a1 = amps[k - 1], amps[k - 2], amps[k - 3], amps[k - 4]
-                if a4 < 1e-9 * peak_ever:
-                    status = 3
-                    break
-                if a4 > 0.0 and abs(a4 - a3) <= tol * a4 and abs(a3 - a2) <= tol * a4 and abs(a2 - a1) <= tol * a4:
-                    status = 1
-                    break
-    out[5] = n * dt
-    out[0] = status
-    if status == 1 or status == 4:
-        final = max(last_max, -last_min)
-        out[1] = final
-        out[2] = (c_n - 1) / (c_last - c_first) if c_n >= 2 and c_last > c_first else np.nan
-        out[3] = last_max / -last_min if last_min < 0.0 else np.nan
-        tb = np.nan
-        for i in range(k):
-            if amps[i] >= 0.9 * final:
-                tb = (i + 1) * window * dt
-                break
-        out[4] = tb
-    else:
-        out[1] = peak_ever
-        out[2] = np.nan
-        out[3] = np.nan
-        out[4] = np.nan
-
-
-@numba.njit(cache=True, parallel=True)
-def _summaries(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, x_bound, tol, out):
-    for i in numba.prange(wn2.shape[0]):
-        if max_steps[i] > 0:
-            _summary_run(
-                max_steps[i],
-                dt,
-                wn2[i],
-                two_n[i],
-                kn[i],
-                floor[i],
-                delay[i],
-                amp[i],
-                start,
-                width,
-                window,
-                x_bound[i],
-                tol,
-                out[i],
-            )
-        else:
-            out[i, 0] = 0
-            out[i, 1:] = np.nan
-
-
 def simulate_summaries(
     modes: ModeArrays,
     floor,
@@ -690,6 +435,7 @@ def simulate_summaries(
     x_bound_m,
     window_s: float = 0.005,
     tol: float = 1e-3,
+    kernel: str = "batched",
 ) -> dict[str, np.ndarray]:
     """Many contact-separation runs (rectangular pulse, Hermite history) in one compiled call, statistics only.
 
@@ -702,6 +448,10 @@ def simulate_summaries(
     unbounded or decayed runs the largest |x| seen), ``freq_hz`` (upward zero crossings over the last window),
     ``asymmetry`` (largest positive over largest negative x in the last window), ``t_bounded_s`` (end of the first
     window reaching 90% of the final amplitude), ``t_end_s`` (simulated time).
+
+    ``kernel="batched"`` (default) steps the runs in SIMD batches across threads, longest first, each thread
+    taking the next run when one of its runs stops (:mod:`squeal_delay.batched`); ``"scalar"`` is the
+    one-run-per-thread kernel it replaced, kept as its reference. They agree to rounding (see that module).
     """
     modes = modes.atleast_1d()
     wn2 = np.ascontiguousarray(modes.omega_n_sq)
@@ -720,22 +470,47 @@ def simulate_summaries(
     window = max(int(round(window_s / dt_s)), 1)
     out = np.zeros((len(wn2), 6))
     amp = np.full(len(wn2), excitation.amplitude_m_s2)
-    _summaries(
-        max_steps,
-        float(dt_s),
-        wn2,
-        two_n,
-        kn,
-        floor,
-        delays,
-        amp,
-        excitation.start_s,
-        excitation.width_s,
-        window,
-        bound,
-        tol,
-        out,
-    )
+    if kernel not in ("batched", "scalar"):
+        raise ValueError(f"kernel must be batched or scalar, got {kernel!r}")
+    if kernel == "batched":
+        out[:, 1:] = np.nan  # rows not simulated keep status 0 and NaN
+        from squeal_delay.batched import summaries_batched
+
+        summaries_batched(
+            max_steps,
+            float(dt_s),
+            wn2,
+            two_n,
+            kn,
+            floor,
+            delays,
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            window,
+            bound,
+            tol,
+            out,
+        )
+    else:
+        from squeal_delay.engine import _summaries
+
+        _summaries(
+            max_steps,
+            float(dt_s),
+            wn2,
+            two_n,
+            kn,
+            floor,
+            delays,
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            window,
+            bound,
+            tol,
+            out,
+        )
     names = ("status", "amplitude_m", "freq_hz", "asymmetry", "t_bounded_s", "t_end_s")
     result = {name: out[:, i] for i, name in enumerate(names)}
     result["status"] = out[:, 0].astype(np.int64)

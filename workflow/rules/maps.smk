@@ -1,7 +1,24 @@
 # Squeal propensity maps: nonlinear runs over (tau, parameter), one job per shard, then gathered.
 
 
+rule map_plan:
+    output:
+        "results/maps/plan.parquet",
+    log:
+        "results/logs/map_plan.log",
+    priority: 10
+    conda:
+        CONDA_ENV
+    params:
+        library=LIBRARY,
+        specs=specs("mode", "maps"),
+    script:
+        "../scripts/map_plan.py"
+
+
 rule map_shard:
+    input:
+        "results/maps/plan.parquet",
     output:
         "results/maps/shards/shard_{shard}.parquet",
     log:

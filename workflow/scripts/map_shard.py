@@ -2,14 +2,17 @@
 
 import numba
 
-from squeal_delay.io import redirect_output, write_columns
-from squeal_delay.maps import map_cells, shard_range
+from squeal_delay.io import read_columns, redirect_output, write_columns
+from squeal_delay.maps import simulate_plan
 
 with redirect_output(snakemake.log[0]):
     numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
     s = snakemake.params.specs
     jobs = s["maps"]
-    cells = shard_range(jobs.map, s["shard"], jobs.shards)
-    columns = map_cells(jobs.map, s["mode"], jobs.contact, jobs.excitation, cells)
+    plan = read_columns(snakemake.input[0])
+    mine = plan["shard"] == s["shard"]
+    columns = simulate_plan(jobs.map, s["mode"], jobs.contact, jobs.excitation, {k: v[mine] for k, v in plan.items()})
     write_columns(snakemake.output[0], columns)
-    print(f"shard {s['shard']}: cells {cells.start}..{cells.stop - 1}")
+    print(
+        f"shard {s['shard']}: {mine.sum()} cells, {columns['t_end_s'][columns['max_duration_s'] > 0].sum():.6g} s run"
+    )

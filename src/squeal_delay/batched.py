@@ -1,0 +1,530 @@
+"""Batched (structure-of-arrays) stepping of many runs of Eq. (1) with contact separation (Sec. 4.2.1).
+
+The single-run engine (:mod:`squeal_delay.simulate`) steps one trajectory at a time; each RK4 step depends
+on the last, so it runs at the latency of one step. Here a worker thread steps ``LANES`` runs together,
+each quantity an array over the lanes, so that the compiler turns the lane loop into SIMD instructions and
+the lanes hide each other's latency. The scheme is the engine's: classical RK4 at a fixed step, the
+delayed displacement by cubic Hermite interpolation from a ring buffer of the latest steps (power-of-two
+length, read at ``index & mask``), the friction floor ``max(k_n x(t - tau), -mu N0 / m)`` and the
+rectangular pulse held over each step.
+
+Constant delays only. For a constant delay the delayed times of the step from t_n = n dt are
+t_n + dt/2 - tau and t_n + dt - tau, so their positions in the history, n + 1/2 - tau/dt and
+n + 1 - tau/dt, have the same fractional part at every step: the Hermite weights are computed once per
+run, exactly, and the history index is ``n`` plus a fixed offset. (The single-run engine recomputes the
+position each step from t_n, with a rounding error growing like n ulp; the two agree to that rounding.)
+
+Lanes run in lockstep on a global step counter g: the ring is indexed by g, a run started at g0 is at
+local step n = g - g0, and a run starts only at a window boundary (g a multiple of the statistics
+window), so that every lane's windows end together. When a run stops (settled, unbounded, decayed or at
+its longest duration) its lane is refilled with the next cell of a queue shared by all threads (an atomic
+counter: dynamic scheduling), its ring column zeroed (history before t = 0 is zero).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+__all__ = ["LANES", "summaries_batched", "ring_length", "constant_delay_offsets", "hermite_read"]
+
+#: Runs stepped together by one thread: four AVX-512 (eight AVX2) vectors of doubles.
+LANES = 16
+
+
+@intrinsic
+def _fetch_add(typingctx, array, value):
+    """Atomically add ``value`` to ``array[0]`` (an int64 array) and return the old value."""
+    if not (isinstance(array, types.Array) and array.dtype == types.int64 and isinstance(value, types.Integer)):
+        return None
+    sig = types.int64(array, value)
+
+    def codegen(context, builder, signature, args):
+        arr, val = args
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, arr)
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [ir.Constant(ir.IntType(64), 0)])
+        val = context.cast(builder, val, signature.args[1], types.int64)
+        return builder.atomic_rmw("add", ptr, val, "seq_cst")
+
+    return sig, codegen
+
+
+def ring_length(delay_steps: float) -> int:
+    """The ring buffer's length for a delay of ``delay_steps`` steps: the least power of two >= delay + 4."""
+    ring = 1
+    while ring < int(math.ceil(delay_steps)) + 4:
+        ring *= 2
+    return ring
+
+
+@numba.njit(cache=True, inline="always")
+def _hermite_weights(theta, dt):
+    """Cubic Hermite weights of (x0, v0, x1, v1) at fraction theta of a step, in the engine's association."""
+    om = 1.0 - theta
+    return (
+        (1.0 + 2.0 * theta) * om * om,
+        theta * om * om * dt,
+        theta * theta * (3.0 - 2.0 * theta),
+        theta * theta * om * dt,
+    )
+
+
+@numba.njit(cache=True)
+def constant_delay_offsets(delay, dt):
+    """Where a constant delay ``delay`` (s) reads the history, for a step ``dt`` (s).
+
+    The step from t_n = n dt needs x at t_n + dt/2 - tau and t_n + dt - tau: positions n + jm + theta_m and
+    n + je + theta_e in steps, with the same offsets and fractions at every step. Returns
+    ``(jm, je, je_b, wm, we)``: the middle reads steps n + jm and n + jm + 1 with weights wm, the end steps
+    n + je and n + je_b with weights we (the four Hermite weights of x0, v0, x1, v1). When tau is dt (within
+    rounding) the end value is x_n itself, and je = je_b = 0.
+    """
+    r = delay / dt
+    jm = math.floor(0.5 - r)
+    je = math.floor(1.0 - r)
+    tm = (0.5 - r) - jm
+    te = (1.0 - r) - je
+    je_b = je + 1
+    if je >= 0:
+        je = 0
+        je_b = 0
+        te = 0.0
+    return jm, je, je_b, _hermite_weights(tm, dt), _hermite_weights(te, dt)
+
+
+@numba.njit(cache=True, inline="always")
+def hermite_read(x, v, a, b, w):
+    """w0 x[a] + w1 v[a] + w2 x[b] - w3 v[b], in the single-run engine's order of operations."""
+    return w[0] * x[a] + w[1] * v[a] + w[2] * x[b] - w[3] * v[b]
+
+
+# Rows of a worker's lane state S (one float64 array, row k of lane l at S[k * LANES + l]): one array with
+# rows at fixed offsets, so that the compiler can prove the lane loops free of dependences and vectorize them.
+_WN2, _TWO_N, _KN, _FLOOR, _AMP, _BOUND = 0, 1, 2, 3, 4, 5
+_WM, _WE = 6, 10  # four Hermite weights each: the step's middle and end
+_X, _V, _F0, _WMAX, _WMIN, _PEAK, _TFIRST, _TLAST = 14, 15, 16, 17, 18, 19, 20, 21
+_LASTMAX, _LASTMIN, _CFIRST, _CLAST = 22, 23, 24, 25
+_G0, _MAXSTEPS, _ALIVE, _NCROSS, _NWIN, _NBOUND, _CN, _XM, _XE, _CELL = 26, 27, 28, 29, 30, 31, 32, 33, 34, 35
+_ROWS = 36
+
+
+@numba.njit(cache=True)
+def _assign(lane, cell, g, dt, wn2, two_n, kn, floor, delay, amp, bound, max_steps, S, J, ring):
+    """Load ``cell`` into ``lane`` at global step g: its constants into S and J, its state and ring zeroed."""
+    L = LANES
+    for k in range(_ROWS):
+        S[k * L + lane] = 0.0
+    S[_WN2 * L + lane] = wn2[cell]
+    S[_TWO_N * L + lane] = two_n[cell]
+    S[_KN * L + lane] = kn[cell]
+    S[_FLOOR * L + lane] = floor[cell]
+    S[_AMP * L + lane] = amp[cell]
+    S[_BOUND * L + lane] = bound[cell]
+    jm, je, je_b, wm, we = constant_delay_offsets(delay[cell], dt)
+    for k in range(4):
+        S[(_WM + k) * L + lane] = wm[k]
+        S[(_WE + k) * L + lane] = we[k]
+    J[lane] = jm
+    J[L + lane] = je
+    J[2 * L + lane] = je_b
+    S[_G0 * L + lane] = g
+    S[_MAXSTEPS * L + lane] = max_steps[cell]
+    S[_ALIVE * L + lane] = 1.0
+    S[_NBOUND * L + lane] = -1.0
+    S[_CELL * L + lane] = cell
+    for k in range(ring.shape[0] // L):
+        ring[k * L + lane] = 0.0
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _step_window(g, steps, dt, start, width, mask, S, J, ring):
+    """Step every lane ``steps`` times from global step g; lanes not alive are stepped but keep their state.
+
+    Three loops over the lanes per step, each free of dependences between lanes: the delayed values from the
+    ring (rows x and v of step k at ring[(2k) L + l] and ring[(2k + 1) L + l]), the RK4 step and the
+    statistics, and the new state into the ring.
+    """
+    L = LANES
+    half = 0.5 * dt
+    sixth = dt / 6.0
+    for s in range(steps):
+        gs = g + s
+        for lane in range(L):
+            a = (gs + J[lane]) & mask
+            b = (a + 1) & mask
+            xm = S[_WM * L + lane] * ring[2 * a * L + lane] + S[(_WM + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+            xm = xm + S[(_WM + 2) * L + lane] * ring[2 * b * L + lane]
+            S[_XM * L + lane] = xm - S[(_WM + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+            a = (gs + J[L + lane]) & mask
+            b = (gs + J[2 * L + lane]) & mask
+            xe = S[_WE * L + lane] * ring[2 * a * L + lane] + S[(_WE + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+            xe = xe + S[(_WE + 2) * L + lane] * ring[2 * b * L + lane]
+            S[_XE * L + lane] = xe - S[(_WE + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+        for lane in range(L):
+            alive = S[_ALIVE * L + lane] > 0.0
+            wn2 = S[_WN2 * L + lane]
+            two_n = S[_TWO_N * L + lane]
+            kn = S[_KN * L + lane]
+            fl = S[_FLOOR * L + lane]
+            n = gs - S[_G0 * L + lane]
+            t = n * dt
+            fh = kn * S[_XM * L + lane]
+            fh = fh if fh > fl else fl
+            f1 = kn * S[_XE * L + lane]
+            f1 = f1 if f1 > fl else fl
+            tp = t + half
+            p = S[_AMP * L + lane] if (tp >= start) & (tp < start + width) else 0.0
+            xn = S[_X * L + lane]
+            vn = S[_V * L + lane]
+            f0 = S[_F0 * L + lane]
+            k1v = -two_n * vn - wn2 * xn + f0 + p
+            x2 = xn + half * vn
+            v2 = vn + half * k1v
+            k2v = -two_n * v2 - wn2 * x2 + fh + p
+            x3 = xn + half * v2
+            v3 = vn + half * k2v
+            k3v = -two_n * v3 - wn2 * x3 + fh + p
+            x4 = xn + dt * v3
+            v4 = vn + dt * k3v
+            k4v = -two_n * v4 - wn2 * x4 + f1 + p
+            xnew = xn + sixth * (vn + 2.0 * v2 + 2.0 * v3 + v4)
+            vnew = vn + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+            # an upward zero crossing, timed by linear interpolation
+            cross = alive & (xn < 0.0) & (xnew >= 0.0)
+            tc = t + dt * (-xn) / (xnew - xn)
+            first = cross & (S[_NCROSS * L + lane] == 0.0)
+            S[_TFIRST * L + lane] = tc if first else S[_TFIRST * L + lane]
+            S[_TLAST * L + lane] = tc if cross else S[_TLAST * L + lane]
+            S[_NCROSS * L + lane] += 1.0 if cross else 0.0
+            xs = xnew if alive else xn
+            S[_X * L + lane] = xs
+            S[_V * L + lane] = vnew if alive else vn
+            S[_F0 * L + lane] = f1 if alive else f0
+            wmax = S[_WMAX * L + lane]
+            S[_WMAX * L + lane] = xs if xs > wmax else wmax
+            wmin = S[_WMIN * L + lane]
+            S[_WMIN * L + lane] = xs if xs < wmin else wmin
+            ax = abs(xs)
+            peak = S[_PEAK * L + lane]
+            S[_PEAK * L + lane] = ax if ax > peak else peak
+            inside = ax <= S[_BOUND * L + lane]  # also False for NaN
+            S[_NBOUND * L + lane] = n + 1.0 if alive & ~inside else S[_NBOUND * L + lane]
+            S[_ALIVE * L + lane] = 1.0 if alive & inside & (n + 1.0 < S[_MAXSTEPS * L + lane]) else 0.0
+        r = (gs + 1) & mask
+        for lane in range(L):
+            ring[2 * r * L + lane] = S[_X * L + lane]
+            ring[(2 * r + 1) * L + lane] = S[_V * L + lane]
+
+
+@numba.njit(cache=True)
+def _finish(lane, status, n, dt, window, S, amps, out):
+    """Write the lane's run to its row of out (the layout of simulate_summaries' scalar kernel)."""
+    L = LANES
+    row = int(S[_CELL * L + lane])
+    out[row, 5] = n * dt
+    out[row, 0] = status
+    if status == 1 or status == 4:
+        last_max = S[_LASTMAX * L + lane]
+        last_min = S[_LASTMIN * L + lane]
+        final = max(last_max, -last_min)
+        c_n = S[_CN * L + lane]
+        c_first = S[_CFIRST * L + lane]
+        c_last = S[_CLAST * L + lane]
+        out[row, 1] = final
+        out[row, 2] = (c_n - 1) / (c_last - c_first) if c_n >= 2 and c_last > c_first else np.nan
+        out[row, 3] = last_max / -last_min if last_min < 0.0 else np.nan
+        tb = np.nan
+        for i in range(int(S[_NWIN * L + lane])):
+            if amps[lane, i] >= 0.9 * final:
+                tb = (i + 1) * window * dt
+                break
+        out[row, 4] = tb
+    else:
+        out[row, 1] = S[_PEAK * L + lane]
+        out[row, 2] = np.nan
+        out[row, 3] = np.nan
+        out[row, 4] = np.nan
+
+
+@numba.njit(cache=True)
+def _window_end(lane, g, dt, start, width, window, tol, delay, S, amps, out):
+    """The statistics of the window just ended at global step g; returns True if the lane's run stopped."""
+    status, n_end = _window_status(lane, g, dt, start, width, window, tol, delay, S, amps)
+    if status == 0:
+        return False
+    _finish(lane, status, n_end, dt, window, S, amps, out)
+    return True
+
+
+@numba.njit(cache=True)
+def _window_status(lane, g, dt, start, width, window, tol, delay, S, amps):
+    """(status, steps run) of the lane at the window's end: status 0 if it goes on."""
+    L = LANES
+    n = g - int(S[_G0 * L + lane])
+    if S[_NBOUND * L + lane] >= 0.0:  # passed the bound inside the window
+        return 2, int(S[_NBOUND * L + lane])
+    max_steps = int(S[_MAXSTEPS * L + lane])
+    if n > max_steps:  # its longest duration ended inside the window: not settled
+        return 4, max_steps
+    wmax = S[_WMAX * L + lane]
+    wmin = S[_WMIN * L + lane]
+    k = int(S[_NWIN * L + lane])
+    amps[lane, k] = max(wmax, -wmin)
+    S[_LASTMAX * L + lane] = wmax
+    S[_LASTMIN * L + lane] = wmin
+    S[_CFIRST * L + lane] = S[_TFIRST * L + lane]
+    S[_CLAST * L + lane] = S[_TLAST * L + lane]
+    S[_CN * L + lane] = S[_NCROSS * L + lane]
+    k += 1
+    S[_NWIN * L + lane] = k
+    S[_WMAX * L + lane] = 0.0
+    S[_WMIN * L + lane] = 0.0
+    S[_NCROSS * L + lane] = 0.0
+    if n * dt > start + width + 2.0 * delay[int(S[_CELL * L + lane])] and k >= 5:
+        a4, a3, a2, a1 = amps[lane, k - 1], amps[lane, k - 2], amps[lane, k - 3], amps[lane, k - 4]
+        if a4 < 1e-9 * S[_PEAK * L + lane]:
+            return 3, n
+        if a4 > 0.0 and abs(a4 - a3) <= tol * a4 and abs(a3 - a2) <= tol * a4 and abs(a2 - a1) <= tol * a4:
+            return 1, n
+    if n == max_steps:
+        return 4, n
+    return 0, n
+
+
+@numba.njit(cache=True, nogil=True)
+def _worker(
+    order,
+    counter,
+    max_steps,
+    dt,
+    wn2,
+    two_n,
+    kn,
+    floor,
+    delay,
+    amp,
+    start,
+    width,
+    window,
+    bound,
+    tol,
+    ring_rows,
+    max_windows,
+    out,
+):
+    L = LANES
+    S = np.zeros(_ROWS * L)
+    J = np.zeros(3 * L, dtype=np.int64)
+    ring = np.zeros(2 * ring_rows * L)
+    amps = np.zeros((L, max_windows))
+    mask = ring_rows - 1
+    used = np.zeros(L, dtype=np.bool_)
+    total = order.shape[0]
+    g = np.int64(0)
+    for lane in range(L):
+        i = _fetch_add(counter, 1)
+        if i < total:
+            _assign(lane, order[i], g, dt, wn2, two_n, kn, floor, delay, amp, bound, max_steps, S, J, ring)
+            used[lane] = True
+    while used.any():
+        _step_window(g, window, dt, start, width, mask, S, J, ring)
+        g += window
+        for lane in range(L):
+            if used[lane] and _window_end(lane, g, dt, start, width, window, tol, delay, S, amps, out):
+                used[lane] = False
+                S[_ALIVE * L + lane] = 0.0
+                i = _fetch_add(counter, 1)
+                if i < total:
+                    _assign(lane, order[i], g, dt, wn2, two_n, kn, floor, delay, amp, bound, max_steps, S, J, ring)
+                    used[lane] = True
+
+
+def summaries_batched(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, bound, tol, out):
+    """Fill ``out`` (rows of status, amplitude, frequency, asymmetry, t_bounded, t_end) like the scalar kernel of
+    :func:`squeal_delay.simulate.simulate_summaries`, for the runs with ``max_steps > 0``; the longest first."""
+    todo = np.nonzero(max_steps > 0)[0]
+    if len(todo) == 0:
+        return
+    order = todo[np.argsort(-max_steps[todo], kind="stable")].astype(np.int64)
+    ring = ring_length(float(np.max(delay[todo])) / dt)
+    max_windows = int(np.max(max_steps[todo])) // window + 2
+    counter = np.zeros(1, dtype=np.int64)
+    workers = max(1, min(numba.get_num_threads(), (len(order) + LANES - 1) // LANES))
+    _in_threads(
+        _worker,
+        [
+            (
+                order,
+                counter,
+                max_steps,
+                dt,
+                wn2,
+                two_n,
+                kn,
+                floor,
+                delay,
+                amp,
+                start,
+                width,
+                window,
+                bound,
+                tol,
+                ring,
+                max_windows,
+                out,
+            )
+        ]
+        * workers,
+    )
+
+
+# --- whole trajectories of many runs (simulate_ensemble) ---------------------------------------------------
+
+
+@numba.njit(cache=True, inline="always")
+def _pulse_shape(t, start, width, shape):
+    """The pulse's shape at t: 1 inside a rectangular pulse, the smooth bump's value, else 0 (amplitude 1)."""
+    if shape == 0:
+        return 1.0 if (t >= start and t < start + width) else 0.0
+    u = 2.0 * (t - start) / width - 1.0
+    if u <= -1.0 or u >= 1.0:
+        return 0.0
+    return math.exp(1.0 - 1.0 / (1.0 - u * u))
+
+
+@numba.njit(cache=True, error_model="numpy", nogil=True)
+def _ensemble_block(first, n_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, shape, ring_rows, x_out):
+    """Runs first .. first + LANES - 1 (those that exist) stepped together from rest; fills their rows of x_out."""
+    L = LANES
+    count = x_out.shape[0]
+    S = np.zeros(_ROWS * L)
+    J = np.zeros(3 * L, dtype=np.int64)
+    ring = np.zeros(2 * ring_rows * L)
+    mask = ring_rows - 1
+    rows = np.zeros(L, dtype=np.int64)
+    for lane in range(L):
+        cell = min(first + lane, count - 1)  # spare lanes repeat the last run; only real lanes are written
+        rows[lane] = cell
+        S[_WN2 * L + lane] = wn2[cell]
+        S[_TWO_N * L + lane] = two_n[cell]
+        S[_KN * L + lane] = kn[cell]
+        S[_FLOOR * L + lane] = floor[cell]
+        S[_AMP * L + lane] = amp[cell]
+        jm, je, je_b, wm, we = constant_delay_offsets(delay[cell], dt)
+        for k in range(4):
+            S[(_WM + k) * L + lane] = wm[k]
+            S[(_WE + k) * L + lane] = we[k]
+        J[lane] = jm
+        J[L + lane] = je
+        J[2 * L + lane] = je_b
+    used = min(L, count - first)
+    for lane in range(used):
+        x_out[rows[lane], 0] = 0.0
+    half = 0.5 * dt
+    sixth = dt / 6.0
+    for n in range(n_steps):
+        t = n * dt
+        if shape == 0:  # a rectangular pulse is held at its value at the step's middle (the engine's rule)
+            q0 = _pulse_shape(t + half, start, width, 0)
+            qh = q0
+            q1 = q0
+        else:
+            q0 = _pulse_shape(t, start, width, 1)
+            qh = _pulse_shape(t + half, start, width, 1)
+            q1 = _pulse_shape(t + dt, start, width, 1)
+        for lane in range(L):
+            a = (n + J[lane]) & mask
+            b = (a + 1) & mask
+            xm = S[_WM * L + lane] * ring[2 * a * L + lane] + S[(_WM + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+            xm = xm + S[(_WM + 2) * L + lane] * ring[2 * b * L + lane]
+            S[_XM * L + lane] = xm - S[(_WM + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+            a = (n + J[L + lane]) & mask
+            b = (n + J[2 * L + lane]) & mask
+            xe = S[_WE * L + lane] * ring[2 * a * L + lane] + S[(_WE + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+            xe = xe + S[(_WE + 2) * L + lane] * ring[2 * b * L + lane]
+            S[_XE * L + lane] = xe - S[(_WE + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+        for lane in range(L):
+            wn2_l = S[_WN2 * L + lane]
+            two_n_l = S[_TWO_N * L + lane]
+            kn_l = S[_KN * L + lane]
+            fl = S[_FLOOR * L + lane]
+            am = S[_AMP * L + lane]
+            if shape == 0:
+                p0 = am if q0 > 0.0 else 0.0
+                ph = p0
+                p1 = p0
+            else:
+                p0 = am * q0
+                ph = am * qh
+                p1 = am * q1
+            fh = kn_l * S[_XM * L + lane]
+            fh = fh if fh > fl else fl
+            f1 = kn_l * S[_XE * L + lane]
+            f1 = f1 if f1 > fl else fl
+            xn = S[_X * L + lane]
+            vn = S[_V * L + lane]
+            f0 = S[_F0 * L + lane]
+            k1v = -two_n_l * vn - wn2_l * xn + f0 + p0
+            x2 = xn + half * vn
+            v2 = vn + half * k1v
+            k2v = -two_n_l * v2 - wn2_l * x2 + fh + ph
+            x3 = xn + half * v2
+            v3 = vn + half * k2v
+            k3v = -two_n_l * v3 - wn2_l * x3 + fh + ph
+            x4 = xn + dt * v3
+            v4 = vn + dt * k3v
+            k4v = -two_n_l * v4 - wn2_l * x4 + f1 + p1
+            S[_X * L + lane] = xn + sixth * (vn + 2.0 * v2 + 2.0 * v3 + v4)
+            S[_V * L + lane] = vn + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+            S[_F0 * L + lane] = f1
+        r = (n + 1) & mask
+        for lane in range(L):
+            ring[2 * r * L + lane] = S[_X * L + lane]
+            ring[(2 * r + 1) * L + lane] = S[_V * L + lane]
+        for lane in range(used):
+            x_out[rows[lane], n + 1] = S[_X * L + lane]
+
+
+@numba.njit(cache=True, nogil=True)
+def _ensemble_blocks(first, stop, n_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, shape, ring, x_out):
+    """The blocks of LANES runs from run ``first`` up to ``stop``, one after the other."""
+    for k in range(first, min(stop, x_out.shape[0]), LANES):
+        _ensemble_block(k, n_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, shape, ring, x_out)
+
+
+def _in_threads(kernel, calls):
+    """Run ``kernel(*args)`` for each args of ``calls``, each in its own thread (the kernels release the GIL);
+    the first exception, if any, is raised."""
+    if len(calls) == 1:
+        kernel(*calls[0])
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=len(calls)) as pool:
+        for future in [pool.submit(kernel, *args) for args in calls]:
+            future.result()
+
+
+def ensemble_batched(n_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, shape, x_out):
+    """Fill x_out (runs x (n_steps + 1)) with the displacements of runs from rest with constant delays and
+    Hermite history, LANES runs at a time per thread; equal bit for bit to the single-run engine's runs."""
+    if x_out.shape[0] == 0:
+        return
+    ring = ring_length(float(np.max(delay)) / dt)
+    blocks = (x_out.shape[0] + LANES - 1) // LANES
+    workers = max(1, min(numba.get_num_threads(), blocks))
+    bounds = [w * blocks // workers * LANES for w in range(workers + 1)]
+    _in_threads(
+        _ensemble_blocks,
+        [
+            (bounds[w], bounds[w + 1], n_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, shape, ring, x_out)
+            for w in range(workers)
+        ],
+    )

@@ -1,0 +1,13 @@
+"""Rule map_plan: every cell's exact counts, growth rate and run length, and its shard (dealt by run length)."""
+
+from squeal_delay.io import redirect_output, write_columns
+from squeal_delay.maps import map_plan
+
+with redirect_output(snakemake.log[0]):
+    s = snakemake.params.specs
+    jobs = s["maps"]
+    plan = map_plan(jobs.map, s["mode"], jobs.contact, jobs.excitation, jobs.shards)
+    write_columns(snakemake.output[0], plan)
+    for shard in range(jobs.shards):
+        mine = plan["shard"] == shard
+        print(f"shard {shard}: {mine.sum()} cells, {plan['max_duration_s'][mine].sum():.6g} s of runs at most")
