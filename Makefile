@@ -61,5 +61,6 @@ lock: ## re-resolve envs/constraints.txt from envs/requirements.txt in a scratch
 	{ sed -n '1,2p' envs/constraints.txt; .lock-venv/bin/python -m pip freeze --all | grep -viE '^(pip|setuptools|wheel)=='; } > envs/constraints.txt.new
 	mv envs/constraints.txt.new envs/constraints.txt && rm -rf .lock-venv
 
-clean: ## remove the generated results (keeps .venv)
-	rm -rf results/tables results/sweeps results/simulations results/figures results/notebooks results/report results/logs results/benchmarks .snakemake
+clean: ## remove every generated output under results/ (keeps results/README.md and .venv)
+	find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +
+	rm -rf .snakemake

@@ -128,8 +128,8 @@ maps:
   bound_factor: 100.0        # unbounded once |x| passes 100 x the amplitude at which the contact opens
   window_s: 0.005            # settled when the peak |x| of four such windows agree within tol
   tol: 1.0e-3
-  shards: 4
-  threads_per_shard: 2
+  shards: 2                  # on 2 cores: two one-thread jobs side by side; raise for a cluster
+  threads_per_shard: 1
   mem_mb_per_shard: 2000
   runtime_min_per_shard: 30
 

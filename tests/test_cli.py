@@ -139,6 +139,19 @@ def test_simulate_writes_the_columns(tmp_path, suffix):
     assert len(data["t_s"]) == 5001
 
 
+def test_simulate_sixth_order_scheme(tmp_path):
+    from squeal_delay.io import read_columns
+    from squeal_delay.model import PAPER_MODE
+    from squeal_delay.simulate import Excitation, simulate
+
+    out = tmp_path / "run.csv"
+    assert main([*SIM, "--delay", "0.0003", "--scheme", "rk6", "--out", str(out)]) == 0
+    expected = simulate(PAPER_MODE, 0.0003, 0.05, 1e-5, "quintic", Excitation(100.0, 0.01, 1e-4), scheme="rk6")
+    np.testing.assert_array_equal(read_columns(out)["x_m"], expected.x_m)
+    rk4 = simulate(PAPER_MODE, 0.0003, 0.05, 1e-5, "hermite", Excitation(100.0, 0.01, 1e-4))
+    assert not np.array_equal(expected.x_m, rk4.x_m)  # the option reached the engine
+
+
 def test_simulate_linear_history_and_schedule(tmp_path):
     from squeal_delay.io import read_columns
 
@@ -159,6 +172,10 @@ def test_simulate_linear_history_and_schedule(tmp_path):
         (["--delay", "0.0003", "--contact-separation"], "--normal-force"),
         (["--delay", "0.0003", "--contact-separation", "--normal-force", "-5"], "--normal-force"),
         (["--delay", "0.0003", "--history", "cubic"], "--history"),
+        (["--delay", "0.0003", "--scheme", "rk6", "--history", "hermite"], "--history"),
+        (["--delay", "0.0003", "--history", "quintic"], "--history"),
+        (["--delay", "0.0003", "--scheme", "rk8"], "--scheme"),
+        (["--delay", "0.0003", "--scheme", "rk6", "--dt", "8e-5"], "--dt"),
         (["--delay", "0.0003", "--impulse-width", "0"], "--impulse-width"),
     ],
 )

@@ -41,18 +41,62 @@ def smooth_reference():
     return t, method_of_steps(PAPER_MODE, 0.000293, t, SMOOTH)
 
 
-@pytest.mark.parametrize("history, order", [("hermite", 4.0), ("linear", 2.0)])
-def test_convergence_order(smooth_reference, history, order):
-    """Error against the independent reference falls as dt^4 (Hermite history) or dt^2 (linear);
-    tau = 0.293 ms is a multiple of none of the steps."""
+@pytest.mark.parametrize(
+    "scheme, history, order, steps",
+    [
+        ("rk4", "hermite", 4.0, [4e-5, 2e-5, 1e-5, 5e-6]),
+        ("rk4", "linear", 2.0, [4e-5, 2e-5, 1e-5, 5e-6]),
+        ("rk6", "quintic", 6.0, [4e-5, 2e-5, 1e-5]),
+    ],
+)
+def test_convergence_order(smooth_reference, scheme, history, order, steps):
+    """Error against the independent reference falls as dt^4 (RK4, Hermite history), dt^2 (RK4, linear) or
+    dt^6 (RK6, quintic history: the interpolant keeps the scheme's order); tau = 0.293 ms is a multiple of none
+    of the steps. (RK6 at 5e-6 s is at 5e-10, near the reference's own accuracy.)"""
     t, ref = smooth_reference
-    steps = [4e-5, 2e-5, 1e-5, 5e-6]
     errors = []
     for dt in steps:
-        x = simulate(PAPER_MODE, 0.000293, 0.03, dt, history, SMOOTH).x_m[:: int(round(4e-5 / dt))]
+        x = simulate(PAPER_MODE, 0.000293, 0.03, dt, history, SMOOTH, scheme=scheme).x_m[:: int(round(4e-5 / dt))]
         errors.append(np.max(np.abs(x - ref)) / np.max(np.abs(ref)))
     slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
     assert abs(slope - order) <= 0.3, (errors, slope)
+
+
+def test_rk6_keeps_its_order_over_a_rectangular_pulse():
+    """The rectangular pulse makes x'' jump at grid points; the history keeps both one-sided values of x'', so
+    the sixth order holds: successive halvings of the step shrink the change 64-fold. The jumps' images at
+    edge + k tau (where higher derivatives jump) are grid points too when tau is a multiple of dt, as here; at
+    other delays they fall inside steps and limit any fixed-step scheme's order."""
+    runs = [
+        simulate(PAPER_MODE, 0.0003, 0.03, dt, "quintic", PULSE, scheme="rk6").x_m[:: int(round(2e-5 / dt))]
+        for dt in (2e-5, 1e-5, 5e-6, 2.5e-6)
+    ]
+    changes = [np.max(np.abs(a - b)) / np.max(np.abs(b)) for a, b in zip(runs, runs[1:])]
+    assert 45 < changes[0] / changes[1] < 85 and 45 < changes[1] / changes[2] < 85, changes
+
+
+def test_rk6_converges_with_separation_and_a_changing_delay():
+    """The kinks of the friction law (contact separation) and of a piecewise-linear delay take any fixed-step
+    scheme's order down; the sixth-order scheme still converges, to the run RK4 converges to."""
+    contact = ContactSeparation(50.0, 0.3, 0.1)
+    sched = parse_delay_schedule("0:0.0003,0.02:0.0003,0.04:0.00031")
+    fine = simulate(PAPER_MODE, sched, 0.06, 6.25e-7, "quintic", PULSE, contact, scheme="rk6").x_m[::16]
+    rk4 = simulate(PAPER_MODE, sched, 0.06, 6.25e-7, "hermite", PULSE, contact).x_m[::16]
+    scale = np.max(np.abs(fine))
+    assert np.max(np.abs(rk4 - fine)) / scale < 2e-6
+    errors = []
+    for dt in (1e-5, 2.5e-6):
+        x = simulate(PAPER_MODE, sched, 0.06, dt, "quintic", PULSE, contact, scheme="rk6").x_m[:: int(round(1e-5 / dt))]
+        errors.append(np.max(np.abs(x - fine)) / scale)
+    assert errors[1] < errors[0] / 10 and errors[1] < 5e-5, errors
+
+
+def test_scheme_and_history_must_match():
+    for scheme, history in (("rk6", "hermite"), ("rk4", "quintic"), ("rk5", "hermite")):
+        with pytest.raises(ValueError, match="scheme|history"):
+            simulate(PAPER_MODE, 0.0003, 0.01, 1e-5, history, PULSE, scheme=scheme)
+    with pytest.raises(ValueError, match="cannot resolve the mode"):  # RK6's limit is |s| dt <= 0.5
+        simulate(PAPER_MODE, 0.0003, 0.01, 8e-5, "quintic", PULSE, scheme="rk6")
 
 
 @pytest.mark.parametrize("delay, tol", [(0.0003, 2e-3), (0.00082, 1e-4)])

@@ -109,10 +109,11 @@ def hermite_read(x, v, a, b, w):
 # rows at fixed offsets, so that the compiler can prove the lane loops free of dependences and vectorize them.
 _WN2, _TWO_N, _KN, _FLOOR, _AMP, _BOUND = 0, 1, 2, 3, 4, 5
 _WM, _WE = 6, 10  # four Hermite weights each: the step's middle and end
-_X, _V, _F0, _WMAX, _WMIN, _PEAK, _TFIRST, _TLAST = 14, 15, 16, 17, 18, 19, 20, 21
+_X, _V, _F0, _WMAX, _WMIN, _PEAK, _TFIRST, _TLAST = 14, 15, 16, 17, 18, 19, 20, 21  # _T*: crossings' steps
 _LASTMAX, _LASTMIN, _CFIRST, _CLAST = 22, 23, 24, 25
 _G0, _MAXSTEPS, _ALIVE, _NCROSS, _NWIN, _NBOUND, _CN, _XM, _XE, _CELL = 26, 27, 28, 29, 30, 31, 32, 33, 34, 35
-_ROWS = 36
+_X0F, _X1F, _X0L, _X1L = 36, 37, 38, 39  # x before and after the window's first and last upward crossings
+_ROWS = 40
 
 
 @numba.njit(cache=True)
@@ -143,84 +144,133 @@ def _assign(lane, cell, g, dt, wn2, two_n, kn, floor, delay, amp, bound, max_ste
         ring[k * L + lane] = 0.0
 
 
+@numba.njit(cache=True, inline="always")
+def _read_history(gs, mask, S, J, ring):
+    """The delayed x at the step's middle and end for every lane, each at its own offsets J (gathered loads)."""
+    L = LANES
+    for lane in range(L):
+        a = (gs + J[lane]) & mask
+        b = (a + 1) & mask
+        xm = S[_WM * L + lane] * ring[2 * a * L + lane] + S[(_WM + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+        xm = xm + S[(_WM + 2) * L + lane] * ring[2 * b * L + lane]
+        S[_XM * L + lane] = xm - S[(_WM + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+        a = (gs + J[L + lane]) & mask
+        b = (gs + J[2 * L + lane]) & mask
+        xe = S[_WE * L + lane] * ring[2 * a * L + lane] + S[(_WE + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+        xe = xe + S[(_WE + 2) * L + lane] * ring[2 * b * L + lane]
+        S[_XE * L + lane] = xe - S[(_WE + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+
+
+@numba.njit(cache=True, inline="always")
+def _read_history_shared(gs, mask, S, jm, je, jb, ring):
+    """The same with every lane at the same offsets (one delay): contiguous loads, which the compiler vectorizes."""
+    L = LANES
+    for lane in range(L):
+        a = (gs + jm) & mask
+        b = (a + 1) & mask
+        xm = S[_WM * L + lane] * ring[2 * a * L + lane] + S[(_WM + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+        xm = xm + S[(_WM + 2) * L + lane] * ring[2 * b * L + lane]
+        S[_XM * L + lane] = xm - S[(_WM + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+        a = (gs + je) & mask
+        b = (gs + jb) & mask
+        xe = S[_WE * L + lane] * ring[2 * a * L + lane] + S[(_WE + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
+        xe = xe + S[(_WE + 2) * L + lane] * ring[2 * b * L + lane]
+        S[_XE * L + lane] = xe - S[(_WE + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _advance(gs, dt, half, sixth, start, width, S):
+    """One RK4 step of every lane, with the window's statistics; lanes not alive keep their state."""
+    L = LANES
+    for lane in range(L):
+        alive = S[_ALIVE * L + lane] > 0.0
+        wn2 = S[_WN2 * L + lane]
+        two_n = S[_TWO_N * L + lane]
+        kn = S[_KN * L + lane]
+        fl = S[_FLOOR * L + lane]
+        n = gs - S[_G0 * L + lane]
+        t = n * dt
+        fh = kn * S[_XM * L + lane]
+        fh = fh if fh > fl else fl
+        f1 = kn * S[_XE * L + lane]
+        f1 = f1 if f1 > fl else fl
+        tp = t + half
+        p = S[_AMP * L + lane] if (tp >= start) & (tp < start + width) else 0.0
+        xn = S[_X * L + lane]
+        vn = S[_V * L + lane]
+        f0 = S[_F0 * L + lane]
+        k1v = -two_n * vn - wn2 * xn + f0 + p
+        x2 = xn + half * vn
+        v2 = vn + half * k1v
+        k2v = -two_n * v2 - wn2 * x2 + fh + p
+        x3 = xn + half * v2
+        v3 = vn + half * k2v
+        k3v = -two_n * v3 - wn2 * x3 + fh + p
+        x4 = xn + dt * v3
+        v4 = vn + dt * k3v
+        k4v = -two_n * v4 - wn2 * x4 + f1 + p
+        xnew = xn + sixth * (vn + 2.0 * v2 + 2.0 * v3 + v4)
+        vnew = vn + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        # an upward zero crossing, timed by linear interpolation
+        # (its step and the two values are kept; the time is formed at the window's end, off the hot loop)
+        cross = alive & (xn < 0.0) & (xnew >= 0.0)
+        first = cross & (S[_NCROSS * L + lane] == 0.0)
+        S[_TFIRST * L + lane] = n if first else S[_TFIRST * L + lane]
+        S[_X0F * L + lane] = xn if first else S[_X0F * L + lane]
+        S[_X1F * L + lane] = xnew if first else S[_X1F * L + lane]
+        S[_TLAST * L + lane] = n if cross else S[_TLAST * L + lane]
+        S[_X0L * L + lane] = xn if cross else S[_X0L * L + lane]
+        S[_X1L * L + lane] = xnew if cross else S[_X1L * L + lane]
+        S[_NCROSS * L + lane] += 1.0 if cross else 0.0
+        xs = xnew if alive else xn
+        S[_X * L + lane] = xs
+        S[_V * L + lane] = vnew if alive else vn
+        S[_F0 * L + lane] = f1 if alive else f0
+        wmax = S[_WMAX * L + lane]
+        S[_WMAX * L + lane] = xs if xs > wmax else wmax
+        wmin = S[_WMIN * L + lane]
+        S[_WMIN * L + lane] = xs if xs < wmin else wmin
+        ax = abs(xs)
+        peak = S[_PEAK * L + lane]
+        S[_PEAK * L + lane] = ax if ax > peak else peak
+        inside = ax <= S[_BOUND * L + lane]  # also False for NaN
+        S[_NBOUND * L + lane] = n + 1.0 if alive & ~inside else S[_NBOUND * L + lane]
+        S[_ALIVE * L + lane] = 1.0 if alive & inside & (n + 1.0 < S[_MAXSTEPS * L + lane]) else 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _store(gs, mask, S, ring):
+    """The lanes' new x and v into the ring."""
+    L = LANES
+    r = (gs + 1) & mask
+    for lane in range(L):
+        ring[2 * r * L + lane] = S[_X * L + lane]
+        ring[(2 * r + 1) * L + lane] = S[_V * L + lane]
+
+
 @numba.njit(cache=True, error_model="numpy")
-def _step_window(g, steps, dt, start, width, mask, S, J, ring):
+def _step_window(g, steps, dt, start, width, mask, S, J, ring, shared):
     """Step every lane ``steps`` times from global step g; lanes not alive are stepped but keep their state.
 
     Three loops over the lanes per step, each free of dependences between lanes: the delayed values from the
     ring (rows x and v of step k at ring[(2k) L + l] and ring[(2k + 1) L + l]), the RK4 step and the
-    statistics, and the new state into the ring.
+    statistics, and the new state into the ring. With ``shared`` every lane reads the history at the offsets
+    of lane 0 (all lanes at one delay), with contiguous loads.
     """
     L = LANES
     half = 0.5 * dt
     sixth = dt / 6.0
+    jm = J[0]
+    je = J[L]
+    jb = J[2 * L]
     for s in range(steps):
         gs = g + s
-        for lane in range(L):
-            a = (gs + J[lane]) & mask
-            b = (a + 1) & mask
-            xm = S[_WM * L + lane] * ring[2 * a * L + lane] + S[(_WM + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
-            xm = xm + S[(_WM + 2) * L + lane] * ring[2 * b * L + lane]
-            S[_XM * L + lane] = xm - S[(_WM + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
-            a = (gs + J[L + lane]) & mask
-            b = (gs + J[2 * L + lane]) & mask
-            xe = S[_WE * L + lane] * ring[2 * a * L + lane] + S[(_WE + 1) * L + lane] * ring[(2 * a + 1) * L + lane]
-            xe = xe + S[(_WE + 2) * L + lane] * ring[2 * b * L + lane]
-            S[_XE * L + lane] = xe - S[(_WE + 3) * L + lane] * ring[(2 * b + 1) * L + lane]
-        for lane in range(L):
-            alive = S[_ALIVE * L + lane] > 0.0
-            wn2 = S[_WN2 * L + lane]
-            two_n = S[_TWO_N * L + lane]
-            kn = S[_KN * L + lane]
-            fl = S[_FLOOR * L + lane]
-            n = gs - S[_G0 * L + lane]
-            t = n * dt
-            fh = kn * S[_XM * L + lane]
-            fh = fh if fh > fl else fl
-            f1 = kn * S[_XE * L + lane]
-            f1 = f1 if f1 > fl else fl
-            tp = t + half
-            p = S[_AMP * L + lane] if (tp >= start) & (tp < start + width) else 0.0
-            xn = S[_X * L + lane]
-            vn = S[_V * L + lane]
-            f0 = S[_F0 * L + lane]
-            k1v = -two_n * vn - wn2 * xn + f0 + p
-            x2 = xn + half * vn
-            v2 = vn + half * k1v
-            k2v = -two_n * v2 - wn2 * x2 + fh + p
-            x3 = xn + half * v2
-            v3 = vn + half * k2v
-            k3v = -two_n * v3 - wn2 * x3 + fh + p
-            x4 = xn + dt * v3
-            v4 = vn + dt * k3v
-            k4v = -two_n * v4 - wn2 * x4 + f1 + p
-            xnew = xn + sixth * (vn + 2.0 * v2 + 2.0 * v3 + v4)
-            vnew = vn + sixth * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
-            # an upward zero crossing, timed by linear interpolation
-            cross = alive & (xn < 0.0) & (xnew >= 0.0)
-            tc = t + dt * (-xn) / (xnew - xn)
-            first = cross & (S[_NCROSS * L + lane] == 0.0)
-            S[_TFIRST * L + lane] = tc if first else S[_TFIRST * L + lane]
-            S[_TLAST * L + lane] = tc if cross else S[_TLAST * L + lane]
-            S[_NCROSS * L + lane] += 1.0 if cross else 0.0
-            xs = xnew if alive else xn
-            S[_X * L + lane] = xs
-            S[_V * L + lane] = vnew if alive else vn
-            S[_F0 * L + lane] = f1 if alive else f0
-            wmax = S[_WMAX * L + lane]
-            S[_WMAX * L + lane] = xs if xs > wmax else wmax
-            wmin = S[_WMIN * L + lane]
-            S[_WMIN * L + lane] = xs if xs < wmin else wmin
-            ax = abs(xs)
-            peak = S[_PEAK * L + lane]
-            S[_PEAK * L + lane] = ax if ax > peak else peak
-            inside = ax <= S[_BOUND * L + lane]  # also False for NaN
-            S[_NBOUND * L + lane] = n + 1.0 if alive & ~inside else S[_NBOUND * L + lane]
-            S[_ALIVE * L + lane] = 1.0 if alive & inside & (n + 1.0 < S[_MAXSTEPS * L + lane]) else 0.0
-        r = (gs + 1) & mask
-        for lane in range(L):
-            ring[2 * r * L + lane] = S[_X * L + lane]
-            ring[(2 * r + 1) * L + lane] = S[_V * L + lane]
+        if shared:
+            _read_history_shared(gs, mask, S, jm, je, jb, ring)
+        else:
+            _read_history(gs, mask, S, J, ring)
+        _advance(gs, dt, half, sixth, start, width, S)
+        _store(gs, mask, S, ring)
 
 
 @numba.njit(cache=True)
@@ -279,8 +329,11 @@ def _window_status(lane, g, dt, start, width, window, tol, delay, S, amps):
     amps[lane, k] = max(wmax, -wmin)
     S[_LASTMAX * L + lane] = wmax
     S[_LASTMIN * L + lane] = wmin
-    S[_CFIRST * L + lane] = S[_TFIRST * L + lane]
-    S[_CLAST * L + lane] = S[_TLAST * L + lane]
+    if S[_NCROSS * L + lane] > 0.0:  # the crossings' times, as the scalar kernel forms them
+        t, x0, x1 = S[_TFIRST * L + lane] * dt, S[_X0F * L + lane], S[_X1F * L + lane]
+        S[_CFIRST * L + lane] = t + dt * (-x0) / (x1 - x0)
+        t, x0, x1 = S[_TLAST * L + lane] * dt, S[_X0L * L + lane], S[_X1L * L + lane]
+        S[_CLAST * L + lane] = t + dt * (-x0) / (x1 - x0)
     S[_CN * L + lane] = S[_NCROSS * L + lane]
     k += 1
     S[_NWIN * L + lane] = k
@@ -296,6 +349,27 @@ def _window_status(lane, g, dt, start, width, window, tol, delay, S, amps):
     if n == max_steps:
         return 4, n
     return 0, n
+
+
+@numba.njit(cache=True)
+def _one_delay(used, J):
+    """Whether every lane in use reads the history at the same offsets; if so they are moved to lane 0's place
+    in J (lanes not in use take them too, harmlessly: they are not alive)."""
+    L = LANES
+    first = -1
+    for lane in range(L):
+        if used[lane]:
+            if first < 0:
+                first = lane
+            elif J[lane] != J[first] or J[L + lane] != J[L + first] or J[2 * L + lane] != J[2 * L + first]:
+                return False
+    if first < 0:
+        return False
+    for lane in range(L):
+        J[lane] = J[first]
+        J[L + lane] = J[L + first]
+        J[2 * L + lane] = J[2 * L + first]
+    return True
 
 
 @numba.njit(cache=True, nogil=True)
@@ -318,7 +392,10 @@ def _worker(
     ring_rows,
     max_windows,
     out,
+    stats,
 ):
+    """One thread's share: LANES runs at a time from the shared queue ``order`` (next index at counter[0]) until
+    it is empty. Adds to ``stats`` [windows stepped, windows with one delay in all lanes, lane-steps of runs]."""
     L = LANES
     S = np.zeros(_ROWS * L)
     J = np.zeros(3 * L, dtype=np.int64)
@@ -334,7 +411,11 @@ def _worker(
             _assign(lane, order[i], g, dt, wn2, two_n, kn, floor, delay, amp, bound, max_steps, S, J, ring)
             used[lane] = True
     while used.any():
-        _step_window(g, window, dt, start, width, mask, S, J, ring)
+        shared = _one_delay(used, J)
+        _step_window(g, window, dt, start, width, mask, S, J, ring, shared)
+        stats[0] += 1
+        stats[1] += 1 if shared else 0
+        stats[2] += used.sum() * window
         g += window
         for lane in range(L):
             if used[lane] and _window_end(lane, g, dt, start, width, window, tol, delay, S, amps, out):
@@ -346,17 +427,35 @@ def _worker(
                     used[lane] = True
 
 
-def summaries_batched(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, bound, tol, out):
+def _queue_order(cost, delay):
+    """The order in which the runs are taken: grouped by delay, so that a batch's lanes mostly share one delay
+    and read the history with contiguous loads, the groups by total cost and each group's runs by cost, largest
+    first, so that the last runs taken are short."""
+    groups, group_of = np.unique(delay, return_inverse=True)
+    total = np.bincount(group_of, weights=cost, minlength=len(groups))
+    rank = np.empty(len(groups), dtype=np.int64)
+    rank[np.argsort(-total, kind="stable")] = np.arange(len(groups))
+    return np.lexsort((-cost, rank[group_of]))
+
+
+def summaries_batched(
+    max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, window, bound, tol, out, stats=None
+):
     """Fill ``out`` (rows of status, amplitude, frequency, asymmetry, t_bounded, t_end) like the scalar kernel of
-    :func:`squeal_delay.simulate.simulate_summaries`, for the runs with ``max_steps > 0``; the longest first."""
+    :func:`squeal_delay.simulate.simulate_summaries`, for the runs with ``max_steps > 0`` (order: _queue_order).
+
+    ``stats``, if given (a dict), receives per thread the windows stepped, those with one delay in every lane,
+    and the lane utilisation (lane-steps of runs over lane-steps stepped)."""
     todo = np.nonzero(max_steps > 0)[0]
     if len(todo) == 0:
         return
-    order = todo[np.argsort(-max_steps[todo], kind="stable")].astype(np.int64)
+    order = _queue_order(max_steps[todo], delay[todo])
+    order = todo[order].astype(np.int64)
     ring = ring_length(float(np.max(delay[todo])) / dt)
     max_windows = int(np.max(max_steps[todo])) // window + 2
     counter = np.zeros(1, dtype=np.int64)
     workers = max(1, min(numba.get_num_threads(), (len(order) + LANES - 1) // LANES))
+    counts = np.zeros((workers, 3), dtype=np.int64)
     _in_threads(
         _worker,
         [
@@ -379,10 +478,15 @@ def summaries_batched(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, w
                 ring,
                 max_windows,
                 out,
+                counts[w],
             )
-        ]
-        * workers,
+            for w in range(workers)
+        ],
     )
+    if stats is not None:
+        stats["windows"] = counts[:, 0].tolist()
+        stats["windows_one_delay"] = counts[:, 1].tolist()
+        stats["lane_use"] = (counts[:, 2] / np.maximum(counts[:, 0] * window * LANES, 1)).tolist()
 
 
 # --- whole trajectories of many runs (simulate_ensemble) ---------------------------------------------------

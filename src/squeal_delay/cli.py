@@ -185,10 +185,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     history = schema_default("simulation.history")
     p.add_argument(
+        "--scheme",
+        choices=("rk4", "rk6"),
+        default="rk4",
+        help="rk4: classical fourth-order Runge-Kutta (the paper's ode4); rk6: Butcher's sixth-order method with "
+        "quintic Hermite history, for tight accuracy at few steps; default rk4",
+    )
+    p.add_argument(
         "--history",
-        choices=tuple(load_schema()["properties"]["simulation"]["properties"]["history"]["enum"]),
-        default=history,
-        help=f"interpolation of the delayed state: hermite (4th order) or linear (Simulink); default {history}",
+        choices=(*load_schema()["properties"]["simulation"]["properties"]["history"]["enum"], "quintic"),
+        default=None,
+        help=f"interpolation of the delayed state: hermite (4th order) or linear (Simulink) with rk4, quintic with "
+        f"rk6; default {history} with rk4, quintic with rk6",
     )
     excitation = p.add_argument_group("excitation (a rectangular acceleration pulse, the paper's two steps; assumed)")
     contact = p.add_argument_group("contact separation (Sec. 4.2.1; mu and m are assumptions, not the paper's)")
@@ -797,9 +805,18 @@ def _run_simulate(args) -> str:
         )
     steps = int(round(args.duration / args.dt))
     try:
-        check_resolved(ModeArrays.of(_mode(args)), args.dt)
+        check_resolved(ModeArrays.of(_mode(args)), args.dt, args.scheme)
     except ValueError as err:
         raise UsageError("--dt", str(err)) from None
+    from squeal_delay.simulate import SCHEMES
+
+    if args.history is None:
+        args.history = schema_default("simulation.history") if args.scheme == "rk4" else SCHEMES[args.scheme][0]
+    if args.history not in SCHEMES[args.scheme]:
+        raise UsageError(
+            "--history",
+            f"{args.history} is not a history of --scheme {args.scheme}: it takes {' or '.join(SCHEMES[args.scheme])}",
+        )
     if args.impulse_width < args.dt / 2:
         raise UsageError(
             "--impulse-width",
@@ -817,7 +834,7 @@ def _run_simulate(args) -> str:
             f"(--duration {args.duration:g} s): at most {args.duration - args.impulse_start:.6g} s",
         )
     excitation = Excitation(args.impulse_amplitude, args.impulse_start, args.impulse_width)
-    result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact)
+    result = simulate(_mode(args), delay, args.duration, args.dt, args.history, excitation, contact, args.scheme)
     big = steps > 400_000
     bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr)) if big else None
     overflow = result.overflow_index

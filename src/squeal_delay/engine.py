@@ -307,3 +307,105 @@ def _summaries(max_steps, dt, wn2, two_n, kn, floor, delay, amp, start, width, w
         else:
             out[i, 0] = 0
             out[i, 1:] = np.nan
+
+
+# --- the sixth-order scheme: Butcher's seven-stage Runge-Kutta method with quintic Hermite history -------------
+
+
+@numba.njit(cache=True, inline="always")
+def _delayed_quintic(pos, x, v, a, a_end, dt, known):
+    """x at time pos * dt by quintic Hermite interpolation from x, v and x'' at the ends of the step j holding it
+    (error O(dt^6)): x'' is a[j] at its start and a_end[j] at its end, its one-sided values (a rectangular pulse
+    held over each step makes x'' jump at the grid points); zero before t = 0; steps 0..known stored."""
+    if pos <= 0.0:
+        return 0.0
+    j = int(math.floor(pos))
+    if j >= known:  # only by rounding when tau is within an ulp of dt
+        return x[known]
+    th = pos - j
+    t2 = th * th
+    t3 = t2 * th
+    t4 = t3 * th
+    t5 = t4 * th
+    h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
+    h1 = th - 6.0 * t3 + 8.0 * t4 - 3.0 * t5
+    h2 = 0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5
+    h3 = 0.5 * t3 - t4 + 0.5 * t5
+    h4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5
+    h5 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5
+    return h0 * x[j] + h5 * x[j + 1] + dt * (h1 * v[j] + h4 * v[j + 1]) + dt * dt * (h2 * a[j] + h3 * a_end[j])
+
+
+@numba.njit(cache=True, inline="always")
+def _fb6(t, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d):
+    """The delayed feedback at time t from the quintic history (steps 0..n known)."""
+    return _feedback(_delayed_quintic((t - _delay(t, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, n), kn, floor)
+
+
+@numba.njit(cache=True)
+def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, width, shape, x, v, a):
+    """Eq. (1) by Butcher's seven-stage Runge-Kutta method of order six at a fixed step (Butcher 1964; the
+    tableau as in Hairer, Norsett & Wanner, Solving Ordinary Differential Equations I, Sec. II.5), the delayed
+    displacement by quintic Hermite interpolation of the stored x, v and a; fills x, v, a (n_steps + 1 each).
+
+    With tau >= dt every stage's delayed time lies in the steps already taken; the acceleration a_n (the
+    interpolant's second derivative at t_n) is computed before the delayed values are read, as the step ending
+    at t_n may hold one. A rectangular pulse is held at its mid-step value, as in the fourth-order engine."""
+    x[0] = 0.0
+    v[0] = 0.0
+    a_end = np.zeros(n_steps + 1)  # x'' at the end of each step, its left-hand value there
+    inv_dt = 1.0 / dt
+    f0 = _fb6(0.0, x, v, a, a_end, dt, inv_dt, 0, kn, floor, knot_t, knot_d)
+    third = 1.0 / 3.0
+    for n in range(n_steps):
+        t = n * dt
+        if shape == 0:
+            p0 = _pulse(t + 0.5 * dt, amp, start, width, 0)
+            p13 = p0
+            p23 = p0
+            p12 = p0
+            p1 = p0
+        else:
+            p0 = _pulse(t, amp, start, width, 1)
+            p13 = _pulse(t + third * dt, amp, start, width, 1)
+            p23 = _pulse(t + 2.0 * third * dt, amp, start, width, 1)
+            p12 = _pulse(t + 0.5 * dt, amp, start, width, 1)
+            p1 = _pulse(t + dt, amp, start, width, 1)
+        xn = x[n]
+        vn = v[n]
+        k1x = vn
+        k1v = -two_n * vn - wn2 * xn + f0 + p0
+        a[n] = k1v
+        g13 = _fb6(t + third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p13
+        g23 = _fb6(t + 2.0 * third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p23
+        g12 = _fb6(t + 0.5 * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p12
+        f1 = _fb6(t + dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d)
+        xs = xn + dt * (third * k1x)
+        k2x = vn + dt * (third * k1v)
+        k2v = -two_n * k2x - wn2 * xs + g13
+        xs = xn + dt * (2.0 * third * k2x)
+        k3x = vn + dt * (2.0 * third * k2v)
+        k3v = -two_n * k3x - wn2 * xs + g23
+        xs = xn + dt * (k1x / 12.0 + third * k2x - k3x / 12.0)
+        k4x = vn + dt * (k1v / 12.0 + third * k2v - k3v / 12.0)
+        k4v = -two_n * k4x - wn2 * xs + g13
+        xs = xn + dt * (-k1x / 16.0 + 9.0 / 8.0 * k2x - 3.0 / 16.0 * k3x - 3.0 / 8.0 * k4x)
+        k5x = vn + dt * (-k1v / 16.0 + 9.0 / 8.0 * k2v - 3.0 / 16.0 * k3v - 3.0 / 8.0 * k4v)
+        k5v = -two_n * k5x - wn2 * xs + g12
+        xs = xn + dt * (9.0 / 8.0 * k2x - 3.0 / 8.0 * k3x - 0.75 * k4x + 0.5 * k5x)
+        k6x = vn + dt * (9.0 / 8.0 * k2v - 3.0 / 8.0 * k3v - 0.75 * k4v + 0.5 * k5v)
+        k6v = -two_n * k6x - wn2 * xs + g12
+        xs = xn + dt * (9.0 / 44.0 * k1x - 9.0 / 11.0 * k2x + 63.0 / 44.0 * k3x + 18.0 / 11.0 * k4x - 16.0 / 11.0 * k6x)
+        k7x = vn + dt * (
+            9.0 / 44.0 * k1v - 9.0 / 11.0 * k2v + 63.0 / 44.0 * k3v + 18.0 / 11.0 * k4v - 16.0 / 11.0 * k6v
+        )
+        k7v = -two_n * k7x - wn2 * xs + f1 + p1
+        x[n + 1] = xn + dt * (11.0 / 120.0 * (k1x + k7x) + 27.0 / 40.0 * (k3x + k4x) - 4.0 / 15.0 * (k5x + k6x))
+        v[n + 1] = vn + dt * (11.0 / 120.0 * (k1v + k7v) + 27.0 / 40.0 * (k3v + k4v) - 4.0 / 15.0 * (k5v + k6v))
+        a_end[n] = -two_n * v[n + 1] - wn2 * x[n + 1] + f1 + p1
+        f0 = f1
+    if shape == 0:
+        p_end = _pulse(n_steps * dt + 0.5 * dt, amp, start, width, 0)
+    else:
+        p_end = _pulse(n_steps * dt, amp, start, width, 1)
+    a[n_steps] = -two_n * v[n_steps] - wn2 * x[n_steps] + f0 + p_end

@@ -184,30 +184,41 @@ def write_columns(path, columns: Mapping[str, object], progress=None) -> Path:
     suffix = path.suffix.lower()
     if suffix not in TABLE_FORMATS:
         raise ValueError(f"{path}: the file ending must be one of {', '.join(TABLE_FORMATS)}")
+    arrays = {k: np.asarray(v) for k, v in columns.items()}
+    lengths = {len(a) for a in arrays.values()}
+    if len(lengths) > 1:
+        raise ValueError(f"{path}: the columns differ in length ({sorted(lengths)})")
+    if suffix == ".parquet":  # pyarrow alone: no pandas import for the jobs that only pass tables on
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.table({k: pa.array(a if a.dtype != object else a.tolist()) for k, a in arrays.items()})
+        with atomic_path(path, suffix=suffix) as tmp:
+            pq.write_table(table, tmp, compression="zstd")
+        return path
     import pandas as pd
 
-    frame = pd.DataFrame({k: np.asarray(v) for k, v in columns.items()})
+    frame = pd.DataFrame(arrays)
     with atomic_path(path, suffix=suffix) as tmp:
-        if suffix == ".parquet":
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-
-            pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp, compression="zstd")
-        else:
-            chunk = 200_000
-            starts = range(0, max(len(frame), 1), chunk)
-            with open(tmp, "w", encoding="utf-8", newline="") as handle:
-                for k, i in enumerate(progress(starts) if progress else starts):
-                    frame.iloc[i : i + chunk].to_csv(handle, index=False, header=(k == 0), lineterminator="\n")
+        chunk = 200_000
+        starts = range(0, max(len(frame), 1), chunk)
+        with open(tmp, "w", encoding="utf-8", newline="") as handle:
+            for k, i in enumerate(progress(starts) if progress else starts):
+                frame.iloc[i : i + chunk].to_csv(handle, index=False, header=(k == 0), lineterminator="\n")
     return path
 
 
 def read_columns(path) -> dict[str, np.ndarray]:
     """Read a table written by :func:`write_columns` (CSV or Parquet) into column arrays."""
+    path = Path(path)
+    if path.suffix.lower() == ".parquet":
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(path)
+        return {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
     import pandas as pd
 
-    path = Path(path)
-    frame = pd.read_parquet(path) if path.suffix.lower() == ".parquet" else pd.read_csv(path)
+    frame = pd.read_csv(path)
     return {c: frame[c].to_numpy() for c in frame.columns}
 
 

@@ -286,10 +286,16 @@ def _run_bounds(spec, contact, excitation, modes, force, i):
 
 
 def simulate_plan(
-    spec: MapSpec, base: ModeParameters, contact: ContactSeparation, excitation: Excitation, plan: dict
+    spec: MapSpec,
+    base: ModeParameters,
+    contact: ContactSeparation,
+    excitation: Excitation,
+    plan: dict,
+    kernel: str = "batched",
 ) -> dict[str, np.ndarray]:
     """Simulate the cells of ``plan`` (rows of :func:`map_plan`, a shard's say) and return the map's columns
-    (:data:`MAP_COLUMNS`) for them, in the plan's order."""
+    (:data:`MAP_COLUMNS`) for them, in the plan's order. ``kernel`` as for
+    :func:`squeal_delay.simulate.simulate_summaries`."""
     values, delays = map_axes(spec)
     modes, force = _map_rows(spec, base, contact, values)
     idx = np.asarray(plan["cell"], dtype=np.int64)

@@ -51,9 +51,11 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse.linalg
-from threadpoolctl import ThreadpoolController
+
+from squeal_delay._lazy import lazy_module
+
+# scipy and threadpoolctl load on first use, so that importing this module (for its checks) stays light
+scipy = lazy_module("scipy", submodules=("linalg", "sparse.linalg"))
 
 #: Polynomial degree m on every mesh interval, and the number of intervals per period.
 DEGREE = 6
@@ -73,7 +75,9 @@ MESH_TOL = 1e-10
 
 @functools.cache
 @functools.lru_cache(maxsize=1)
-def _blas_controller() -> ThreadpoolController:
+def _blas_controller():
+    from threadpoolctl import ThreadpoolController
+
     return ThreadpoolController()
 
 

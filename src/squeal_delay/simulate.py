@@ -40,6 +40,8 @@ from squeal_delay.model import ModeArrays, ModeParameters
 
 __all__ = [
     "HISTORY_KINDS",
+    "SCHEMES",
+    "MAX_RATE_STEP_RK6",
     "Excitation",
     "ContactSeparation",
     "DelaySchedule",
@@ -57,6 +59,8 @@ __all__ = [
 ]
 
 HISTORY_KINDS = {"hermite": 0, "linear": 1}
+#: Integration schemes and the history interpolants each takes (the first is its default).
+SCHEMES = {"rk4": ("hermite", "linear"), "rk6": ("quintic",)}
 _SHAPES = {"rect": 0, "smooth": 1}
 
 
@@ -251,27 +255,37 @@ def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
 #: mode (Sec. 4.1: |s| dt = 1.1).
 MAX_RATE_STEP = 1.5
 
+#: The same limit for the sixth-order scheme. Butcher's method amplifies an undamped oscillation slightly:
+#: |R(i y)| - 1 = 6e-12 at y = |s| dt = 0.1, 2.4e-6 at 0.5, 5.4e-4 at 1 (its stability polynomial is the
+#: exponential's Taylor polynomial of degree 6 less z^7 / 2160). At 0.5 any damping ratio above 5e-6 outweighs it.
+MAX_RATE_STEP_RK6 = 0.5
 
-def largest_step_s(modes: ModeArrays) -> np.ndarray:
-    """The largest step dt_s (s) that resolves each mode: ``MAX_RATE_STEP / |s|_max`` with
+
+def largest_step_s(modes: ModeArrays, scheme: str = "rk4") -> np.ndarray:
+    """The largest step dt_s (s) that resolves each mode: ``MAX_RATE_STEP / |s|_max`` (``MAX_RATE_STEP_RK6`` for
+    the sixth-order scheme) with
     ``|s|_max = sqrt(omega_n^2 + |k_n|) + 2 n``, which bounds the frequency of any root with Re s >= 0
     (|s^2 + 2 n s + omega_n^2| = |k_n| there) and the rates of the delay-free part (omega_n, or up to 2 n
     when overdamped), the eigenvalues an explicit step must keep stable."""
     rate = np.sqrt(modes.omega_n_sq + np.abs(modes.coupling_per_s2)) + 2.0 * modes.damping_rate_1_s
-    return MAX_RATE_STEP / rate
+    return (MAX_RATE_STEP_RK6 if scheme == "rk6" else MAX_RATE_STEP) / rate
 
 
-def check_resolved(modes: ModeArrays, dt_s: float) -> None:
+def check_resolved(modes: ModeArrays, dt_s: float, scheme: str = "rk4") -> None:
     """Refuse a step that cannot resolve every one of ``modes`` (see :func:`largest_step_s`): a larger one
     would make the integrator itself blow up, and the blow-up would look like squeal."""
-    largest = largest_step_s(modes.atleast_1d())
+    largest = largest_step_s(modes.atleast_1d(), scheme)
     worst = int(np.argmin(largest))
     if dt_s > largest[worst]:
         f = float(modes.atleast_1d().natural_frequency_hz[worst])
         raise ValueError(
             f"the time step dt_s = {dt_s:g} s cannot resolve the mode (f_n = {f:g} Hz, k_n = "
             f"{float(modes.atleast_1d().coupling_per_s2[worst]):g} 1/s^2): it needs dt_s <= {largest[worst]:.3g} s "
-            "(RK4 itself grows without bound past about 2.8 times that, which would look like squeal)"
+            + (
+                "(the sixth-order scheme amplifies oscillations past that, which would look like squeal)"
+                if scheme == "rk6"
+                else "(RK4 itself grows without bound past about 2.8 times that, which would look like squeal)"
+            )
         )
 
 
@@ -301,28 +315,37 @@ def simulate(
     history: str,
     excitation: Excitation,
     contact: ContactSeparation | None = None,
+    scheme: str = "rk4",
 ) -> SimulationResult:
     """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
 
     ``delay`` is a constant delay (s) or a :class:`DelaySchedule`; it must be >= ``dt_s`` throughout.
+    ``scheme`` is ``"rk4"`` (classical RK4, the paper's ode4, with ``history`` ``"hermite"`` or ``"linear"``) or
+    ``"rk6"`` (Butcher's sixth-order method with ``history="quintic"``: quintic Hermite interpolation of x, v and
+    a, so that the order holds; :mod:`squeal_delay.engine`).
     Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
     """
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+    if history not in SCHEMES[scheme]:
+        raise ValueError(
+            f"history must be {' or '.join(SCHEMES[scheme])} with scheme {scheme}, got {history!r} "
+            "(rk4 takes hermite or linear, rk6 quintic)"
+        )
     steps = check_run_size(dt_s, duration_s)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
     _check_delay(schedule, dt_s)
-    check_resolved(ModeArrays.of(mode), dt_s)
+    check_resolved(ModeArrays.of(mode), dt_s, scheme)
     _check_pulse(excitation, dt_s, duration_s)
-    if history not in HISTORY_KINDS:
-        raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
     if schedule.is_constant:  # one knot: the engine reads the history at fixed offsets
         schedule = DelaySchedule.constant(schedule.delays_s[0])
     x = np.empty(steps + 1)
     v = np.empty(steps + 1)
     a = np.empty(steps + 1)
-    from squeal_delay.engine import _integrate
+    from squeal_delay.engine import _integrate, _integrate6
 
-    _integrate(
+    common = (
         steps,
         float(dt_s),
         mode.natural_frequency_rad_s**2,
@@ -331,20 +354,17 @@ def simulate(
         floor,
         np.asarray(schedule.times_s),
         np.asarray(schedule.delays_s),
-        HISTORY_KINDS[history],
-        excitation.amplitude_m_s2,
-        excitation.start_s,
-        excitation.width_s,
-        _SHAPES[excitation.shape],
-        x,
-        v,
-        a,
     )
+    pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, _SHAPES[excitation.shape])
+    if scheme == "rk6":
+        _integrate6(*common, *pulse, x, v, a)
+    else:
+        _integrate(*common, HISTORY_KINDS[history], *pulse, x, v, a)
     t = np.arange(steps + 1) * dt_s
     normal = None
     if contact is not None:
         normal = np.maximum(contact.normal_force_N + contact.contact_stiffness_N_m(mode) * x, 0.0)
-    settings = {"dt_s": dt_s, "history": history, "steps": steps}
+    settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
     return SimulationResult(t, x, v, a, normal, settings)
 
 

@@ -414,6 +414,10 @@ def unstable_at_zero_delay(modes: ModeArrays) -> np.ndarray:
     return (kn > wn2) & (np.abs(kn - wn2) > 4.0 * _EPS * wn2)
 
 
+#: Cells per block of :func:`unstable_count_grid`: 2**16 doubles, half a megabyte per temporary.
+_GRID_CHUNK = 1 << 16
+
+
 def unstable_count_grid(delays_s, modes: ModeArrays):
     """Roots in Re s > 0 on a grid: one row per mode of ``modes`` (1-D), one column per delay.
 
@@ -423,6 +427,11 @@ def unstable_count_grid(delays_s, modes: ModeArrays):
     """
     tau = np.asarray(delays_s, dtype=float)[None, :]
     modes = modes.atleast_1d()
+    rows = max(1, _GRID_CHUNK // max(tau.shape[1], 1))
+    if len(modes) > rows:  # in blocks of rows, so that the temporaries stay in cache (same numbers)
+        return np.concatenate(
+            [unstable_count_grid(tau[0], modes[k : k + rows]) for k in range(0, len(modes), rows)], axis=0
+        )
     wn2, n, kn = modes.omega_n_sq, modes.damping_rate_1_s, modes.coupling_per_s2
     w_minus, w_plus, _ = squared_crossing_frequencies(wn2, n, kn)
     count = (kn > wn2).astype(np.int64)[:, None] * np.ones_like(tau, dtype=np.int64)

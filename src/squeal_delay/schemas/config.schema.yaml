@@ -286,8 +286,8 @@ properties:
       bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded past this multiple of the opening amplitude, > 1"}
       window_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "settling window in s, > 0"}
       tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 1.0e-3, description: "settling tolerance, 0..1"}
-      shards: {type: integer, minimum: 1, maximum: 1000, default: 4, description: "number of shard jobs, 1..1000 and at most the map's cells"}
-      threads_per_shard: {type: integer, minimum: 1, maximum: 1024, default: 2, description: "threads per shard job"}
+      shards: {type: integer, minimum: 1, maximum: 1000, default: 2, description: "number of shard jobs, 1..1000 and at most the map's cells"}
+      threads_per_shard: {type: integer, minimum: 1, maximum: 1024, default: 1, description: "threads per shard job"}
       mem_mb_per_shard: {type: integer, minimum: 100, default: 2000, description: "memory per shard job in MB"}
       runtime_min_per_shard: {type: integer, minimum: 1, default: 30, description: "runtime per shard job in minutes"}
   paper:
