@@ -2,7 +2,9 @@
 
 Builds the default 1000 x 1000 (tau, k_n) chart by the vectorized direct method (best of several runs)
 and counts, on a random sample of its cells, the unstable roots by collocation + Newton; also times the
-three default sweeps. Writes results/benchmarks/charts.json and charts.md. Run with `make bench`.
+three default sweeps, and the chart's cost against its size, 100^2 .. 4000^2 cells, counted in blocks of
+2^16 cells and (for comparison) whole. Writes results/benchmarks/charts.{json,md} and charts_scaling.png.
+Run with `make bench`.
 The work is single-threaded (numpy elementwise code; BLAS limited to one thread below).
 """
 
@@ -73,6 +75,23 @@ def main() -> int:
     ]
     sweep_s = {s.parameter: best_time(lambda s=s: sweep(s.parameter, sweep_values(s), PAPER_MODE), 20) for s in specs}
 
+    from squeal_delay import stability
+
+    scaling = []
+    for side in (100, 250, 500, 1000, 2000, 4000):
+        grid = chart_axes("coupling", 5e5, 1.2e8, side, "log", 0.004, side)
+        row = {"cells": side * side}
+        for name, chunk in (("blocks", stability._GRID_CHUNK), ("whole", 1 << 62)):
+            saved = stability._GRID_CHUNK
+            stability._GRID_CHUNK = chunk
+            try:
+                row[name] = (
+                    side * side / best_time(lambda g=grid: stability_chart(PAPER_MODE, g), 5 if side < 4000 else 3)
+                )
+            finally:
+                stability._GRID_CHUNK = saved
+        scaling.append(row)
+
     result = {
         "machine": {
             "platform": platform.platform(),
@@ -90,8 +109,23 @@ def main() -> int:
         "ratio_direct_over_spectral": (cells / direct_s) / (len(sample) / spectral_s),
         "sample_counts_agree": int(agree),
         "sweeps_2001_points_s": sweep_s,
+        "cells_per_s_against_size": scaling,
     }
     write_json(OUT / "charts.json", result)
+    from squeal_delay.plotting import STYLE, plt, save_figure
+
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(6.0, 3.6))
+        cells_axis = [r["cells"] for r in scaling]
+        ax.semilogx(cells_axis, [r["blocks"] for r in scaling], "o-", label="in blocks of 2^16 cells (the library)")
+        ax.semilogx(cells_axis, [r["whole"] for r in scaling], "s--", label="whole-chart temporaries")
+        ax.set_xlabel("chart cells")
+        ax.set_ylabel("cells per second")
+        ax.set_ylim(bottom=0)
+        ax.legend()
+        ax.set_title("Exact stability chart: cost per cell against size")
+        fig.tight_layout()
+    save_figure(fig, OUT / "charts_scaling.png")
     lines = [
         "# Stability chart benchmark",
         "",
@@ -106,6 +140,10 @@ def main() -> int:
         f"Sampled cells where the two counts agree: {agree} of {len(sample)}.",
         "",
         "Sweeps of 2001 points: " + ", ".join(f"{k} {v * 1e3:.2f} ms" for k, v in sweep_s.items()) + ".",
+        "",
+        "Cells per second against the chart's size (in blocks / whole): "
+        + ", ".join(f"{r['cells']}: {r['blocks']:.3g} / {r['whole']:.3g}" for r in scaling)
+        + ".",
     ]
     write_text(OUT / "charts.md", "\n".join(lines) + "\n")
     print("\n".join(lines))

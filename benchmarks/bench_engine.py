@@ -2,14 +2,14 @@
 
 Problem: the paper's mode at tau = 0.00029 s (stable, so 1 s stays bounded), from rest, driven by a smooth
 acceleration bump (100 m/s^2 from 1 ms for 2 ms); output at every 1e-5 s for 1 s of simulated time (steps
-coarser than 1e-5 s output every step, on a subset of that grid). Error: max |x - x_ref| / max |x_ref| over
-the output. Reference: this engine's sixth-order scheme at dt = 1.25e-6 s; its own error is estimated from
-the run at twice the step (difference / 63), and it is checked against jitcdde at its tightest tolerance
-and, in tests/test_simulate.py, against the independent method of steps (scipy's DOP853).
+coarser than 1e-5 s output every step, at multiples of the reference's step). Error: max |x - x_ref| /
+max |x_ref| over the output. Reference: this engine's sixth-order scheme at dt = 1.25e-6 s; its own error
+is estimated from the run at twice the step (difference / 63), and it is checked against jitcdde at its
+tightest tolerance and, in tests/test_simulate.py, against the independent method of steps (scipy's DOP853).
 
 Methods, each a curve of error against wall time:
 - this engine: RK4 with Hermite history (the default), RK4 with linear history (the paper's Simulink set-up),
-  and RK6 with quintic Hermite history, at steps 4e-5 .. 1.25e-6 s;
+  and RK6 with quintic Hermite history, at steps 1e-4 .. 1.25e-6 s (RK6 up to its limit, 4.5e-5 s here);
 - jitcdde (envs/requirements-bench.txt), adaptive, with rtol 1e-3 .. 1e-11 and atol 1e-9 .. 1e-17 m swept;
   its Pareto front (the runs no other run beats in both error and time) is its curve; and jitcdde at fixed
   steps 1e-5 .. 2.5e-6 s. jitcdde integrates to every output time (its API: one call per output).
@@ -48,6 +48,7 @@ WN = PAPER_MODE.natural_frequency_rad_s
 N = PAPER_MODE.damping_rate_1_s
 KN = PAPER_MODE.coupling_per_s2
 TARGETS = (1e-4, 1e-6, 1e-8)
+REF_DT = DT / 8  # the reference's step: every run's output times are multiples of it
 REPEATS = 5
 
 
@@ -127,30 +128,25 @@ def measure(configs, ref, repeats):
             x = fn()
             seconds = time.perf_counter() - start
             if name not in out:
-                out[name] = {"family": family, **settings, "seconds": seconds, "error": error(x, on_grid_ref(ref, x))}
+                spacing = DT if _dt is None else max(_dt, DT)  # the run's output spacing
+                k = int(round(spacing / REF_DT))
+                out[name] = {"family": family, **settings, "seconds": seconds, "error": error(x, ref[::k][: len(x)])}
             else:
                 out[name]["seconds"] = min(out[name]["seconds"], seconds)
     return out
 
 
-def on_grid_ref(ref, x):
-    """The reference on the points of a run of len(x) values over [0, T_END]."""
-    k = (len(ref) - 1) // (len(x) - 1)
-    return ref[::k]
-
-
 def main() -> int:
     warnings.filterwarnings("ignore", message="The target time is smaller than the current time")
-    fine = simulate(PAPER_MODE, TAU, T_END, DT / 8, "quintic", BUMP, scheme="rk6").x_m[::8]
-    half = simulate(PAPER_MODE, TAU, T_END, DT / 4, "quintic", BUMP, scheme="rk6").x_m[::4]
-    ref = fine
-    ref_error = error(half, fine) / 63.0
+    ref = simulate(PAPER_MODE, TAU, T_END, REF_DT, "quintic", BUMP, scheme="rk6").x_m
+    half = simulate(PAPER_MODE, TAU, T_END, 2 * REF_DT, "quintic", BUMP, scheme="rk6").x_m
+    ref_error = error(half, ref[::2]) / 63.0
 
     configs = {}
     for scheme, history, steps in (
-        ("rk4", "hermite", (4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6, 1.25e-6)),
+        ("rk4", "hermite", (1e-4, 5e-5, 4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6, 1.25e-6)),
         ("rk4", "linear", (4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6)),
-        ("rk6", "quintic", (4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6)),
+        ("rk6", "quintic", (4.5e-5, 4e-5, 3e-5, 2e-5, 1e-5, 5e-6, 2.5e-6)),
     ):
         family = f"this engine, {scheme} {history}"
         for dt in steps:

@@ -337,6 +337,49 @@ def _delayed_quintic(pos, x, v, a, a_end, dt, known):
 
 
 @numba.njit(cache=True, inline="always")
+def _quintic_weights(th):
+    """The quintic Hermite basis at fraction th of a step: weights of x0, v0 dt, a0 dt^2, a1 dt^2, v1 dt, x1."""
+    t2 = th * th
+    t3 = t2 * th
+    t4 = t3 * th
+    t5 = t4 * th
+    return (
+        1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5,
+        th - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
+        0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5,
+        0.5 * t3 - t4 + 0.5 * t5,
+        -4.0 * t3 + 7.0 * t4 - 3.0 * t5,
+        10.0 * t3 - 15.0 * t4 + 6.0 * t5,
+    )
+
+
+@numba.njit(cache=True)
+def _quintic_offsets(delay, dt, c):
+    """For a constant delay: the step offset j, the next step's offset and the weights (times dt, dt^2 folded in)
+    of the delayed time t_n + c dt - tau, the same at every step n."""
+    r = delay / dt
+    j = math.floor(c - r)
+    th = (c - r) - j
+    jb = j + 1
+    if j >= 0:  # c = 1 and tau within rounding of dt: x_n itself
+        j = 0
+        jb = 0
+        th = 0.0
+    h = _quintic_weights(th)
+    return j, jb, (h[0], h[1] * dt, h[2] * dt * dt, h[3] * dt * dt, h[4] * dt, h[5])
+
+
+@numba.njit(cache=True, inline="always")
+def _read_fixed(n, off, w, x, v, a, a_end):
+    """The delayed x at fixed offsets ``off`` = (j, jb) from step n with weights w (:func:`_quintic_offsets`)."""
+    i = n + off[0]
+    if i < 0:
+        return 0.0
+    k = n + off[1]
+    return w[0] * x[i] + w[5] * x[k] + (w[1] * v[i] + w[4] * v[k]) + (w[2] * a[i] + w[3] * a_end[i])
+
+
+@numba.njit(cache=True, inline="always")
 def _fb6(t, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d):
     """The delayed feedback at time t from the quintic history (steps 0..n known)."""
     return _feedback(_delayed_quintic((t - _delay(t, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, n), kn, floor)
@@ -357,6 +400,12 @@ def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, 
     inv_dt = 1.0 / dt
     f0 = _fb6(0.0, x, v, a, a_end, dt, inv_dt, 0, kn, floor, knot_t, knot_d)
     third = 1.0 / 3.0
+    fixed = knot_t.shape[0] == 1  # a constant delay: fixed offsets and weights, computed once
+    j13, b13, w13 = _quintic_offsets(knot_d[0], dt, third)
+    j23, b23, w23 = _quintic_offsets(knot_d[0], dt, 2.0 * third)
+    j12, b12, w12 = _quintic_offsets(knot_d[0], dt, 0.5)
+    j1, b1, w1 = _quintic_offsets(knot_d[0], dt, 1.0)
+    o13, o23, o12, o1 = (j13, b13), (j23, b23), (j12, b12), (j1, b1)
     for n in range(n_steps):
         t = n * dt
         if shape == 0:
@@ -376,10 +425,16 @@ def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, 
         k1x = vn
         k1v = -two_n * vn - wn2 * xn + f0 + p0
         a[n] = k1v
-        g13 = _fb6(t + third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p13
-        g23 = _fb6(t + 2.0 * third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p23
-        g12 = _fb6(t + 0.5 * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p12
-        f1 = _fb6(t + dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d)
+        if fixed:
+            g13 = _feedback(_read_fixed(n, o13, w13, x, v, a, a_end), kn, floor) + p13
+            g23 = _feedback(_read_fixed(n, o23, w23, x, v, a, a_end), kn, floor) + p23
+            g12 = _feedback(_read_fixed(n, o12, w12, x, v, a, a_end), kn, floor) + p12
+            f1 = _feedback(_read_fixed(n, o1, w1, x, v, a, a_end), kn, floor)
+        else:
+            g13 = _fb6(t + third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p13
+            g23 = _fb6(t + 2.0 * third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p23
+            g12 = _fb6(t + 0.5 * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p12
+            f1 = _fb6(t + dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d)
         xs = xn + dt * (third * k1x)
         k2x = vn + dt * (third * k1v)
         k2v = -two_n * k2x - wn2 * xs + g13

@@ -9,7 +9,6 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
 
 from squeal_delay.io import atomic_path  # noqa: E402
 
@@ -71,6 +70,8 @@ def save_figure(fig, path) -> Path:
 def plot_unstable_count(scan_csv, table_csv):
     """Number of roots in Re s > 0 over the delay (direct method, line; spectral count, dots) and the
     growth rate of the rightmost root (paper Sec. 3.1, Table 1)."""
+    import pandas as pd
+
     scan = pd.read_csv(scan_csv)
     table = pd.read_csv(table_csv)
     with plt.rc_context(STYLE):
@@ -128,6 +129,8 @@ def plot_sweep(csv_path, json_path, kind: str):
     (``kind='onset_frequency'``: the frequency at onset, with f = f_n for reference), boundaries shaded."""
     import json
 
+    import pandas as pd
+
     data = pd.read_csv(csv_path)
     summary = json.loads(Path(json_path).read_text())
     column = summary["column"]
@@ -166,6 +169,8 @@ def plot_sweep(csv_path, json_path, kind: str):
 def plot_onset_frequency(csv_path, table_csv, sim_csv=None):
     """Fig. 14: frequency (Hz) and growth rate (1/s) of the rightmost root over the delay, with the crossing
     frequencies of Table 1 at the ends and, if given, the simulated frequencies and growth rates over it."""
+    import pandas as pd
+
     data = pd.read_csv(csv_path)
     table = pd.read_csv(table_csv)
     sim = pd.read_csv(sim_csv) if sim_csv is not None else None
@@ -305,6 +310,7 @@ def plot_contact_run(parquet_path, delay_s: float, contact):
 def plot_amplitude_vs_preload(csv_path, delay_s: float):
     """Fig. 17: the largest displacement of the limit cycle against the preload, with the line through 0."""
     import numpy as np
+    import pandas as pd
 
     data = pd.read_csv(csv_path)
     with plt.rc_context(STYLE):
@@ -498,6 +504,7 @@ def plot_propensity(csv_path, shown: int = 30):
     of each (b): which mode squeals first as the delay grows, and at what pitch. At most ``shown`` modes are
     named in (a); (b) shows every mode that a delay can destabilize."""
     import numpy as np
+    import pandas as pd
 
     data = pd.read_csv(csv_path, keep_default_na=False, dtype={"mode": str, "label": str})
     tau = pd.to_numeric(data["min_delay_s"], errors="coerce").to_numpy()
@@ -611,6 +618,7 @@ def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
     import json
 
     import numpy as np
+    import pandas as pd
 
     rows = pd.read_csv(rows_csv)
     meta = json.loads(Path(meta_json).read_text())
