@@ -3,8 +3,8 @@
 1. Kernel rate: the default map's unstable cells (its 200 x 200 plan) through simulate_summaries, the batched
    SIMD kernel against the scalar one-run-per-thread kernel it replaced, on one thread and on two,
    interleaved, best of 5; in trajectory-steps per second per core (steps the runs needed, not lane-steps).
-2. History loads: the batched step loop with every lane at one delay (contiguous loads, the case of cells
-   grouped by delay) against sixteen different delays (gathered loads), best of 5.
+2. History loads: the batched step loop with every lane at one delay (contiguous loads, the kernel's path
+   while a batch's lanes share a delay) against sixteen different delays (per-lane loads), best of 5.
 3. Balance: the default plan's four shards (dealt by run length) timed one by one on one thread, against
    four contiguous ranges of cells, as the pipeline used to split them.
 4. The default map (rules map_plan, map_shard, map_gather) in a scratch copy by Snakemake on 1 and 2 cores,
@@ -73,7 +73,7 @@ def history_loads(repeats=5):
     L = batched.LANES
     rng = np.random.default_rng(0)
 
-    def rate(offsets):
+    def rate(offsets, shared):
         S = np.zeros(batched._ROWS * L)
 
         def row(k, value):
@@ -92,10 +92,10 @@ def history_loads(repeats=5):
             row(batched._WE + k, 0.25)
         ring = np.zeros(2 * 128 * L)
         J = np.concatenate([offsets, offsets + 1, offsets + 2]).astype(np.int64)
-        batched._step_window(0, 10, 1e-5, 0.0, 1e-4, 127, S, J, ring)
+        batched._step_window(0, 10, 1e-5, 0.0, 1e-4, 127, S, J, ring, shared)
         steps, best = 200_000, np.inf
         for _ in range(repeats):
-            seconds, _ = timed(lambda: batched._step_window(0, steps, 1e-5, 0.0, 1e-4, 127, S, J, ring))
+            seconds, _ = timed(lambda: batched._step_window(0, steps, 1e-5, 0.0, 1e-4, 127, S, J, ring, shared))
             best = min(best, seconds)
         return steps * L / best
 
@@ -103,8 +103,8 @@ def history_loads(repeats=5):
     mixed = -rng.integers(1, 120, L)
     out = {"shared_delay": [], "sixteen_delays": []}
     for _ in range(2):  # interleaved
-        out["shared_delay"].append(rate(shared))
-        out["sixteen_delays"].append(rate(mixed))
+        out["shared_delay"].append(rate(shared, True))
+        out["sixteen_delays"].append(rate(mixed, False))
     return {k: max(v) for k, v in out.items()}
 
 

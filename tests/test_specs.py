@@ -3,6 +3,7 @@
 import dataclasses
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -147,3 +148,27 @@ def test_non_finite_numbers_are_refused_by_name(config, key):
     with pytest.raises(ConfigError, match="must be a finite number") as err:
         validate_config(config)
     assert err.value.key == key
+
+
+def test_signal_check_is_cached_while_the_file_and_settings_are_unchanged(tmp_path, monkeypatch):
+    from squeal_delay.signals import SignalError
+    from squeal_delay.specs import SignalSpec
+
+    t = np.arange(4000) / 10_000.0
+    path = tmp_path / "rig.csv"
+    path.write_text("t_s,v\n" + "".join(f"{a:.17g},{np.sin(2 * np.pi * 1500 * a):.17g}\n" for a in t))
+    cache = tmp_path / "cache" / "check.json"
+    spec = SignalSpec(str(path), "v", None, "rig")
+    assert spec.checked_size(0.1, cache=cache, salt="a") == (4000, pytest.approx(10_000.0))
+    calls = []
+    original = SignalSpec.read
+    monkeypatch.setattr(SignalSpec, "read", lambda self, m=0.0: calls.append(m) or original(self, m))
+    assert spec.checked_size(0.1, cache=cache, salt="a")[0] == 4000 and calls == []  # not read again
+    spec.checked_size(0.1, cache=cache, salt="b")  # another library: read again
+    assert len(calls) == 1
+    spec.checked_size(0.2, cache=cache, salt="b")  # another setting: read again
+    assert len(calls) == 2
+    path.write_text("t_s,v\n0.0,1.0\n")  # the file changed: read again, and its problem raised
+    with pytest.raises(SignalError):
+        spec.checked_size(0.1, cache=cache, salt="b")
+    assert len(calls) == 3

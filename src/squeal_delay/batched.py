@@ -1,24 +1,25 @@
 """Batched (structure-of-arrays) stepping of many runs of Eq. (1) with contact separation (Sec. 4.2.1).
 
-The single-run engine (:mod:`squeal_delay.simulate`) steps one trajectory at a time; each RK4 step depends
-on the last, so it runs at the latency of one step. Here a worker thread steps ``LANES`` runs together,
-each quantity an array over the lanes, so that the compiler turns the lane loop into SIMD instructions and
-the lanes hide each other's latency. The scheme is the engine's: classical RK4 at a fixed step, the
-delayed displacement by cubic Hermite interpolation from a ring buffer of the latest steps (power-of-two
-length, read at ``index & mask``), the friction floor ``max(k_n x(t - tau), -mu N0 / m)`` and the
-rectangular pulse held over each step.
+A worker thread steps ``LANES`` runs together, each quantity a row over the lanes of one state array, so
+that the compiler turns the loops over lanes into SIMD instructions. The scheme is the single-run engine's
+(:mod:`squeal_delay.engine`): classical RK4 at a fixed step, the delayed displacement by cubic Hermite
+interpolation from a ring buffer of the latest steps (power-of-two length, read at ``index & mask``), the
+friction floor ``max(k_n x(t - tau), -mu N0 / m)`` and the rectangular pulse held over each step; the runs
+equal the engine's bit for bit.
 
 Constant delays only. For a constant delay the delayed times of the step from t_n = n dt are
 t_n + dt/2 - tau and t_n + dt - tau, so their positions in the history, n + 1/2 - tau/dt and
 n + 1 - tau/dt, have the same fractional part at every step: the Hermite weights are computed once per
-run, exactly, and the history index is ``n`` plus a fixed offset. (The single-run engine recomputes the
-position each step from t_n, with a rounding error growing like n ulp; the two agree to that rounding.)
+run, exactly, and the history index is ``n`` plus a fixed offset (:func:`constant_delay_offsets`).
 
 Lanes run in lockstep on a global step counter g: the ring is indexed by g, a run started at g0 is at
 local step n = g - g0, and a run starts only at a window boundary (g a multiple of the statistics
 window), so that every lane's windows end together. When a run stops (settled, unbounded, decayed or at
-its longest duration) its lane is refilled with the next cell of a queue shared by all threads (an atomic
-counter: dynamic scheduling), its ring column zeroed (history before t = 0 is zero).
+its longest duration) its lane is refilled with the next run of a queue shared by all threads through an
+atomic counter (dynamic scheduling), and its ring column zeroed (history before t = 0 is zero). The queue
+is grouped by delay (:func:`_queue_order`): while every lane of a batch has the same delay, the history is
+read with contiguous loads (1.5x the step rate of per-lane loads in the step loop); otherwise each lane
+reads at its own offsets.
 """
 
 from __future__ import annotations

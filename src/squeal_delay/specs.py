@@ -512,6 +512,43 @@ class SignalSpec:
             self.path, self.sampling_rate_hz, self.column, min_duration_s=min_duration_s, time_unit=self.time_unit
         )
 
+    def checked_size(self, min_duration_s: float = 0.0, cache=None, salt: str = "") -> tuple[int, float]:
+        """(samples, sampling rate in Hz) of the signal after :meth:`read`'s checks, which raise as there.
+
+        With ``cache`` (a JSON file) a file already checked is not read again while its size, modification
+        time and inode, these settings and ``salt`` (the library's content hash) are unchanged; the Snakefile
+        uses it so that a dry run does not parse the recording each time."""
+        import hashlib
+        import json
+
+        from squeal_delay.io import write_json
+
+        key = None
+        if cache is not None:
+            try:
+                st = Path(self.path).stat()
+                ident = [str(Path(self.path).resolve()), st.st_size, st.st_mtime_ns, st.st_ino]
+            except OSError:
+                ident = None
+            if ident is not None:
+                settings = [ident, self.column, self.sampling_rate_hz, self.time_unit, min_duration_s, salt]
+                key = hashlib.sha256(json.dumps(settings, default=repr).encode()).hexdigest()[:24]
+                try:
+                    known = json.loads(Path(cache).read_text())
+                except (OSError, ValueError):
+                    known = {}
+                if isinstance(known, dict) and isinstance(known.get(key), list) and len(known[key]) == 2:
+                    return int(known[key][0]), float(known[key][1])
+        signal = self.read(min_duration_s)
+        size = (len(signal.values), float(signal.sampling_rate_hz))
+        if key is not None:
+            try:
+                Path(cache).parent.mkdir(parents=True, exist_ok=True)
+                write_json(cache, {key: list(size)})  # the latest check only: the file stays small
+            except OSError:
+                pass  # a cache that cannot be written only costs the next call a read
+        return size
+
 
 @dataclass(frozen=True)
 class TimeFreqSpec:

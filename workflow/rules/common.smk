@@ -50,16 +50,33 @@ if len(MODE_SHEET) > MAX_PIPELINE_MODES:
         "with `squeal-delay propensity` and give the pipeline its leading modes"
     )
 
-try:  # a bad measured signal stops the run before any job
-    SIGNAL = SPECS.timefreq.signal.read(
-        min_duration_s=2 * SPECS.timefreq.metrics_window_s
+
+def library_digest():
+    """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
+    library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).
+    """
+    digest = hashlib.sha256()
+    source = Path(workflow.basedir, "src", "squeal_delay")
+    for path in sorted([*source.rglob("*.py"), *source.rglob("*.yaml")]):
+        digest.update(path.relative_to(workflow.basedir).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+LIBRARY = library_digest()
+
+try:  # a bad measured signal stops the run before any job (a file already checked is not read again)
+    SIGNAL_SAMPLES, SIGNAL_RATE_HZ = SPECS.timefreq.signal.checked_size(
+        min_duration_s=2 * SPECS.timefreq.metrics_window_s,
+        cache=Path(".snakemake", "squeal-delay", "signal_check.json"),
+        salt=LIBRARY,
     )
 except SignalError as err:
     raise WorkflowError(f"Invalid configuration: timefreq.signal.path: {err}") from None
 try:  # and so does a spectrogram of it that would not fit in memory
     check_spectrogram_size(
-        len(SIGNAL.values),
-        SIGNAL.sampling_rate_hz,
+        SIGNAL_SAMPLES,
+        SIGNAL_RATE_HZ,
         SPECS.timefreq.window_s,
         SPECS.timefreq.hop_s,
     )
@@ -157,16 +174,4 @@ def notebook_parameters(wildcards, input):
     return out
 
 
-def library_digest():
-    """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
-    library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).
-    """
-    digest = hashlib.sha256()
-    source = Path(workflow.basedir, "src", "squeal_delay")
-    for path in sorted([*source.rglob("*.py"), *source.rglob("*.yaml")]):
-        digest.update(path.relative_to(workflow.basedir).as_posix().encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
 
-
-LIBRARY = library_digest()
