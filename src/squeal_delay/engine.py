@@ -406,6 +406,14 @@ def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, 
     j12, b12, w12 = _quintic_offsets(knot_d[0], dt, 0.5)
     j1, b1, w1 = _quintic_offsets(knot_d[0], dt, 1.0)
     o13, o23, o12, o1 = (j13, b13), (j23, b23), (j12, b12), (j1, b1)
+    # Butcher's tableau times dt: c_ij = dt a_ij, and the weights e_i = b_i dt (b2 = 0, b3 = b4, b5 = b6, b1 = b7)
+    c21 = dt / 3.0
+    c32 = 2.0 * dt / 3.0
+    c41, c42, c43 = dt / 12.0, dt / 3.0, -dt / 12.0
+    c51, c52, c53, c54 = -dt / 16.0, 9.0 * dt / 8.0, -3.0 * dt / 16.0, -3.0 * dt / 8.0
+    c62, c63, c64, c65 = 9.0 * dt / 8.0, -3.0 * dt / 8.0, -0.75 * dt, 0.5 * dt
+    c71, c72, c73, c74, c76 = 9.0 * dt / 44.0, -9.0 * dt / 11.0, 63.0 * dt / 44.0, 18.0 * dt / 11.0, -16.0 * dt / 11.0
+    e1, e3, e5 = 11.0 * dt / 120.0, 27.0 * dt / 40.0, -4.0 * dt / 15.0
     for n in range(n_steps):
         t = n * dt
         if shape == 0:
@@ -435,28 +443,22 @@ def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, 
             g23 = _fb6(t + 2.0 * third * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p23
             g12 = _fb6(t + 0.5 * dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d) + p12
             f1 = _fb6(t + dt, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d)
-        xs = xn + dt * (third * k1x)
-        k2x = vn + dt * (third * k1v)
-        k2v = -two_n * k2x - wn2 * xs + g13
-        xs = xn + dt * (2.0 * third * k2x)
-        k3x = vn + dt * (2.0 * third * k2v)
-        k3v = -two_n * k3x - wn2 * xs + g23
-        xs = xn + dt * (k1x / 12.0 + third * k2x - k3x / 12.0)
-        k4x = vn + dt * (k1v / 12.0 + third * k2v - k3v / 12.0)
-        k4v = -two_n * k4x - wn2 * xs + g13
-        xs = xn + dt * (-k1x / 16.0 + 9.0 / 8.0 * k2x - 3.0 / 16.0 * k3x - 3.0 / 8.0 * k4x)
-        k5x = vn + dt * (-k1v / 16.0 + 9.0 / 8.0 * k2v - 3.0 / 16.0 * k3v - 3.0 / 8.0 * k4v)
-        k5v = -two_n * k5x - wn2 * xs + g12
-        xs = xn + dt * (9.0 / 8.0 * k2x - 3.0 / 8.0 * k3x - 0.75 * k4x + 0.5 * k5x)
-        k6x = vn + dt * (9.0 / 8.0 * k2v - 3.0 / 8.0 * k3v - 0.75 * k4v + 0.5 * k5v)
-        k6v = -two_n * k6x - wn2 * xs + g12
-        xs = xn + dt * (9.0 / 44.0 * k1x - 9.0 / 11.0 * k2x + 63.0 / 44.0 * k3x + 18.0 / 11.0 * k4x - 16.0 / 11.0 * k6x)
-        k7x = vn + dt * (
-            9.0 / 44.0 * k1v - 9.0 / 11.0 * k2v + 63.0 / 44.0 * k3v + 18.0 / 11.0 * k4v - 16.0 / 11.0 * k6v
-        )
-        k7v = -two_n * k7x - wn2 * xs + f1 + p1
-        x[n + 1] = xn + dt * (11.0 / 120.0 * (k1x + k7x) + 27.0 / 40.0 * (k3x + k4x) - 4.0 / 15.0 * (k5x + k6x))
-        v[n + 1] = vn + dt * (11.0 / 120.0 * (k1v + k7v) + 27.0 / 40.0 * (k3v + k4v) - 4.0 / 15.0 * (k5v + k6v))
+        # the stages, each sum ordered oldest term first, so that the chain from one stage's slope to the next
+        # stage's is one multiply and one add (the scheme is latency-bound)
+        k2x = vn + c21 * k1v
+        k2v = (g13 - wn2 * (xn + c21 * k1x)) - two_n * k2x
+        k3x = vn + c32 * k2v
+        k3v = (g23 - wn2 * (xn + c32 * k2x)) - two_n * k3x
+        k4x = vn + c41 * k1v + c42 * k2v + c43 * k3v
+        k4v = (g13 - wn2 * (xn + c41 * k1x + c42 * k2x + c43 * k3x)) - two_n * k4x
+        k5x = vn + c51 * k1v + c52 * k2v + c53 * k3v + c54 * k4v
+        k5v = (g12 - wn2 * (xn + c51 * k1x + c52 * k2x + c53 * k3x + c54 * k4x)) - two_n * k5x
+        k6x = vn + c62 * k2v + c63 * k3v + c64 * k4v + c65 * k5v
+        k6v = (g12 - wn2 * (xn + c62 * k2x + c63 * k3x + c64 * k4x + c65 * k5x)) - two_n * k6x
+        k7x = vn + c71 * k1v + c72 * k2v + c73 * k3v + c74 * k4v + c76 * k6v
+        k7v = ((f1 + p1) - wn2 * (xn + c71 * k1x + c72 * k2x + c73 * k3x + c74 * k4x + c76 * k6x)) - two_n * k7x
+        x[n + 1] = xn + e1 * (k1x + k7x) + e3 * (k3x + k4x) + e5 * (k5x + k6x)
+        v[n + 1] = vn + e1 * (k1v + k7v) + e3 * (k3v + k4v) + e5 * (k5v + k6v)
         a_end[n] = -two_n * v[n + 1] - wn2 * x[n + 1] + f1 + p1
         f0 = f1
     if shape == 0:
