@@ -172,6 +172,3 @@ def notebook_parameters(wildcards, input):
             continue
         out[name] = {Path(f).stem: f for f in value} if name == "figures" else value
     return out
-
-
-
