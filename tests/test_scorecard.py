@@ -140,3 +140,43 @@ def test_with_another_mode_nothing_differs_because_of_the_mode(results):
 def test_the_papers_mode_is_scored(results):
     rows = evaluate_claims(read_claims(DATA / "claims.csv"), results, PAPER_MODE)
     assert not any(r["status"] == NOT_APPLICABLE for r in rows)
+
+
+def test_the_tolerance_of_a_printed_number_is_half_a_unit_of_its_last_digit():
+    from squeal_delay.scorecard import printed_tolerance
+
+    assert printed_tolerance("1733.4").startswith("±0.05:")
+    assert printed_tolerance("-0.00535678").startswith("±5e-09:")
+    assert printed_tolerance("10899.94704").startswith("±5e-06:")
+    assert printed_tolerance("2").startswith("±0.5:")
+
+
+def test_every_evaluator_of_the_claims_file_states_its_tolerance():
+    from squeal_delay.scorecard import TOLERANCES
+
+    used = {c["evaluator"].split(":")[0] for c in read_claims(DATA / "claims.csv")}
+    assert used <= set(TOLERANCES)
+
+
+def test_scorecard_html_lists_what_differs_first_filters_by_status_and_escapes_every_cell():
+    from squeal_delay.scorecard import DIFFERS, REPRODUCED, SCORECARD_COLUMNS, scorecard_css, scorecard_html
+
+    def row(i, status, claim="c"):
+        return dict.fromkeys(SCORECARD_COLUMNS, "v") | {
+            "claim_id": f"k{i}",
+            "status": status,
+            "claim": claim,
+            "tolerance": f"tol{i}",
+            "reason": f"why{i}",
+        }
+
+    rows = [row(1, REPRODUCED), row(2, DIFFERS, "<script>x</script>"), row(3, NOT_APPLICABLE), row(4, DIFFERS)]
+    html = scorecard_html(rows)
+    summary, table = html.split('<table class="scorecard">')
+    assert "2 claims differ" in summary and summary.index('href="#claim-k2"') < summary.index('href="#claim-k4"')
+    assert "claim-k1" not in summary and "<script>" not in html and "&lt;script&gt;" in html
+    assert table.count("<tr class=") == 4 and all(f"<td>tol{i}</td>" in table for i in range(1, 5))
+    assert 'id="show-differs"' in summary and "differs (2)" in summary and "all (4)" in summary
+    assert scorecard_html(rows, hide_not_applicable=True).count("<tr class=") == 3
+    css = scorecard_css()
+    assert "body:has(#show-differs:checked) table.scorecard tbody tr:not(.status-differs)" in css

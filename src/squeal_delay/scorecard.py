@@ -20,7 +20,19 @@ from pathlib import Path
 from squeal_delay.model import PAPER_MODE, ModeParameters
 from squeal_delay.paper import printed_match
 
-__all__ = ["STATUSES", "NOT_APPLICABLE", "SCORECARD_COLUMNS", "RESULT_KEYS", "read_claims", "evaluate_claims"]
+__all__ = [
+    "TOLERANCES",
+    "printed_tolerance",
+    "scorecard_html",
+    "scorecard_css",
+    "status_slug",
+    "STATUSES",
+    "NOT_APPLICABLE",
+    "SCORECARD_COLUMNS",
+    "RESULT_KEYS",
+    "read_claims",
+    "evaluate_claims",
+]
 
 REPRODUCED = "reproduced"
 WITHIN = "reproduced within printed precision"
@@ -28,7 +40,17 @@ DIFFERS = "differs"
 NOT_APPLICABLE = "not applicable (the configured mode is not the paper's)"
 STATUSES = (REPRODUCED, WITHIN, DIFFERS, NOT_APPLICABLE)
 
-SCORECARD_COLUMNS = ("claim_id", "location", "claim", "paper_value", "computed_value", "status", "reason", "link")
+SCORECARD_COLUMNS = (
+    "claim_id",
+    "location",
+    "claim",
+    "paper_value",
+    "computed_value",
+    "tolerance",
+    "status",
+    "reason",
+    "link",
+)
 
 #: The result files the evaluators read, by key.
 RESULT_KEYS = (
@@ -229,7 +251,7 @@ def _amplitude_preload(results):
     p = results.get("simulation_summary")["amplitude_vs_preload"]
     ok = p["slope_m_per_N"] > 0 and p["all_bounded"]
     computed = (
-        f"proportional: {p['slope_m_per_N'] * 1e6:.4g} um per N (largest departure {p['max_relative_departure']:.1e})"
+        f"proportional: {p['slope_m_per_N'] * 1e6:.4g} µm per N (largest departure {p['max_relative_departure']:.1e})"
     )
     return computed, (REPRODUCED if ok else DIFFERS), "" if ok else "amplitude does not rise with the preload"
 
@@ -276,6 +298,40 @@ def _freq_return(results):
     return computed, DIFFERS, "the frequency does not rise while fading"
 
 
+def printed_tolerance(printed: str) -> str:
+    """The decision rule of a printed number: the computed value must round to the printed digits, that is lie
+    within half a unit of the last printed digit (``1733.4`` allows ±0.05); cut instead of rounded counts as
+    reproduced within printed precision."""
+    from decimal import Decimal
+
+    exponent = Decimal(printed.strip()).as_tuple().exponent
+    return f"±{float(Decimal(5).scaleb(exponent - 1)):g}: rounds to the printed digits"
+
+
+#: The rule each evaluator decides its claim by, from the paper's value: the scorecard's tolerance column.
+TOLERANCES = {
+    "pair_omega": printed_tolerance,
+    "pair_T": printed_tolerance,
+    "table1_row": lambda v: "numbers round to their printed digits; tendency and counts exactly",
+    "table1_complete": lambda v: "exactly: every crossing up to the last printed row listed",
+    "stable_intervals": lambda v: "each end rounds to its printed digits",
+    "unstable_count": lambda v: "exactly 2 roots with Re s > 0",
+    "alternation": lambda v: "at least two stable delay intervals",
+    "crossing_freq": printed_tolerance,
+    "psd_freq": printed_tolerance,
+    "run_verdict": lambda v: "last window's envelope above (grows) or below (decays) the one before",
+    "trend": lambda v: "τ* moves the stated way at every sweep step inside a crossing regime",
+    "onset_offset": lambda v: "|onset minus natural frequency| falls at every step of the sweep",
+    "fig14_linear": lambda v: "straight-line fit with R² ≥ 0.99",
+    "bounding": lambda v: "the run stays bounded and the contact opens",
+    "amplitude_preload": lambda v: "amplitude rises with the preload (fitted slope > 0) and every run bounded",
+    "threshold": printed_tolerance,
+    "asymmetry": lambda v: "positive/negative peak ratio differs from 1 by more than 0.02",
+    "freq_drop": lambda v: "drop from growth to bounded above 0.2%",
+    "freq_return": lambda v: "fading frequency within 0.2% of the initial one",
+}
+
+
 def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPER_MODE) -> list[dict]:
     """One scorecard row per claim (columns :data:`SCORECARD_COLUMNS`), for results computed with ``mode``."""
     results = _Results(paths)
@@ -292,7 +348,7 @@ def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPE
             )
             rows.append(
                 {k: c[k] for k in ("claim_id", "location", "claim", "paper_value", "link")}
-                | {"computed_value": "", "status": NOT_APPLICABLE, "reason": reason}
+                | {"computed_value": "", "tolerance": "", "status": NOT_APPLICABLE, "reason": reason}
             )
             continue
         name, *args = c["evaluator"].split(":")
@@ -326,6 +382,71 @@ def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPE
         computed, status, reason = fn(results, *args)
         rows.append(
             {k: c[k] for k in ("claim_id", "location", "claim", "paper_value", "link")}
-            | {"computed_value": computed, "status": status, "reason": reason}
+            | {"computed_value": computed, "tolerance": TOLERANCES[name](c["paper_value"]), "status": status}
+            | {"reason": reason}
         )
     return rows
+
+
+def status_slug(status: str) -> str:
+    """The CSS class of a status: ``differs``, ``reproduced-within-printed-precision``, ``not-applicable``."""
+    return "-".join(status.split(" (")[0].split())
+
+
+def scorecard_css() -> str:
+    """The style that lets a reader filter the scorecard by status with the radio buttons of
+    :func:`scorecard_html` (CSS ``:has``; the report runs no script)."""
+    rules = [
+        f"body:has(#show-{status_slug(s)}:checked) table.scorecard tbody tr:not(.status-{status_slug(s)}) "
+        "{ display: none; }"
+        for s in STATUSES
+    ]
+    colours = {REPRODUCED: "#e6f4ea", WITHIN: "#fff7e0", DIFFERS: "#fde8e8", NOT_APPLICABLE: "#f0f0f0"}
+    rules += [f"table.scorecard tr.status-{status_slug(s)} {{ background: {c}; }}" for s, c in colours.items()]
+    rules.append(".scorecard-filter label { margin-right: 0.9rem; cursor: pointer; }")
+    rules.append("table.scorecard td, table.scorecard th { text-align: left; }")
+    return "\n".join(rules)
+
+
+def scorecard_html(rows: list[dict], hide_not_applicable: bool = False) -> str:
+    """The scorecard as HTML: a filter by status (counts in the labels), the claims that differ linked first
+    with their reasons, then the table in the paper's order with the tolerance each claim was decided with.
+
+    ``rows`` are the scorecard's rows (:data:`SCORECARD_COLUMNS`, as in ``results/tables/scorecard.csv``);
+    every cell is escaped."""
+    import html
+
+    e = html.escape
+    if hide_not_applicable:
+        rows = [r for r in rows if r["status"] != NOT_APPLICABLE]
+    counts = {s: sum(1 for r in rows if r["status"] == s) for s in STATUSES}
+    order = (DIFFERS, WITHIN, REPRODUCED, NOT_APPLICABLE)
+    options = [
+        f'<input type="radio" name="scorecard-status" id="show-all" checked><label for="show-all">all '
+        f"({len(rows)})</label>"
+    ]
+    options += [
+        f'<input type="radio" name="scorecard-status" id="show-{status_slug(s)}">'
+        f'<label for="show-{status_slug(s)}">{e(s)} ({counts[s]})</label>'
+        for s in order
+        if counts[s]
+    ]
+    parts = [f'<div class="scorecard-filter" role="group" aria-label="show claims by status">{"".join(options)}</div>']
+    differ = [r for r in rows if r["status"] == DIFFERS]
+    if differ:
+        items = "".join(
+            f'<li><a href="#claim-{e(r["claim_id"])}">{e(r["location"])}: {e(r["claim"])}</a> &mdash; '
+            f"{e(r['reason'])}</li>"
+            for r in differ
+        )
+        parts.append(f'<p><strong>{len(differ)} claims differ:</strong></p><ol class="differs">{items}</ol>')
+    body = "".join(
+        f'<tr class="status-{status_slug(r["status"])}" id="claim-{e(r["claim_id"])}">'
+        f'<td><a href="#{e(r["link"])}">{e(r["location"])}</a></td><td>{e(r["claim"])}</td>'
+        f"<td>{e(r['paper_value'])}</td><td>{e(r['computed_value'])}</td><td>{e(r['tolerance'])}</td>"
+        f"<td>{e(r['status'])}</td><td>{e(r['reason'])}</td></tr>"
+        for r in rows
+    )
+    head = "".join(f"<th>{h}</th>" for h in ("where", "claim", "paper", "computed", "tolerance", "status", "reason"))
+    parts.append(f'<table class="scorecard"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>')
+    return "\n".join(parts)
