@@ -43,3 +43,58 @@ def test_the_spectrogram_has_no_stray_ridge_point_and_its_legend_and_colour_bar_
     colour_bars = [ax for ax in fig.axes if ax.get_ylabel() == "power (dB re the loudest)"]
     assert len(colour_bars) == 1
     assert colour_bars[0].get_ylim() == (-60.0, 0.0)
+
+
+def test_a_figure_saved_as_svg_keeps_its_text_searchable_and_its_ids_its_own(tmp_path):
+    """SVG text stays text (the report's reader can search "delay τ (s)"); two files of one figure share no
+    referenced id (clip path, marker); saving twice gives the same bytes, with no date."""
+    import re
+
+    import matplotlib.pyplot as plt
+
+    def figure():
+        with plt.rc_context(plotting.STYLE):
+            fig, ax = plt.subplots()
+            ax.plot([0.0, 0.001], [1.0, 2.0], label="direct method")
+            ax.set_xlabel("delay τ (s)")
+            ax.legend()
+        return fig
+
+    png, a, b = tmp_path / "f.png", tmp_path / "a.svg", tmp_path / "b.svg"
+    plotting.save_figure(figure(), png, a)
+    plotting.save_figure(figure(), b)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text_a = a.read_text()
+    assert "delay τ (s)" in text_a and "direct method" in text_a
+
+    def referenced(text):  # clip paths, markers, glyphs: what a page of several inline figures must not mix up
+        return set(re.findall(r'(?:url\(#|href="#)([^")]+)', text))
+
+    assert referenced(text_a) and not referenced(text_a) & referenced(b.read_text())
+    first = a.read_bytes()
+    plotting.save_figure(figure(), a)
+    assert a.read_bytes() == first and b"<dc:date>" not in first
+
+
+def test_every_curve_of_the_map_is_in_its_legend(tmp_path):
+    """The map's red and blue crossing curves, its dashed k_n/2 curves, its dotted k_n line and its grey cells
+    each have a legend entry (the issue found them unexplained)."""
+    import numpy as np
+
+    from squeal_delay.io import write_columns
+
+    d, v = np.meshgrid(np.linspace(1e-4, 1e-3, 4), np.array([1e6, 1e7]))
+    path = write_columns(
+        tmp_path / "m.parquet",
+        {
+            "delay_s": d.ravel(),
+            "parameter_value": v.ravel(),
+            "status": np.array(["bounded", "unbounded", "not settled", "stable"] * 2),
+            "amplitude_m": np.full(8, 1e-5),
+        },
+    )
+    curves = [(1.0, 1, 0, np.array([2e-4, 3e-4])), (0.5, -1, 0, np.array([4e-4, 5e-4]))]
+    fig = plotting.plot_map(path, "amplitude_m", "coupling", "log", 3e6, curves)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    for words in ("destabilizing", "(stabilizing)", "k_n/2", "configured mode's k_n", "unbounded", "not settled"):
+        assert any(words in t for t in labels), (words, labels)

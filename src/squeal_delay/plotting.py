@@ -46,6 +46,7 @@ STYLE = {
     "axes.spines.right": False,
     "legend.frameon": False,
     "svg.hashsalt": "squeal-delay",
+    "svg.fonttype": "none",
 }
 
 
@@ -55,16 +56,24 @@ def plain(text: str) -> str:
     return str(text).replace("$", r"\$")
 
 
-def save_figure(fig, path) -> Path:
-    """Save ``fig`` to ``path`` (PNG or SVG by extension) atomically, with no date or software stamp."""
-    fmt = Path(path).suffix.lstrip(".").lower()
-    metadata = {"Software": None} if fmt == "png" else {"Date": None, "Creator": None} if fmt == "svg" else {}
+def save_figure(fig, *paths) -> Path:
+    """Save ``fig`` to each of ``paths`` (PNG or SVG by extension) atomically, with no date or software stamp;
+    returns the first path.
+
+    SVG keeps its text as text (``svg.fonttype = none``: sharp, searchable, drawn in the reader's sans-serif);
+    its ids are salted with the file's name, so two figures inlined in one page never share an id."""
+    if not paths:
+        raise ValueError("save_figure needs at least one path")
     try:
-        with atomic_path(path, suffix=f".{fmt}") as tmp, plt.rc_context(STYLE):
-            fig.savefig(tmp, format=fmt, metadata=metadata)
+        for path in paths:
+            fmt = Path(path).suffix.lstrip(".").lower()
+            metadata = {"Software": None} if fmt == "png" else {"Date": None, "Creator": None} if fmt == "svg" else {}
+            style = STYLE | {"svg.hashsalt": f"squeal-delay:{Path(path).name}"}
+            with atomic_path(path, suffix=f".{fmt}") as tmp, plt.rc_context(style):
+                fig.savefig(tmp, format=fmt, metadata=metadata)
     finally:
         plt.close(fig)
-    return Path(path)
+    return Path(paths[0])
 
 
 def _numbers(column):
@@ -99,28 +108,28 @@ def plot_unstable_count(scan_csv, table_csv):
     table = read_csv_columns(table_csv)
     with plt.rc_context(STYLE):
         fig, (ax_count, ax_rate) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0), height_ratios=(1.2, 1.0))
-        tau_ms = scan["delay_s"] * 1e3
+        tau_s = scan["delay_s"]
         steps_x = [0.0]
         first = table["unstable_before"][0] if len(table["tau_s"]) else scan["unstable_count_direct"][-1]
         steps_y = [first]
         for tau, before, after in zip(table["tau_s"], table["unstable_before"], table["unstable_after"]):
-            steps_x += [tau * 1e3, tau * 1e3]
+            steps_x += [tau, tau]
             steps_y += [before, after]
-        steps_x.append(tau_ms[-1])
+        steps_x.append(tau_s[-1])
         steps_y.append(steps_y[-1])
         ax_count.plot(steps_x, steps_y, color="C0", label="direct method (Sec. 2.2)")
         ax_count.plot(
-            tau_ms, scan["unstable_count_spectral"], "o", ms=2.5, color="C1", label="collocation + Newton (independent)"
+            tau_s, scan["unstable_count_spectral"], "o", ms=2.5, color="C1", label="collocation + Newton (independent)"
         )
         ax_count.set_ylabel("roots with Re s > 0")
         ax_count.legend(loc="upper left")
-        ax_rate.plot(tau_ms, scan["rightmost_real_1_s"], color="C2")
+        ax_rate.plot(tau_s, scan["rightmost_real_1_s"], color="C2")
         ax_rate.axhline(0.0, color="k", lw=0.8)
         ax_rate.set_ylabel("rightmost Re s (1/s)")
-        ax_rate.set_xlabel("delay tau (ms)")
+        ax_rate.set_xlabel("delay τ (s)")
         for ax in (ax_count, ax_rate):
             for tau, rt in zip(table["tau_s"], table["root_tendency"]):
-                ax.axvline(tau * 1e3, color="C3" if rt > 0 else "C0", lw=0.6, ls=":")
+                ax.axvline(tau, color="C3" if rt > 0 else "C0", lw=0.6, ls=":")
         fig.suptitle("Unstable roots over the delay (crossings dotted: red RT = +1, blue RT = -1)")
         fig.tight_layout()
     return fig
@@ -128,12 +137,12 @@ def plot_unstable_count(scan_csv, table_csv):
 
 _SWEEP_LABELS = {
     "natural_frequency": ("natural frequency f_n (Hz)", "linear"),
-    "damping_ratio": ("damping ratio zeta", "log"),
-    "coupling": ("integrated coefficient k_n (1/s^2)", "log"),
+    "damping_ratio": ("damping ratio ζ", "log"),
+    "coupling": ("integrated coefficient k_n (1/s²)", "log"),
 }
 _BOUNDARY_STYLE = {
     "no_crossing": ("C2", "no crossing: stable for every delay"),
-    "unstable_at_zero_delay": ("C3", "unstable already at tau = 0"),
+    "unstable_at_zero_delay": ("C3", "unstable already at τ = 0"),
 }
 
 
@@ -165,8 +174,8 @@ def plot_sweep(csv_path, json_path, kind: str):
         fig, ax = plt.subplots()
         if kind == "min_delay":
             tau = np.where(data["min_delay_s"] < float("inf"), data["min_delay_s"], np.nan)
-            ax.plot(x, tau * 1e3, color="C0", lw=1.5, label="tau* (direct method, closed form)")
-            ax.set_ylabel("minimum destabilizing delay tau* (ms)")
+            ax.plot(x, tau, color="C0", lw=1.5, label="τ* (direct method, closed form)")
+            ax.set_ylabel("minimum destabilizing delay τ* (s)")
             title = {"natural_frequency": "Fig. 7", "damping_ratio": "Fig. 9", "coupling": "Fig. 10"}[
                 summary["parameter"]
             ]
@@ -183,8 +192,8 @@ def plot_sweep(csv_path, json_path, kind: str):
         ax.set_xlabel(label)
         mode = summary["base_mode"]
         ax.set_title(
-            f"{title}: f_n = {mode['natural_frequency_hz']:g} Hz, zeta = {mode['damping_ratio']:g}, "
-            f"k_n = {mode['coupling_per_s2']:g} 1/s^2 (swept: {summary['parameter']})"
+            f"{title}: f_n = {mode['natural_frequency_hz']:g} Hz, ζ = {mode['damping_ratio']:g}, "
+            f"k_n = {mode['coupling_per_s2']:g} 1/s² (swept: {summary['parameter']})"
         )
         ax.legend(loc="best")
         fig.tight_layout()
@@ -203,24 +212,24 @@ def plot_onset_frequency(csv_path, table_csv, sim_csv=None):
     sim = read_csv_columns(sim_csv) if sim_csv is not None else None
     with plt.rc_context(STYLE):
         fig, (ax_f, ax_g) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0))
-        tau_ms = data["delay_s"] * 1e3
-        ax_f.plot(tau_ms, data["freq_hz"], color="C0", label="rightmost root (continuation)")
+        tau_s = data["delay_s"]
+        ax_f.plot(tau_s, data["freq_hz"], color="C0", label="rightmost root (continuation)")
         for freq in sorted(set(np.round(table["freq_hz"], 6).tolist())):
             ax_f.axhline(freq, color="0.6", ls=":", lw=0.8)
-            ax_f.annotate(f"{freq:.2f} Hz", (tau_ms[-1], freq), fontsize=7, ha="right", va="bottom")
+            ax_f.annotate(f"{freq:.2f} Hz", (tau_s[-1], freq), fontsize=7, ha="right", va="bottom")
         if sim is not None:
             ax_f.plot(
-                sim["delay_s"] * 1e3, sim["psd_freq_hz"], "o", ms=4, mfc="none", color="C1", label="simulated, PSD peak"
+                sim["delay_s"], sim["psd_freq_hz"], "o", ms=4, mfc="none", color="C1", label="simulated, PSD peak"
             )
-            ax_f.plot(sim["delay_s"] * 1e3, sim["fitted_freq_hz"], "x", ms=4, color="C3", label="simulated, fit")
+            ax_f.plot(sim["delay_s"], sim["fitted_freq_hz"], "x", ms=4, color="C3", label="simulated, fit")
         ax_f.set_ylabel("frequency (Hz)")
         ax_f.legend(loc="upper right")
-        ax_g.plot(tau_ms, data["growth_rate_1_s"], color="C2")
+        ax_g.plot(tau_s, data["growth_rate_1_s"], color="C2")
         if sim is not None:
-            ax_g.plot(sim["delay_s"] * 1e3, sim["fitted_growth_rate_1_s"], "x", ms=4, color="C3")
+            ax_g.plot(sim["delay_s"], sim["fitted_growth_rate_1_s"], "x", ms=4, color="C3")
         ax_g.axhline(0.0, color="k", lw=0.8)
         ax_g.set_ylabel("growth rate Re s (1/s)")
-        ax_g.set_xlabel("delay tau (ms)")
+        ax_g.set_xlabel("delay τ (s)")
         fig.suptitle("Fig. 14: the unstable root between the first two crossings")
         fig.tight_layout()
     return fig
@@ -256,32 +265,32 @@ def plot_chart(counts_npy, axes_json, curves_parquet):
     norm = BoundaryNorm(np.arange(-0.5, top + 1.5), cmap.N)
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(7.0, 5.0))
-        mesh = ax.pcolormesh(tau * 1e3, values, counts, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+        mesh = ax.pcolormesh(tau, values, counts, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
         cbar = fig.colorbar(mesh, ax=ax, ticks=range(0, top + 1, max(1, top // 10)))
         cbar.set_label("roots with Re s > 0 (white: stable)")
         for k in np.unique(curves["curve"]):
             one = curves["curve"] == k
             rt = curves["root_tendency"][one][0]
-            ax.plot(
-                curves["delay_s"][one] * 1e3, curves["parameter_value"][one], color="C3" if rt > 0 else "C0", lw=0.7
-            )
+            ax.plot(curves["delay_s"][one], curves["parameter_value"][one], color="C3" if rt > 0 else "C0", lw=0.7)
         base_value = mode[field]
-        ax.axhline(base_value, color="k", lw=0.6, ls="--")
+        ax.axhline(base_value, color="k", lw=0.6, ls="--", label="the configured mode")
+        ax.plot([], [], color="C3", lw=0.9, label="crossing, RT = +1 (destabilizing)")
+        ax.plot([], [], color="C0", lw=0.9, label="crossing, RT = -1 (stabilizing)")
         if marked:
             ax.plot(
-                np.asarray(marked) * 1e3,
+                np.asarray(marked),
                 [base_value] * len(marked),
                 "k^",
                 ms=4,
-                label=f"paper's mode, delays {', '.join(f'{t * 1e3:g}' for t in marked)} ms",
+                label=f"paper's mode, delays {', '.join(f'{t:g}' for t in marked)} s",
             )
-            ax.legend(loc="lower right", fontsize=7, frameon=True)
+        ax.legend(loc="lower right", fontsize=7, frameon=True, facecolor="white", framealpha=0.85)
         ax.set_yscale(v["spacing"] if v["spacing"] == "log" else "linear")
-        ax.set_xlabel("delay tau (ms)")
+        ax.set_xlabel("delay τ (s)")
         ax.set_ylabel(label)
-        ax.set_xlim(tau[0] * 1e3, tau[-1] * 1e3)
+        ax.set_xlim(tau[0], tau[-1])
         ax.set_ylim(values[0], values[-1])
-        ax.set_title("Exact stability chart: crossing curves red (RT = +1) and blue (RT = -1)")
+        ax.set_title("Exact stability chart: roots with Re s > 0 over delay and " + label.split(" (")[0])
         fig.tight_layout()
     return fig
 
@@ -292,7 +301,7 @@ def _tau_label(path) -> str:
 
 
 def plot_runs(parquet_paths, title: str):
-    """Figs 12, 13: displacement (um) over time of linear runs, one panel per run."""
+    """Figs 12, 13: displacement (µm) over time of linear runs, one panel per run."""
     from squeal_delay.io import read_columns
 
     with plt.rc_context(STYLE):
@@ -302,8 +311,8 @@ def plot_runs(parquet_paths, title: str):
         for ax, path in zip(axes[:, 0], parquet_paths):
             data = read_columns(path)
             ax.plot(data["t_s"], data["x_m"] * 1e6, lw=0.5, color="C0")
-            ax.set_ylabel("x (um)")
-            ax.set_title(f"tau = {_tau_label(path)} s", fontsize=9)
+            ax.set_ylabel("x (µm)")
+            ax.set_title(f"τ = {_tau_label(path)} s", fontsize=9)
         axes[-1, 0].set_xlabel("time (s)")
         fig.suptitle(title)
         fig.tight_layout()
@@ -318,7 +327,7 @@ def plot_contact_run(parquet_path, delay_s: float, contact):
     with plt.rc_context(STYLE):
         fig, (ax_x, ax_n) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0))
         ax_x.plot(data["t_s"], data["x_m"] * 1e6, lw=0.5, color="C0")
-        ax_x.set_ylabel("x (um)")
+        ax_x.set_ylabel("x (µm)")
         ax_x.set_title("(a) displacement", fontsize=9)
         ax_n.plot(data["t_s"], data["normal_force_N"], lw=0.5, color="C1")
         ax_n.axhline(0.0, color="k", lw=0.6)
@@ -326,7 +335,7 @@ def plot_contact_run(parquet_path, delay_s: float, contact):
         ax_n.set_xlabel("time (s)")
         ax_n.set_title("(b) net normal force: friction vanishes while N = 0", fontsize=9)
         fig.suptitle(
-            f"Fig. 16: contact separation, tau = {delay_s:g} s, N0 = "
+            f"Fig. 16: contact separation, τ = {delay_s:g} s, N0 = "
             f"{contact.normal_force_N:g} N (mu = {contact.friction_coefficient:g}, "
             f"m = {contact.modal_mass_kg:g} kg assumed)"
         )
@@ -352,14 +361,14 @@ def plot_amplitude_vs_preload(csv_path, delay_s: float):
             color="0.4",
             lw=0.8,
             ls="--",
-            label=f"proportional: {slope * 1e6:.4g} um per N",
+            label=f"proportional: {slope * 1e6:.4g} µm per N",
         )
         ax.set_xlabel("preload N0 (N)")
-        ax.set_ylabel("maximum amplitude (um)")
+        ax.set_ylabel("maximum amplitude (µm)")
         ax.set_xlim(left=0)
         ax.set_ylim(bottom=0)
         ax.legend(loc="upper left")
-        ax.set_title(f"Fig. 17: amplitude against preload, tau = {delay_s:g} s")
+        ax.set_title(f"Fig. 17: amplitude against preload, τ = {delay_s:g} s")
         fig.tight_layout()
     return fig
 
@@ -373,10 +382,10 @@ def plot_delay_schedules(falling, rising, threshold_s: float):
             (falling, "-", "falling (Fig. 19; squeal disappears)"),
             (rising, "--", "rising (reverse case; squeal starts)"),
         ):
-            ax.plot(t, tau * 1e3, style, label=label)
-        ax.axhline(threshold_s * 1e3, color="C3", lw=0.8, ls=":", label=f"threshold tau* = {threshold_s * 1e3:.5f} ms")
+            ax.plot(t, tau, style, label=label)
+        ax.axhline(threshold_s, color="C3", lw=0.8, ls=":", label=f"threshold τ* = {threshold_s:.6g} s")
         ax.set_xlabel("time (s)")
-        ax.set_ylabel("delay tau (ms)")
+        ax.set_ylabel("delay τ (s)")
         ax.legend(loc="best")
         ax.set_title("Fig. 19: the delay changing with time")
         fig.tight_layout()
@@ -395,7 +404,7 @@ def plot_disappearance(run_parquet, envelopes_parquet, summary_json):
     with plt.rc_context(STYLE):
         fig, (ax_a, ax_e) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.2))
         ax_a.plot(run["t_s"], run["a_m_s2"], lw=0.4, color="C0")
-        ax_a.set_ylabel("acceleration (m/s^2)")
+        ax_a.set_ylabel("acceleration (m/s²)")
         ax_a.set_title("(a) acceleration", fontsize=9)
         ax_e.semilogy(env["t_s"], env["simulated_envelope_m"] * 1e6, color="C0", lw=1.0, label="simulated envelope")
         ax_e.semilogy(
@@ -404,10 +413,10 @@ def plot_disappearance(run_parquet, envelopes_parquet, summary_json):
         for ax in (ax_a, ax_e):
             ax.axvline(summary["threshold_crossed_at_s"], color="0.5", lw=0.8, ls=":")
         ax_e.set_ylim(bottom=max(1e-6 * summary["bounded_level_m"] * 1e6, 1e-12))
-        ax_e.set_ylabel("displacement envelope (um)")
+        ax_e.set_ylabel("displacement envelope (µm)")
         ax_e.set_xlabel("time (s)")
         ax_e.legend(loc="lower left")
-        ax_e.set_title(f"(b) envelope; dotted: tau crosses {summary['threshold_delay_s'] * 1e3:.5f} ms", fontsize=9)
+        ax_e.set_title(f"(b) envelope; dotted: τ crosses {summary['threshold_delay_s']:.6g} s", fontsize=9)
         fig.suptitle("Fig. 20: squeal disappearing as the delay falls (contact separation)")
         fig.tight_layout()
     return fig
@@ -421,9 +430,9 @@ def plot_delay_rising(run_parquet):
     with plt.rc_context(STYLE):
         fig, (ax_x, ax_t) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 4.6), height_ratios=(2, 1))
         ax_x.plot(run["t_s"], run["a_m_s2"], lw=0.4, color="C0")
-        ax_x.set_ylabel("acceleration (m/s^2)")
-        ax_t.plot(run["t_s"], run["delay_s"] * 1e3, color="C1")
-        ax_t.set_ylabel("tau (ms)")
+        ax_x.set_ylabel("acceleration (m/s²)")
+        ax_t.plot(run["t_s"], run["delay_s"], color="C1")
+        ax_t.set_ylabel("delay τ (s)")
         ax_t.set_xlabel("time (s)")
         fig.suptitle("Reverse case: the delay rises through the threshold and squeal starts")
         fig.tight_layout()
@@ -462,7 +471,7 @@ def plot_timefreq(view, metrics: dict, label: str):
         ax_s.plot(view.ridge_t_s, view.ridge_f_hz, ".", ms=1.5, color="C2", label="ridge")
         ax_s.set_ylabel("frequency (Hz)")
         ax_s.set_xlabel("time (s)")
-        ax_s.set_title(f"(a) spectrogram, {view.window_s * 1e3:g} ms Hann window (60 dB shown)", fontsize=9)
+        ax_s.set_title(f"(a) spectrogram, {view.window_s:g} s Hann window (60 dB shown)", fontsize=9)
         # framed: unframed, its black label vanished on the dark spectrogram and its marker alone read as a stray
         # ridge point near 1910 Hz (the ridge itself has none there: tests/test_plotting.py)
         ax_s.legend(loc="upper right", fontsize=7, frameon=True, facecolor="white", framealpha=0.85, markerscale=4)
@@ -501,31 +510,41 @@ def plot_map(parquet_path, quantity: str, parameter: str, spacing: str, base_cou
     q = np.where(status == "bounded", q, np.nan)
     cat = np.select([status == "unbounded", status == "not settled"], [2.0, 1.0], np.nan)
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(7.0, 5.0))
-        ax.pcolormesh(delays * 1e3, values, cat, cmap="Greys", vmin=0, vmax=3, shading="nearest", rasterized=True)
+        fig, ax = plt.subplots(figsize=(7.0, 5.6))
+        ax.pcolormesh(delays, values, cat, cmap="Greys", vmin=0, vmax=3, shading="nearest", rasterized=True)
         if quantity == "amplitude_m":
             mesh = ax.pcolormesh(
-                delays * 1e3, values, q * 1e6, norm=LogNorm(), cmap="viridis", shading="nearest", rasterized=True
+                delays, values, q * 1e6, norm=LogNorm(), cmap="viridis", shading="nearest", rasterized=True
             )
-            label = "limit-cycle peak amplitude (um)"
+            label = "limit-cycle peak amplitude (µm)"
         else:
-            mesh = ax.pcolormesh(delays * 1e3, values, q, cmap="plasma", shading="nearest", rasterized=True)
+            mesh = ax.pcolormesh(delays, values, q, cmap="plasma", shading="nearest", rasterized=True)
             label = "frequency while bounded (Hz)"
         fig.colorbar(mesh, ax=ax).set_label(label)
         for factor, rt, _, d in curves:
-            ax.plot(d * 1e3, values, color="C3" if rt > 0 else "C0", lw=0.7, ls="-" if factor == 1.0 else "--")
+            ax.plot(d, values, color="C3" if rt > 0 else "C0", lw=0.7, ls="-" if factor == 1.0 else "--")
+        from matplotlib.lines import Line2D
+        from matplotlib.patches import Patch
+
+        handles = [
+            Line2D([], [], color="C3", lw=0.9, label="crossing, roots move right (destabilizing)"),
+            Line2D([], [], color="C0", lw=0.9, label="crossing, roots move left (stabilizing)"),
+            Line2D([], [], color="0.3", lw=0.9, label="crossing curve at k_n"),
+            Line2D([], [], color="0.3", lw=0.9, ls="--", label="at k_n/2 (describing-function band edge)"),
+            Patch(facecolor=plt.get_cmap("Greys")(2 / 3), label="unbounded"),
+            Patch(facecolor=plt.get_cmap("Greys")(1 / 3), label="not settled"),
+            Patch(facecolor="white", edgecolor="0.6", label="stable"),
+        ]
         if parameter == "coupling":
-            ax.set_ylabel("integrated coefficient k_n (1/s^2)")
+            ax.set_ylabel("integrated coefficient k_n (1/s²)")
             ax.axhline(base_coupling_per_s2, color="k", lw=0.6, ls=":")
+            handles.insert(4, Line2D([], [], color="k", lw=0.6, ls=":", label="the configured mode's k_n"))
         else:
             ax.set_ylabel("preload N0 (N)")
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=6.5, frameon=False)
         ax.set_yscale("log" if spacing == "log" else "linear")
-        ax.set_xlabel("delay tau (ms)")
-        ax.set_title(
-            "Propensity map: white stable, light grey not settled, dark grey unbounded\n"
-            "crossing curves at k_n (solid) and k_n/2 (dashed)",
-            fontsize=9,
-        )
+        ax.set_xlabel("delay τ (s)")
+        ax.set_title("Propensity map over delay and " + ("k_n" if parameter == "coupling" else "preload"), fontsize=9)
         fig.tight_layout()
     return fig
 
@@ -548,18 +567,18 @@ def plot_propensity(csv_path, shown: int = 30):
             1, 2, figsize=(9.0, max(3.2, 1.2 + 0.22 * len(first))), width_ratios=(1.4, 1.0)
         )
         finite = np.isfinite(tau[first])
-        shown_tau = np.where(finite, tau[first], np.nan) * 1e3
+        shown_tau = np.where(finite, tau[first], np.nan)
         y = np.arange(len(first))[::-1]
         ax_r.barh(y, np.nan_to_num(shown_tau), color=np.where(tau[first] == 0, "C3", "C0"))
         names = [f"{data['mode'][i]}  ({data['natural_frequency_hz'][i]:g} Hz)" for i in first]
         ax_r.set_yticks(y, names, fontsize=7)
         for yy, i, t in zip(y, first, shown_tau):
             if tau[i] == 0:
-                text = "unstable at tau = 0"
+                text = "unstable at τ = 0"
             elif not np.isfinite(tau[i]):
                 text = "no delay destabilizes it"
             else:
-                text = f"{t:.4g} ms, {onset[i]:.1f} Hz"
+                text = f"{t:.4g} s, {onset[i]:.1f} Hz"
             ax_r.annotate(
                 text,
                 (0 if not np.isfinite(t) else t, yy),
@@ -568,12 +587,12 @@ def plot_propensity(csv_path, shown: int = 30):
                 va="center",
                 fontsize=6.5,
             )
-        ax_r.set_xlabel("minimum destabilizing delay tau* (ms)")
+        ax_r.set_xlabel("minimum destabilizing delay τ* (s)")
         more = f" (first {len(first)} of {len(tau)})" if len(tau) > len(first) else ""
-        ax_r.set_title(f"(a) modes by tau*, first to squeal on top{more}", fontsize=9)
+        ax_r.set_title(f"(a) modes by τ*, first to squeal on top{more}", fontsize=9)
         ok = np.isfinite(tau) & (tau > 0) & np.isfinite(onset)
-        ax_f.plot(tau[ok] * 1e3, onset[ok], "o", ms=3, color="C0")
-        ax_f.set_xlabel("tau* (ms)")
+        ax_f.plot(tau[ok], onset[ok], "o", ms=3, color="C0")
+        ax_f.set_xlabel("τ* (s)")
         ax_f.set_ylabel("onset frequency (Hz)")
         ax_f.set_title(f"(b) pitch at onset ({int(ok.sum())} modes)", fontsize=9)
         fig.tight_layout()
@@ -644,7 +663,7 @@ def _segments(mask):
 
 
 def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
-    """The branches of periodic orbits over the delay (ms) or k_n: peak |x| (log scale) and frequency; stable
+    """The branches of periodic orbits over the delay (s) or k_n: peak |x| (log scale) and frequency; stable
     orbits solid, unstable dashed, the describing function's amplitude dashed grey, long simulations as dots,
     each band's end (amplitude -> infinity or a bifurcation) dotted."""
     import json
@@ -657,7 +676,7 @@ def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
     meta = json.loads(Path(meta_json).read_text())
     checks = read_csv_columns(checks_csv)
     key, scale, label = (
-        ("delay_s", 1e3, "delay tau (ms)") if parameter == "delay" else ("coupling_per_s2", 1.0, "k_n (1/s^2)")
+        ("delay_s", 1.0, "delay τ (s)") if parameter == "delay" else ("coupling_per_s2", 1.0, "k_n (1/s²)")
     )
     with plt.rc_context(STYLE):
         fig, (ax_a, ax_f) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
@@ -693,7 +712,7 @@ def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
                 )
                 ax_f.plot(dots["parameter_value"] * scale, dots["freq_hz"], "o", ms=3.5, color="k")
         ax_a.set_yscale("log")
-        ax_a.set_ylabel("peak |x| of the orbit (um)")
+        ax_a.set_ylabel("peak |x| of the orbit (µm)")
         ax_f.set_ylabel("frequency (Hz)")
         ax_f.set_xlabel(label)
         if parameter == "coupling":
@@ -715,7 +734,7 @@ ORBIT_MAP_CATEGORIES = (
     ("no stable orbit, simulation unbounded", ("unbounded",), ("no orbit", "unstable orbit")),
     ("no stable orbit, simulation not settled", ("not settled",), ("no orbit", "unstable orbit")),
     ("no stable orbit, simulation bounded", ("bounded",), ("no orbit", "unstable orbit")),
-    ("not computed (|k_n| >= omega_n^2)", ("bounded", "not settled", "unbounded"), ("not computed",)),
+    ("not computed (|k_n| ≥ ω_n²)", ("bounded", "not settled", "unbounded"), ("not computed",)),
 )
 
 
@@ -741,7 +760,7 @@ def plot_map_orbits(map_parquet, orbit_parquet, parameter: str, spacing: str):
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(7.0, 5.4))
         ax.pcolormesh(
-            delays * 1e3,
+            delays,
             values,
             cat.reshape(shape),
             cmap=ListedColormap(colors),
@@ -758,9 +777,9 @@ def plot_map_orbits(map_parquet, orbit_parquet, parameter: str, spacing: str):
         ]
         handles.append(Patch(facecolor="white", edgecolor="0.6", label="equilibrium stable"))
         ax.legend(handles=handles, loc="lower left", fontsize=7, frameon=True)
-        ax.set_ylabel("integrated coefficient k_n (1/s^2)" if parameter == "coupling" else "preload N0 (N)")
+        ax.set_ylabel("integrated coefficient k_n (1/s²)" if parameter == "coupling" else "preload N0 (N)")
         ax.set_yscale("log" if spacing == "log" else "linear")
-        ax.set_xlabel("delay tau (ms)")
+        ax.set_xlabel("delay τ (s)")
         ax.set_title("Each cell's periodic orbit beside its simulation", fontsize=9)
         fig.tight_layout()
     return fig

@@ -65,6 +65,7 @@ rule fig_campaign:
         mode_sheet=SPECS.mode_sheet.path,
     output:
         reported("results/figures/fig_campaign.png", "fig_campaign"),
+        "results/figures/fig_campaign.svg",
     log:
         "results/logs/fig_campaign.log",
     conda:
@@ -82,6 +83,7 @@ rule fig_campaign_drops:
         mode_sheet=SPECS.mode_sheet.path,
     output:
         reported("results/figures/fig_campaign_drops.png", "fig_campaign_drops"),
+        "results/figures/fig_campaign_drops.svg",
     log:
         "results/logs/fig_campaign_drops.log",
     conda:

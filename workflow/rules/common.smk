@@ -160,8 +160,8 @@ def contact_run():
 
 
 def figures(*names):
-    """Paths of the named figures, by name."""
-    return {name: f"results/figures/{name}.png" for name in names}
+    """Paths of the named figures' SVG (the report inlines them), by name."""
+    return {name: f"results/figures/{name}.svg" for name in names}
 
 
 def notebook_parameters(wildcards, input):

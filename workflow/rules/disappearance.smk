@@ -52,6 +52,7 @@ rule disappearance_prediction:
 rule fig19:
     output:
         reported("results/figures/fig19.png", "fig19"),
+        "results/figures/fig19.svg",
     log:
         "results/logs/fig19.log",
     conda:
@@ -70,6 +71,7 @@ rule fig20:
         summary="results/tables/disappearance_prediction.json",
     output:
         reported("results/figures/fig20.png", "fig20"),
+        "results/figures/fig20.svg",
     log:
         "results/logs/fig20.log",
     conda:
@@ -85,6 +87,7 @@ rule fig_delay_rising:
         "results/simulations/delay_rising.parquet",
     output:
         reported("results/figures/fig_delay_rising.png", "fig_delay_rising"),
+        "results/figures/fig_delay_rising.svg",
     log:
         "results/logs/fig_delay_rising.log",
     conda:

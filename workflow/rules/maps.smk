@@ -61,6 +61,7 @@ rule map_amplitude:
         "results/maps/propensity_map.parquet",
     output:
         reported("results/figures/map_amplitude.png", "map_amplitude"),
+        "results/figures/map_amplitude.svg",
     log:
         "results/logs/map_amplitude.log",
     conda:
@@ -77,6 +78,7 @@ rule map_frequency:
         "results/maps/propensity_map.parquet",
     output:
         reported("results/figures/map_frequency.png", "map_frequency"),
+        "results/figures/map_frequency.svg",
     log:
         "results/logs/map_frequency.log",
     conda:

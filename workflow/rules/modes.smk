@@ -81,6 +81,7 @@ rule propensity:
         "results/modes/propensity.csv",
     output:
         reported("results/modes/propensity.png", "propensity"),
+        "results/modes/propensity.svg",
     log:
         "results/logs/modes/propensity.log",
     conda:

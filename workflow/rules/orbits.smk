@@ -74,6 +74,7 @@ rule fig_orbit_delay:
         checks="results/orbits/checks_delay.csv",
     output:
         reported("results/figures/fig_orbit_delay.png", "fig_orbit_delay"),
+        "results/figures/fig_orbit_delay.svg",
     log:
         "results/logs/fig_orbit_delay.log",
     conda:
@@ -92,6 +93,7 @@ rule fig_orbit_coupling:
         checks="results/orbits/checks_coupling.csv",
     output:
         reported("results/figures/fig_orbit_coupling.png", "fig_orbit_coupling"),
+        "results/figures/fig_orbit_coupling.svg",
     log:
         "results/logs/fig_orbit_coupling.log",
     conda:
@@ -166,6 +168,7 @@ rule fig_map_orbits:
         orbits="results/maps/orbit_map.parquet",
     output:
         reported("results/figures/fig_map_orbits.png", "fig_map_orbits"),
+        "results/figures/fig_map_orbits.svg",
     log:
         "results/logs/fig_map_orbits.log",
     conda:

@@ -1,5 +1,8 @@
 # Parameterized notebooks (papermill) and the one-page HTML report.
 
+# The notebooks that go beyond the paper, after its sections in the report.
+REPORT_EXTENSIONS = ["modes", "campaign", "maps", "orbits"]
+
 
 rule notebook_scorecard:
     input:
@@ -27,7 +30,7 @@ rule notebook_stability:
         vs_paper_csv="results/tables/table1_vs_paper.csv",
         pairs_csv="results/tables/rekasius_pairs_vs_paper.csv",
         scan_csv="results/tables/stability_scan.csv",
-        figure_png="results/figures/fig_unstable_count.png",
+        figure_svg="results/figures/fig_unstable_count.svg",
     output:
         "results/notebooks/stability.ipynb",
     log:
@@ -81,7 +84,7 @@ rule notebook_modes:
     input:
         notebook="notebooks/modes.ipynb",
         propensity_csv="results/modes/propensity.csv",
-        figures=["results/modes/propensity.png"],
+        figures=["results/modes/propensity.svg"],
     output:
         "results/notebooks/modes.ipynb",
     log:
@@ -101,8 +104,8 @@ rule notebook_campaign:
         notebook="notebooks/campaign.ipynb",
         events_csv="results/recordings/events.csv",
         figures=[
-            "results/figures/fig_campaign.png",
-            "results/figures/fig_campaign_drops.png",
+            "results/figures/fig_campaign.svg",
+            "results/figures/fig_campaign_drops.svg",
         ],
     output:
         "results/notebooks/campaign.ipynb",
@@ -232,13 +235,10 @@ rule report:
                 "scorecard",
                 "stability",
                 "sensitivity",
-                "modes",
                 "simulation",
                 "disappearance",
                 "timefrequency",
-                "campaign",
-                "maps",
-                "orbits",
+                *REPORT_EXTENSIONS,
             ],
         ),
     output:
@@ -254,5 +254,6 @@ rule report:
         ),
         title=SPECS.report_title,
         config=SPECS.config,
+        extensions=REPORT_EXTENSIONS,
     script:
         "../scripts/report.py"

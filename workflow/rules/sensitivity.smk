@@ -59,6 +59,7 @@ rule fig07:
         "results/sweeps/min_delay_vs_natural_frequency.json",
     output:
         reported("results/figures/fig07.png", "fig07"),
+        "results/figures/fig07.svg",
     log:
         "results/logs/fig07.log",
     conda:
@@ -76,6 +77,7 @@ rule fig08:
         "results/sweeps/min_delay_vs_natural_frequency.json",
     output:
         reported("results/figures/fig08.png", "fig08"),
+        "results/figures/fig08.svg",
     log:
         "results/logs/fig08.log",
     conda:
@@ -93,6 +95,7 @@ rule fig09:
         "results/sweeps/min_delay_vs_damping_ratio.json",
     output:
         reported("results/figures/fig09.png", "fig09"),
+        "results/figures/fig09.svg",
     log:
         "results/logs/fig09.log",
     conda:
@@ -110,6 +113,7 @@ rule fig10:
         "results/sweeps/min_delay_vs_coupling.json",
     output:
         reported("results/figures/fig10.png", "fig10"),
+        "results/figures/fig10.svg",
     log:
         "results/logs/fig10.log",
     conda:
@@ -128,6 +132,7 @@ rule fig14:
         "results/tables/sim_vs_roots.csv",
     output:
         reported("results/figures/fig14.png", "fig14"),
+        "results/figures/fig14.svg",
     log:
         "results/logs/fig14.log",
     conda:
@@ -145,6 +150,7 @@ rule chart_tau_coupling:
         curves="results/charts/chart_tau_coupling_curves.parquet",
     output:
         reported("results/figures/chart_tau_coupling.png", "chart_tau_coupling"),
+        "results/figures/chart_tau_coupling.svg",
     log:
         "results/logs/chart_tau_coupling.log",
     conda:
@@ -162,6 +168,7 @@ rule chart_tau_frequency:
         curves="results/charts/chart_tau_frequency_curves.parquet",
     output:
         reported("results/figures/chart_tau_frequency.png", "chart_tau_frequency"),
+        "results/figures/chart_tau_frequency.svg",
     log:
         "results/logs/chart_tau_frequency.log",
     conda:

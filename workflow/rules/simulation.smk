@@ -69,6 +69,7 @@ rule fig12:
         linear_runs(SPECS.simulation.linear.unstable_delays_s),
     output:
         reported("results/figures/fig12.png", "fig12"),
+        "results/figures/fig12.svg",
     log:
         "results/logs/fig12.log",
     conda:
@@ -85,6 +86,7 @@ rule fig13:
         linear_runs(SPECS.simulation.linear.stable_delays_s),
     output:
         reported("results/figures/fig13.png", "fig13"),
+        "results/figures/fig13.svg",
     log:
         "results/logs/fig13.log",
     conda:
@@ -101,6 +103,7 @@ rule fig16:
         contact_run(),
     output:
         reported("results/figures/fig16.png", "fig16"),
+        "results/figures/fig16.svg",
     log:
         "results/logs/fig16.log",
     conda:
@@ -117,6 +120,7 @@ rule fig17:
         "results/tables/amplitude_vs_preload.csv",
     output:
         reported("results/figures/fig17.png", "fig17"),
+        "results/figures/fig17.svg",
     log:
         "results/logs/fig17.log",
     conda:

@@ -55,6 +55,7 @@ rule fig_unstable_count:
         table="results/tables/table1_stability.csv",
     output:
         reported("results/figures/fig_unstable_count.png", "fig_unstable_count"),
+        "results/figures/fig_unstable_count.svg",
     log:
         "results/logs/fig_unstable_count.log",
     conda:

@@ -55,6 +55,7 @@ rule fig21:
         SPECS.timefreq.signal.path,
     output:
         reported("results/figures/fig21.png", "fig21"),
+        "results/figures/fig21.svg",
     log:
         "results/logs/fig21.log",
     conda:
@@ -72,6 +73,7 @@ rule fig22:
         metrics="results/tables/tf_metrics_simulation.json",
     output:
         reported("results/figures/fig22.png", "fig22"),
+        "results/figures/fig22.svg",
     log:
         "results/logs/fig22.log",
     conda:
@@ -91,6 +93,7 @@ rule fig23:
         metrics="results/tables/tf_metrics_signal.json",
     output:
         reported("results/figures/fig23.png", "fig23"),
+        "results/figures/fig23.svg",
     log:
         "results/logs/fig23.log",
     conda:

@@ -5,4 +5,4 @@ from squeal_delay.plotting import plot_contact_run, save_figure
 
 with redirect_output(snakemake.log[0]):
     run = snakemake.params.specs["simulation"].contact
-    save_figure(plot_contact_run(snakemake.input[0], run.delay_s, run.contact), snakemake.output[0])
+    save_figure(plot_contact_run(snakemake.input[0], run.delay_s, run.contact), *snakemake.output)

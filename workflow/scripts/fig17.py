@@ -5,4 +5,4 @@ from squeal_delay.plotting import plot_amplitude_vs_preload, save_figure
 
 with redirect_output(snakemake.log[0]):
     delay_s = snakemake.params.specs["simulation"].contact.delay_s
-    save_figure(plot_amplitude_vs_preload(snakemake.input[0], delay_s), snakemake.output[0])
+    save_figure(plot_amplitude_vs_preload(snakemake.input[0], delay_s), *snakemake.output)

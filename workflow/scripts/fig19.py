@@ -14,4 +14,4 @@ with redirect_output(snakemake.log[0]):
         t = np.linspace(0.0, sc.duration_s, 801)
         curves.append((t, sc.schedule.at(t)))
     fig = plot_delay_schedules(curves[0], curves[1], minimum_destabilizing_delay(s["mode"]))
-    save_figure(fig, snakemake.output[0])
+    save_figure(fig, *snakemake.output)

@@ -5,4 +5,4 @@ from squeal_delay.plotting import plot_disappearance, save_figure
 
 with redirect_output(snakemake.log[0]):
     i = snakemake.input
-    save_figure(plot_disappearance(i.run, i.envelopes, i.summary), snakemake.output[0])
+    save_figure(plot_disappearance(i.run, i.envelopes, i.summary), *snakemake.output)

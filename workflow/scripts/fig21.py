@@ -6,4 +6,4 @@ from squeal_delay.plotting import plot_signal, save_figure
 with redirect_output(snakemake.log[0]):
     signal = snakemake.params.specs["signal"]
     sig = signal.read()
-    save_figure(plot_signal(sig, signal.label), snakemake.output[0])
+    save_figure(plot_signal(sig, signal.label), *snakemake.output)

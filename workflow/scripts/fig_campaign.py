@@ -12,4 +12,4 @@ with redirect_output(snakemake.log[0]):
         fig = plot_campaign_frequency(events, propensity_table(read_mode_sheet(snakemake.input.mode_sheet)))
     else:
         fig = plot_campaign_drops(events)
-    save_figure(fig, snakemake.output[0])
+    save_figure(fig, *snakemake.output)

@@ -5,4 +5,4 @@ from squeal_delay.plotting import plot_chart, save_figure
 
 with redirect_output(snakemake.log[0]):
     i = snakemake.input
-    save_figure(plot_chart(i.counts, i.axes, i.curves), snakemake.output[0])
+    save_figure(plot_chart(i.counts, i.axes, i.curves), *snakemake.output)

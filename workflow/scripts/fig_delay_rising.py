@@ -4,4 +4,4 @@ from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_delay_rising, save_figure
 
 with redirect_output(snakemake.log[0]):
-    save_figure(plot_delay_rising(snakemake.input[0]), snakemake.output[0])
+    save_figure(plot_delay_rising(snakemake.input[0]), *snakemake.output)

@@ -9,4 +9,4 @@ with redirect_output(snakemake.log[0]):
     spec = s["maps"].map
     curves = map_crossing_curves(spec, s["mode"])
     fig = plot_map(snakemake.input[0], s["quantity"], spec.parameter, spec.spacing, s["mode"].coupling_per_s2, curves)
-    save_figure(fig, snakemake.output[0])
+    save_figure(fig, *snakemake.output)

@@ -6,5 +6,5 @@ from squeal_delay.plotting import plot_map_orbits, save_figure
 with redirect_output(snakemake.log[0]):
     spec = snakemake.params.specs["maps"].map
     save_figure(
-        plot_map_orbits(snakemake.input.map, snakemake.input.orbits, spec.parameter, spec.spacing), snakemake.output[0]
+        plot_map_orbits(snakemake.input.map, snakemake.input.orbits, spec.parameter, spec.spacing), *snakemake.output
     )

@@ -6,4 +6,4 @@ from squeal_delay.plotting import plot_orbit_branch, save_figure
 
 with redirect_output(snakemake.log[0]):
     i = snakemake.input
-    save_figure(plot_orbit_branch(i.table, i.meta, i.checks, snakemake.params.parameter), snakemake.output[0])
+    save_figure(plot_orbit_branch(i.table, i.meta, i.checks, snakemake.params.parameter), *snakemake.output)

@@ -4,4 +4,4 @@ from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_sweep, save_figure
 
 with redirect_output(snakemake.log[0]):
-    save_figure(plot_sweep(snakemake.input[0], snakemake.input[1], snakemake.params.kind), snakemake.output[0])
+    save_figure(plot_sweep(snakemake.input[0], snakemake.input[1], snakemake.params.kind), *snakemake.output)

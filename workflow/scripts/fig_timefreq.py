@@ -17,4 +17,4 @@ with redirect_output(snakemake.log[0]):
         sig = signal.read()
     metrics = json.loads(Path(snakemake.input.metrics).read_text())
     view = timefreq_view(sig.values, sig.sampling_rate_hz, metrics, tf.window_s, tf.hop_s, tf.detail_halfwidth_s)
-    save_figure(plot_timefreq(view, metrics, s["label"]), snakemake.output[0])
+    save_figure(plot_timefreq(view, metrics, s["label"]), *snakemake.output)

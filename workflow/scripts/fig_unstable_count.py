@@ -5,4 +5,4 @@ from squeal_delay.plotting import plot_unstable_count, save_figure
 
 with redirect_output(snakemake.log[0]):
     fig = plot_unstable_count(snakemake.input.scan, snakemake.input.table)
-    save_figure(fig, snakemake.output[0])
+    save_figure(fig, *snakemake.output)

@@ -5,4 +5,4 @@ from squeal_delay.notebooks import build_report
 
 with redirect_output(snakemake.log[0]):
     p = snakemake.params
-    build_report(snakemake.input.notebooks, snakemake.output[0], p.title, dict(p.config), p.specs)
+    build_report(snakemake.input.notebooks, snakemake.output[0], p.title, dict(p.config), p.specs, p.extensions)
