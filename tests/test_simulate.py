@@ -291,3 +291,22 @@ def test_an_overflowing_run_is_cut_or_refused_never_written_as_nan():
     with pytest.raises(ValueError, match=r"past the floating-point range at t = 0\.\d+ s"):
         r.require_finite()
     assert run(0.0003, 0.05).require_finite().overflow_index is None
+
+
+def test_a_watched_run_reports_its_steps_and_gives_the_same_bits():
+    """simulate(progress=...) runs the compiled engine in a thread and counts its steps; the result is bit for
+    bit the unwatched run's, for both schemes."""
+    import numpy as np
+
+    from squeal_delay.model import PAPER_MODE
+    from squeal_delay.simulate import ContactSeparation, Excitation, simulate
+
+    for scheme, history in (("rk4", "hermite"), ("rk6", "quintic")):
+        args = (PAPER_MODE, 0.0003, 2.0, 1e-6, history, Excitation(10.0, 0.0, 1e-4), ContactSeparation(50.0, 0.3, 1.0))
+        steps = []
+        watched = simulate(*args, scheme, progress=steps.append)
+        plain = simulate(*args, scheme)
+        assert np.array_equal(watched.x_m, plain.x_m) and np.array_equal(watched.a_m_s2, plain.a_m_s2)
+        done = [s.done for s in steps]
+        assert done == sorted(done) and done[-1] == steps[-1].total == 2_000_000
+        assert str(steps[-1]) == "2000000 of 2000000 steps"

@@ -128,7 +128,7 @@ def _delayed_constant(n, off_a, off_b, w, x, v, mask):
     return hermite_read(x, v, a & mask, (n + off_b) & mask, w)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)  # nogil: a caller's thread can watch the run
 def _integrate(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, kind, amp, start, width, shape, x, v, a):
     """RK4 over n_steps of Eq. (1) with delayed feedback; fills x, v, a (length n_steps + 1).
 
@@ -385,7 +385,7 @@ def _fb6(t, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d):
     return _feedback(_delayed_quintic((t - _delay(t, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, n), kn, floor)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)  # nogil: a caller's thread can watch the run
 def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, width, shape, x, v, a):
     """Eq. (1) by Butcher's seven-stage Runge-Kutta method of order six at a fixed step (Butcher 1964; the
     tableau as in Hairer, Norsett & Wanner, Solving Ordinary Differential Equations I, Sec. II.5), the delayed

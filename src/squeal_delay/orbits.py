@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from squeal_delay._lazy import lazy_module
+from squeal_delay.progress import Step
 
 # scipy and threadpoolctl load on first use, so that importing this module (for its checks) stays light
 scipy = lazy_module("scipy", submodules=("linalg", "sparse.linalg"))
@@ -1037,7 +1038,13 @@ def orbit_branches(
         out.append(_branch(scale, "delay", t, w, 0.0, hi, max_step, 0.0, summaries))
         if progress is not None:
             b = out[-1]
-            progress(f"branch {i}/{len(births)} born at tau = {t:.9g} s: {len(b.points)} orbits, ends: {b.end}")
+            progress(
+                Step(
+                    f"branch {i}/{len(births)} born at tau = {t:.9g} s: {len(b.points)} orbits, ends: {b.end}",
+                    i,
+                    len(births),
+                )
+            )
     return [
         b
         for b in out
@@ -1082,7 +1089,13 @@ def coupling_branches(
         out.append(_branch(scale, "coupling", k_c, omega, -reach, reach, max_step, other_si=delay_s))
         if progress is not None:
             b = out[-1]
-            progress(f"branch {i}/{len(births)} born at k_n = {k_c:.9g} 1/s^2: {len(b.points)} orbits, ends: {b.end}")
+            progress(
+                Step(
+                    f"branch {i}/{len(births)} born at k_n = {k_c:.9g} 1/s^2: {len(b.points)} orbits, ends: {b.end}",
+                    i,
+                    len(births),
+                )
+            )
     return [b for b in out if any(start <= p.coupling_per_s2 <= stop for p in b.points) or start <= b.birth <= stop]
 
 
@@ -1745,7 +1758,7 @@ def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max
             )
         previous = current
         if progress is not None and (n + 1) % 20 == 0:
-            progress(f"{n + 1}/{len(couplings)} couplings")
+            progress(Step(f"{n + 1}/{len(couplings)} couplings", n + 1, len(couplings)))
     return rows
 
 

@@ -31,6 +31,7 @@ imported only when a run is integrated); nothing is done in Python per step.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -307,6 +308,43 @@ def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
         )
 
 
+def _steps_done(x) -> int:
+    """How many steps of a run in progress are done: ``x`` starts all NaN and the engine fills it in order (a
+    run that overflows to NaN stops the count there; the final result is unaffected)."""
+    lo, hi = 0, len(x)  # x[:lo] known filled, x[hi:] not yet
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if math.isnan(x[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    return max(lo - 1, 0)
+
+
+def _watched(run, x, steps: int, progress) -> None:
+    """Run the compiled ``run`` (which releases the GIL) in a thread, reporting its steps to ``progress``."""
+    import threading
+
+    from squeal_delay.progress import Step
+
+    failure: list[BaseException] = []
+
+    def work():
+        try:
+            run()
+        except BaseException as err:  # handed to the caller's thread
+            failure.append(err)
+
+    worker = threading.Thread(target=work, name="squeal-delay-run", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.2)
+        n = steps if not worker.is_alive() else _steps_done(x)
+        progress(Step(f"{n} of {steps} steps", n, steps))
+    if failure:
+        raise failure[0]
+
+
 def simulate(
     mode: ModeParameters,
     delay: float | DelaySchedule,
@@ -316,6 +354,7 @@ def simulate(
     excitation: Excitation,
     contact: ContactSeparation | None = None,
     scheme: str = "rk4",
+    progress=None,
 ) -> SimulationResult:
     """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
 
@@ -324,6 +363,8 @@ def simulate(
     ``"rk6"`` (Butcher's sixth-order method with ``history="quintic"``: quintic Hermite interpolation of x, v and
     a, so that the order holds; :mod:`squeal_delay.engine`).
     Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
+    ``progress``, if given, is called about five times a second with a :class:`squeal_delay.progress.Step`
+    counting the steps done (the compiled run goes on in a thread; the numbers are the same either way).
     """
     if scheme not in SCHEMES:
         raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
@@ -340,7 +381,7 @@ def simulate(
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
     if schedule.is_constant:  # one knot: the engine reads the history at fixed offsets
         schedule = DelaySchedule.constant(schedule.delays_s[0])
-    x = np.empty(steps + 1)
+    x = np.empty(steps + 1) if progress is None else np.full(steps + 1, np.nan)
     v = np.empty(steps + 1)
     a = np.empty(steps + 1)
     from squeal_delay.engine import _integrate, _integrate6
@@ -357,9 +398,13 @@ def simulate(
     )
     pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, _SHAPES[excitation.shape])
     if scheme == "rk6":
-        _integrate6(*common, *pulse, x, v, a)
+        run = functools.partial(_integrate6, *common, *pulse, x, v, a)
     else:
-        _integrate(*common, HISTORY_KINDS[history], *pulse, x, v, a)
+        run = functools.partial(_integrate, *common, HISTORY_KINDS[history], *pulse, x, v, a)
+    if progress is None:
+        run()
+    else:
+        _watched(run, x, steps, progress)
     t = np.arange(steps + 1) * dt_s
     normal = None
     if contact is not None:
