@@ -103,6 +103,26 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
     return problems
 
 
+def cli_check(copy: Path, out: Path) -> list[str]:
+    """`squeal-delay sweep`, `chart` and `map`, run in the clean build's folder, write the same bytes as the
+    rules did (the promise that a user without Snakemake gets the same results)."""
+    exe = Path(sys.executable).with_name("squeal-delay")
+    problems = []
+    for command in ("sweep", "chart", "map"):
+        proc = run([str(exe), command, "--results-dir", str(out)], copy)
+        if proc.returncode != 0:
+            problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
+    made = sorted(p for p in out.rglob("*") if p.is_file())
+    if len(made) < 14:
+        problems.append(f"the command line wrote only {len(made)} files")
+    for p in made:
+        rel = p.relative_to(out)
+        if not filecmp.cmp(p, copy / "results" / rel, shallow=False):
+            problems.append(f"squeal-delay wrote {rel} unlike the rule")
+    print(f"command line: sweep, chart and map wrote {len(made)} files, identical to the rules' ({not problems})")
+    return problems
+
+
 def main() -> int:
     cores = os.environ.get("REPRO_CORES", "2")
     builds = []
@@ -127,6 +147,7 @@ def main() -> int:
             if k == 1:
                 browser_problems = browser_check(copy)
                 browser_problems += snakemake_report_check(copy, Path(tmp) / "provenance.html")
+                browser_problems += cli_check(copy, Path(tmp) / "cli-results")
                 sys.path.insert(0, str(ROOT / "tests"))
                 from golden_check import compare
 
@@ -147,7 +168,10 @@ def main() -> int:
         f"(largest change {worst.get('rel', 0.0):.1e})"
     )
     if browser_problems:
-        print("FAIL: the report does not pass the browser check, or snakemake --report lacks the results:")
+        print(
+            "FAIL: the report does not pass the browser check, snakemake --report lacks the results, or the "
+            "command line writes other files than the rules:"
+        )
         print("\n".join(f"  {p}" for p in browser_problems))
         return 1
     if problems:

@@ -571,3 +571,128 @@ def test_the_accuracy_bound_is_where_rk4s_amplitude_drifts_by_1e_3_a_period(caps
         meta = json.loads(pq.ParquetFile(out).schema_arrow.metadata[b"squeal_delay"])
         assert meta["accurate"] is accurate and warned is not accurate
         assert meta["accurate_dt_s_max"] == pytest.approx(_RK4_ACCURATE / 11003.3, rel=1e-3)
+
+
+# --- sweep, chart, map: the pipeline's files without Snakemake ---------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _golden_compare(built: Path, golden: Path):
+    sys.path.insert(0, str(ROOT / "tests"))
+    from golden_check import _compare_values, _load
+
+    moved: list = []
+    _compare_values(_load(built), _load(golden), built.name, moved, {})
+    return moved
+
+
+def test_sweep_and_chart_write_the_pipelines_files(tmp_path, capsys, monkeypatch):
+    """The same files as the rules, in the same layout: compared with the build's golden outputs (tests/golden,
+    written by Snakemake), numbers within 1e-6."""
+    monkeypatch.chdir(ROOT)
+    assert main(["sweep", "--results-dir", str(tmp_path)]) == 0
+    assert main(["chart", "tau_coupling", "--results-dir", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "(config: config/config.yaml)" in out and out.count("wrote ") == 6 + 3
+    for rel in (
+        "sweeps/min_delay_vs_natural_frequency.csv",
+        "sweeps/min_delay_vs_natural_frequency.json",
+        "sweeps/min_delay_vs_damping_ratio.csv",
+        "sweeps/min_delay_vs_coupling.json",
+        "charts/chart_tau_coupling.json",
+    ):
+        assert _golden_compare(tmp_path / rel, ROOT / "tests/golden" / rel) == [], rel
+    assert (tmp_path / "charts/chart_tau_coupling.npy").stat().st_size > 0
+    assert not (tmp_path / "charts/chart_tau_frequency.json").exists()
+
+
+def test_a_users_config_file_changes_what_sweep_writes(tmp_path, capsys):
+    config = tmp_path / "mine.yaml"
+    config.write_text("mode:\n  natural_frequency_hz: 900.0\nsweeps:\n  coupling:\n    points: 5\n")
+    assert main(["sweep", "coupling", "--configfile", str(config), "--results-dir", str(tmp_path / "r")]) == 0
+    with open(tmp_path / "r/sweeps/min_delay_vs_coupling.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 5
+    summary = json.loads((tmp_path / "r/sweeps/min_delay_vs_coupling.json").read_text())
+    assert summary["base_mode"]["natural_frequency_hz"] == 900.0
+    assert "mine.yaml" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (["sweep", "stiffness"], "argument PARAMETER: 'stiffness' is not one of the config's sweeps"),
+        (["chart", "tau_damping"], "argument PLANE: 'tau_damping' is not one of the config's charts"),
+        (["sweep", "--configfile", "no/such.yaml"], "argument --configfile: 'no/such.yaml' is not a file"),
+        (["map", "--results-dir", "README.md"], "argument --results-dir: 'README.md' is a file, not a folder"),
+        (["map", "--results-dir", "/proc/x"], "argument --results-dir: cannot write under '/proc/x'"),
+    ],
+)
+def test_pipeline_steps_bad_input_exits_2_naming_the_argument(args, fragment, capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    with pytest.raises(SystemExit) as stop:
+        main(args)
+    assert stop.value.code == 2
+    assert fragment in capsys.readouterr().err
+
+
+def test_a_bad_config_key_is_named_and_nothing_is_written(tmp_path, capsys):
+    config = tmp_path / "bad.yaml"
+    config.write_text("sweeps:\n  coupling:\n    points: -3\n")
+    with pytest.raises(SystemExit) as stop:
+        main(["sweep", "--configfile", str(config), "--results-dir", str(tmp_path / "r")])
+    assert stop.value.code == 2
+    assert "sweeps.coupling.points" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
+
+
+def _on_a_terminal(args, cwd):
+    """Run the console script with stdout and stderr on a pseudo-terminal (100 columns); its output."""
+    import fcntl
+    import os
+    import pty
+    import select
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    exe = Path(sys.executable).with_name("squeal-delay")
+    proc = subprocess.Popen([str(exe), *args], stdout=slave, stderr=slave, stdin=subprocess.DEVNULL, cwd=cwd)
+    os.close(slave)
+    out = b""
+    while True:
+        ready, _, _ = select.select([master], [], [], 0.5)
+        if ready:
+            try:
+                data = os.read(master, 65536)
+            except OSError:
+                break
+            if not data:
+                break
+            out += data
+        elif proc.poll() is not None:
+            break
+    proc.wait()
+    os.close(master)
+    return proc.returncode, out.decode(errors="replace")
+
+
+def test_the_map_shows_a_progress_bar_on_a_terminal_and_none_in_a_pipe(tmp_path):
+    """The map takes seconds: on a terminal a tqdm bar counts its simulated seconds; piped, stderr stays empty;
+    both write the same bytes as the pipeline's map rules."""
+    code, shown = _on_a_terminal(["map", "--results-dir", str(tmp_path / "a")], ROOT)
+    assert code == 0, shown
+    assert "map:" in shown and "s simulated/s" in shown and "100%" in shown
+    proc = subprocess.run(
+        [str(Path(sys.executable).with_name("squeal-delay")), "map", "--results-dir", str(tmp_path / "b")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 0 and proc.stderr == "" and "simulated/s" not in proc.stdout
+    a, b = (tmp_path / d / "maps/propensity_map.parquet" for d in ("a", "b"))
+    assert a.read_bytes() == b.read_bytes()
+    summary = tmp_path / "a/maps/propensity_map.json"
+    assert _golden_compare(summary, ROOT / "tests/golden/maps/propensity_map.json") == []

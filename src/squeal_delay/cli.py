@@ -25,6 +25,7 @@ from pathlib import Path
 from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
+from squeal_delay.progress import Step
 from squeal_delay.specs import load_schema, schema_default
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
@@ -389,6 +390,51 @@ def build_parser() -> argparse.ArgumentParser:
         "own points, closer where the orbit changes fast)",
     )
     p.set_defaults(handler=_run_orbit_branch)
+
+    for name, what, text in (
+        (
+            "sweep",
+            "PARAMETER",
+            "tau* and the onset frequency over the configured sweeps (Sec. 3.2-3.4, Figs 7-10): writes "
+            "sweeps/min_delay_vs_<PARAMETER>.csv and .json under --results-dir, as the pipeline's sweep rule",
+        ),
+        (
+            "chart",
+            "PLANE",
+            "exact stability charts, the unstable-root count over (delay, parameter): writes "
+            "charts/chart_<PLANE>.npy, .json and _curves.parquet under --results-dir, as the pipeline's "
+            "stability_chart rule",
+        ),
+        (
+            "map",
+            None,
+            "the squeal propensity map, nonlinear runs over (delay, parameter) in one process: writes "
+            "maps/propensity_map.parquet and .json under --results-dir, as the pipeline's map rules",
+        ),
+    ):
+        p = sub.add_parser(name, help=text.split(":")[0], description=text + ".")
+        if what is not None:
+            p.add_argument(
+                "names",
+                nargs="*",
+                metavar=what,
+                help=f"which of the config's {name}s (default: all of them)",
+            )
+        p.add_argument(
+            "--configfile",
+            action="append",
+            metavar="FILE",
+            help="the pipeline's YAML config; repeat to override key by key, as snakemake --configfile "
+            "(default: config/config.yaml in the current folder if there is one, else the schema's defaults, "
+            "the paper's set-up)",
+        )
+        p.add_argument(
+            "--results-dir",
+            default="results",
+            metavar="DIR",
+            help="folder the files go under, laid out as the pipeline's results/ (default: results)",
+        )
+        p.set_defaults(handler=_run_pipeline_step)
     return parser
 
 
@@ -634,10 +680,6 @@ def _contact(args):
     )
 
 
-def _progress(text: str) -> None:
-    print(text, file=sys.stderr, flush=True)
-
-
 def _run_orbit(args) -> str:
     from squeal_delay.io import TABLE_FORMATS, write_columns
     from squeal_delay.orbits import periodic_orbit
@@ -646,7 +688,11 @@ def _run_orbit(args) -> str:
     if args.waveform is not None:
         _check_output_file("--waveform", args.waveform, TABLE_FORMATS)
     try:
-        orbit = periodic_orbit(_mode(args), args.delay_s, contact, progress=_progress)
+        bar = _Progress("orbit", "step", lines=True)
+        try:
+            orbit = periodic_orbit(_mode(args), args.delay_s, contact, progress=bar)
+        finally:
+            bar.close()
     except ValueError as err:
         raise UsageError("--coupling-per-s2" if "|k_n|" in str(err) else "--delay-s", str(err)) from None
     if args.waveform is not None:
@@ -766,12 +812,13 @@ def _run_orbit_branch(args) -> str:
     lo, hi = (
         (args.delay_from_s, args.delay_to_s) if delay_range else (args.coupling_from_per_s2, args.coupling_to_per_s2)
     )
+    bar = _Progress("orbit-branch", "branch", lines=True)
     try:
         if delay_range:
-            branches = orbit_branches(mode, contact, args.delay_from_s, args.delay_to_s, progress=_progress)
+            branches = orbit_branches(mode, contact, args.delay_from_s, args.delay_to_s, progress=bar)
         else:
             branches = coupling_branches(
-                mode, contact, args.delay_s, args.coupling_from_per_s2, args.coupling_to_per_s2, progress=_progress
+                mode, contact, args.delay_s, args.coupling_from_per_s2, args.coupling_to_per_s2, progress=bar
             )
     except ValueError as err:
         text = str(err)
@@ -821,6 +868,144 @@ def _run_orbit_branch(args) -> str:
             )
         notes.append(line)
     return text + "\n".join(notes) + "\n"
+
+
+def _pipeline_specs(args):
+    """The specs the pipeline would use, merged as Snakemake merges them: the schema's complete defaults (the
+    paper's set-up), then config/config.yaml of the current folder if there is one (the Snakefile's configfile),
+    then each --configfile, key by key. Returns the specs and the files read."""
+    import copy
+
+    import yaml
+
+    from squeal_delay.specs import _merge, build_specs, default_specs
+
+    files = (["config/config.yaml"] if Path("config/config.yaml").is_file() else []) + list(args.configfile or [])
+    merged = copy.deepcopy(default_specs().config)
+    for f in files:
+        if not Path(f).is_file():
+            raise UsageError("--configfile", f"{f!r} is not a file")
+        try:
+            update = yaml.safe_load(Path(f).read_text(encoding="utf-8")) or {}
+        except yaml.YAMLError as err:
+            raise UsageError("--configfile", f"{f!r} is not valid YAML: {err}") from None
+        if not isinstance(update, dict):
+            raise UsageError("--configfile", f"{f!r} must hold a mapping of config keys, got {type(update).__name__}")
+        _merge(merged, update)
+    return build_specs(merged), files
+
+
+def _results_dir(option: str, path: str) -> Path:
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise UsageError(option, f"{path!r} is a file, not a folder")
+    probe = out
+    while not probe.exists():
+        probe = probe.parent
+    if not os.access(probe.resolve(), os.W_OK) or probe.resolve().parts[1:2] in (("proc",), ("sys",), ("dev",)):
+        raise UsageError(option, f"cannot write under {path!r}")
+    return out
+
+
+def _run_pipeline_step(args) -> str:
+    """sweep, chart, map: the pipeline's files for the configured sweeps, charts or map, without Snakemake."""
+    specs, files = _pipeline_specs(args)
+    root = _results_dir("--results-dir", args.results_dir)
+    configured = {"sweep": specs.sweeps, "chart": specs.charts}.get(args.command)
+    names = list(getattr(args, "names", None) or (configured or {}))
+    if configured is not None:
+        unknown = [n for n in names if n not in configured]
+        if unknown:
+            allowed = ", ".join(configured) or "none"
+            raise UsageError(
+                "PARAMETER" if args.command == "sweep" else "PLANE",
+                f"{unknown[0]!r} is not one of the config's {args.command}s ({allowed})",
+            )
+    written: list[Path] = []
+    source = " + ".join(files) or "the schema's defaults"
+    if args.command == "sweep":
+        from squeal_delay.sensitivity import write_sweep
+
+        for n in _steps(names, "sweeps"):
+            paths = [root / "sweeps" / f"min_delay_vs_{n}.{ext}" for ext in ("csv", "json")]
+            _make_folders(paths)
+            write_sweep(specs.sweeps[n], specs.mode, *paths)
+            written += paths
+    elif args.command == "chart":
+        from squeal_delay.sensitivity import chart_from_spec, write_chart
+
+        for n in _steps(names, "charts"):
+            paths = [root / "charts" / f"chart_{n}{end}" for end in (".npy", ".json", "_curves.parquet")]
+            _make_folders(paths)
+            write_chart(chart_from_spec(specs.mode, specs.charts[n]), *paths)
+            written += paths
+    else:
+        from squeal_delay.io import write_columns, write_json
+        from squeal_delay.maps import map_summary, propensity_map
+
+        jobs = specs.maps
+        bar = _Progress("map", "s simulated")
+        try:
+            columns = propensity_map(jobs.map, specs.mode, jobs.contact, jobs.excitation, progress=bar)
+        finally:
+            bar.close()
+        paths = [root / "maps" / "propensity_map.parquet", root / "maps" / "propensity_map.json"]
+        _make_folders(paths)
+        write_columns(paths[0], columns)
+        write_json(paths[1], map_summary(columns))
+        written += paths
+    return "".join(f"wrote {p}\n" for p in written) + f"(config: {source})\n"
+
+
+def _make_folders(paths) -> None:
+    for p in paths:
+        Path(p).parent.mkdir(parents=True, exist_ok=True)
+
+
+def _steps(names, what: str):
+    """``names`` one by one, with a progress bar when there are several and they take over a second."""
+    bar = _Progress(what, what)
+    try:
+        for k, n in enumerate(names):
+            yield n
+            bar(Step(f"{n} done", k + 1, len(names)))
+    finally:
+        bar.close()
+
+
+def _interactive() -> bool:
+    """Progress bars only for a person at a terminal: silent when stdout (or stderr) is not one."""
+    return sys.stdout.isatty() and sys.stderr.isatty()
+
+
+class _Progress:
+    """Progress of long library work: a tqdm bar on stderr, shown after a second, when :func:`_interactive`;
+    else the library's messages as lines on stderr (as a log shows them). Takes the library's
+    :class:`squeal_delay.progress.Step` messages (plain strings count one each)."""
+
+    def __init__(self, desc: str, unit: str, lines: bool = False):
+        self.bar = None
+        self.lines = lines
+        if _interactive():
+            from tqdm import tqdm
+
+            self.bar = tqdm(desc=desc, unit=unit, file=sys.stderr, delay=1.0, leave=False, dynamic_ncols=True)
+
+    def __call__(self, message) -> None:
+        if self.bar is None:
+            if self.lines:
+                print(message, file=sys.stderr, flush=True)
+            return
+        done, total = getattr(message, "done", None), getattr(message, "total", None)
+        if total is not None and self.bar.total != round(total):
+            self.bar.total = round(total)
+        self.bar.update((round(done) - self.bar.n) if done is not None else 1)
+        if done is None:  # a plain message: show it beside the count
+            self.bar.set_postfix_str(str(message)[:50], refresh=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 class UsageError(ValueError):
@@ -925,9 +1110,16 @@ def _run_simulate(args) -> str:
             f"(--duration-s {args.duration_s:g} s): at most {args.duration_s - args.impulse_start_s:.6g} s",
         )
     excitation = Excitation(args.impulse_amplitude_m_s2, args.impulse_start_s, args.impulse_width_s)
-    result = simulate(_mode(args), delay, args.duration_s, args.dt_s, args.history, excitation, contact, args.scheme)
-    big = steps > 400_000
-    bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr)) if big else None
+    watch = _Progress("simulate", "step") if _interactive() else None
+    try:
+        result = simulate(
+            _mode(args), delay, args.duration_s, args.dt_s, args.history, excitation, contact, args.scheme, watch
+        )
+    finally:
+        if watch is not None:
+            watch.close()
+    big = steps > 400_000 and _interactive()
+    bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr, delay=1.0)) if big else None
     import numpy as np
 
     overflow = result.overflow_index

@@ -58,6 +58,7 @@ __all__ = [
     "map_summary",
     "ORBIT_MAP_COLUMNS",
     "map_orbit_cells",
+    "propensity_map",
     "orbit_map_summary",
     "band_edges_vs_map",
 ]
@@ -334,6 +335,35 @@ def simulate_plan(
         **{name: result[name] for name in ("amplitude_m", "freq_hz", "asymmetry", "t_bounded_s", "t_end_s")},
     )
     return columns
+
+
+def propensity_map(
+    spec: MapSpec,
+    base: ModeParameters,
+    contact: ContactSeparation,
+    excitation: Excitation,
+    progress=None,
+    chunks: int = 32,
+) -> dict[str, np.ndarray]:
+    """The whole map in one process (:data:`MAP_COLUMNS`, ordered by cell): the same table as the pipeline's
+    shards gathered (the cells are independent runs, so how they are split changes no bit).
+
+    The cells are simulated in ``chunks`` pieces of about equal run time; after each ``progress``, if given, is
+    called with a :class:`squeal_delay.progress.Step` counting the seconds of simulated time done."""
+    from squeal_delay.progress import Step
+
+    plan = map_plan(spec, base, contact, excitation, 1)
+    cost = np.asarray(plan["max_duration_s"], dtype=float)
+    total = float(cost.sum())
+    cuts = np.searchsorted(np.cumsum(cost), np.linspace(0.0, total, max(chunks, 1) + 1)[1:-1], side="right")
+    bounds = np.unique(np.concatenate([[0], cuts, [len(cost)]]))
+    parts, done = [], 0.0
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        parts.append(simulate_plan(spec, base, contact, excitation, {k: v[a:b] for k, v in plan.items()}))
+        done += float(cost[a:b].sum())
+        if progress is not None:
+            progress(Step(f"{done:.4g} of {total:.4g} s of runs", done, total))
+    return {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}
 
 
 def map_cells(

@@ -37,6 +37,7 @@ from squeal_delay.model import ModeArrays, ModeParameters
 from squeal_delay.stability import minimum_delay
 
 __all__ = [
+    "write_sweep",
     "SWEEP_PARAMETERS",
     "SWEEP_COLUMNS",
     "SweepSpec",
@@ -269,6 +270,20 @@ EXPECTED_TRENDS = {
     "damping_ratio": ("increasing", "Sec. 3.3, Fig. 9"),
     "coupling": ("decreasing", "Sec. 3.4, Fig. 10, conclusion 3"),
 }
+
+
+def write_sweep(spec: SweepSpec, base: ModeParameters, csv_path, json_path) -> dict:
+    """Sweep ``spec`` around ``base`` (:func:`sweep`) and write the table (CSV: the swept column, then
+    :data:`SWEEP_COLUMNS`) and its summary (JSON, :func:`sweep_summary`); returns the summary. What the
+    pipeline's sweep rule and ``squeal-delay sweep`` write (Sec. 3.2-3.4, Figs 7-10)."""
+    from squeal_delay.io import write_csv, write_json
+    from squeal_delay.tables import rows_from_columns
+
+    data = sweep(spec.parameter, sweep_values(spec), base)
+    write_csv(csv_path, (SWEEP_PARAMETERS[spec.parameter][2], *SWEEP_COLUMNS), rows_from_columns(data))
+    summary = sweep_summary(spec, base, data)
+    write_json(json_path, summary)
+    return summary
 
 
 def sweep_summary(spec: SweepSpec, base: ModeParameters, data: dict[str, np.ndarray]) -> dict:
