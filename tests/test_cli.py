@@ -627,6 +627,7 @@ def test_a_users_config_file_changes_what_sweep_writes(tmp_path, capsys):
         (["sweep", "--configfile", "no/such.yaml"], "argument --configfile: 'no/such.yaml' is not a file"),
         (["map", "--results-dir", "README.md"], "argument --results-dir: 'README.md' is a file, not a folder"),
         (["map", "--results-dir", "/proc/x"], "argument --results-dir: cannot write under '/proc/x'"),
+        (["sweep", "--results-dir", ""], "argument --results-dir: must name a folder, got an empty string"),
     ],
 )
 def test_pipeline_steps_bad_input_exits_2_naming_the_argument(args, fragment, capsys, monkeypatch):
@@ -684,7 +685,7 @@ def test_the_map_shows_a_progress_bar_on_a_terminal_and_none_in_a_pipe(tmp_path)
     both write the same bytes as the pipeline's map rules."""
     code, shown = _on_a_terminal(["map", "--results-dir", str(tmp_path / "a")], ROOT)
     assert code == 0, shown
-    assert "map:" in shown and "s simulated/s" in shown and "100%" in shown
+    assert "map:" in shown and "s simulated/s" in shown and "/8332 [" in shown
     proc = subprocess.run(
         [str(Path(sys.executable).with_name("squeal-delay")), "map", "--results-dir", str(tmp_path / "b")],
         capture_output=True,

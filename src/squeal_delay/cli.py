@@ -896,6 +896,8 @@ def _pipeline_specs(args):
 
 
 def _results_dir(option: str, path: str) -> Path:
+    if not path.strip():
+        raise UsageError(option, "must name a folder, got an empty string")
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise UsageError(option, f"{path!r} is a file, not a folder")
