@@ -21,6 +21,7 @@ def whole_files(d):
     fig, ax = plt.subplots()
     ax.plot([0, 1], [1, 0])
     fig.savefig(d / "fig.png")
+    fig.savefig(d / "fig.svg")
     plt.close(fig)
     (d / "axes.json").write_text(json.dumps({"tau_s": list(np.linspace(0, 1, 50))}))
     (d / "nb.ipynb").write_text(json.dumps({"cells": [], "nbformat": 4}))

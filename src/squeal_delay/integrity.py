@@ -23,7 +23,7 @@ import numpy as np
 __all__ = ["CHECKED_SUFFIXES", "damage", "damaged_files"]
 
 #: File endings :func:`damage` knows how to check.
-CHECKED_SUFFIXES = (".parquet", ".npy", ".png", ".json", ".ipynb", ".csv")
+CHECKED_SUFFIXES = (".parquet", ".npy", ".png", ".svg", ".json", ".ipynb", ".csv")
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_END = b"IEND\xaeB`\x82"
@@ -75,6 +75,10 @@ def damage(path) -> str | None:
     if suffix == ".png":
         if head[:8] != _PNG_SIGNATURE or tail[-8:] != _PNG_END:
             return "not a whole PNG image (its signature or closing IEND chunk is missing)"
+        return None
+    if suffix == ".svg":
+        if not (head.lstrip().startswith((b"<?xml", b"<svg")) and tail.rstrip().endswith(b"</svg>")):
+            return "not a whole SVG image (its opening or its closing </svg> is missing)"
         return None
     if suffix == ".csv":
         return None if tail.endswith(b"\n") else "the table does not end with a line end (cut short)"
