@@ -99,6 +99,12 @@ def check_report(
         rows = page.locator("table.scorecard tbody tr").count()
         if rows != claims:
             problems.append(f"the scorecard has {rows} rows, claims.csv {claims}")
+        box = page.locator("#parameters")
+        if box.count() != 1 or not box.is_visible() or box.bounding_box()["y"] > page.viewport_size["height"]:
+            problems.append("the parameters used are not on the first screen")
+        elif "f_n = " not in box.inner_text():
+            problems.append("the parameters box does not state the mode")
+        screenshot.parent.mkdir(parents=True, exist_ok=True)
         differs = sum(1 for c in statuses if c == "differs")
         if differs:
             page.click("label[for=show-differs]")
@@ -109,12 +115,7 @@ def check_report(
             if shown != ["status-differs"] * differs:
                 problems.append(f"the differs filter shows {len(shown)} rows ({set(shown)}), expected {differs}")
             page.click("label[for=show-all]")
-        box = page.locator("#parameters")
-        if box.count() != 1 or not box.is_visible() or box.bounding_box()["y"] > page.viewport_size["height"]:
-            problems.append("the parameters used are not on the first screen")
-        elif "f_n = " not in box.inner_text():
-            problems.append("the parameters box does not state the mode")
-        screenshot.parent.mkdir(parents=True, exist_ok=True)
+        page.evaluate("window.scrollTo(0, 0)")  # the first screen, as a reader opens the page
         page.screenshot(path=str(screenshot))
         browser.close()
     print(
