@@ -26,7 +26,7 @@ from squeal_delay import __version__
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model import ModeParameters
 from squeal_delay.progress import Step
-from squeal_delay.specs import load_schema, schema_default
+from squeal_delay.specs import CHARTS, load_schema, schema_default
 from squeal_delay.stability import REGIMES, analyse
 from squeal_delay.tables import (
     ROOT_COLUMNS,
@@ -414,19 +414,20 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         p = sub.add_parser(name, help=text.split(":")[0], description=text + ".")
         if what is not None:
+            choices = list(load_schema()["properties"]["sweeps"]["properties"]) if name == "sweep" else list(CHARTS)
             p.add_argument(
                 "names",
                 nargs="*",
                 metavar=what,
-                help=f"which of the config's {name}s (default: all of them)",
+                help=f"which of the config's {name}s: {', '.join(choices)} (default: all of them)",
             )
         p.add_argument(
             "--configfile",
             action="append",
             metavar="FILE",
-            help="the pipeline's YAML config; repeat to override key by key, as snakemake --configfile "
-            "(default: config/config.yaml in the current folder if there is one, else the schema's defaults, "
-            "the paper's set-up)",
+            help="a YAML config of the pipeline's, merged key by key over config/config.yaml of the current "
+            "folder (if there is one) and the schema's defaults (the paper's set-up); repeat it to override "
+            "in turn, as snakemake --configfile",
         )
         p.add_argument(
             "--results-dir",
@@ -925,6 +926,8 @@ def _run_pipeline_step(args) -> str:
             )
     written: list[Path] = []
     source = " + ".join(files) or "the schema's defaults"
+    if configured is not None and not names:
+        return f"nothing to do: the config has no {args.command}s (config: {source})\n"
     if args.command == "sweep":
         from squeal_delay.sensitivity import write_sweep
 

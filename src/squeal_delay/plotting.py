@@ -386,7 +386,8 @@ def plot_delay_schedules(falling, rising, threshold_s: float):
         ax.axhline(threshold_s, color="C3", lw=0.8, ls=":", label=f"threshold τ* = {threshold_s:.6g} s")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("delay τ (s)")
-        ax.legend(loc="best")
+        # below the axes: the threshold line spans the plot's width, and a legend inside would cover it
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=8)
         ax.set_title("Fig. 19: the delay changing with time")
         fig.tight_layout()
     return fig
