@@ -104,22 +104,24 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
 
 
 def cli_check(copy: Path, out: Path) -> list[str]:
-    """`squeal-delay sweep`, `chart` and `map`, run in the clean build's folder, write the same bytes as the
-    rules did (the promise that a user without Snakemake gets the same results)."""
+    """`squeal-delay sweep`, `chart` and `map` with --figures, run in the clean build's folder, write the same
+    bytes as the rules did, data and figures (the promise that a user without Snakemake gets the same results)."""
     exe = Path(sys.executable).with_name("squeal-delay")
     problems = []
     for command in ("sweep", "chart", "map"):
-        proc = run([str(exe), command, "--results-dir", str(out)], copy)
+        proc = run([str(exe), command, "--figures", "--results-dir", str(out)], copy)
         if proc.returncode != 0:
             problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
     made = sorted(p for p in out.rglob("*") if p.is_file())
-    if len(made) < 14:
+    if len(made) < 30:
         problems.append(f"the command line wrote only {len(made)} files")
     for p in made:
         rel = p.relative_to(out)
         if not filecmp.cmp(p, copy / "results" / rel, shallow=False):
             problems.append(f"squeal-delay wrote {rel} unlike the rule")
-    print(f"command line: sweep, chart and map wrote {len(made)} files, identical to the rules' ({not problems})")
+    print(
+        f"command line: sweep, chart and map --figures wrote {len(made)} files, identical to the rules': {not problems}"
+    )
     return problems
 
 

@@ -607,6 +607,18 @@ def test_sweep_and_chart_write_the_pipelines_files(tmp_path, capsys, monkeypatch
     assert not (tmp_path / "charts/chart_tau_frequency.json").exists()
 
 
+def test_figures_draws_the_pipelines_figures_of_what_was_written(tmp_path, capsys, monkeypatch):
+    from squeal_delay.integrity import damage
+
+    monkeypatch.chdir(ROOT)
+    assert main(["sweep", "natural_frequency", "--figures", "--results-dir", str(tmp_path)]) == 0
+    drawn = sorted(p.name for p in (tmp_path / "figures").iterdir())
+    assert drawn == ["fig07.png", "fig07.svg", "fig08.png", "fig08.svg"]
+    assert all(damage(tmp_path / "figures" / n) is None for n in drawn)
+    assert "natural frequency f_n (Hz)" in (tmp_path / "figures/fig07.svg").read_text()
+    assert capsys.readouterr().out.count("wrote ") == 2 + 4
+
+
 def test_a_users_config_file_changes_what_sweep_writes(tmp_path, capsys):
     config = tmp_path / "mine.yaml"
     config.write_text("mode:\n  natural_frequency_hz: 900.0\nsweeps:\n  coupling:\n    points: 5\n")

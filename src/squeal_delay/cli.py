@@ -435,6 +435,13 @@ def build_parser() -> argparse.ArgumentParser:
             metavar="DIR",
             help="folder the files go under, laid out as the pipeline's results/ (default: results)",
         )
+        p.add_argument(
+            "--figures",
+            action="store_true",
+            help="also draw the pipeline's figures of these results (PNG and SVG under figures/: "
+            + {"sweep": "fig07-fig10", "chart": "chart_<PLANE>", "map": "map_amplitude, map_frequency"}[name]
+            + ")",
+        )
         p.set_defaults(handler=_run_pipeline_step)
     return parser
 
@@ -959,7 +966,53 @@ def _run_pipeline_step(args) -> str:
         write_columns(paths[0], columns)
         write_json(paths[1], map_summary(columns))
         written += paths
+    if args.figures:
+        written += _draw_figures(args.command, names, specs, root)
     return "".join(f"wrote {p}\n" for p in written) + f"(config: {source})\n"
+
+
+#: The figures the pipeline draws from each sweep: (rule name, kind of plot_sweep).
+SWEEP_FIGURES = {
+    "natural_frequency": (("fig07", "min_delay"), ("fig08", "onset_frequency")),
+    "damping_ratio": (("fig09", "min_delay"),),
+    "coupling": (("fig10", "min_delay"),),
+}
+
+
+def _draw_figures(command: str, names, specs, root: Path) -> list[Path]:
+    """The figures of the pipeline's figure rules for what ``command`` wrote under ``root`` (same functions, same
+    inputs: the same bytes), as PNG and SVG under ``root``/figures."""
+    from squeal_delay import plotting
+
+    figures = root / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    out: list[Path] = []
+
+    def save(fig, name):
+        paths = [figures / f"{name}.png", figures / f"{name}.svg"]
+        plotting.save_figure(fig, *paths)
+        out.extend(paths)
+
+    if command == "sweep":
+        for n in names:
+            data = [root / "sweeps" / f"min_delay_vs_{n}.{ext}" for ext in ("csv", "json")]
+            for name, kind in SWEEP_FIGURES.get(n, ()):
+                save(plotting.plot_sweep(*data, kind), name)
+    elif command == "chart":
+        for n in names:
+            save(
+                plotting.plot_chart(*(root / "charts" / f"chart_{n}{e}" for e in (".npy", ".json", "_curves.parquet"))),
+                f"chart_{n}",
+            )
+    else:
+        from squeal_delay.maps import map_crossing_curves
+
+        spec, mode = specs.maps.map, specs.mode
+        curves = map_crossing_curves(spec, mode)
+        table = root / "maps" / "propensity_map.parquet"
+        for quantity, name in (("amplitude_m", "map_amplitude"), ("freq_hz", "map_frequency")):
+            save(plotting.plot_map(table, quantity, spec.parameter, spec.spacing, mode.coupling_per_s2, curves), name)
+    return out
 
 
 def _make_folders(paths) -> None:
