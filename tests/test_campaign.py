@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from squeal_delay.campaign import RecordingSheetError, match_modes, read_recording_sheet, recording_event_rows
+from squeal_delay.campaign import match_modes, read_recording_sheet, recording_event_rows
+from squeal_delay.errors import RecordingSheetError
 from squeal_delay.modesheet import propensity_table, read_mode_sheet
 from squeal_delay.signals import EventSpec, RecordSpec, record_signal
 

@@ -15,9 +15,9 @@ import sys
 import numpy as np
 import pytest
 
+from squeal_delay.errors import ModeSheetError
 from squeal_delay.modesheet import (
     PROPENSITY_COLUMNS,
-    ModeSheetError,
     propensity_ranking,
     propensity_table,
     read_mode_sheet,

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from squeal_delay.signals import SignalError, read_signal
+from squeal_delay.errors import SignalError
+from squeal_delay.signals import read_signal
 
 FS = 25600.0
 T = np.arange(12800) / FS

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import yaml
 
+from squeal_delay.errors import ConfigError
 from squeal_delay.maps import MapSpec
 from squeal_delay.model import PAPER_MODE, ModeParameters
 from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
 from squeal_delay.specs import (
-    ConfigError,
     build_specs,
     coerce,
     default_config,
@@ -151,7 +151,7 @@ def test_non_finite_numbers_are_refused_by_name(config, key):
 
 
 def test_signal_check_is_cached_while_the_file_and_settings_are_unchanged(tmp_path, monkeypatch):
-    from squeal_delay.signals import SignalError
+    from squeal_delay.errors import SignalError
     from squeal_delay.specs import SignalSpec
 
     t = np.arange(4000) / 10_000.0

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from squeal_delay.events import tf_metrics
 from squeal_delay.signals import BurstSpec, burst_signal
 from squeal_delay.timefreq import (
     METRIC_KEYS,
@@ -16,7 +17,6 @@ from squeal_delay.timefreq import (
     psd_peak_frequency,
     ridge,
     spectrogram,
-    tf_metrics,
     zero_crossing_frequency,
 )
 

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -255,7 +256,52 @@ def test_nested_and_list_overrides_are_typed(workdir):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout + proc.stderr
-    assert "linear_tau0.0003.parquet" in out and "linear_tau0.00031.parquet" in out
+    assert "linear_unstable_1.parquet" in out and "linear_unstable_2.parquet" in out
+
+
+def test_a_delay_of_eleven_digits_is_simulated_at_exactly_that_delay(workdir):
+    """File names carry run names, not values: near tau* = 0.000291363 s the 7th digit decides the side of the
+    crossing, and the old ``linear_tau{delay:g}`` names kept only six."""
+    import pyarrow.parquet as pq
+
+    from squeal_delay.model import PAPER_MODE
+    from squeal_delay.simulate import Excitation, simulate
+
+    delay = 0.00029123456
+    proc = snakemake(
+        workdir,
+        "fig12",
+        "--config",
+        f"simulation={{linear: {{unstable_delays_s: [{delay!r}], duration_s: 0.25}}}}",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    path = workdir / "results/simulations/linear_unstable_1.parquet"
+    meta = json.loads(pq.ParquetFile(path).schema_arrow.metadata[b"squeal_delay"])
+    assert meta["run"] == "unstable_1" and meta["parameters"]["delay_s"] == delay
+    x = pq.read_table(path).column("x_m").to_numpy()
+    pulse = Excitation(100.0, 0.01, 1e-4)  # the config's excitation
+    exact = simulate(PAPER_MODE, delay, 0.25, 1e-5, "hermite", pulse).x_m
+    rounded = simulate(PAPER_MODE, float(f"{delay:g}"), 0.25, 1e-5, "hermite", pulse).x_m
+    assert np.array_equal(x, exact)
+    assert not np.array_equal(x, rounded)
+
+
+def test_a_preload_of_1e_5_newton_builds_and_is_used(workdir):
+    """A preload under 1e-4 N formatted as ``1e-05``, which the old file-name pattern refused."""
+    import pyarrow.parquet as pq
+
+    proc = snakemake(
+        workdir,
+        "fig16",
+        "--config",
+        "simulation={contact: {normal_force_N: 1.0e-5, duration_s: 0.05}}",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    path = workdir / "results/simulations/contact.parquet"
+    meta = json.loads(pq.ParquetFile(path).schema_arrow.metadata[b"squeal_delay"])
+    assert meta["parameters"]["contact"]["normal_force_N"] == 1e-5
+    normal = pq.read_table(path).column("normal_force_N").to_numpy()
+    assert normal[0] == 1e-5  # at rest, N = N0 exactly
 
 
 def test_a_wrong_override_names_the_key_without_the_old_hint(workdir):

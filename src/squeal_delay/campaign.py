@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
+from squeal_delay.errors import RecordingSheetError
 from squeal_delay.signals import EventSpec, RecordSpec
 
 __all__ = [
-    "RecordingSheetError",
     "Recording",
     "read_recording_sheet",
     "RECORDING_EVENT_COLUMNS",
@@ -34,10 +34,6 @@ __all__ = [
 
 #: The most recordings a campaign may hold (one job each).
 MAX_RECORDINGS = 5000
-
-
-class RecordingSheetError(ValueError):
-    """A recording sheet that cannot be used; the message names the file, the row and the column."""
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,9 @@ import sys
 from pathlib import Path
 
 from squeal_delay import __version__
+from squeal_delay.errors import ModeSheetError, SignalError, UsageError
 from squeal_delay.io import csv_text, json_text
+from squeal_delay.layout import ResultsLayout
 from squeal_delay.model import ModeParameters
 from squeal_delay.progress import Step
 from squeal_delay.specs import CHARTS, load_schema, schema_default
@@ -932,6 +934,7 @@ def _run_pipeline_step(args) -> str:
                 f"{unknown[0]!r} is not one of the config's {args.command}s ({allowed})",
             )
     written: list[Path] = []
+    layout = ResultsLayout(str(root))
     source = " + ".join(files) or "the schema's defaults"
     if configured is not None and not names:
         return f"nothing to do: the config has no {args.command}s (config: {source})\n"
@@ -939,7 +942,7 @@ def _run_pipeline_step(args) -> str:
         from squeal_delay.sensitivity import write_sweep
 
         for n in _steps(names, "sweeps"):
-            paths = [root / "sweeps" / f"min_delay_vs_{n}.{ext}" for ext in ("csv", "json")]
+            paths = [Path(p) for p in layout.sweep(n).values()]
             _make_folders(paths)
             write_sweep(specs.sweeps[n], specs.mode, *paths)
             written += paths
@@ -947,7 +950,7 @@ def _run_pipeline_step(args) -> str:
         from squeal_delay.sensitivity import chart_from_spec, write_chart
 
         for n in _steps(names, "charts"):
-            paths = [root / "charts" / f"chart_{n}{end}" for end in (".npy", ".json", "_curves.parquet")]
+            paths = [Path(p) for p in layout.chart(n).values()]
             _make_folders(paths)
             write_chart(chart_from_spec(specs.mode, specs.charts[n]), *paths)
             written += paths
@@ -961,7 +964,7 @@ def _run_pipeline_step(args) -> str:
             columns = propensity_map(jobs.map, specs.mode, jobs.contact, jobs.excitation, progress=bar)
         finally:
             bar.close()
-        paths = [root / "maps" / "propensity_map.parquet", root / "maps" / "propensity_map.json"]
+        paths = [Path(p) for p in layout.propensity_map().values()]
         _make_folders(paths)
         write_columns(paths[0], columns)
         write_json(paths[1], map_summary(columns))
@@ -984,32 +987,29 @@ def _draw_figures(command: str, names, specs, root: Path) -> list[Path]:
     inputs: the same bytes), as PNG and SVG under ``root``/figures."""
     from squeal_delay import plotting
 
-    figures = root / "figures"
-    figures.mkdir(parents=True, exist_ok=True)
+    layout = ResultsLayout(str(root))
     out: list[Path] = []
 
     def save(fig, name):
-        paths = [figures / f"{name}.png", figures / f"{name}.svg"]
+        paths = [Path(p) for p in layout.figure(name).values()]
+        _make_folders(paths)
         plotting.save_figure(fig, *paths)
         out.extend(paths)
 
     if command == "sweep":
         for n in names:
-            data = [root / "sweeps" / f"min_delay_vs_{n}.{ext}" for ext in ("csv", "json")]
+            data = list(layout.sweep(n).values())
             for name, kind in SWEEP_FIGURES.get(n, ()):
                 save(plotting.plot_sweep(*data, kind), name)
     elif command == "chart":
         for n in names:
-            save(
-                plotting.plot_chart(*(root / "charts" / f"chart_{n}{e}" for e in (".npy", ".json", "_curves.parquet"))),
-                f"chart_{n}",
-            )
+            save(plotting.plot_chart(*layout.chart(n).values()), f"chart_{n}")
     else:
         from squeal_delay.maps import map_crossing_curves
 
         spec, mode = specs.maps.map, specs.mode
         curves = map_crossing_curves(spec, mode)
-        table = root / "maps" / "propensity_map.parquet"
+        table = layout.propensity_map()["table"]
         for quantity, name in (("amplitude_m", "map_amplitude"), ("freq_hz", "map_frequency")):
             save(plotting.plot_map(table, quantity, spec.parameter, spec.spacing, mode.coupling_per_s2, curves), name)
     return out
@@ -1064,13 +1064,6 @@ class _Progress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
-
-
-class UsageError(ValueError):
-    """A user's mistake found after parsing: (option, message)."""
-
-    def __init__(self, option: str, message: str):
-        super().__init__(f"argument {option}: {message}")
 
 
 def _run_simulate(args) -> str:
@@ -1254,9 +1247,9 @@ def _warn(args, text: str) -> None:
 
 
 def _run_tf_metrics(args) -> str:
-    from squeal_delay.events import EVENT_COLUMNS, squeal_events
-    from squeal_delay.signals import SignalError, read_signal
-    from squeal_delay.timefreq import METRIC_KEYS, loudest_metrics
+    from squeal_delay.events import EVENT_COLUMNS, loudest_metrics, squeal_events
+    from squeal_delay.signals import read_signal
+    from squeal_delay.timefreq import METRIC_KEYS
 
     try:
         sig = read_signal(
@@ -1308,7 +1301,6 @@ def _run_tf_metrics(args) -> str:
 def _run_propensity(args) -> str:
     from squeal_delay.modesheet import (
         PROPENSITY_COLUMNS,
-        ModeSheetError,
         propensity_ranking,
         propensity_table,
         read_mode_sheet,

@@ -46,7 +46,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["DEFAULT_PROMINENCE", "SquealEvent", "EVENT_COLUMNS", "squeal_events", "burst_metrics"]
+from squeal_delay.timefreq import (
+    METRIC_KEYS,
+    TFMetrics,
+    _power_of_two_scale,
+    bandpass,
+    check_spectrogram_size,
+    ridge,
+    spectrogram,
+)
+
+__all__ = [
+    "DEFAULT_PROMINENCE",
+    "SquealEvent",
+    "EVENT_COLUMNS",
+    "squeal_events",
+    "burst_metrics",
+    "tf_metrics",
+    "loudest_metrics",
+]
 
 #: The lowest frequency searched (Hz): squeal is a tone of kilohertz; below a few hundred hertz brakes groan and
 #: moan, and a window's leakage of a slow trend or a low tone would stand out of the noise like a squeal.
@@ -142,8 +160,6 @@ def burst_metrics(
     record's first or last valid sample.
     """
     from scipy import signal
-
-    from squeal_delay.timefreq import METRIC_KEYS, TFMetrics
 
     t = np.arange(len(x)) / fs
     values: dict = {}
@@ -263,15 +279,6 @@ def squeal_events(
 
     from scipy import signal
     from scipy.ndimage import uniform_filter1d
-
-    from squeal_delay.timefreq import (
-        TFMetrics,
-        _power_of_two_scale,
-        bandpass,
-        check_spectrogram_size,
-        ridge,
-        spectrogram,
-    )
 
     x = np.asarray(x, dtype=float)
     scale = _power_of_two_scale(x)  # a signal near the floating-point limits, squared, would over- or underflow
@@ -411,3 +418,32 @@ def squeal_events(
         end_s = float(t[-1]) if at_end else float(t[hi - 1])
         events.append(SquealEvent(start_s, end_s, a_pk, f_c, at_start, at_end, metrics))
     return events
+
+
+def tf_metrics(
+    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, threshold: float | None = None
+) -> TFMetrics:
+    """The time-frequency metrics of the loudest squeal event of ``x`` sampled at ``sampling_rate_hz`` (Hz).
+
+    The events and their metrics are :func:`squeal_events`'s; ``details`` adds the event's
+    extent and the number of events. A record without an event has every metric None, with the reason.
+    """
+    return loudest_metrics(squeal_events(x, sampling_rate_hz, window_s, hop_s, threshold), threshold)
+
+
+def loudest_metrics(events, threshold: float | None = None) -> TFMetrics:
+    """The metrics of the loudest of ``events`` (:func:`squeal_events`), with its extent and
+    the event count in ``details``; every metric None, with the reason, if there is none."""
+    if not events:
+        why = (
+            "no squeal event: no tonal component 20 dB over the broadband noise"
+            if threshold is None
+            else f"no squeal event: no tonal component reaches the threshold {threshold:g}"
+        )
+        return TFMetrics({}, {k: why for k in METRIC_KEYS}, {"events": 0})
+    loudest = max(events, key=lambda e: e.peak_level)
+    m = loudest.metrics
+    details = dict(
+        m.details, events=len(events), event_s=[loudest.start_s, loudest.end_s], peak_level=loudest.peak_level
+    )
+    return TFMetrics(m.values, m.reasons, details)

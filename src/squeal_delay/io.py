@@ -295,6 +295,19 @@ _MISSING = {"", "nan", "NaN", "NA", "N/A", "null", "NULL", "None", "-nan", "n/a"
 _BOOLS = {"True": True, "true": True, "TRUE": True, "False": False, "false": False, "FALSE": False}
 
 
+def read_metadata(path) -> dict | None:
+    """How a table written by :func:`write_columns` was made: the ``metadata`` it was written with (from the
+    Parquet file's key-value metadata, or a CSV file's companion JSON), or None if it has none."""
+    path = Path(path)
+    if path.suffix.lower() == ".parquet":
+        import pyarrow.parquet as pq
+
+        stored = (pq.ParquetFile(path).schema_arrow.metadata or {}).get(METADATA_KEY.encode())
+        return None if stored is None else json.loads(stored)
+    companion = companion_json(path)
+    return json.loads(companion.read_text(encoding="utf-8")) if companion.is_file() else None
+
+
 def _csv_column(cells: list[str], text: bool) -> np.ndarray:
     """One CSV column as pandas' ``read_csv`` types it: int64, float64 (missing cells NaN), bool, else strings
     (missing cells NaN unless ``text``, where every cell stays the string it is)."""

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.errors import ModeSheetError
 from squeal_delay.model import ModeArrays, ModeParameters
 from squeal_delay.stability import minimum_delay, squared_crossing_frequencies, unstable_at_zero_delay
 
@@ -23,7 +24,6 @@ __all__ = [
     "MODE_COLUMNS",
     "PROPENSITY_COLUMNS",
     "SHEET_REGIMES",
-    "ModeSheetError",
     "ModeSheet",
     "read_mode_sheet",
     "sheet_regimes",
@@ -63,10 +63,6 @@ MAX_SHEET_ROWS = 1_000_000
 #: The most modes the pipeline takes from ``mode_sheet`` (three jobs and a report section each); a bigger
 #: sheet is ranked by ``squeal-delay propensity`` and its leading modes put in a sheet of their own.
 MAX_PIPELINE_MODES = 200
-
-
-class ModeSheetError(ValueError):
-    """A mode sheet that cannot be used; the message names the file, the row and the column."""
 
 
 @dataclass(frozen=True, eq=False)

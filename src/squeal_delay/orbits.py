@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from squeal_delay._lazy import lazy_module
+from squeal_delay.errors import OrbitSolveError
 from squeal_delay.progress import Step
 
 # scipy and threadpoolctl load on first use, so that importing this module (for its checks) stays light
@@ -273,10 +274,6 @@ def _residual(s: _State, zeta: float, jacobian: bool = True):
     J[2 * n, n] = 1.0
     J[2 * n + 1, 0] = 1.0
     return r, J
-
-
-class OrbitSolveError(ValueError):
-    """Newton's method did not converge to an orbit from the given start."""
 
 
 def _newton(

@@ -295,13 +295,19 @@ def plot_chart(counts_npy, axes_json, curves_parquet):
     return fig
 
 
-def _tau_label(path) -> str:
-    stem = Path(path).stem
-    return stem.split("_tau", 1)[1].split("_", 1)[0] if "_tau" in stem else stem
+def _run_delay_label(path) -> str:
+    """The delay a stored run was made with, from its metadata (all its digits), for a panel's title."""
+    from squeal_delay.io import read_metadata
+
+    metadata = read_metadata(path)
+    if metadata is None:
+        raise ValueError(f"{path}: the run records no metadata (written by an older squeal-delay?): rebuild it")
+    return repr(float(metadata["parameters"]["delay_s"]))
 
 
 def plot_runs(parquet_paths, title: str):
-    """Figs 12, 13: displacement (µm) over time of linear runs, one panel per run."""
+    """Figs 12, 13: displacement (µm) over time of linear runs, one panel per run, titled by the delay each run
+    records in its metadata."""
     from squeal_delay.io import read_columns
 
     with plt.rc_context(STYLE):
@@ -312,7 +318,7 @@ def plot_runs(parquet_paths, title: str):
             data = read_columns(path)
             ax.plot(data["t_s"], data["x_m"] * 1e6, lw=0.5, color="C0")
             ax.set_ylabel("x (µm)")
-            ax.set_title(f"τ = {_tau_label(path)} s", fontsize=9)
+            ax.set_title(f"τ = {_run_delay_label(path)} s", fontsize=9)
         axes[-1, 0].set_xlabel("time (s)")
         fig.suptitle(title)
         fig.tight_layout()

@@ -39,6 +39,8 @@ from pathlib import Path
 
 import numpy as np
 
+from squeal_delay.errors import SignalError
+
 __all__ = ["FORMATS", "TIME_UNITS", "Recording", "read_recording", "time_unit_of"]
 
 #: File endings and the format each is read as.
@@ -86,11 +88,7 @@ class Recording:
 
 
 def _error(path, problem: str, option: str | None = None):
-    from squeal_delay.signals import SignalError
-
-    err = SignalError(f"{path}: {problem}")
-    err.option = option
-    raise err
+    raise SignalError(f"{path}: {problem}", option)
 
 
 def _check_samples(path, count: int, what: str = "the signal") -> None:

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from squeal_delay.errors import SignalError
 from squeal_delay.readers import MAX_SIGNAL_SAMPLES
 
 __all__ = [
     "MAX_SIGNAL_SAMPLES",
-    "SignalError",
     "Signal",
     "read_signal",
     "BurstSpec",
@@ -32,13 +32,6 @@ __all__ = [
     "record_signal",
     "random_record",
 ]
-
-
-class SignalError(ValueError):
-    """A signal file that cannot be analysed; the message names the file and the problem, ``option`` the
-    command-line option to blame where there is one (else None: the file itself)."""
-
-    option: str | None = None
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ __all__ = [
     "amplitude_vs_preload",
     "peak_amplitudes",
     "envelope_ratio",
+    "run_metadata",
     "linear_run_summary",
     "contact_run_summary",
     "proportionality",
@@ -141,6 +142,38 @@ def envelope_ratio(t_s, x, early: tuple[float, float], late: tuple[float, float]
     a = np.max(np.abs(x[(t >= early[0]) & (t < early[1])]))
     b = np.max(np.abs(x[(t >= late[0]) & (t < late[1])]))
     return float(b / a)
+
+
+def run_metadata(
+    name: str,
+    mode: ModeParameters,
+    delay_s: float,
+    duration_s: float,
+    excitation: Excitation,
+    contact: ContactSeparation | None,
+    result,
+) -> dict:
+    """What a stored run of Figs 12, 13 or 16 records of how it was made (its file's metadata): the run name, every
+    parameter with all its digits (the mode, the delay, the step, the history, the pulse, the contact), the rows and
+    the largest displacement."""
+    from dataclasses import asdict
+
+    settings = result.settings
+    return {
+        "run": name,
+        "parameters": {
+            "mode": asdict(mode),
+            "delay_s": delay_s,
+            "duration_s": duration_s,
+            "dt_s": settings["dt_s"],
+            "scheme": settings["scheme"],
+            "history": settings["history"],
+            "excitation": asdict(excitation),
+            "contact": None if contact is None else asdict(contact),
+        },
+        "rows": len(result.t_s),
+        "max_abs_x_m": float(np.max(np.abs(result.x_m))),
+    }
 
 
 def linear_run_summary(t_s, x, delay_s: float, mode: ModeParameters, fit_window_s: float) -> dict:

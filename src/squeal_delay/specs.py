@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import yaml
 
+from squeal_delay.errors import ConfigError
 from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
@@ -35,7 +36,6 @@ if TYPE_CHECKING:  # the science modules are imported when specs are built, so t
 
 __all__ = [
     "SCHEMA_DIR",
-    "ConfigError",
     "load_schema",
     "schema_default",
     "default_config",
@@ -47,6 +47,7 @@ __all__ = [
     "LinearRunsSpec",
     "ContactRunSpec",
     "PreloadSpec",
+    "SimulationRun",
     "SimulationSpec",
     "RampScenario",
     "DisappearanceSpec",
@@ -65,16 +66,6 @@ SCHEMA_DIR = Path(__file__).resolve().with_name("schemas")
 
 #: Stability charts: plane name -> swept parameter (the rows).
 CHARTS = {"tau_coupling": "coupling", "tau_frequency": "natural_frequency"}
-
-
-class ConfigError(ValueError):
-    """A configuration value that is not allowed; ``key`` is its dotted path."""
-
-    def __init__(self, key: str, message: str):
-        self.key = key
-        super().__init__(
-            f"config key '{key}'{message if message.startswith(' = ') else ': ' + message}" if key else message
-        )
 
 
 @cache
@@ -442,6 +433,23 @@ class LinearRunsSpec:
     table_duration_s: float
     fit_window_s: float
 
+    @property
+    def unstable_runs(self) -> tuple[str, ...]:
+        """The run names of ``unstable_delays_s`` (Fig. 12): ``unstable_1``, ``unstable_2``, ..."""
+        return tuple(f"unstable_{i}" for i in range(1, len(self.unstable_delays_s) + 1))
+
+    @property
+    def stable_runs(self) -> tuple[str, ...]:
+        """The run names of ``stable_delays_s`` (Fig. 13): ``stable_1``, ``stable_2``, ..."""
+        return tuple(f"stable_{i}" for i in range(1, len(self.stable_delays_s) + 1))
+
+    @property
+    def runs(self) -> dict[str, float]:
+        """Every linear run's delay (s) by its run name, the unstable runs first. The name, not the delay, makes
+        the file name, so the delay reaches its run with all its digits."""
+        names = self.unstable_runs + self.stable_runs
+        return dict(zip(names, self.unstable_delays_s + self.stable_delays_s, strict=True))
+
 
 @dataclass(frozen=True)
 class ContactRunSpec:
@@ -462,6 +470,16 @@ class PreloadSpec:
 
 
 @dataclass(frozen=True)
+class SimulationRun:
+    """One stored run of Figs 12, 13 or 16: its run name (the file's name) and the values it is made with."""
+
+    name: str
+    delay_s: float
+    duration_s: float
+    contact: ContactSeparation | None
+
+
+@dataclass(frozen=True)
 class SimulationSpec:
     """Sec. 4.1, 4.2.1: the step, the history interpolation, the excitation and the runs."""
 
@@ -471,6 +489,15 @@ class SimulationSpec:
     linear: LinearRunsSpec
     contact: ContactRunSpec
     preload: PreloadSpec
+
+    def linear_run(self, name: str) -> SimulationRun:
+        """The linear run named ``name`` (one of :attr:`LinearRunsSpec.runs`)."""
+        return SimulationRun(name, self.linear.runs[name], self.linear.duration_s, None)
+
+    @property
+    def contact_run(self) -> SimulationRun:
+        """The contact-separation run of Fig. 16."""
+        return SimulationRun("contact", self.contact.delay_s, self.contact.duration_s, self.contact.contact)
 
 
 @dataclass(frozen=True)

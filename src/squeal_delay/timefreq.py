@@ -10,7 +10,7 @@ Estimators
 * :func:`zero_crossing_frequency` - one frequency per cycle from the upward zero crossings of the
   band-passed signal (linear interpolation between samples).
 
-Metrics (:func:`tf_metrics`; the definitions are also in docs/timefrequency.md)
+Metrics (:func:`squeal_delay.events.tf_metrics`; the definitions are also in docs/timefrequency.md)
 ------------------------------------------------------------------------------
 With A(t) the smoothed Hilbert envelope and f(t) the Hilbert instantaneous frequency of the band-passed
 signal (band f_c (1 +- 0.25), f_c the median spectrogram ridge over the frames within 6 dB of the loudest):
@@ -62,8 +62,6 @@ __all__ = [
     "TimeFrequencyView",
     "timefreq_view",
     "TFMetrics",
-    "tf_metrics",
-    "loudest_metrics",
     "COMPARISON_COLUMNS",
     "compare_metrics",
 ]
@@ -319,37 +317,6 @@ def _power_of_two_scale(x: np.ndarray) -> float:
     if peak == 0.0 or 1e-100 <= peak <= 1e100:
         return 1.0
     return 2.0 ** round(math.log2(peak))
-
-
-def tf_metrics(
-    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, threshold: float | None = None
-) -> TFMetrics:
-    """The time-frequency metrics of the loudest squeal event of ``x`` sampled at ``sampling_rate_hz`` (Hz).
-
-    The events and their metrics are :func:`squeal_delay.events.squeal_events`'s; ``details`` adds the event's
-    extent and the number of events. A record without an event has every metric None, with the reason.
-    """
-    from squeal_delay.events import squeal_events
-
-    return loudest_metrics(squeal_events(x, sampling_rate_hz, window_s, hop_s, threshold), threshold)
-
-
-def loudest_metrics(events, threshold: float | None = None) -> TFMetrics:
-    """The metrics of the loudest of ``events`` (:func:`squeal_delay.events.squeal_events`), with its extent and
-    the event count in ``details``; every metric None, with the reason, if there is none."""
-    if not events:
-        why = (
-            "no squeal event: no tonal component 20 dB over the broadband noise"
-            if threshold is None
-            else f"no squeal event: no tonal component reaches the threshold {threshold:g}"
-        )
-        return TFMetrics({}, {k: why for k in METRIC_KEYS}, {"events": 0})
-    loudest = max(events, key=lambda e: e.peak_level)
-    m = loudest.metrics
-    details = dict(
-        m.details, events=len(events), event_s=[loudest.start_s, loudest.end_s], peak_level=loudest.peak_level
-    )
-    return TFMetrics(m.values, m.reasons, details)
 
 
 #: Columns of :func:`compare_metrics`'s rows.

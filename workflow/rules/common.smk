@@ -12,17 +12,22 @@ try:
     from squeal_delay.campaign import (
         STAND_IN_CAMPAIGN,
         Recording,
-        RecordingSheetError,
         read_recording_sheet,
     )
+    from squeal_delay.errors import (
+        ConfigError,
+        ModeSheetError,
+        RecordingSheetError,
+        SignalError,
+    )
     from squeal_delay.integrity import damaged_files
+    from squeal_delay.io import input_file_problem
+    from squeal_delay.layout import RESULTS
     from squeal_delay.modesheet import (
         MAX_PIPELINE_MODES,
-        ModeSheetError,
         read_mode_sheet,
     )
-    from squeal_delay.signals import SignalError
-    from squeal_delay.specs import CHARTS, ConfigError, build_specs
+    from squeal_delay.specs import CHARTS, build_specs
     from squeal_delay.timefreq import check_spectrogram_size
 except ImportError as err:
     raise WorkflowError(
@@ -126,8 +131,6 @@ else:
     except RecordingSheetError as err:
         raise WorkflowError(f"Invalid configuration: campaign.sheet: {err}") from None
     for _r in RECORDINGS.values():
-        from squeal_delay.io import input_file_problem
-
         _problem = input_file_problem(_r.path)
         if _problem is not None:
             raise WorkflowError(
@@ -148,15 +151,9 @@ SWEEPS = list(SPECS.sweeps)
 MODES = list(MODE_SHEET.names)
 
 
-def linear_runs(delays):
-    """Paths of the linear runs at these delays (s)."""
-    return [f"results/simulations/linear_tau{float(d):g}.parquet" for d in delays]
-
-
-def contact_run():
-    """Path of the contact-separation run of Fig 16."""
-    c = SPECS.simulation.contact
-    return f"results/simulations/contact_tau{c.delay_s:g}_N{c.contact.normal_force_N:g}.parquet"
+def linear_runs(names):
+    """Paths of the linear runs named ``names`` (run names of SPECS.simulation.linear.runs)."""
+    return [RESULTS.linear_run(name) for name in names]
 
 
 def figures(*names):

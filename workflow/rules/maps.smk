@@ -44,8 +44,7 @@ rule map_gather:
             shard=range(SPECS.maps.shards),
         ),
     output:
-        table="results/maps/propensity_map.parquet",
-        summary="results/maps/propensity_map.json",
+        **RESULTS.propensity_map(),
     log:
         "results/logs/map_gather.log",
     conda:

@@ -9,10 +9,9 @@ wildcard_constraints:
 
 rule sweep:
     output:
-        csv="results/sweeps/min_delay_vs_{parameter}.csv",
-        json="results/sweeps/min_delay_vs_{parameter}.json",
+        **RESULTS.sweep("{parameter}"),
     log:
-        "results/logs/sweep_{parameter}.log",
+        RESULTS.log("sweep_{parameter}"),
     conda:
         CONDA_ENV
     params:
@@ -39,11 +38,9 @@ rule onset_frequency_vs_delay:
 
 rule stability_chart:
     output:
-        counts="results/charts/chart_{plane}.npy",
-        axes="results/charts/chart_{plane}.json",
-        curves="results/charts/chart_{plane}_curves.parquet",
+        **RESULTS.chart("{plane}"),
     log:
-        "results/logs/stability_chart_{plane}.log",
+        RESULTS.log("stability_chart_{plane}"),
     conda:
         CONDA_ENV
     params:

@@ -4,34 +4,35 @@
 
 
 wildcard_constraints:
-    delay="[0-9.e-]+",
-    force="[0-9.e+]+",
+    run="|".join(re.escape(name) for name in SPECS.simulation.linear.runs),
 
 
 rule simulate_linear:
     output:
-        "results/simulations/linear_tau{delay}.parquet",
+        RESULTS.linear_run("{run}"),
     log:
-        "results/logs/simulate_linear_tau{delay}.log",
+        RESULTS.log("simulate_linear_{run}"),
     conda:
         CONDA_ENV
     params:
         library=LIBRARY,
-        specs=specs("mode", "simulation", separation=False),
+        specs=lambda wildcards: specs(
+            "mode", "simulation", run=SPECS.simulation.linear_run(wildcards.run)
+        ),
     script:
         "../scripts/simulate_run.py"
 
 
 rule simulate_contact:
     output:
-        "results/simulations/contact_tau{delay}_N{force}.parquet",
+        RESULTS.contact_run(),
     log:
-        "results/logs/simulate_contact_tau{delay}_N{force}.log",
+        RESULTS.log("simulate_contact"),
     conda:
         CONDA_ENV
     params:
         library=LIBRARY,
-        specs=specs("mode", "simulation", separation=True),
+        specs=specs("mode", "simulation", run=SPECS.simulation.contact_run),
     script:
         "../scripts/simulate_run.py"
 
@@ -66,7 +67,7 @@ rule amplitude_vs_preload:
 
 rule fig12:
     input:
-        linear_runs(SPECS.simulation.linear.unstable_delays_s),
+        linear_runs(SPECS.simulation.linear.unstable_runs),
     output:
         reported("results/figures/fig12.png", "fig12"),
         "results/figures/fig12.svg",
@@ -83,7 +84,7 @@ rule fig12:
 
 rule fig13:
     input:
-        linear_runs(SPECS.simulation.linear.stable_delays_s),
+        linear_runs(SPECS.simulation.linear.stable_runs),
     output:
         reported("results/figures/fig13.png", "fig13"),
         "results/figures/fig13.svg",
@@ -100,7 +101,7 @@ rule fig13:
 
 rule fig16:
     input:
-        contact_run(),
+        RESULTS.contact_run(),
     output:
         reported("results/figures/fig16.png", "fig16"),
         "results/figures/fig16.svg",
@@ -134,11 +135,8 @@ rule fig17:
 
 rule simulation_summary:
     input:
-        linear=linear_runs(
-            SPECS.simulation.linear.unstable_delays_s
-            + SPECS.simulation.linear.stable_delays_s
-        ),
-        contact=contact_run(),
+        linear=linear_runs(SPECS.simulation.linear.runs),
+        contact=RESULTS.contact_run(),
         amplitudes="results/tables/amplitude_vs_preload.csv",
     output:
         "results/tables/simulation_summary.json",

@@ -1,20 +1,18 @@
-"""Rules simulate_linear, simulate_contact: one run of Eq. (1) stored as Parquet (t_s, x_m, v_m_s, a_m_s2[, N])."""
+"""Rules simulate_linear, simulate_contact: one run of Eq. (1) stored as Parquet (t_s, x_m, v_m_s, a_m_s2[, N]).
 
-from dataclasses import replace
+The run's values come in its spec (``params.specs["run"]``), never from its file name; the file records them in its
+metadata.
+"""
 
 from squeal_delay.io import redirect_output, write_columns
 from squeal_delay.simulate import simulate
+from squeal_delay.simulations import run_metadata
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs
-    sim = s["simulation"]
-    delay = float(snakemake.wildcards.delay)
-    if s["separation"]:
-        contact = replace(sim.contact.contact, normal_force_N=float(snakemake.wildcards.force))
-        duration = sim.contact.duration_s
-    else:
-        contact, duration = None, sim.linear.duration_s
-    result = simulate(s["mode"], delay, duration, sim.dt_s, sim.history, sim.excitation, contact)
+    mode, sim, run = s["mode"], s["simulation"], s["run"]
+    result = simulate(mode, run.delay_s, run.duration_s, sim.dt_s, sim.history, sim.excitation, run.contact)
     result.require_finite()  # never write NaN or inf as a result
-    write_columns(snakemake.output[0], result.columns())
-    print(f"{result.settings['steps']} steps, max |x| = {abs(result.x_m).max():.6g} m")
+    metadata = run_metadata(run.name, mode, run.delay_s, run.duration_s, sim.excitation, run.contact, result)
+    write_columns(snakemake.output[0], result.columns(), metadata=metadata)
+    print(f"run {run.name}: {result.settings['steps']} steps, max |x| = {metadata['max_abs_x_m']:.6g} m")

@@ -8,9 +8,8 @@ from squeal_delay.simulations import contact_run_summary, linear_run_summary, pr
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs
     mode, sim = s["mode"], s["simulation"]
-    delays = sim.linear.unstable_delays_s + sim.linear.stable_delays_s
     linear = []
-    for path, delay in zip(snakemake.input.linear, delays):
+    for path, delay in zip(snakemake.input.linear, sim.linear.runs.values(), strict=True):
         run = read_columns(path)
         linear.append(linear_run_summary(run["t_s"], run["x_m"], float(delay), mode, sim.linear.fit_window_s))
     run = read_columns(snakemake.input.contact)
