@@ -483,6 +483,13 @@ def _mode(args) -> ModeParameters:
     return ModeParameters(args.natural_frequency_hz, args.damping_ratio, args.coupling_per_s2)
 
 
+def _blame(err: ValueError, options: dict[str, str], default: str) -> UsageError:
+    """``err`` as the command line's error: the option that names the parameter the library blames (``options``
+    maps the library's parameter names to this command's options), else ``default``."""
+    parameter = getattr(err, "parameter", None)
+    return UsageError(options.get(parameter, default), str(err))
+
+
 def _run_stability(args) -> str:
     try:
         analysis = analyse(_mode(args), args.tau_max_s)
@@ -548,7 +555,7 @@ def _run_roots(args) -> str:
     try:
         roots = rightmost_roots(mode, args.delay_s, args.count, progress=_report_collocation)
     except ValueError as err:
-        raise UsageError("--count" if " roots need " in str(err) else "--delay-s", str(err)) from None
+        raise _blame(err, {"count": "--count", "delay_s": "--delay-s"}, "--delay-s") from None
     rows = root_rows(roots)
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)
@@ -704,7 +711,7 @@ def _run_orbit(args) -> str:
         finally:
             bar.close()
     except ValueError as err:
-        raise UsageError("--coupling-per-s2" if "|k_n|" in str(err) else "--delay-s", str(err)) from None
+        raise _blame(err, {"coupling_per_s2": "--coupling-per-s2"}, "--delay-s") from None
     if args.waveform is not None:
         if orbit.point is None:
             raise UsageError("--waveform", f"no orbit to write: the status at this delay is {orbit.status}")
@@ -831,14 +838,9 @@ def _run_orbit_branch(args) -> str:
                 mode, contact, args.delay_s, args.coupling_from_per_s2, args.coupling_to_per_s2, progress=bar
             )
     except ValueError as err:
-        text = str(err)
-        if "range of k_n" in text:
-            option = "--coupling-from-per-s2"
-        elif "|k_n|" in text:
-            option = "--coupling-per-s2"
-        else:
-            option = "--delay-to-s" if delay_range else "--delay-s"
-        raise UsageError(option, text) from None
+        options = {"start": "--coupling-from-per-s2", "stop": "--coupling-to-per-s2", "stop_s": "--delay-to-s"}
+        options["coupling_per_s2"] = "--coupling-per-s2"
+        raise _blame(err, options, "--delay-to-s" if delay_range else "--delay-s") from None
     rows = [
         r
         for r in branch_rows(branches, mode, contact, args.points, (lo, hi))

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.errors import InputError
+
 __all__ = [
     "PAPER_MODE",
     "ModeParameters",
@@ -34,9 +36,9 @@ def _require_finite(name: str, value: float) -> float:
     try:
         value = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+        raise InputError(f"{name} must be a real number, got {value!r}", parameter=name) from None
     if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise InputError(f"{name} must be finite, got {value!r}", parameter=name)
     return value
 
 
@@ -65,9 +67,9 @@ class ModeParameters:
         z = _require_finite("damping_ratio", self.damping_ratio)
         k = _require_finite("coupling_per_s2", self.coupling_per_s2)
         if f <= 0.0:
-            raise ValueError(f"natural_frequency_hz must be > 0, got {f!r}")
+            raise InputError(f"natural_frequency_hz must be > 0, got {f!r}", parameter="natural_frequency_hz")
         if z < 0.0:
-            raise ValueError(f"damping_ratio must be >= 0, got {z!r}")
+            raise InputError(f"damping_ratio must be >= 0, got {z!r}", parameter="damping_ratio")
         object.__setattr__(self, "natural_frequency_hz", f)
         object.__setattr__(self, "damping_ratio", z)
         object.__setattr__(self, "coupling_per_s2", k)

@@ -53,7 +53,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from squeal_delay._lazy import lazy_module
-from squeal_delay.errors import OrbitSolveError
+from squeal_delay.errors import InputError, OrbitSolveError
 from squeal_delay.progress import Step
 
 # scipy and threadpoolctl load on first use, so that importing this module (for its checks) stays light
@@ -1023,8 +1023,8 @@ def orbit_branches(
     multipliers (unless ``summaries`` is false). ``max_step`` bounds the continuation step (scaled
     arclength), hence the spacing of the points. ``progress(text)`` is told of every branch."""
     if not (math.isfinite(start_s) and math.isfinite(stop_s) and 0 < start_s < stop_s):
-        raise ValueError(f"need 0 < start < stop, got {start_s!r}, {stop_s!r}")
-    check_delay_periods(stop_s, mode.natural_frequency_hz)
+        raise InputError(f"need 0 < start < stop, got {start_s!r}, {stop_s!r}", parameter="stop_s")
+    check_delay_periods(stop_s, mode.natural_frequency_hz, parameter="stop_s")
     check_orbit_coupling(mode)
     scale = _Scale.of(mode, contact)
     longest = MAX_DELAY_PERIODS / mode.natural_frequency_hz
@@ -1064,16 +1064,19 @@ def coupling_branches(
     the linear model is critical at that delay, continued in k_n. ``mode``'s own coupling is not used. The range
     is clipped to the solver's domain |k_n| < omega_n^2 (:func:`check_orbit_coupling`)."""
     if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
-        raise ValueError(f"need start < stop, got {start!r}, {stop!r}")
+        raise InputError(f"need start < stop, got {start!r}, {stop!r}", parameter="stop")
     if not (math.isfinite(delay_s) and delay_s > 0):
-        raise ValueError(f"delay_s must be a finite number > 0, got {delay_s!r}")
+        raise InputError(f"delay_s must be a finite number > 0, got {delay_s!r}", parameter="delay_s")
     check_delay_periods(delay_s, mode.natural_frequency_hz)
     scale = _Scale.of(mode, contact)
     wn2 = scale.omega_n**2
     if max(abs(start), abs(stop)) >= wn2:  # the solver's domain: |k_n| < omega_n^2 (check_orbit_coupling)
         start, stop = max(start, -wn2 * (1 - 1e-9)), min(stop, wn2 * (1 - 1e-9))
         if not start < stop:
-            raise ValueError(f"the range of k_n lies outside |k_n| < omega_n^2 = {wn2:.6g} 1/s^2, the solver's domain")
+            raise InputError(
+                f"the range of k_n lies outside |k_n| < omega_n^2 = {wn2:.6g} 1/s^2, the solver's domain",
+                parameter="start",
+            )
     reach = min(max(abs(start), abs(stop)) * 2.0, wn2 * (1 - 1e-9))
     out = []
     # a branch runs from its birth towards larger |k_n|: births beyond the range, or of the other sign, never reach it
@@ -1170,24 +1173,27 @@ def check_orbit_coupling(mode) -> None:
     sqrt(|k_n|) rad/s, far above the mode's, whose delay spans more periods than the solver takes."""
     wn2 = mode.natural_frequency_rad_s**2
     if abs(mode.coupling_per_s2) >= wn2:
-        raise ValueError(
+        raise InputError(
             f"|k_n| = {abs(mode.coupling_per_s2):g} 1/s^2 is not below omega_n^2 = {wn2:.6g} 1/s^2: "
             + (
                 "a real root s > 0 at every delay (static divergence, not a squeal cycle)"
                 if mode.coupling_per_s2 > 0
                 else "its orbits would oscillate far above the mode's frequency"
             )
-            + "; the orbit solver takes |k_n| < omega_n^2"
+            + "; the orbit solver takes |k_n| < omega_n^2",
+            parameter="coupling_per_s2",
         )
 
 
-def check_delay_periods(delay_s: float, natural_frequency_hz: float) -> None:
-    """Refuse a delay of more than :data:`MAX_DELAY_PERIODS` natural periods, saying the largest allowed."""
+def check_delay_periods(delay_s: float, natural_frequency_hz: float, parameter: str = "delay_s") -> None:
+    """Refuse a delay of more than :data:`MAX_DELAY_PERIODS` natural periods, saying the largest allowed;
+    ``parameter`` names the delay given (the error blames it)."""
     periods = delay_s * natural_frequency_hz
     if periods > MAX_DELAY_PERIODS:
-        raise ValueError(
+        raise InputError(
             f"a delay of {delay_s:g} s spans {periods:.3g} periods of the {natural_frequency_hz:g} Hz mode; the orbit "
-            f"solver takes at most {MAX_DELAY_PERIODS:g} (delay <= {MAX_DELAY_PERIODS / natural_frequency_hz:.4g} s)"
+            f"solver takes at most {MAX_DELAY_PERIODS:g} (delay <= {MAX_DELAY_PERIODS / natural_frequency_hz:.4g} s)",
+            parameter=parameter,
         )
 
 
@@ -1204,7 +1210,7 @@ def periodic_orbit(mode, delay_s: float, contact, points: int = 256, progress=No
 
     delay_s = float(delay_s)
     if not (math.isfinite(delay_s) and delay_s > 0):
-        raise ValueError(f"delay_s must be a finite number > 0, got {delay_s!r}")
+        raise InputError(f"delay_s must be a finite number > 0, got {delay_s!r}", parameter="delay_s")
     check_delay_periods(delay_s, mode.natural_frequency_hz)
     check_orbit_coupling(mode)
     count = int(analyse(mode, delay_s).unstable_count(delay_s))

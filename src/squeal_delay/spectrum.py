@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from squeal_delay.errors import InputError
 from squeal_delay.model import ModeParameters, characteristic_derivative, characteristic_function, root_velocity
 
 __all__ = [
@@ -242,33 +243,36 @@ def rightmost_roots(
     size N before each eigenvalue solve (for a command line's progress report).
     """
     if count < 1:
-        raise ValueError(f"count must be >= 1, got {count}")
+        raise InputError(f"count must be >= 1, got {count}", parameter="count", allowed=">= 1")
     delay_s = float(delay_s)
     if not (math.isfinite(delay_s) and delay_s >= 0.0):
-        raise ValueError(f"delay_s must be a finite number >= 0, got {delay_s!r}")
+        raise InputError(f"delay_s must be a finite number >= 0, got {delay_s!r}", parameter="delay_s")
     if delay_s == 0.0:
         return _sorted(_delay_free_roots(mode))[:count]
     if delay_s < MIN_DELAY_S:
-        raise ValueError(
+        raise InputError(
             f"delay_s must be 0 or at least {MIN_DELAY_S:g} s, got {delay_s!r}: the collocation's entries grow "
-            "like 1/delay and lose every digit below that"
+            "like 1/delay and lose every digit below that",
+            parameter="delay_s",
         )
     order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + int(math.ceil(1.5 * count))
     # The k-th root pair of a retarded equation lies near |Im s| = 2 pi k / tau, so ``count`` roots reach
     # |s| ~ pi count / tau: refuse at once what the enlarging loop below would refuse only after its solves.
     predicted = int(math.ceil(1.2 * math.pi * count + 24 + 1.5 * count))
     if predicted > MAX_COLLOCATION_POINTS:
-        raise ValueError(
+        raise InputError(
             f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {predicted} > "
             f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(predicted)}); reduce the count to at most "
-            f"{MAX_ROOT_COUNT}"
+            f"{MAX_ROOT_COUNT}",
+            parameter="count",
         )
     while True:
         if order > MAX_COLLOCATION_POINTS:
-            raise ValueError(
+            raise InputError(
                 f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {order} > "
                 f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(order)}); reduce the count (the far-left roots of a "
-                "short delay need the largest collocations)"
+                "short delay need the largest collocations)",
+                parameter="count",
             )
         if progress is not None:
             progress(order)

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.model import ModeArrays, ModeParameters, root_velocity
 
 __all__ = [
@@ -324,14 +325,15 @@ def analyse(mode: ModeParameters, tau_max_s: float) -> StabilityAnalysis:
     """
     tau_max_s = float(tau_max_s)
     if not (math.isfinite(tau_max_s) and tau_max_s > 0.0):
-        raise ValueError(f"tau_max_s must be a finite number > 0, got {tau_max_s!r}")
+        raise InputError(f"tau_max_s must be a finite number > 0, got {tau_max_s!r}", parameter="tau_max_s")
     regime, freqs = crossing_frequencies(mode)
     expected = sum(tau_max_s * f.omega_rad_s / (2.0 * math.pi) + 1.0 for f in freqs)
     if expected > MAX_CROSSINGS:
         per_second = sum(f.omega_rad_s / (2.0 * math.pi) for f in freqs)
-        raise ValueError(
+        raise InputError(
             f"tau_max_s = {tau_max_s:g} s would list about {expected:.3g} crossings for this mode (at most "
-            f"{MAX_CROSSINGS:g}): use tau_max_s <= {MAX_CROSSINGS / per_second:.3g} s"
+            f"{MAX_CROSSINGS:g}): use tau_max_s <= {MAX_CROSSINGS / per_second:.3g} s",
+            parameter="tau_max_s",
         )
     notes = []
     zero_root = _is_zero_root(mode)
