@@ -19,9 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_charts import best_time, cpu_model  # noqa: E402
 
-from squeal_delay.events import squeal_events  # noqa: E402
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.signals import EventSpec, RecordSpec, read_signal, record_signal  # noqa: E402
+from squeal_delay.signals.events import squeal_events  # noqa: E402
+from squeal_delay.signals.measured import EventSpec, RecordSpec, read_signal, record_signal  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 FS = 25600.0

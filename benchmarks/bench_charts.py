@@ -24,9 +24,9 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.model import PAPER_MODE, ModeParameters  # noqa: E402
-from squeal_delay.sensitivity import SweepSpec, chart_axes, stability_chart, sweep, sweep_values  # noqa: E402
-from squeal_delay.spectrum import unstable_root_count  # noqa: E402
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters  # noqa: E402
+from squeal_delay.stability.sensitivity import SweepSpec, chart_axes, stability_chart, sweep, sweep_values  # noqa: E402
+from squeal_delay.stability.spectrum import unstable_root_count  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 
@@ -75,7 +75,7 @@ def main() -> int:
     ]
     sweep_s = {s.parameter: best_time(lambda s=s: sweep(s.parameter, sweep_values(s), PAPER_MODE), 20) for s in specs}
 
-    from squeal_delay import stability
+    from squeal_delay.stability import direct as stability
 
     scaling = []
     for side in (100, 250, 500, 1000, 2000, 4000):

@@ -35,9 +35,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters  # noqa: E402
+from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters  # noqa: E402
 from squeal_delay.plotting import STYLE, plt, save_figure  # noqa: E402
-from squeal_delay.simulate import Excitation, simulate, simulate_ensemble  # noqa: E402
+from squeal_delay.simulation.simulate import Excitation, simulate, simulate_ensemble  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 TAU = 0.00029

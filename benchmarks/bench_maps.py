@@ -31,12 +31,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_charts import cpu_model  # noqa: E402
 
-from squeal_delay import batched  # noqa: E402
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.maps import map_cells, map_plan, shard_range, simulate_plan  # noqa: E402
-from squeal_delay.model import PAPER_MODE  # noqa: E402
+from squeal_delay.model.mode import PAPER_MODE  # noqa: E402
+from squeal_delay.pipeline.specs import default_specs  # noqa: E402
 from squeal_delay.plotting import STYLE, plt, save_figure  # noqa: E402
-from squeal_delay.specs import default_specs  # noqa: E402
+from squeal_delay.simulation import batched  # noqa: E402
+from squeal_delay.simulation.maps import map_cells, map_plan, shard_range, simulate_plan  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "benchmarks"

@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.modesheet import propensity_table, read_mode_sheet  # noqa: E402
+from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 

@@ -1,4 +1,4 @@
-"""Benchmark: squeal limit cycles as periodic orbits (squeal_delay.orbits) against finding them by simulation.
+"""Benchmark: squeal limit cycles as periodic orbits (squeal_delay.orbits.core) against finding them by simulation.
 
 Issue 13 asks for one orbit in under 50 ms, a 200-point branch with multipliers in under 10 s and the band
 edges of a 200-value k_n axis in under a minute, compared with finding the same cycle by simulation until
@@ -28,10 +28,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_charts import best_time, cpu_model  # noqa: E402
 
-from squeal_delay import orbits  # noqa: E402
 from squeal_delay.io import write_json, write_text  # noqa: E402
-from squeal_delay.model import PAPER_MODE, ModeArrays  # noqa: E402
-from squeal_delay.simulate import ContactSeparation, Excitation, simulate_summaries  # noqa: E402
+from squeal_delay.model.mode import PAPER_MODE, ModeArrays  # noqa: E402
+from squeal_delay.orbits import core as orbits  # noqa: E402
+from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate_summaries  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 CONTACT = ContactSeparation(50.0, 0.3, 0.1)
@@ -91,7 +91,7 @@ def plot_convergence(rows, path):
 
 
 def main() -> int:
-    from squeal_delay.simulate import STATUS
+    from squeal_delay.simulation.simulate import STATUS
 
     orbit = orbits.periodic_orbit(PAPER_MODE, DELAY, CONTACT)
     one_orbit_s = best_time(lambda: orbits.periodic_orbit(PAPER_MODE, DELAY, CONTACT), 5, warm_up=True)
@@ -154,7 +154,7 @@ def main() -> int:
     write_json(OUT / "orbits.json", result)
     m = result["machine"]
     lines = [
-        "# Periodic-orbit benchmark (squeal_delay.orbits)",
+        "# Periodic-orbit benchmark (squeal_delay.orbits.core)",
         "",
         f"Machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}; best of 5 (the k_n axis: of 3)",
         "",

@@ -6,7 +6,7 @@ import math
 
 from hypothesis import strategies as st
 
-from squeal_delay.model import ModeParameters
+from squeal_delay.model.mode import ModeParameters
 
 REGIME_LABELS = ("two_frequencies", "one_frequency", "no_crossing", "undamped", "negative_coupling", "overdamped")
 

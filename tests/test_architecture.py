@@ -82,10 +82,10 @@ def test_the_cycle_finder_finds_a_planted_loop():
 
 def test_the_graph_sees_imports_inside_functions(tmp_path):
     source = tmp_path / "m.py"
-    source.write_text("def f():\n    from squeal_delay.io import write_json\n    import squeal_delay.model\n")
-    assert own_imports(source, {"squeal_delay.io", "squeal_delay.model", "m"}, name="m") == {
+    source.write_text("def f():\n    from squeal_delay.io import write_json\n    import squeal_delay.model.mode\n")
+    assert own_imports(source, {"squeal_delay.io", "squeal_delay.model.mode", "m"}, name="m") == {
         "squeal_delay.io",
-        "squeal_delay.model",
+        "squeal_delay.model.mode",
     }
 
 
@@ -93,3 +93,52 @@ def test_the_package_has_no_import_loop():
     graph = import_graph()
     assert len(graph) > 20  # the walk found the package
     assert cycles(graph) == []
+
+
+#: The modules every subpackage may import (they import no subpackage but ``model``, through the package's
+#: ``__init__``), and what each subpackage may import besides itself (docs/architecture.md, "The package").
+BASE = {"squeal_delay", "errors", "io", "progress", "sheets", "schemas", "_lazy"}
+SCIENCE = {"model", "stability", "signals", "simulation", "orbits", "campaign"}
+ALLOWED = {
+    "model": set(),
+    "stability": {"model"},
+    "signals": set(),
+    "simulation": {"model", "stability", "signals"},
+    "orbits": {"model", "stability", "simulation"},
+    "campaign": {"stability", "signals"},
+    "pipeline": SCIENCE,
+    "plotting": SCIENCE,
+    "cli": SCIENCE | {"pipeline", "plotting"},
+}
+
+
+def part(module: str) -> str:
+    """The subpackage (or base module) a module belongs to: ``squeal_delay.orbits.bands`` -> ``orbits``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "squeal_delay"
+
+
+def test_each_subpackage_imports_only_what_it_may():
+    wrong = []
+    for module, targets in import_graph().items():
+        here = part(module)
+        if here in BASE:
+            allowed = BASE  # the base imports no science (but the package's __init__ its one name)
+            allowed = allowed | ({"model"} if module == "squeal_delay" else set())
+        else:
+            allowed = BASE | ALLOWED[here] | {here}
+        wrong += [f"{module} -> {t}" for t in sorted(targets) if part(t) not in allowed]
+    assert wrong == []
+
+
+def test_every_module_belongs_to_a_known_part():
+    assert {part(m) for m in import_graph()} <= BASE | set(ALLOWED)
+
+
+def test_no_module_is_over_600_lines():
+    long = {
+        p.relative_to(PACKAGE).as_posix(): n
+        for p in PACKAGE.rglob("*.py")
+        if (n := len(p.read_text(encoding="utf-8").splitlines())) > 600
+    }
+    assert long == {}

@@ -10,9 +10,15 @@ import numba
 import numpy as np
 import pytest
 
-from squeal_delay.batched import LANES, constant_delay_offsets, ring_length
-from squeal_delay.model import ModeArrays, ModeParameters
-from squeal_delay.simulate import ContactSeparation, Excitation, simulate, simulate_ensemble, simulate_summaries
+from squeal_delay.model.mode import ModeArrays, ModeParameters
+from squeal_delay.simulation.batched import LANES, constant_delay_offsets, ring_length
+from squeal_delay.simulation.simulate import (
+    ContactSeparation,
+    Excitation,
+    simulate,
+    simulate_ensemble,
+    simulate_summaries,
+)
 
 PULSE = Excitation(100.0, 0.005, 1e-4)
 DT = 1e-5

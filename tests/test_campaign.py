@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from squeal_delay.campaign import match_modes, read_recording_sheet, recording_event_rows
+from squeal_delay.campaign.recordings import match_modes, read_recording_sheet, recording_event_rows
 from squeal_delay.errors import RecordingSheetError
-from squeal_delay.modesheet import propensity_table, read_mode_sheet
-from squeal_delay.signals import EventSpec, RecordSpec, record_signal
+from squeal_delay.signals.measured import EventSpec, RecordSpec, record_signal
+from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet
 
 FS = 25600.0
 TWO = RecordSpec((EventSpec(0.3, 0.6, 1730, 1700), EventSpec(1.2, 1.5, 3140, 3100, 12.0)), duration_s=2.0)
@@ -98,7 +98,7 @@ def test_a_bad_recording_sheet_is_named_by_row_and_column(tmp_path, rows, proble
 
 
 def test_the_stand_in_campaign_is_deterministic_and_holds_its_stated_events(tmp_path):
-    from squeal_delay.campaign import STAND_IN_CAMPAIGN, write_stand_in_campaign
+    from squeal_delay.campaign.recordings import STAND_IN_CAMPAIGN, write_stand_in_campaign
 
     text = write_stand_in_campaign(tmp_path / "a")
     write_stand_in_campaign(tmp_path / "b")

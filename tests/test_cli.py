@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from squeal_delay.cli import main
+from squeal_delay.cli.main import main
 
 PAPER_ARGS = ["--natural-frequency-hz", "1500", "--damping-ratio", "0.005", "--coupling", "3e7"]
 
@@ -96,7 +96,7 @@ def stability(**override):
     ],
 )
 def test_bad_input_exits_2_naming_the_option(args, option):
-    proc = subprocess.run([sys.executable, "-m", "squeal_delay.cli", *args], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "squeal_delay.cli.main", *args], capture_output=True, text=True)
     assert proc.returncode == 2
     assert option in proc.stderr
     assert "Traceback" not in proc.stderr and proc.stdout == ""
@@ -110,7 +110,7 @@ def test_console_script_is_installed():
 
 def test_large_collocation_reports_progress():
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", "roots", *PAPER_ARGS, "--delay", "0.05", "--count", "2"],
+        [sys.executable, "-m", "squeal_delay.cli.main", "roots", *PAPER_ARGS, "--delay", "0.05", "--count", "2"],
         capture_output=True,
         text=True,
     )
@@ -123,8 +123,8 @@ SIM = ["simulate", *PAPER_ARGS, "--duration", "0.05"]
 @pytest.mark.parametrize("suffix", [".csv", ".parquet"])
 def test_simulate_writes_the_columns(tmp_path, suffix):
     from squeal_delay.io import read_columns
-    from squeal_delay.model import PAPER_MODE
-    from squeal_delay.simulate import ContactSeparation, Excitation, simulate
+    from squeal_delay.model.mode import PAPER_MODE
+    from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
 
     out = tmp_path / f"run{suffix}"
     assert main([*SIM, "--delay", "0.0003", "--contact-separation", "--normal-force", "50", "--out", str(out)]) == 0
@@ -141,8 +141,8 @@ def test_simulate_writes_the_columns(tmp_path, suffix):
 
 def test_simulate_sixth_order_scheme(tmp_path):
     from squeal_delay.io import read_columns
-    from squeal_delay.model import PAPER_MODE
-    from squeal_delay.simulate import Excitation, simulate
+    from squeal_delay.model.mode import PAPER_MODE
+    from squeal_delay.simulation.simulate import Excitation, simulate
 
     out = tmp_path / "run.csv"
     assert main([*SIM, "--delay", "0.0003", "--scheme", "rk6", "--out", str(out)]) == 0
@@ -182,7 +182,7 @@ def test_simulate_linear_history_and_schedule(tmp_path):
 def test_simulate_bad_input(tmp_path, extra, option):
     out = tmp_path / "run.csv"
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", *SIM, *extra, "--out", str(out)], capture_output=True, text=True
+        [sys.executable, "-m", "squeal_delay.cli.main", *SIM, *extra, "--out", str(out)], capture_output=True, text=True
     )
     assert proc.returncode == 2 and option in proc.stderr and "Traceback" not in proc.stderr
     assert not out.exists() and list(tmp_path.iterdir()) == []
@@ -191,7 +191,7 @@ def test_simulate_bad_input(tmp_path, extra, option):
 @pytest.mark.parametrize("name", ["run.txt", "missing/run.csv"])
 def test_simulate_bad_output_path(tmp_path, name):
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", *SIM, "--delay", "0.0003", "--out", str(tmp_path / name)],
+        [sys.executable, "-m", "squeal_delay.cli.main", *SIM, "--delay", "0.0003", "--out", str(tmp_path / name)],
         capture_output=True,
         text=True,
     )
@@ -211,7 +211,7 @@ def test_tf_metrics_bad_file_exits_2(tmp_path, content, problem):
     path = tmp_path / "s.csv"
     path.write_text(content)
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", "tf-metrics", str(path)], capture_output=True, text=True
+        [sys.executable, "-m", "squeal_delay.cli.main", "tf-metrics", str(path)], capture_output=True, text=True
     )
     assert proc.returncode == 2 and str(path) in proc.stderr and problem in proc.stderr
     assert "Traceback" not in proc.stderr
@@ -251,7 +251,7 @@ def test_propensity_bad_sheet_exits_2_and_writes_nothing(tmp_path, content, frag
         path.write_text(content)
     before = sorted(tmp_path.iterdir())
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", "propensity", str(path)], capture_output=True, text=True
+        [sys.executable, "-m", "squeal_delay.cli.main", "propensity", str(path)], capture_output=True, text=True
     )
     assert proc.returncode == 2 and proc.stdout == ""
     assert fragment in proc.stderr and "Traceback" not in proc.stderr
@@ -538,7 +538,7 @@ def test_the_accuracy_bound_is_where_rk4s_amplitude_drifts_by_1e_3_a_period(caps
 
     import pyarrow.parquet as pq
 
-    from squeal_delay.cli import _RK4_ACCURATE
+    from squeal_delay.cli.main import _RK4_ACCURATE
 
     def drift(y):
         return (1 - abs(complex(1 - y * y / 2 + y**4 / 24, y - y**3 / 6))) * 2 * math.pi / y
@@ -608,7 +608,7 @@ def test_sweep_and_chart_write_the_pipelines_files(tmp_path, capsys, monkeypatch
 
 
 def test_figures_draws_the_pipelines_figures_of_what_was_written(tmp_path, capsys, monkeypatch):
-    from squeal_delay.integrity import damage
+    from squeal_delay.pipeline.integrity import damage
 
     monkeypatch.chdir(ROOT)
     assert main(["sweep", "natural_frequency", "--figures", "--results-dir", str(tmp_path)]) == 0

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from squeal_delay.events import squeal_events
-from squeal_delay.model import ModeParameters
-from squeal_delay.signals import EventSpec, RecordSpec, random_record, record_signal
-from squeal_delay.spectrum import rightmost_roots
+from squeal_delay.model.mode import ModeParameters
+from squeal_delay.signals.events import squeal_events
+from squeal_delay.signals.measured import EventSpec, RecordSpec, random_record, record_signal
+from squeal_delay.stability.spectrum import rightmost_roots
 
 ASYMMETRY = 1.12 / 0.88  # the generator's harmonic 0.12: peaks 1 +- 0.12
 EDGE_S = 0.01  # the first and last 5 ms are lost to the filters; the extent is averaged over 10 ms

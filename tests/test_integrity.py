@@ -12,7 +12,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from squeal_delay.integrity import damage, damaged_files
+from squeal_delay.pipeline.integrity import damage, damaged_files
 
 
 def whole_files(d):

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from squeal_delay.model import PAPER_MODE, ModeParameters, characteristic_function, root_velocity
-from squeal_delay.spectrum import newton_refine
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters, characteristic_function, root_velocity
+from squeal_delay.stability.spectrum import newton_refine
 
 
 def test_paper_mode_is_sec_3_1_example():

@@ -1,6 +1,6 @@
 """The mode sheet: reading and checking it, and each mode's regime, tau* and onset frequency.
 
-The closed form of the library (Rekasius substitution, squeal_delay.stability) is checked against an
+The closed form of the library (Rekasius substitution, squeal_delay.stability.direct) is checked against an
 independent route written here: the crossing frequencies from numpy's roots of the quartic
 |omega_n^2 - omega^2 + 2 i n omega|^2 = k_n^2, and the delays from the phase of exp(-i omega tau) =
 (omega_n^2 - omega^2 + 2 i n omega) / k_n, keeping the smallest delay whose crossing is destabilizing
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from squeal_delay.errors import ModeSheetError
-from squeal_delay.modesheet import (
+from squeal_delay.stability.modesheet import (
     PROPENSITY_COLUMNS,
     propensity_ranking,
     propensity_table,
@@ -171,7 +171,7 @@ def test_ten_thousand_modes_through_the_command_line(tmp_path):
     path = tmp_path / "big.tsv"
     path.write_text(sheet_text(rows))
     proc = subprocess.run(
-        [sys.executable, "-m", "squeal_delay.cli", "propensity", str(path), "--format", "csv"],
+        [sys.executable, "-m", "squeal_delay.cli.main", "propensity", str(path), "--format", "csv"],
         capture_output=True,
         text=True,
         timeout=120,

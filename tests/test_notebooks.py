@@ -5,7 +5,7 @@ import re
 import nbformat
 from nbformat.v4 import new_code_cell, new_notebook
 
-from squeal_delay.notebooks import build_report, normalize_notebook
+from squeal_delay.pipeline.notebooks import build_report, normalize_notebook
 
 
 def executed_like_papermill():
@@ -79,7 +79,7 @@ def test_report_inlines_svg_figures_as_markup_and_refuses_script_in_them(tmp_pat
 
     import pytest
 
-    from squeal_delay.notebooks import inline_svgs
+    from squeal_delay.pipeline.notebooks import inline_svgs
 
     svg = '<?xml version="1.0"?>\n<!DOCTYPE svg>\n<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 9 9">'
     svg += "<metadata>rdf</metadata><text>delay τ (s)</text></svg>"
@@ -100,7 +100,7 @@ def test_report_inlines_svg_figures_as_markup_and_refuses_script_in_them(tmp_pat
 def test_two_inline_figures_with_matplotlibs_per_file_ids_get_ids_of_their_own():
     import base64
 
-    from squeal_delay.notebooks import inline_svgs
+    from squeal_delay.pipeline.notebooks import inline_svgs
 
     svg = '<svg viewBox="0 0 9 9"><g id="figure_1"><clipPath id="p1"><rect/></clipPath>'
     svg += '<path clip-path="url(#p1)"/><use xlink:href="#p1"/></g></svg>'

@@ -1,8 +1,9 @@
 """Squeal limit cycles as periodic orbits, checked against long simulations by the independent engine.
 
-The expected values come from :func:`squeal_delay.simulate.simulate` (fixed-step RK4, Hermite history) run at a
+The expected values come from :func:`squeal_delay.simulation.simulate.simulate` (fixed-step RK4, Hermite history)
+run at a
 small step until the cycle repeats, read with a cubic Hermite spline through the stored (x, v); from the
-direct method's crossings (:mod:`squeal_delay.stability`); and from the issue's settled simulation of the paper's
+direct method's crossings (:mod:`squeal_delay.stability.direct`); and from the issue's settled simulation of the paper's
 mode (tau = 0.3 ms, N0 = 50 N, mu = 0.3, m = 0.1 kg: x_max 1.2221e-5 m, x_min -1.1109e-5 m, 1689.06 Hz).
 """
 
@@ -12,10 +13,10 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicHermiteSpline
 
-from squeal_delay import orbits
-from squeal_delay.model import PAPER_MODE, ModeParameters
-from squeal_delay.simulate import ContactSeparation, Excitation, simulate
-from squeal_delay.stability import analyse, minimum_destabilizing_delay
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters
+from squeal_delay.orbits import core as orbits
+from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
+from squeal_delay.stability.direct import analyse, minimum_destabilizing_delay
 
 CONTACT = ContactSeparation(50.0, 0.3, 0.1)
 DT = 5e-7

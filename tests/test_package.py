@@ -55,7 +55,7 @@ def test_the_wheel_carries_the_licence_the_schemas_and_the_declared_metadata(dis
     assert f"Version: {project['version']}" in headers
     requires = {line.split(": ", 1)[1] for line in headers if line.startswith("Requires-Dist: ")}
     assert set(project["dependencies"]) <= requires
-    assert "squeal-delay = squeal_delay.cli:main" in z_read(wheel, ".dist-info/entry_points.txt")
+    assert "squeal-delay = squeal_delay.cli.main:main" in z_read(wheel, ".dist-info/entry_points.txt")
 
 
 def z_read(wheel, suffix):
@@ -71,7 +71,7 @@ def test_the_sdist_holds_the_sources_licence_and_citation(dist):
     assert {
         "LICENSE",
         "pyproject.toml",
-        "src/squeal_delay/cli.py",
+        "src/squeal_delay/cli/main.py",
         "src/squeal_delay/schemas/config.schema.yaml",
     } <= names
     assert "CITATION.cff" in names

@@ -4,9 +4,15 @@ from pathlib import Path
 
 import pytest
 
-from squeal_delay.model import PAPER_MODE
-from squeal_delay.paper import compare_rekasius_pairs, compare_table1, printed_match, read_rekasius_pairs, read_table1
-from squeal_delay.stability import analyse
+from squeal_delay.model.mode import PAPER_MODE
+from squeal_delay.pipeline.paper import (
+    compare_rekasius_pairs,
+    compare_table1,
+    printed_match,
+    read_rekasius_pairs,
+    read_table1,
+)
+from squeal_delay.stability.direct import analyse
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "paper"
 

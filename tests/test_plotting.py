@@ -26,9 +26,9 @@ def test_the_spectrogram_has_no_stray_ridge_point_and_its_legend_and_colour_bar_
     gives the power in dB."""
     import numpy as np
 
-    from squeal_delay.events import tf_metrics
-    from squeal_delay.specs import default_specs
-    from squeal_delay.timefreq import timefreq_view
+    from squeal_delay.pipeline.specs import default_specs
+    from squeal_delay.signals.events import tf_metrics
+    from squeal_delay.signals.timefreq import timefreq_view
 
     tf = default_specs().timefreq
     sig = tf.signal.read()

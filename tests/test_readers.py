@@ -5,7 +5,7 @@ import pytest
 import soundfile as sf
 
 from squeal_delay.errors import SignalError
-from squeal_delay.signals import read_signal
+from squeal_delay.signals.measured import read_signal
 
 FS = 25600.0
 T = np.arange(12800) / FS

@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from squeal_delay.io import csv_text, json_text
-from squeal_delay.model import PAPER_MODE, ModeParameters
-from squeal_delay.paper import (
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters
+from squeal_delay.pipeline.paper import (
     PAIR_COMPARISON_COLUMNS,
     TABLE1_COMPARISON_COLUMNS,
     compare_rekasius_pairs,
@@ -15,9 +15,9 @@ from squeal_delay.paper import (
     read_rekasius_pairs,
     read_table1,
 )
-from squeal_delay.scorecard import NOT_APPLICABLE, STATUSES, evaluate_claims, read_claims
-from squeal_delay.stability import analyse
-from squeal_delay.tables import stability_summary
+from squeal_delay.pipeline.scorecard import NOT_APPLICABLE, STATUSES, evaluate_claims, read_claims
+from squeal_delay.stability.direct import analyse
+from squeal_delay.stability.tables import stability_summary
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "paper"
 
@@ -143,7 +143,7 @@ def test_the_papers_mode_is_scored(results):
 
 
 def test_the_tolerance_of_a_printed_number_is_half_a_unit_of_its_last_digit():
-    from squeal_delay.scorecard import printed_tolerance
+    from squeal_delay.pipeline.scorecard import printed_tolerance
 
     assert printed_tolerance("1733.4").startswith("±0.05:")
     assert printed_tolerance("-0.00535678").startswith("±5e-09:")
@@ -152,14 +152,14 @@ def test_the_tolerance_of_a_printed_number_is_half_a_unit_of_its_last_digit():
 
 
 def test_every_evaluator_of_the_claims_file_states_its_tolerance():
-    from squeal_delay.scorecard import TOLERANCES
+    from squeal_delay.pipeline.scorecard import TOLERANCES
 
     used = {c["evaluator"].split(":")[0] for c in read_claims(DATA / "claims.csv")}
     assert used <= set(TOLERANCES)
 
 
 def test_scorecard_html_lists_what_differs_first_filters_by_status_and_escapes_every_cell():
-    from squeal_delay.scorecard import DIFFERS, REPRODUCED, SCORECARD_COLUMNS, scorecard_css, scorecard_html
+    from squeal_delay.pipeline.scorecard import DIFFERS, REPRODUCED, SCORECARD_COLUMNS, scorecard_css, scorecard_html
 
     def row(i, status, claim="c"):
         return dict.fromkeys(SCORECARD_COLUMNS, "v") | {

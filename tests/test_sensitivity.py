@@ -6,8 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
-from squeal_delay.sensitivity import (
+from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.stability.direct import analyse, crossing_delay_curves, unstable_count_grid
+from squeal_delay.stability.sensitivity import (
     SweepSpec,
     boundaries,
     chart_axes,
@@ -18,8 +19,7 @@ from squeal_delay.sensitivity import (
     sweep_values,
     trend_report,
 )
-from squeal_delay.spectrum import rightmost_roots, unstable_root_count
-from squeal_delay.stability import analyse, crossing_delay_curves, unstable_count_grid
+from squeal_delay.stability.spectrum import rightmost_roots, unstable_root_count
 
 
 def independent_min_delay(f, zeta, kn):

@@ -11,7 +11,7 @@ import pytest
 from scipy.io import wavfile
 
 from squeal_delay.errors import SignalError
-from squeal_delay.signals import BurstSpec, burst_signal, read_signal
+from squeal_delay.signals.measured import BurstSpec, burst_signal, read_signal
 
 ROOT = Path(__file__).resolve().parents[1]
 STANDIN = ROOT / "data" / "test_signal"

@@ -4,10 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from method_of_steps import method_of_steps
 
-from squeal_delay.model import PAPER_MODE, ModeArrays, ModeParameters
-from squeal_delay.reference import method_of_steps
-from squeal_delay.simulate import (
+from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.signals.timefreq import fit_damped_sinusoid
+from squeal_delay.simulation.simulate import (
     ContactSeparation,
     DelaySchedule,
     Excitation,
@@ -15,8 +16,7 @@ from squeal_delay.simulate import (
     simulate,
     simulate_ensemble,
 )
-from squeal_delay.spectrum import rightmost_roots
-from squeal_delay.timefreq import fit_damped_sinusoid
+from squeal_delay.stability.spectrum import rightmost_roots
 
 SMOOTH = Excitation(100.0, 0.001, 0.002, "smooth")
 PULSE = Excitation(100.0, 0.005, 1e-4, "rect")
@@ -298,8 +298,8 @@ def test_a_watched_run_reports_its_steps_and_gives_the_same_bits():
     bit the unwatched run's, for both schemes."""
     import numpy as np
 
-    from squeal_delay.model import PAPER_MODE
-    from squeal_delay.simulate import ContactSeparation, Excitation, simulate
+    from squeal_delay.model.mode import PAPER_MODE
+    from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
 
     for scheme, history in (("rk4", "hermite"), ("rk6", "quintic")):
         args = (PAPER_MODE, 0.0003, 2.0, 1e-6, history, Excitation(10.0, 0.0, 1e-4), ContactSeparation(50.0, 0.3, 1.0))

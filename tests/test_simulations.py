@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from squeal_delay.model import PAPER_MODE
-from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation, simulate
-from squeal_delay.simulations import cycle_envelope, frozen_delay_prediction
-from squeal_delay.stability import minimum_destabilizing_delay
+from squeal_delay.model.mode import PAPER_MODE
+from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation, simulate
+from squeal_delay.simulation.studies import cycle_envelope, frozen_delay_prediction
+from squeal_delay.stability.direct import minimum_destabilizing_delay
 
 EXCITE = Excitation(100.0, 0.05, 1e-4)
 CONTACT = ContactSeparation(50.0, 0.3, 0.1)

@@ -8,19 +8,19 @@ import pytest
 import yaml
 
 from squeal_delay.errors import ConfigError
-from squeal_delay.maps import MapSpec
-from squeal_delay.model import PAPER_MODE, ModeParameters
-from squeal_delay.simulate import ContactSeparation, DelaySchedule, Excitation
-from squeal_delay.specs import (
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters
+from squeal_delay.pipeline.specs import (
     build_specs,
     coerce,
     default_config,
     default_specs,
-    load_schema,
     load_specs,
     schema_default,
     validate_config,
 )
+from squeal_delay.schemas import load_schema
+from squeal_delay.simulation.maps import MapSpec
+from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -152,7 +152,7 @@ def test_non_finite_numbers_are_refused_by_name(config, key):
 
 def test_signal_check_is_cached_while_the_file_and_settings_are_unchanged(tmp_path, monkeypatch):
     from squeal_delay.errors import SignalError
-    from squeal_delay.specs import SignalSpec
+    from squeal_delay.pipeline.specs import SignalSpec
 
     t = np.arange(4000) / 10_000.0
     path = tmp_path / "rig.csv"
@@ -179,11 +179,11 @@ def test_config_readme_holds_the_generated_reference_of_every_key():
     against default_config(), which fills them by validation, not by reading the tables)."""
     from pathlib import Path
 
-    from squeal_delay.specs import CONFIG_REFERENCE_MARK, config_reference, default_config
+    from squeal_delay.pipeline.specs import CONFIG_REFERENCE_MARK, config_reference, default_config
 
     readme = (Path(__file__).resolve().parents[1] / "config" / "README.md").read_text(encoding="utf-8")
     generated = readme.split(CONFIG_REFERENCE_MARK, 1)[1].lstrip("\n")
-    assert generated == config_reference(), "out of date: run python -m squeal_delay.specs config/README.md"
+    assert generated == config_reference(), "out of date: run python -m squeal_delay.pipeline.specs config/README.md"
     rows = {}
     for line in generated.splitlines():
         if line.startswith("| `"):

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.special import lambertw
 
-from squeal_delay.model import PAPER_MODE, ModeParameters
-from squeal_delay.spectrum import (
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters
+from squeal_delay.stability.spectrum import (
     MAX_COLLOCATION_POINTS,
     chebyshev_differentiation,
     collocation_matrix,
@@ -60,7 +60,7 @@ def test_collocation_eigenvalues_converge_to_refined_roots():
 
 def test_roots_do_not_depend_on_the_size_bound():
     """More points than the bound asks for change nothing: the band is resolved."""
-    from squeal_delay import spectrum
+    from squeal_delay.stability import spectrum
 
     base = [r.value for r in rightmost_roots(PAPER_MODE, 0.0025, 8)]
     original = spectrum.collocation_size

@@ -8,19 +8,19 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from squeal_delay.model import PAPER_MODE, ModeParameters, characteristic_function
-from squeal_delay.spectrum import (
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters, characteristic_function
+from squeal_delay.stability.direct import (
+    analyse,
+    crossing_frequencies,
+    minimum_destabilizing_delay,
+    unstable_roots_delay_free,
+)
+from squeal_delay.stability.spectrum import (
     newton_refine,
     rightmost_roots,
     root_radius_bound,
     roots_right_of,
     unstable_root_count,
-)
-from squeal_delay.stability import (
-    analyse,
-    crossing_frequencies,
-    minimum_destabilizing_delay,
-    unstable_roots_delay_free,
 )
 from tests.strategies import modes
 

@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from squeal_delay.events import tf_metrics
-from squeal_delay.signals import BurstSpec, burst_signal
-from squeal_delay.timefreq import (
+from squeal_delay.signals.events import tf_metrics
+from squeal_delay.signals.measured import BurstSpec, burst_signal
+from squeal_delay.signals.timefreq import (
     METRIC_KEYS,
     bandpass,
     fit_damped_sinusoid,

@@ -227,8 +227,8 @@ README_OVERRIDE = "mode={natural_frequency_hz: 1800.0, damping_ratio: 0.01, coup
 def test_the_readme_override_builds_table1_for_that_mode(workdir):
     """Snakemake hands --config values over as text; they are read by the schema's types. The table built for
     the overridden mode equals the library's for that mode, and the scorecard's paper claims become N/A."""
-    from squeal_delay.model import ModeParameters
-    from squeal_delay.stability import analyse
+    from squeal_delay.model.mode import ModeParameters
+    from squeal_delay.stability.direct import analyse
 
     proc = snakemake(workdir, "table1", "--config", README_OVERRIDE)
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -264,8 +264,8 @@ def test_a_delay_of_eleven_digits_is_simulated_at_exactly_that_delay(workdir):
     crossing, and the old ``linear_tau{delay:g}`` names kept only six."""
     import pyarrow.parquet as pq
 
-    from squeal_delay.model import PAPER_MODE
-    from squeal_delay.simulate import Excitation, simulate
+    from squeal_delay.model.mode import PAPER_MODE
+    from squeal_delay.simulation.simulate import Excitation, simulate
 
     delay = 0.00029123456
     proc = snakemake(

@@ -1,6 +1,6 @@
 """Generate the bundled stand-in for the paper's measured squeal signal (Fig. 21): test_signal.csv + .json.
 
-A closed-form amplitude- and frequency-modulated burst (squeal_delay.signals.burst_signal), not a run of the
+A closed-form amplitude- and frequency-modulated burst (squeal_delay.signals.measured.burst_signal), not a run of the
 delay model. Run from the project root:  python data/test_signal/make_test_signal.py [OUT_DIR]
 tests/test_signals.py checks that this reproduces the committed files byte for byte.
 """
@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from squeal_delay.io import write_columns, write_json
-from squeal_delay.signals import BurstSpec, burst_signal
+from squeal_delay.signals.measured import BurstSpec, burst_signal
 
 #: One stroke (1 s) of a 0.5 Hz reciprocating test; the burst and its sensor noise as in data/test_signal/README.md.
 SPEC = BurstSpec(
@@ -47,7 +47,7 @@ def main(out_dir: Path) -> None:
             "test": {"reciprocating_frequency_hz": 0.5, "displacement_amplitude_m": 0.002, "normal_force_N": 200.0},
             "sampling_rate_hz": SPEC.sampling_rate_hz,
             "units": {"t_s": "s", "accel_m_s2": "m/s^2", "true_envelope_m_s2": "m/s^2", "true_freq_hz": "Hz"},
-            "generator": "data/test_signal/make_test_signal.py (squeal_delay.signals.burst_signal)",
+            "generator": "data/test_signal/make_test_signal.py (squeal_delay.signals.measured.burst_signal)",
             "spec": SPEC.as_dict(),
             "truth": SPEC.truth(),
         },

@@ -460,7 +460,8 @@ def plot_signal(sig, label: str):
 
 def plot_timefreq(view, metrics: dict, label: str):
     """Figs 22, 23: (a) spectrogram with its ridge; (b) instantaneous frequency (Hilbert, zero crossings) around
-    the bounding time, with the metrics drawn in. ``view`` is a :class:`squeal_delay.timefreq.TimeFrequencyView`."""
+    the bounding time, with the metrics drawn in. ``view`` is a
+    :class:`squeal_delay.signals.timefreq.TimeFrequencyView`."""
     with plt.rc_context(STYLE):
         fig, (ax_s, ax_d) = plt.subplots(2, 1, figsize=(7.0, 6.0))
         top = view.power_db.max()

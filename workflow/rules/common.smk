@@ -9,7 +9,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.logging import logger
 
 try:
-    from squeal_delay.campaign import (
+    from squeal_delay.campaign.recordings import (
         STAND_IN_CAMPAIGN,
         Recording,
         read_recording_sheet,
@@ -20,15 +20,15 @@ try:
         RecordingSheetError,
         SignalError,
     )
-    from squeal_delay.integrity import damaged_files
+    from squeal_delay.pipeline.integrity import damaged_files
     from squeal_delay.io import input_file_problem
-    from squeal_delay.layout import RESULTS
-    from squeal_delay.modesheet import (
+    from squeal_delay.pipeline.layout import RESULTS
+    from squeal_delay.stability.modesheet import (
         MAX_PIPELINE_MODES,
         read_mode_sheet,
     )
-    from squeal_delay.specs import CHARTS, build_specs
-    from squeal_delay.timefreq import check_spectrogram_size
+    from squeal_delay.pipeline.specs import CHARTS, build_specs
+    from squeal_delay.signals.timefreq import check_spectrogram_size
 except ImportError as err:
     raise WorkflowError(
         f"the squeal_delay package is not importable here ({err}); run `make setup` and use .venv/bin/snakemake"

@@ -1,5 +1,5 @@
 # Paper Sec. 4.2.2 (Figs 18-20): squeal disappearance under a delay that changes with time, with contact
-# separation, and the reverse case. (Fig 18 is the paper's Simulink diagram; squeal_delay.simulate implements
+# separation, and the reverse case. (Fig 18 is the paper's Simulink diagram; squeal_delay.simulation.simulate implements
 # its variable delay.)
 
 

@@ -1,6 +1,6 @@
 # Paper Sec. 4.1 and 4.2.1: linear runs (Figs 12, 13), simulated against the roots (Fig 14 overlay),
 # contact separation (Fig 16) and the amplitude against the preload (Fig 17).
-# (Figs 11 and 15 are the paper's Simulink block diagrams; squeal_delay.simulate implements them.)
+# (Figs 11 and 15 are the paper's Simulink block diagrams; squeal_delay.simulation.simulate implements them.)
 
 
 wildcard_constraints:

@@ -1,9 +1,9 @@
 """Rule campaign_events: every recording's events, gathered (the small event tables only, never the
 signals) and matched to the mode sheet's onset frequencies."""
 
-from squeal_delay.campaign import CAMPAIGN_COLUMNS, gather_event_tables, match_modes
+from squeal_delay.campaign.recordings import CAMPAIGN_COLUMNS, gather_event_tables, match_modes
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.modesheet import propensity_table, read_mode_sheet
+from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet
 
 with redirect_output(snakemake.log[0]):
     rows = gather_event_tables(snakemake.input.events)

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from squeal_delay.campaign import write_stand_in_campaign
+from squeal_delay.campaign.recordings import write_stand_in_campaign
 from squeal_delay.io import redirect_output, write_text
 
 with redirect_output(snakemake.log[0]):

@@ -3,8 +3,8 @@
 import numpy as np
 
 from squeal_delay.io import read_columns, redirect_output, write_columns, write_csv, write_json
-from squeal_delay.simulations import PREDICTION_COLUMNS, frozen_delay_prediction
-from squeal_delay.stability import minimum_destabilizing_delay
+from squeal_delay.simulation.studies import PREDICTION_COLUMNS, frozen_delay_prediction
+from squeal_delay.stability.direct import minimum_destabilizing_delay
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

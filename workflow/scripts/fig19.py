@@ -4,7 +4,7 @@ import numpy as np
 
 from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_delay_schedules, save_figure
-from squeal_delay.stability import minimum_destabilizing_delay
+from squeal_delay.stability.direct import minimum_destabilizing_delay
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

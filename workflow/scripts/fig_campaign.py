@@ -1,10 +1,10 @@
 """Rules fig_campaign, fig_campaign_drops: event frequency by recording with the mode sheet's onset
 frequencies; the distribution of frequency drops."""
 
-from squeal_delay.campaign import read_campaign_table
+from squeal_delay.campaign.recordings import read_campaign_table
 from squeal_delay.io import redirect_output
-from squeal_delay.modesheet import propensity_table, read_mode_sheet
 from squeal_delay.plotting import plot_campaign_drops, plot_campaign_frequency, save_figure
+from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet
 
 with redirect_output(snakemake.log[0]):
     events = read_campaign_table(snakemake.input.events)

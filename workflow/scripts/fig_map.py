@@ -1,8 +1,8 @@
 """Rules map_amplitude, map_frequency: a propensity map with the exact stability boundaries drawn over it."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.maps import map_crossing_curves
 from squeal_delay.plotting import plot_map, save_figure
+from squeal_delay.simulation.maps import map_crossing_curves
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

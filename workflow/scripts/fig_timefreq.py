@@ -5,8 +5,8 @@ from pathlib import Path
 
 from squeal_delay.io import redirect_output
 from squeal_delay.plotting import plot_timefreq, save_figure
-from squeal_delay.signals import read_signal
-from squeal_delay.timefreq import timefreq_view
+from squeal_delay.signals.measured import read_signal
+from squeal_delay.signals.timefreq import timefreq_view
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

@@ -1,7 +1,7 @@
 """Rule map_gather: join the shards (ordered by cell) into one map, and summarize it."""
 
 from squeal_delay.io import redirect_output, write_columns, write_json
-from squeal_delay.maps import gather_shards, map_summary
+from squeal_delay.simulation.maps import gather_shards, map_summary
 
 with redirect_output(snakemake.log[0]):
     columns = gather_shards(list(snakemake.input))

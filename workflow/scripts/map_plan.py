@@ -1,7 +1,7 @@
 """Rule map_plan: every cell's exact counts, growth rate and run length, and its shard (dealt by run length)."""
 
 from squeal_delay.io import redirect_output, write_columns
-from squeal_delay.maps import map_plan
+from squeal_delay.simulation.maps import map_plan
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

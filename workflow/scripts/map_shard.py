@@ -3,7 +3,7 @@
 import numba
 
 from squeal_delay.io import read_columns, redirect_output, write_columns
-from squeal_delay.maps import simulate_plan
+from squeal_delay.simulation.maps import simulate_plan
 
 with redirect_output(snakemake.log[0]):
     numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))

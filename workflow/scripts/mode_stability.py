@@ -1,8 +1,8 @@
 """Rule mode_stability: the crossing table (Table 1's columns) of one mode of the mode sheet."""
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.stability import analyse
-from squeal_delay.tables import STABILITY_COLUMNS, stability_rows
+from squeal_delay.stability.direct import analyse
+from squeal_delay.stability.tables import STABILITY_COLUMNS, stability_rows
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

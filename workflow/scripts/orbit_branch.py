@@ -2,7 +2,7 @@
 contact, as evenly spaced orbits (CSV) and a description of each branch (JSON)."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json
-from squeal_delay.orbits import (
+from squeal_delay.orbits.core import (
     BRANCH_COLUMNS,
     branch_meta,
     branch_rows,

@@ -1,6 +1,6 @@
 """Rule recording_events: the squeal events of one recording of the campaign (one row each)."""
 
-from squeal_delay.campaign import RECORDING_EVENT_COLUMNS, recording_event_rows
+from squeal_delay.campaign.recordings import RECORDING_EVENT_COLUMNS, recording_event_rows
 from squeal_delay.io import redirect_output, write_csv
 
 with redirect_output(snakemake.log[0]):

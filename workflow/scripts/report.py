@@ -1,7 +1,7 @@
 """Rule report: the executed notebooks as one self-contained HTML page."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.notebooks import build_report
+from squeal_delay.pipeline.notebooks import build_report
 
 with redirect_output(snakemake.log[0]):
     p = snakemake.params

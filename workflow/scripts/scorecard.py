@@ -1,7 +1,7 @@
 """Rule scorecard: each claim of the paper against the results (status computed, never typed)."""
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.scorecard import RESULT_KEYS, SCORECARD_COLUMNS, evaluate_claims, read_claims
+from squeal_delay.pipeline.scorecard import RESULT_KEYS, SCORECARD_COLUMNS, evaluate_claims, read_claims
 
 with redirect_output(snakemake.log[0]):
     paths = {key: getattr(snakemake.input, key) for key in RESULT_KEYS}

@@ -5,8 +5,8 @@ metadata.
 """
 
 from squeal_delay.io import redirect_output, write_columns
-from squeal_delay.simulate import simulate
-from squeal_delay.simulations import run_metadata
+from squeal_delay.simulation.simulate import simulate
+from squeal_delay.simulation.studies import run_metadata
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

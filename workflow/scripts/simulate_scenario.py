@@ -1,7 +1,7 @@
 """Rules simulate_disappearance, simulate_delay_rising: a run with a ramped delay and contact separation."""
 
 from squeal_delay.io import redirect_output, write_columns
-from squeal_delay.simulate import simulate
+from squeal_delay.simulation.simulate import simulate
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

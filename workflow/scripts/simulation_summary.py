@@ -3,7 +3,7 @@
 import pandas as pd
 
 from squeal_delay.io import read_columns, redirect_output, write_json
-from squeal_delay.simulations import contact_run_summary, linear_run_summary, proportionality
+from squeal_delay.simulation.studies import contact_run_summary, linear_run_summary, proportionality
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

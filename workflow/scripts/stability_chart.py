@@ -2,7 +2,7 @@
 curves, stored as .npy (counts), JSON (axes) and Parquet (curves)."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.sensitivity import chart_for_mode, chart_from_spec, write_chart
+from squeal_delay.stability.sensitivity import chart_for_mode, chart_from_spec, write_chart
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

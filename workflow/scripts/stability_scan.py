@@ -5,8 +5,8 @@ from functools import partial
 
 from tqdm import tqdm
 
-from squeal_delay.checks import SCAN_COLUMNS, stability_scan
 from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.stability.checks import SCAN_COLUMNS, stability_scan
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

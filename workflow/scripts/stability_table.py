@@ -1,8 +1,8 @@
 """Rule stability_table: the paper's Table 1 (Sec. 3.1) for the configured mode, by the direct method."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json, write_text
-from squeal_delay.stability import analyse
-from squeal_delay.tables import STABILITY_COLUMNS, stability_markdown, stability_rows, stability_summary
+from squeal_delay.stability.direct import analyse
+from squeal_delay.stability.tables import STABILITY_COLUMNS, stability_markdown, stability_rows, stability_summary
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

@@ -1,7 +1,7 @@
 """Rule sweep: tau* and the onset frequency over one parameter (paper Sec. 3.2-3.4, Figs 7-10)."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.sensitivity import write_sweep
+from squeal_delay.stability.sensitivity import write_sweep
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

@@ -1,7 +1,7 @@
 """Rule table1_vs_paper: the computed Table 1 and (omega, T) pairs beside the paper's printed values."""
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.paper import (
+from squeal_delay.pipeline.paper import (
     PAIR_COMPARISON_COLUMNS,
     TABLE1_COMPARISON_COLUMNS,
     compare_rekasius_pairs,
@@ -9,7 +9,7 @@ from squeal_delay.paper import (
     read_rekasius_pairs,
     read_table1,
 )
-from squeal_delay.stability import analyse
+from squeal_delay.stability.direct import analyse
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

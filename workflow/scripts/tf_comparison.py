@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.timefreq import COMPARISON_COLUMNS, compare_metrics
+from squeal_delay.signals.timefreq import COMPARISON_COLUMNS, compare_metrics
 
 with redirect_output(snakemake.log[0]):
     sim = json.loads(Path(snakemake.input.simulation).read_text())

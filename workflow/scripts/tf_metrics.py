@@ -1,8 +1,8 @@
 """Rules tf_metrics_simulation, tf_metrics_signal: the time-frequency metrics of one signal (Sec. 5)."""
 
-from squeal_delay.events import tf_metrics
 from squeal_delay.io import redirect_output, write_json
-from squeal_delay.signals import read_signal
+from squeal_delay.signals.events import tf_metrics
+from squeal_delay.signals.measured import read_signal
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

@@ -1,0 +1,583 @@
+"""Time-domain simulation of Eq. (1), linear and with contact separation (paper Sec. 4.1, 4.2).
+
+The paper integrates Eq. (1) in Simulink with the fixed-step ode4 solver (classical Runge-Kutta,
+dt = 1e-5 s), a Transport Delay block and an excitation made of two steps (Sec. 4.1, Fig. 11), then
+adds contact separation (Sec. 4.2.1, Fig. 15) and a delay that changes with time (Sec. 4.2.2, Fig. 18).
+This engine integrates
+
+    x'' + 2 n x' + omega_n^2 x = f(t) + p(t)
+
+with classical RK4 at a fixed step, the state (x, v = x') stored at every step. The delayed
+displacement x(t - tau(t)) is needed at every RK stage; it is interpolated from the stored history:
+
+* ``history="hermite"`` (default): cubic Hermite interpolation of x using the stored x and v on the
+  step that contains the delayed time. The interpolation error is O(dt^4), so the scheme keeps
+  fourth order.
+* ``history="linear"``: linear interpolation of x, as Simulink's Transport Delay block does with its
+  buffer of major-step inputs; the scheme is then second order. This reproduces the paper's set-up.
+
+History before t = 0 is zero, as is the state at t = 0. The feedback is ``f = k_n x(t - tau)`` for the
+linear model, and with contact separation
+
+    N(t) = max(N0 + kappa x(t), 0),  F(t) = mu N(t - tau),  f = (F - mu N0) / m = max(k_n x(t - tau), -mu N0 / m)
+
+with kappa = k_n m / mu (the model stated in the issue; the paper only says friction vanishes when the
+normal force unloads to zero). The excitation p is a rectangular acceleration pulse (two steps) or, for
+convergence studies, a smooth bump of the same amplitude, start and width.
+
+The stepping runs in one compiled (numba) call (:mod:`squeal_delay.simulation.engine`,
+:mod:`squeal_delay.simulation.batched`,
+imported only when a run is integrated); nothing is done in Python per step.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from squeal_delay.model.mode import ModeArrays, ModeParameters
+
+__all__ = [
+    "HISTORY_KINDS",
+    "SCHEMES",
+    "MAX_RATE_STEP_RK6",
+    "Excitation",
+    "ContactSeparation",
+    "DelaySchedule",
+    "SimulationResult",
+    "simulate",
+    "simulate_ensemble",
+    "parse_delay_schedule",
+    "STATUS",
+    "simulate_summaries",
+    "MAX_RATE_STEP",
+    "MAX_STORED_VALUES",
+    "check_run_size",
+    "largest_step_s",
+    "check_resolved",
+]
+
+HISTORY_KINDS = {"hermite": 0, "linear": 1}
+#: Integration schemes and the history interpolants each takes (the first is its default).
+SCHEMES = {"rk4": ("hermite", "linear"), "rk6": ("quintic",)}
+_SHAPES = {"rect": 0, "smooth": 1}
+
+
+@dataclass(frozen=True)
+class Excitation:
+    """An acceleration pulse p(t) (m/s^2): ``amplitude`` from ``start_s`` for ``width_s`` seconds.
+
+    ``shape="rect"`` is the paper's pair of steps (Sec. 4.1); the engine puts its edges on the step grid
+    (rounded to the nearest step), so give start and width as multiples of the step for exact timing;
+    ``shape="smooth"`` is the infinitely smooth bump ``amplitude * exp(1 - 1 / (1 - u^2))``,
+    u = 2 (t - start) / width - 1, for convergence studies.
+    """
+
+    amplitude_m_s2: float
+    start_s: float
+    width_s: float
+    shape: str = "rect"
+
+    def __post_init__(self) -> None:
+        for name in ("amplitude_m_s2", "start_s", "width_s"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
+        if self.start_s < 0:
+            raise ValueError(f"start_s must be >= 0, got {self.start_s!r}")
+        if not self.width_s > 0:
+            raise ValueError(f"width_s must be > 0, got {self.width_s!r}")
+        if self.shape not in _SHAPES:
+            raise ValueError(f"shape must be one of {', '.join(_SHAPES)}, got {self.shape!r}")
+
+
+@dataclass(frozen=True)
+class ContactSeparation:
+    """Contact separation (Sec. 4.2.1): preload ``normal_force_N``, friction coefficient, modal mass (kg).
+
+    The paper gives the preload (50 N in Fig. 16) but not mu or m; the pipeline's values (the config schema's
+    defaults) are assumptions stated in the config and the report.
+    """
+
+    normal_force_N: float
+    friction_coefficient: float
+    modal_mass_kg: float
+
+    def __post_init__(self) -> None:
+        for name in ("normal_force_N", "friction_coefficient", "modal_mass_kg"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+    @property
+    def friction_floor_m_s2(self) -> float:
+        """The least varying friction per unit mass, -mu N0 / m (m/s^2): reached when the contact opens."""
+        return -self.friction_coefficient * self.normal_force_N / self.modal_mass_kg
+
+    def contact_stiffness_N_m(self, mode: ModeParameters) -> float:
+        """kappa = k_n m / mu (N/m), so that mu kappa / m = k_n."""
+        return mode.coupling_per_s2 * self.modal_mass_kg / self.friction_coefficient
+
+
+@dataclass(frozen=True)
+class DelaySchedule:
+    """A delay tau(t) (s) piecewise linear through knots (t_i, tau_i), constant outside them."""
+
+    times_s: tuple[float, ...]
+    delays_s: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.times_s, dtype=float)
+        d = np.asarray(self.delays_s, dtype=float)
+        if t.ndim != 1 or len(t) == 0 or len(t) != len(d):
+            raise ValueError("a delay schedule needs as many knot times as delays, at least one")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(d))):
+            raise ValueError("delay schedule knots must be finite")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("delay schedule knot times must increase strictly")
+        if np.any(d <= 0):
+            raise ValueError("delays must be > 0")
+        object.__setattr__(self, "times_s", tuple(float(v) for v in t))
+        object.__setattr__(self, "delays_s", tuple(float(v) for v in d))
+
+    @classmethod
+    def constant(cls, delay_s: float) -> DelaySchedule:
+        return cls((0.0,), (float(delay_s),))
+
+    @classmethod
+    def ramp(cls, tau_initial_s: float, ramp_start_s: float, rate_s_per_s: float, tau_final_s: float) -> DelaySchedule:
+        """tau(t): ``tau_initial_s`` until ``ramp_start_s``, then a ramp at ``rate_s_per_s`` to ``tau_final_s``, held
+        (Sec. 4.2.2, Fig. 19). The rate's sign must lead from the initial to the final delay."""
+        if rate_s_per_s == 0 or (tau_final_s - tau_initial_s) / rate_s_per_s <= 0:
+            raise ValueError("the ramp rate must be nonzero and lead from tau_initial_s to tau_final_s")
+        end = ramp_start_s + (tau_final_s - tau_initial_s) / rate_s_per_s
+        return cls((0.0, ramp_start_s, end), (tau_initial_s, tau_initial_s, tau_final_s))
+
+    def at(self, t_s):
+        """tau(t) in s (array-like t)."""
+        return np.interp(t_s, self.times_s, self.delays_s)
+
+    @property
+    def is_constant(self) -> bool:
+        return len(set(self.delays_s)) == 1
+
+
+def parse_delay_schedule(text: str) -> DelaySchedule:
+    """Parse ``"t0:tau0,t1:tau1,..."`` (seconds) into a :class:`DelaySchedule`."""
+    times, delays = [], []
+    for item in text.split(","):
+        parts = item.strip().split(":")
+        if len(parts) != 2:
+            raise ValueError(f"expected time:delay pairs separated by commas, got {item.strip()!r}")
+        try:
+            times.append(float(parts[0]))
+            delays.append(float(parts[1]))
+        except ValueError:
+            raise ValueError(f"not a number in {item.strip()!r}") from None
+    return DelaySchedule(tuple(times), tuple(delays))
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Dense output at every step. ``normal_force_N`` is None without contact separation."""
+
+    t_s: np.ndarray
+    x_m: np.ndarray
+    v_m_s: np.ndarray
+    a_m_s2: np.ndarray
+    normal_force_N: np.ndarray | None = None
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def overflow_index(self) -> int | None:
+        """The first step whose state is not finite (the response grew past the floating-point range), or None."""
+        bad = ~(np.isfinite(self.x_m) & np.isfinite(self.v_m_s) & np.isfinite(self.a_m_s2))
+        return int(np.argmax(bad)) if bad.any() else None
+
+    def before_overflow(self) -> SimulationResult:
+        """The run up to (not including) :attr:`overflow_index`; the run itself if it stayed finite."""
+        k = self.overflow_index
+        if k is None:
+            return self
+        cut = {name: getattr(self, name)[:k] for name in ("t_s", "x_m", "v_m_s", "a_m_s2")}
+        normal = None if self.normal_force_N is None else self.normal_force_N[:k]
+        return SimulationResult(**cut, normal_force_N=normal, settings=dict(self.settings, overflow_step=k))
+
+    def require_finite(self) -> SimulationResult:
+        """The run itself, or a ValueError saying when its response passed the floating-point range."""
+        k = self.overflow_index
+        if k is not None:
+            raise ValueError(
+                f"the response grew past the floating-point range at t = {self.t_s[k]:.6g} s: the mode is unstable "
+                "at this delay for this long; shorten the run or change the delay"
+            )
+        return self
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The output columns by name (``t_s, x_m, v_m_s, a_m_s2`` and ``normal_force_N`` if present)."""
+        out = {"t_s": self.t_s, "x_m": self.x_m, "v_m_s": self.v_m_s, "a_m_s2": self.a_m_s2}
+        if self.normal_force_N is not None:
+            out["normal_force_N"] = self.normal_force_N
+        return out
+
+
+# --- the Python API --------------------------------------------------------------------------------------
+
+
+#: The most stored values (steps x stored arrays x runs) a run or an ensemble may hold: 4e7 doubles, 320 MB,
+#: so that a run and its written copy stay well under a gigabyte. A single run stores four arrays (t, x, v, a):
+#: 1e7 steps, 100 s at the paper's step.
+MAX_STORED_VALUES = 40_000_000
+
+
+def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
+    """The number of steps of a run, refused past :data:`MAX_STORED_VALUES` stored values (``arrays`` per step)."""
+    if not (math.isfinite(dt_s) and dt_s > 0):
+        raise ValueError(f"dt_s must be a finite number > 0, got {dt_s!r}")
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
+    steps = duration_s / dt_s
+    if not steps * arrays <= MAX_STORED_VALUES:
+        raise ValueError(
+            f"duration_s / dt_s = {steps:.3g} steps would store {steps * arrays * 8 / 1e9:.3g} GB; at most "
+            f"{MAX_STORED_VALUES // arrays:g} steps ({MAX_STORED_VALUES * 8 / 1e9:.2g} GB): use a larger dt_s "
+            f"or a run of at most {MAX_STORED_VALUES / arrays * dt_s:.3g} s"
+        )
+    steps = int(round(steps))
+    if steps < 1:
+        raise ValueError(f"duration_s ({duration_s!r}) must be at least one step dt_s ({dt_s!r})")
+    return steps
+
+
+#: The largest |s| dt a run may take, |s| the fastest rate it must follow (:func:`largest_step_s`). Classical RK4
+#: is unstable past |s| dt of about 2.8 (on the imaginary axis); 1.5 keeps four steps per period of the fastest
+#: oscillation and a margin of 1.9 from instability, and admits the coarsest step the paper used, 1e-4 s for its
+#: mode (Sec. 4.1: |s| dt = 1.1).
+MAX_RATE_STEP = 1.5
+
+#: The same limit for the sixth-order scheme. Butcher's method amplifies an undamped oscillation slightly:
+#: |R(i y)| - 1 = 6e-12 at y = |s| dt = 0.1, 2.4e-6 at 0.5, 5.4e-4 at 1 (its stability polynomial is the
+#: exponential's Taylor polynomial of degree 6 less z^7 / 2160). At 0.5 any damping ratio above 5e-6 outweighs it.
+MAX_RATE_STEP_RK6 = 0.5
+
+
+def largest_step_s(modes: ModeArrays, scheme: str = "rk4") -> np.ndarray:
+    """The largest step dt_s (s) that resolves each mode: ``MAX_RATE_STEP / |s|_max`` (``MAX_RATE_STEP_RK6`` for
+    the sixth-order scheme) with
+    ``|s|_max = sqrt(omega_n^2 + |k_n|) + 2 n``, which bounds the frequency of any root with Re s >= 0
+    (|s^2 + 2 n s + omega_n^2| = |k_n| there) and the rates of the delay-free part (omega_n, or up to 2 n
+    when overdamped), the eigenvalues an explicit step must keep stable."""
+    rate = np.sqrt(modes.omega_n_sq + np.abs(modes.coupling_per_s2)) + 2.0 * modes.damping_rate_1_s
+    return (MAX_RATE_STEP_RK6 if scheme == "rk6" else MAX_RATE_STEP) / rate
+
+
+def check_resolved(modes: ModeArrays, dt_s: float, scheme: str = "rk4") -> None:
+    """Refuse a step that cannot resolve every one of ``modes`` (see :func:`largest_step_s`): a larger one
+    would make the integrator itself blow up, and the blow-up would look like squeal."""
+    largest = largest_step_s(modes.atleast_1d(), scheme)
+    worst = int(np.argmin(largest))
+    if dt_s > largest[worst]:
+        f = float(modes.atleast_1d().natural_frequency_hz[worst])
+        raise ValueError(
+            f"the time step dt_s = {dt_s:g} s cannot resolve the mode (f_n = {f:g} Hz, k_n = "
+            f"{float(modes.atleast_1d().coupling_per_s2[worst]):g} 1/s^2): it needs dt_s <= {largest[worst]:.3g} s "
+            + (
+                "(the sixth-order scheme amplifies oscillations past that, which would look like squeal)"
+                if scheme == "rk6"
+                else "(RK4 itself grows without bound past about 2.8 times that, which would look like squeal)"
+            )
+        )
+
+
+def _check_pulse(excitation: Excitation, dt_s: float, duration_s: float) -> None:
+    """Refuse a pulse the run would not see: one that starts after the run, or a rectangular one under half a
+    step wide (its edges fall on the step grid, so it would vanish)."""
+    if excitation.start_s >= duration_s:
+        raise ValueError(f"the pulse starts at {excitation.start_s:g} s, after the run ({duration_s:g} s)")
+    if excitation.shape == "rect" and excitation.width_s < 0.5 * dt_s:
+        raise ValueError(f"the pulse is {excitation.width_s:g} s wide, under half a step ({dt_s:g} s): it would vanish")
+
+
+def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
+    shortest = min(schedule.delays_s)
+    if shortest < dt_s * (1.0 - 1e-12):
+        raise ValueError(
+            f"the delay ({shortest!r} s) must be at least the time step dt_s ({dt_s!r} s): a shorter delay would "
+            "need the state inside the step being computed; reduce dt_s"
+        )
+
+
+def _steps_done(x) -> int:
+    """How many steps of a run in progress are done: ``x`` starts all NaN and the engine fills it in order (a
+    run that overflows to NaN stops the count there; the final result is unaffected)."""
+    lo, hi = 0, len(x)  # x[:lo] known filled, x[hi:] not yet
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if math.isnan(x[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    return max(lo - 1, 0)
+
+
+def _watched(run, x, steps: int, progress) -> None:
+    """Run the compiled ``run`` (which releases the GIL) in a thread, reporting its steps to ``progress``."""
+    import threading
+
+    from squeal_delay.progress import Step
+
+    failure: list[BaseException] = []
+
+    def work():
+        try:
+            run()
+        except BaseException as err:  # handed to the caller's thread
+            failure.append(err)
+
+    worker = threading.Thread(target=work, name="squeal-delay-run", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.2)
+        n = steps if not worker.is_alive() else _steps_done(x)
+        progress(Step(f"{n} of {steps} steps", n, steps))
+    if failure:
+        raise failure[0]
+
+
+def simulate(
+    mode: ModeParameters,
+    delay: float | DelaySchedule,
+    duration_s: float,
+    dt_s: float,
+    history: str,
+    excitation: Excitation,
+    contact: ContactSeparation | None = None,
+    scheme: str = "rk4",
+    progress=None,
+) -> SimulationResult:
+    """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
+
+    ``delay`` is a constant delay (s) or a :class:`DelaySchedule`; it must be >= ``dt_s`` throughout.
+    ``scheme`` is ``"rk4"`` (classical RK4, the paper's ode4, with ``history`` ``"hermite"`` or ``"linear"``) or
+    ``"rk6"`` (Butcher's sixth-order method with ``history="quintic"``: quintic Hermite interpolation of x, v and
+    a, so that the order holds; :mod:`squeal_delay.simulation.engine`).
+    Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
+    ``progress``, if given, is called about five times a second with a :class:`squeal_delay.progress.Step`
+    counting the steps done (the compiled run goes on in a thread; the numbers are the same either way).
+    """
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+    if history not in SCHEMES[scheme]:
+        raise ValueError(
+            f"history must be {' or '.join(SCHEMES[scheme])} with scheme {scheme}, got {history!r} "
+            "(rk4 takes hermite or linear, rk6 quintic)"
+        )
+    steps = check_run_size(dt_s, duration_s)
+    schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
+    _check_delay(schedule, dt_s)
+    check_resolved(ModeArrays.of(mode), dt_s, scheme)
+    _check_pulse(excitation, dt_s, duration_s)
+    floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
+    if schedule.is_constant:  # one knot: the engine reads the history at fixed offsets
+        schedule = DelaySchedule.constant(schedule.delays_s[0])
+    x = np.empty(steps + 1) if progress is None else np.full(steps + 1, np.nan)
+    v = np.empty(steps + 1)
+    a = np.empty(steps + 1)
+    from squeal_delay.simulation.engine import _integrate, _integrate6
+
+    common = (
+        steps,
+        float(dt_s),
+        mode.natural_frequency_rad_s**2,
+        2.0 * mode.damping_rate_1_s,
+        mode.coupling_per_s2,
+        floor,
+        np.asarray(schedule.times_s),
+        np.asarray(schedule.delays_s),
+    )
+    pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, _SHAPES[excitation.shape])
+    if scheme == "rk6":
+        run = functools.partial(_integrate6, *common, *pulse, x, v, a)
+    else:
+        run = functools.partial(_integrate, *common, HISTORY_KINDS[history], *pulse, x, v, a)
+    if progress is None:
+        run()
+    else:
+        _watched(run, x, steps, progress)
+    t = np.arange(steps + 1) * dt_s
+    normal = None
+    if contact is not None:
+        normal = np.maximum(contact.normal_force_N + contact.contact_stiffness_N_m(mode) * x, 0.0)
+    settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
+    return SimulationResult(t, x, v, a, normal, settings)
+
+
+def simulate_ensemble(
+    modes: ModeArrays,
+    delays_s,
+    duration_s: float,
+    dt_s: float,
+    history: str,
+    excitation: Excitation,
+    friction_floors_m_s2=None,
+) -> np.ndarray:
+    """Displacements (m) of many runs in one compiled call: one row per mode of the 1-D ``modes``.
+
+    ``delays_s`` (and, for contact separation, ``friction_floors_m_s2``, each run's -mu N0 / m from
+    :attr:`ContactSeparation.friction_floor_m_s2`; None for linear runs) hold one value per mode. The runs share
+    duration, step, history kind and the excitation. Returns an array of shape (len(modes), steps + 1).
+    """
+    modes = modes.atleast_1d()
+    count = len(modes)
+    steps = check_run_size(dt_s, duration_s, arrays=count)
+    delays = np.asarray(delays_s, dtype=float)
+    if delays.shape != (count,):
+        raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")
+    _check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
+    check_resolved(modes, dt_s)
+    if history not in HISTORY_KINDS:
+        raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
+    if friction_floors_m_s2 is None:
+        floor = np.full(count, -np.inf)
+    else:
+        floor = np.asarray(friction_floors_m_s2, dtype=float)
+        if floor.shape != (count,):
+            raise ValueError(f"friction_floors_m_s2 must have one value per mode ({count}), got shape {floor.shape}")
+    amp = np.full(count, excitation.amplitude_m_s2)
+    out = np.empty((count, steps + 1))
+    if history == "hermite":
+        from squeal_delay.simulation.batched import ensemble_batched
+
+        ensemble_batched(
+            steps,
+            float(dt_s),
+            np.ascontiguousarray(modes.omega_n_sq),
+            np.ascontiguousarray(2.0 * modes.damping_rate_1_s),
+            np.ascontiguousarray(modes.coupling_per_s2),
+            floor,
+            np.ascontiguousarray(delays),
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            _SHAPES[excitation.shape],
+            out,
+        )
+        return out
+    from squeal_delay.simulation.engine import _integrate_many
+
+    _integrate_many(
+        steps,
+        float(dt_s),
+        np.ascontiguousarray(modes.omega_n_sq),
+        np.ascontiguousarray(2.0 * modes.damping_rate_1_s),
+        np.ascontiguousarray(modes.coupling_per_s2),
+        floor,
+        delays,
+        HISTORY_KINDS[history],
+        amp,
+        excitation.start_s,
+        excitation.width_s,
+        _SHAPES[excitation.shape],
+        out,
+    )
+    return out
+
+
+# --- the summary ensemble: many long runs, statistics only (for propensity maps) ---------------------------
+
+#: Status codes of :func:`simulate_summaries`.
+STATUS = {0: "not simulated", 1: "bounded", 2: "unbounded", 3: "decayed", 4: "not settled"}
+
+
+def simulate_summaries(
+    modes: ModeArrays,
+    floor,
+    delays_s,
+    durations_s,
+    dt_s: float,
+    excitation: Excitation,
+    x_bound_m,
+    window_s: float = 0.005,
+    tol: float = 1e-3,
+    kernel: str = "batched",
+) -> dict[str, np.ndarray]:
+    """Many contact-separation runs (rectangular pulse, Hermite history) in one compiled call, statistics only.
+
+    Per run (one per element of the 1-D ``modes``): the mode, the friction floor -mu N0/m (m/s^2), the
+    delay (s), the longest duration (s; 0 = do not simulate) and the bound |x| <= ``x_bound_m`` past which it is
+    unbounded. A run stops as soon as the peak |x| of four successive windows of ``window_s`` agree within
+    ``tol`` (bounded), |x| passes the bound (unbounded) or the level falls below 1e-9 of its peak (decayed).
+
+    Returns arrays: ``status`` (codes in :data:`STATUS`), ``amplitude_m`` (peak |x| of the last window; for
+    unbounded or decayed runs the largest |x| seen), ``freq_hz`` (upward zero crossings over the last window),
+    ``asymmetry`` (largest positive over largest negative x in the last window), ``t_bounded_s`` (end of the first
+    window reaching 90% of the final amplitude), ``t_end_s`` (simulated time).
+
+    ``kernel="batched"`` (default) steps the runs in SIMD batches across threads, longest first, each thread
+    taking the next run when one of its runs stops (:mod:`squeal_delay.simulation.batched`); ``"scalar"`` is the
+    one-run-per-thread kernel it replaced, kept as its reference. They agree to rounding (see that module).
+    """
+    modes = modes.atleast_1d()
+    wn2 = np.ascontiguousarray(modes.omega_n_sq)
+    two_n = np.ascontiguousarray(2.0 * modes.damping_rate_1_s)
+    kn = np.ascontiguousarray(modes.coupling_per_s2)
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in (floor, delays_s, durations_s, x_bound_m)]
+    floor, delays, durations, bound = np.broadcast_arrays(*arrays)
+    floor, delays, durations, bound = (np.ascontiguousarray(a) for a in (floor, delays, durations, bound))
+    if delays.shape != wn2.shape:
+        raise ValueError(f"need one delay, duration, floor and bound per mode ({len(wn2)}), got shape {delays.shape}")
+    if np.any(delays[durations > 0] < dt_s * (1 - 1e-12)):
+        raise ValueError(f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)")
+    if np.any(durations > 0):
+        check_resolved(modes[durations > 0], dt_s)
+    max_steps = np.round(durations / dt_s).astype(np.int64)
+    window = max(int(round(window_s / dt_s)), 1)
+    out = np.zeros((len(wn2), 6))
+    amp = np.full(len(wn2), excitation.amplitude_m_s2)
+    if kernel not in ("batched", "scalar"):
+        raise ValueError(f"kernel must be batched or scalar, got {kernel!r}")
+    if kernel == "batched":
+        out[:, 1:] = np.nan  # rows not simulated keep status 0 and NaN
+        from squeal_delay.simulation.batched import summaries_batched
+
+        summaries_batched(
+            max_steps,
+            float(dt_s),
+            wn2,
+            two_n,
+            kn,
+            floor,
+            delays,
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            window,
+            bound,
+            tol,
+            out,
+        )
+    else:
+        from squeal_delay.simulation.engine import _summaries
+
+        _summaries(
+            max_steps,
+            float(dt_s),
+            wn2,
+            two_n,
+            kn,
+            floor,
+            delays,
+            amp,
+            excitation.start_s,
+            excitation.width_s,
+            window,
+            bound,
+            tol,
+            out,
+        )
+    names = ("status", "amplitude_m", "freq_hz", "asymmetry", "t_bounded_s", "t_end_s")
+    result = {name: out[:, i] for i, name in enumerate(names)}
+    result["status"] = out[:, 0].astype(np.int64)
+    return result
