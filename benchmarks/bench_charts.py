@@ -112,7 +112,9 @@ def main() -> int:
         "cells_per_s_against_size": scaling,
     }
     write_json(OUT / "charts.json", result)
-    from squeal_delay.plotting import STYLE, plt, save_figure
+    import matplotlib.pyplot as plt
+
+    from squeal_delay.plotting.style import STYLE, save_figure
 
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(6.0, 3.6))

@@ -32,11 +32,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import matplotlib.pyplot as plt  # noqa: E402
 from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters  # noqa: E402
-from squeal_delay.plotting import STYLE, plt, save_figure  # noqa: E402
+from squeal_delay.plotting.style import STYLE, save_figure
 from squeal_delay.simulation.simulate import Excitation, simulate, simulate_ensemble  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"

@@ -29,14 +29,15 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import matplotlib.pyplot as plt  # noqa: E402
 from bench_charts import cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.model.mode import PAPER_MODE  # noqa: E402
-from squeal_delay.pipeline.specs import default_specs  # noqa: E402
-from squeal_delay.plotting import STYLE, plt, save_figure  # noqa: E402
+from squeal_delay.pipeline.specs import default_specs
+from squeal_delay.plotting.style import STYLE, save_figure
 from squeal_delay.simulation import batched  # noqa: E402
-from squeal_delay.simulation.maps import map_cells, map_plan, shard_range, simulate_plan  # noqa: E402
+from squeal_delay.simulation.maps import map_cells, map_plan, shard_range, simulate_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "benchmarks"

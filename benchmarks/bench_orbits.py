@@ -1,4 +1,4 @@
-"""Benchmark: squeal limit cycles as periodic orbits (squeal_delay.orbits.core) against finding them by simulation.
+"""Benchmark: squeal limit cycles as periodic orbits (squeal_delay.orbits) against finding them by simulation.
 
 Issue 13 asks for one orbit in under 50 ms, a 200-point branch with multipliers in under 10 s and the band
 edges of a 200-value k_n axis in under a minute, compared with finding the same cycle by simulation until
@@ -30,7 +30,12 @@ from bench_charts import best_time, cpu_model  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays  # noqa: E402
-from squeal_delay.orbits import core as orbits  # noqa: E402
+from squeal_delay.orbits.bands import band_edges_over_coupling, branch_rows  # noqa: E402
+from squeal_delay.orbits.collocation import DEGREE, _solve  # noqa: E402
+from squeal_delay.orbits.continuation import coupling_branches, orbit_branches  # noqa: E402
+from squeal_delay.orbits.guesses import _df_guesses, _start  # noqa: E402
+from squeal_delay.orbits.orbit import periodic_orbit  # noqa: E402
+from squeal_delay.orbits.points import _Scale  # noqa: E402
 from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate_summaries  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
@@ -56,12 +61,12 @@ def simulate_until_settled(dt_s: float, tol: float, delay_s: float = DELAY):
 
 
 def convergence() -> list[dict]:
-    scale = orbits._Scale.of(PAPER_MODE, CONTACT)
-    ((period, eps),) = orbits._df_guesses(scale.zeta, scale.k, scale.omega_n * DELAY)
+    scale = _Scale.of(PAPER_MODE, CONTACT)
+    ((period, eps),) = _df_guesses(scale.zeta, scale.k, scale.omega_n * DELAY)
 
-    def solved(n, levels, degree=orbits.DEGREE):
-        start = orbits._start(period, eps, scale.omega_n * DELAY, scale.k, n, degree)
-        return orbits._solve(start, scale.zeta, ("period", "eps"), levels=levels, intervals=n).eps
+    def solved(n, levels, degree=DEGREE):
+        start = _start(period, eps, scale.omega_n * DELAY, scale.k, n, degree)
+        return _solve(start, scale.zeta, ("period", "eps"), levels=levels, intervals=n).eps
 
     ref = solved(64, 3, 8)
     rows = []
@@ -71,7 +76,9 @@ def convergence() -> list[dict]:
 
 
 def plot_convergence(rows, path):
-    from squeal_delay.plotting import STYLE, plt, save_figure
+    import matplotlib.pyplot as plt
+
+    from squeal_delay.plotting.style import STYLE, save_figure
 
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(6.0, 4.0))
@@ -93,12 +100,12 @@ def plot_convergence(rows, path):
 def main() -> int:
     from squeal_delay.simulation.simulate import STATUS
 
-    orbit = orbits.periodic_orbit(PAPER_MODE, DELAY, CONTACT)
-    one_orbit_s = best_time(lambda: orbits.periodic_orbit(PAPER_MODE, DELAY, CONTACT), 5, warm_up=True)
+    orbit = periodic_orbit(PAPER_MODE, DELAY, CONTACT)
+    one_orbit_s = best_time(lambda: periodic_orbit(PAPER_MODE, DELAY, CONTACT), 5, warm_up=True)
     sims = []
     for delay in (DELAY, NEAR_EDGE):
-        o = orbits.periodic_orbit(PAPER_MODE, delay, CONTACT).point
-        orbit_s = best_time(lambda d=delay: orbits.periodic_orbit(PAPER_MODE, d, CONTACT), 5, warm_up=True)
+        o = periodic_orbit(PAPER_MODE, delay, CONTACT).point
+        orbit_s = best_time(lambda d=delay: periodic_orbit(PAPER_MODE, d, CONTACT), 5, warm_up=True)
         amp = max(o.x_max_m, -o.x_min_m)
         for dt, tol in ((1e-5, 1e-3), (1e-5, 1e-4), (2e-6, 1e-5), (1e-6, 1e-6)):
             simulate_until_settled(dt, tol, delay)  # compile and warm up
@@ -118,21 +125,21 @@ def main() -> int:
                     "freq_rel_error": abs(float(r["freq_hz"][0]) / o.freq_hz - 1),
                 }
             )
-    (kn_branch,) = orbits.coupling_branches(PAPER_MODE, CONTACT, DELAY, 5e5, 1.2e8)
+    (kn_branch,) = coupling_branches(PAPER_MODE, CONTACT, DELAY, 5e5, 1.2e8)
 
     def branch_kn():
-        (b,) = orbits.coupling_branches(PAPER_MODE, CONTACT, DELAY, 5e5, 1.2e8)
-        return orbits.branch_rows([b], PAPER_MODE, CONTACT, 200)
+        (b,) = coupling_branches(PAPER_MODE, CONTACT, DELAY, 5e5, 1.2e8)
+        return branch_rows([b], PAPER_MODE, CONTACT, 200)
 
     def branch_tau():
-        bs = orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
-        return orbits.branch_rows(bs, PAPER_MODE, CONTACT, 200)
+        bs = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
+        return branch_rows(bs, PAPER_MODE, CONTACT, 200)
 
     kn_rows, tau_rows = branch_kn(), branch_tau()
     branch_kn_s = best_time(branch_kn, 5)
     branch_tau_s = best_time(branch_tau, 5)
     couplings = np.geomspace(5e5, 1.2e8, 200)
-    axis_s = best_time(lambda: orbits.band_edges_over_coupling(PAPER_MODE, CONTACT, couplings, 1e-5, 0.0012), 3)
+    axis_s = best_time(lambda: band_edges_over_coupling(PAPER_MODE, CONTACT, couplings, 1e-5, 0.0012), 3)
     conv = convergence()
     OUT.mkdir(parents=True, exist_ok=True)
     plot_convergence(conv, OUT / "orbits_convergence.png")
@@ -154,7 +161,7 @@ def main() -> int:
     write_json(OUT / "orbits.json", result)
     m = result["machine"]
     lines = [
-        "# Periodic-orbit benchmark (squeal_delay.orbits.core)",
+        "# Periodic-orbit benchmark (squeal_delay.orbits)",
         "",
         f"Machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}; best of 5 (the k_n axis: of 3)",
         "",

@@ -138,7 +138,7 @@ paper:
   table1: data/paper/table1.csv
   rekasius_pairs: data/paper/rekasius_pairs.csv
 
-# Squeal limit cycles as periodic orbits (beyond the paper; squeal_delay.orbits.core), at `mode` with the contact
+# Squeal limit cycles as periodic orbits (beyond the paper; squeal_delay.orbits), at `mode` with the contact
 # constants of simulation.contact: branches from their births at the chart's crossings to the end of the bounded
 # band, continued in tau and in k_n (at simulation.contact.delay_s), each orbit with its Floquet multipliers.
 orbits:

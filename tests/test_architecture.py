@@ -107,7 +107,7 @@ ALLOWED = {
     "orbits": {"model", "stability", "simulation"},
     "campaign": {"stability", "signals"},
     "pipeline": SCIENCE,
-    "plotting": SCIENCE,
+    "plotting": set(),  # views draw what rules computed (tests/plotting/test_plotting.py)
     "cli": SCIENCE | {"pipeline", "plotting"},
 }
 

@@ -1,4 +1,4 @@
-# Squeal limit cycles as periodic orbits (beyond the paper; squeal_delay.orbits.core): the branches in tau and in k_n
+# Squeal limit cycles as periodic orbits (beyond the paper; squeal_delay.orbits): the branches in tau and in k_n
 # at the configured mode and contact, long simulations inside their bands, the exact band edges against the
 # describing function, and every cell of the propensity map computed as an orbit beside its simulation.
 

@@ -1,7 +1,8 @@
 """Rule fig16: the bounded response with contact separation and the net normal force (paper Fig. 16)."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_contact_run, save_figure
+from squeal_delay.plotting.simulation import plot_contact_run
+from squeal_delay.plotting.style import save_figure
 
 with redirect_output(snakemake.log[0]):
     run = snakemake.params.specs["simulation"].contact

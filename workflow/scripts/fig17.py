@@ -1,7 +1,8 @@
 """Rule fig17: the limit-cycle amplitude against the preload (paper Fig. 17)."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_amplitude_vs_preload, save_figure
+from squeal_delay.plotting.simulation import plot_amplitude_vs_preload
+from squeal_delay.plotting.style import save_figure
 
 with redirect_output(snakemake.log[0]):
     delay_s = snakemake.params.specs["simulation"].contact.delay_s

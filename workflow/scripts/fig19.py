@@ -3,7 +3,8 @@
 import numpy as np
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_delay_schedules, save_figure
+from squeal_delay.plotting.simulation import plot_delay_schedules
+from squeal_delay.plotting.style import save_figure
 from squeal_delay.stability.direct import minimum_destabilizing_delay
 
 with redirect_output(snakemake.log[0]):

@@ -1,7 +1,8 @@
 """Rule fig21: the measured (by default the stand-in) signal over time (paper Fig. 21)."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_signal, save_figure
+from squeal_delay.plotting.signals import plot_signal
+from squeal_delay.plotting.style import save_figure
 
 with redirect_output(snakemake.log[0]):
     signal = snakemake.params.specs["signal"]

@@ -1,7 +1,8 @@
 """Rules chart_tau_coupling, chart_tau_frequency, mode_chart: the exact stability chart with its crossing curves."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_chart, save_figure
+from squeal_delay.plotting.stability import plot_chart
+from squeal_delay.plotting.style import save_figure
 
 with redirect_output(snakemake.log[0]):
     i = snakemake.input

@@ -1,7 +1,8 @@
 """Rules map_amplitude, map_frequency: a propensity map with the exact stability boundaries drawn over it."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_map, save_figure
+from squeal_delay.plotting.simulation import plot_map
+from squeal_delay.plotting.style import save_figure
 from squeal_delay.simulation.maps import map_crossing_curves
 
 with redirect_output(snakemake.log[0]):

@@ -2,7 +2,8 @@
 long simulations."""
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_orbit_branch, save_figure
+from squeal_delay.plotting.orbits import plot_orbit_branch
+from squeal_delay.plotting.style import save_figure
 
 with redirect_output(snakemake.log[0]):
     i = snakemake.input

@@ -4,7 +4,8 @@ import json
 from pathlib import Path
 
 from squeal_delay.io import redirect_output
-from squeal_delay.plotting import plot_timefreq, save_figure
+from squeal_delay.plotting.signals import plot_timefreq
+from squeal_delay.plotting.style import save_figure
 from squeal_delay.signals.measured import read_signal
 from squeal_delay.signals.timefreq import timefreq_view
 

@@ -1,8 +1,9 @@
 """Rule map_orbits: join the orbit shards, and set the orbits and the exact band edges beside the simulations."""
 
 from squeal_delay.io import read_columns, redirect_output, write_columns, write_json
-from squeal_delay.orbits.core import read_axis_edges
-from squeal_delay.simulation.maps import band_edges_vs_map, gather_shards, orbit_map_summary
+from squeal_delay.orbits.bands import read_axis_edges
+from squeal_delay.orbits.maps import band_edges_vs_map, orbit_map_summary
+from squeal_delay.simulation.maps import gather_shards
 
 with redirect_output(snakemake.log[0]):
     i, o = snakemake.input, snakemake.output

@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.orbits.core import EDGE_TABLE_COLUMNS
+from squeal_delay.orbits.bands import EDGE_TABLE_COLUMNS
 
 with redirect_output(snakemake.log[0]):
     rows = [row for path in snakemake.input for row in json.loads(Path(path).read_text())]

@@ -2,14 +2,9 @@
 contact, as evenly spaced orbits (CSV) and a description of each branch (JSON)."""
 
 from squeal_delay.io import redirect_output, write_csv, write_json
-from squeal_delay.orbits.core import (
-    BRANCH_COLUMNS,
-    branch_meta,
-    branch_rows,
-    check_orbit_coupling,
-    coupling_branches,
-    orbit_branches,
-)
+from squeal_delay.orbits.bands import branch_meta, branch_rows
+from squeal_delay.orbits.continuation import coupling_branches, orbit_branches
+from squeal_delay.orbits.points import BRANCH_COLUMNS, check_orbit_coupling
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from squeal_delay.io import redirect_output, write_csv
-from squeal_delay.orbits.core import CHECK_COLUMNS, band_checks
+from squeal_delay.orbits.bands import CHECK_COLUMNS, band_checks
 
 with redirect_output(snakemake.log[0]):
     s = snakemake.params.specs

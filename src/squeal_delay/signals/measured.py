@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from squeal_delay.errors import SignalError
-from squeal_delay.signals.readers import MAX_SIGNAL_SAMPLES
+from squeal_delay.signals.samples import MAX_SIGNAL_SAMPLES
 
 __all__ = [
     "MAX_SIGNAL_SAMPLES",

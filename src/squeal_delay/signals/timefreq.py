@@ -11,7 +11,7 @@ Estimators
   band-passed signal (linear interpolation between samples).
 
 Metrics (:func:`squeal_delay.signals.events.tf_metrics`; the definitions are also in docs/timefrequency.md)
-------------------------------------------------------------------------------
+-----------------------------------------------------------------------------------------------------------
 With A(t) the smoothed Hilbert envelope and f(t) the Hilbert instantaneous frequency of the band-passed
 signal (band f_c (1 +- 0.25), f_c the median spectrogram ridge over the frames within 6 dB of the loudest):
 

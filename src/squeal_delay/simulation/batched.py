@@ -28,92 +28,32 @@ import math
 
 import numba
 import numpy as np
-from llvmlite import ir
-from numba import types
-from numba.core import cgutils
-from numba.extending import intrinsic
 
-__all__ = ["LANES", "summaries_batched", "ring_length", "constant_delay_offsets", "hermite_read"]
+from squeal_delay.simulation.kernels import LANES, _fetch_add, constant_delay_offsets, ring_length
 
-#: Runs stepped together by one thread: four AVX-512 (eight AVX2) vectors of doubles.
-LANES = 16
-
-
-@intrinsic
-def _fetch_add(typingctx, array, value):
-    """Atomically add ``value`` to ``array[0]`` (an int64 array) and return the old value."""
-    if not (isinstance(array, types.Array) and array.dtype == types.int64 and isinstance(value, types.Integer)):
-        return None
-    sig = types.int64(array, value)
-
-    def codegen(context, builder, signature, args):
-        arr, val = args
-        aryty = signature.args[0]
-        ary = context.make_array(aryty)(context, builder, arr)
-        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [ir.Constant(ir.IntType(64), 0)])
-        val = context.cast(builder, val, signature.args[1], types.int64)
-        return builder.atomic_rmw("add", ptr, val, "seq_cst")
-
-    return sig, codegen
-
-
-def ring_length(delay_steps: float) -> int:
-    """The ring buffer's length for a delay of ``delay_steps`` steps: the least power of two >= delay + 4."""
-    ring = 1
-    while ring < int(math.ceil(delay_steps)) + 4:
-        ring *= 2
-    return ring
-
-
-@numba.njit(cache=True, inline="always")
-def _hermite_weights(theta, dt):
-    """Cubic Hermite weights of (x0, v0, x1, v1) at fraction theta of a step, in the engine's association."""
-    om = 1.0 - theta
-    return (
-        (1.0 + 2.0 * theta) * om * om,
-        theta * om * om * dt,
-        theta * theta * (3.0 - 2.0 * theta),
-        theta * theta * om * dt,
-    )
-
-
-@numba.njit(cache=True)
-def constant_delay_offsets(delay, dt):
-    """Where a constant delay ``delay`` (s) reads the history, for a step ``dt`` (s).
-
-    The step from t_n = n dt needs x at t_n + dt/2 - tau and t_n + dt - tau: positions n + jm + theta_m and
-    n + je + theta_e in steps, with the same offsets and fractions at every step. Returns
-    ``(jm, je, je_b, wm, we)``: the middle reads steps n + jm and n + jm + 1 with weights wm, the end steps
-    n + je and n + je_b with weights we (the four Hermite weights of x0, v0, x1, v1). When tau is dt (within
-    rounding) the end value is x_n itself, and je = je_b = 0.
-    """
-    r = delay / dt
-    jm = math.floor(0.5 - r)
-    je = math.floor(1.0 - r)
-    tm = (0.5 - r) - jm
-    te = (1.0 - r) - je
-    je_b = je + 1
-    if je >= 0:
-        je = 0
-        je_b = 0
-        te = 0.0
-    return jm, je, je_b, _hermite_weights(tm, dt), _hermite_weights(te, dt)
-
-
-@numba.njit(cache=True, inline="always")
-def hermite_read(x, v, a, b, w):
-    """w0 x[a] + w1 v[a] + w2 x[b] - w3 v[b], in the single-run engine's order of operations."""
-    return w[0] * x[a] + w[1] * v[a] + w[2] * x[b] - w[3] * v[b]
+__all__ = ["summaries_batched"]
 
 
 # Rows of a worker's lane state S (one float64 array, row k of lane l at S[k * LANES + l]): one array with
 # rows at fixed offsets, so that the compiler can prove the lane loops free of dependences and vectorize them.
 _WN2, _TWO_N, _KN, _FLOOR, _AMP, _BOUND = 0, 1, 2, 3, 4, 5
+
+
 _WM, _WE = 6, 10  # four Hermite weights each: the step's middle and end
+
+
 _X, _V, _F0, _WMAX, _WMIN, _PEAK, _TFIRST, _TLAST = 14, 15, 16, 17, 18, 19, 20, 21  # _T*: crossings' steps
+
+
 _LASTMAX, _LASTMIN, _CFIRST, _CLAST = 22, 23, 24, 25
+
+
 _G0, _MAXSTEPS, _ALIVE, _NCROSS, _NWIN, _NBOUND, _CN, _XM, _XE, _CELL = 26, 27, 28, 29, 30, 31, 32, 33, 34, 35
+
+
 _X0F, _X1F, _X0L, _X1L = 36, 37, 38, 39  # x before and after the window's first and last upward crossings
+
+
 _ROWS = 40
 
 
@@ -489,9 +429,6 @@ def summaries_batched(
         stats["windows"] = counts[:, 0].tolist()
         stats["windows_one_delay"] = counts[:, 1].tolist()
         stats["lane_use"] = (counts[:, 2] / np.maximum(counts[:, 0] * window * LANES, 1)).tolist()
-
-
-# --- whole trajectories of many runs (simulate_ensemble) ---------------------------------------------------
 
 
 @numba.njit(cache=True, inline="always")

@@ -12,7 +12,7 @@ import math
 import numba
 import numpy as np
 
-from squeal_delay.simulation.batched import constant_delay_offsets, hermite_read
+from squeal_delay.simulation.kernels import constant_delay_offsets, hermite_read
 
 
 @numba.njit(cache=True, inline="always")

@@ -424,7 +424,7 @@ def unstable_count_grid(delays_s, modes: ModeArrays):
     """Roots in Re s > 0 on a grid: one row per mode of ``modes`` (1-D), one column per delay.
 
     Exact from the crossing sequences (Sec. 2.2 step 6), vectorized: the count is the delay-free count plus
-    twice the number of omega_+ crossings below tau, less twice the number of omega_- crossings below tau.
+    twice the number of ``omega_+`` crossings below tau, less twice the number of ``omega_-`` crossings below tau.
     A delay exactly at a crossing gets the count of the interval before it.
     """
     tau = np.asarray(delays_s, dtype=float)[None, :]

@@ -3,8 +3,8 @@
 One parameter is swept while the others keep a base mode's values; tau* and the onset frequency come
 from the closed form :func:`squeal_delay.stability.direct.minimum_delay`, vectorized over the whole sweep.
 
-Analytic boundaries (derived here, tested in tests/test_sensitivity.py)
-----------------------------------------------------------------------
+Analytic boundaries (derived here, tested in tests/stability/test_sensitivity.py)
+---------------------------------------------------------------------------------
 Crossings need a positive root omega^2 of ``omega^4 + (4 n^2 - 2 omega_n^2) omega^2 + omega_n^4 - k_n^2 = 0``.
 
 * Instability at tau = 0: the delay-free polynomial ``s^2 + 2 n s + omega_n^2 - k_n`` has a root in

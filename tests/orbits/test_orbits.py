@@ -14,7 +14,13 @@ import pytest
 from scipy.interpolate import CubicHermiteSpline
 
 from squeal_delay.model.mode import PAPER_MODE, ModeParameters
-from squeal_delay.orbits import core as orbits
+from squeal_delay.orbits.bands import band_edge_rows, band_end, describing_function_edge, stable_band
+from squeal_delay.orbits.collocation import DEGREE, _residual, _solve
+from squeal_delay.orbits.continuation import BIRTH_EPS, coupling_branches, orbit_branches
+from squeal_delay.orbits.guesses import _df_guesses, _start
+from squeal_delay.orbits.orbit import periodic_orbit
+from squeal_delay.orbits.points import _Scale
+from squeal_delay.orbits.rows import _secant
 from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
 from squeal_delay.stability.direct import analyse, minimum_destabilizing_delay
 
@@ -53,7 +59,7 @@ def settled_cycle(mode, delay_s, contact, multiplier, dt=DT, periods=6):
 
 @pytest.fixture(scope="module")
 def paper_orbit():
-    return orbits.periodic_orbit(PAPER_MODE, 0.0003, CONTACT)
+    return periodic_orbit(PAPER_MODE, 0.0003, CONTACT)
 
 
 def test_paper_point_has_the_issues_settled_values(paper_orbit):
@@ -95,15 +101,15 @@ def test_floquet_multiplier_is_the_simulations_rate_of_approach(paper_orbit):
 
 def test_no_orbit_below_the_first_crossing_and_none_stable_past_the_edge():
     tau_star = minimum_destabilizing_delay(PAPER_MODE)
-    below = orbits.periodic_orbit(PAPER_MODE, tau_star * 0.999, CONTACT)
+    below = periodic_orbit(PAPER_MODE, tau_star * 0.999, CONTACT)
     assert below.status == "no_orbit_equilibrium_stable" and below.point is None
-    (branch,) = orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
+    (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
     edge = branch.bifurcations[-1]
     assert edge.kind == "edge" and branch.end == "edge"
     assert branch.birth == pytest.approx(tau_star, rel=1e-12)
-    past = orbits.periodic_orbit(PAPER_MODE, edge.point.delay_s * 1.001, CONTACT)
+    past = periodic_orbit(PAPER_MODE, edge.point.delay_s * 1.001, CONTACT)
     assert past.status == "unbounded" or not past.point.stable
-    inside = orbits.periodic_orbit(PAPER_MODE, edge.point.delay_s * 0.999, CONTACT)
+    inside = periodic_orbit(PAPER_MODE, edge.point.delay_s * 0.999, CONTACT)
     assert inside.status == "orbit" and inside.point.stable
 
 
@@ -123,7 +129,7 @@ def amplitude_growth_per_period(mode, delay_s, periods=200):
 def test_band_edge_is_where_the_homogeneous_growth_changes_sign():
     """At eps = 0 the orbit has infinite amplitude: the edge tau_e is where large vibrations stop decaying.
     Simulated well above the opening amplitude, they shrink just below tau_e and grow just above it."""
-    (branch,) = orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
+    (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
     tau_e = branch.bifurcations[-1].point.delay_s
     assert tau_e == pytest.approx(0.0003104362, rel=1e-8)  # "a little above 0.00031 s" (the issue's map)
     assert (
@@ -134,11 +140,11 @@ def test_band_edge_is_where_the_homogeneous_growth_changes_sign():
 
 
 def test_describing_function_edge_is_the_half_coupling_crossing_and_wrong():
-    (branch,) = orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
-    df = orbits.describing_function_edge(branch, PAPER_MODE)
+    (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
+    df = describing_function_edge(branch, PAPER_MODE)
     half = ModeParameters(1500.0, 0.005, 1.5e7)
     assert df == pytest.approx(minimum_destabilizing_delay(half), rel=1e-12)
-    (row,) = orbits.band_edge_rows([branch], PAPER_MODE)
+    (row,) = band_edge_rows([branch], PAPER_MODE)
     assert row["end"] == "edge" and row["df_edge_error"] == pytest.approx(df - row["end_value"])
     assert row["band_start_kind"] == "birth" and row["band_start"] == branch.birth
     assert abs(row["df_edge_error"]) > 1e-6  # the describing function misplaces the edge by microseconds
@@ -146,8 +152,8 @@ def test_describing_function_edge_is_the_half_coupling_crossing_and_wrong():
 
 def test_amplitude_scales_with_the_preload_and_shape_does_not():
     """Positive homogeneity: x scales with mu N0 / m; the period and the multipliers do not change."""
-    a = orbits.periodic_orbit(PAPER_MODE, 0.0003, CONTACT).point
-    b = orbits.periodic_orbit(PAPER_MODE, 0.0003, ContactSeparation(200.0, 0.45, 0.3)).point
+    a = periodic_orbit(PAPER_MODE, 0.0003, CONTACT).point
+    b = periodic_orbit(PAPER_MODE, 0.0003, ContactSeparation(200.0, 0.45, 0.3)).point
     factor = (200.0 * 0.45 / 0.3) / (50.0 * 0.3 / 0.1)
     assert b.x_max_m == pytest.approx(factor * a.x_max_m, rel=1e-12)
     assert b.x_min_m == pytest.approx(factor * a.x_min_m, rel=1e-12)
@@ -156,27 +162,27 @@ def test_amplitude_scales_with_the_preload_and_shape_does_not():
 
 
 def test_branch_is_born_at_the_crossing_with_its_frequency():
-    (branch,) = orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
+    (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
     first = branch.points[0]
     crossing = analyse(PAPER_MODE, 0.0003).crossings[0]
     assert first.freq_hz == pytest.approx(crossing.freq_hz, rel=1e-5)
     assert first.delay_s == pytest.approx(crossing.delay_s, rel=1e-5)
-    assert first.x_max_m == pytest.approx(5e-6 / orbits.BIRTH_EPS, rel=1e-12)  # w max 1 at eps = BIRTH_EPS
+    assert first.x_max_m == pytest.approx(5e-6 / BIRTH_EPS, rel=1e-12)  # w max 1 at eps = BIRTH_EPS
     assert all(p.stable for p in branch.points[:-1])
 
 
 def test_coupling_branch_is_born_where_the_direct_method_puts_a_crossing():
-    (branch,) = orbits.coupling_branches(PAPER_MODE, CONTACT, 0.0003, 5e5, 1.2e8)
+    (branch,) = coupling_branches(PAPER_MODE, CONTACT, 0.0003, 5e5, 1.2e8)
     assert min(
         analyse(ModeParameters(1500.0, 0.005, branch.birth), 0.0004).crossings, key=lambda c: abs(c.delay_s - 0.0003)
     ).delay_s == pytest.approx(0.0003, rel=1e-10)
     assert branch.end == "edge"
     kn_edge = branch.bifurcations[-1].point.coupling_per_s2
-    assert orbits.describing_function_edge(branch, PAPER_MODE) == 2 * branch.birth
+    assert describing_function_edge(branch, PAPER_MODE) == 2 * branch.birth
     mode = ModeParameters(1500.0, 0.005, kn_edge)
     assert amplitude_growth_per_period(ModeParameters(1500.0, 0.005, kn_edge * 0.997), 0.0003) < 1.0
     assert amplitude_growth_per_period(ModeParameters(1500.0, 0.005, kn_edge * 1.003), 0.0003) > 1.0
-    inside = orbits.periodic_orbit(ModeParameters(1500.0, 0.005, 0.5 * (branch.birth + kn_edge)), 0.0003, CONTACT)
+    inside = periodic_orbit(ModeParameters(1500.0, 0.005, 0.5 * (branch.birth + kn_edge)), 0.0003, CONTACT)
     assert inside.status == "orbit" and inside.point.stable
     del mode
 
@@ -203,11 +209,11 @@ def random_band_points(seed, count):
             continue
         if not (40 * DT < tau_star < 4.0 / fn):  # delays the simulation's step resolves
             continue
-        branches = orbits.orbit_branches(mode, CONTACT, tau_star * (1 - 1e-9), tau_star * (1 + 1e-9))
+        branches = orbit_branches(mode, CONTACT, tau_star * (1 - 1e-9), tau_star * (1 + 1e-9))
         branch = next((b for b in branches if b.birth == pytest.approx(tau_star, rel=1e-12)), None)
         if branch is None or branch.end != "edge" or not branch.points[0].stable:
             continue
-        edge = orbits.band_end(branch)[1].delay_s
+        edge = band_end(branch)[1].delay_s
         frac = rng.uniform(0.1, 0.6)
         out.append((mode, tau_star + frac * (edge - tau_star)))
     return out
@@ -219,17 +225,15 @@ NEGATIVE_COUPLING = ModeParameters(1595.02, 0.04776, -3.4767e7)  # tau* = 28 us:
 @pytest.fixture(scope="module")
 def band_points():
     points = random_band_points(20261216, 6)
-    (branch,) = [
-        b for b in orbits.orbit_branches(NEGATIVE_COUPLING, CONTACT, 1e-5, 3e-5) if b.points and b.points[0].stable
-    ]
-    edge = orbits.band_end(branch)[1].delay_s
+    (branch,) = [b for b in orbit_branches(NEGATIVE_COUPLING, CONTACT, 1e-5, 3e-5) if b.points and b.points[0].stable]
+    edge = band_end(branch)[1].delay_s
     return points + [(NEGATIVE_COUPLING, branch.birth + 0.3 * (edge - branch.birth))]
 
 
 @pytest.mark.parametrize("index", range(7))
 def test_random_band_points_agree_with_long_simulations(band_points, index):
     mode, delay_s = band_points[index]
-    orbit = orbits.periodic_orbit(mode, delay_s, CONTACT)
+    orbit = periodic_orbit(mode, delay_s, CONTACT)
     assert orbit.status == "orbit" and orbit.point.stable
     p = orbit.point
     assert p.trivial_multiplier_error < 1e-8
@@ -243,11 +247,11 @@ def test_random_band_points_agree_with_long_simulations(band_points, index):
 # --- the method --------------------------------------------------------------------------------------------------
 
 
-def solved(intervals, levels, degree=orbits.DEGREE):
-    scale = orbits._Scale.of(PAPER_MODE, CONTACT)
-    ((period, eps),) = orbits._df_guesses(scale.zeta, scale.k, scale.omega_n * 0.0003)
-    start = orbits._start(period, eps, scale.omega_n * 0.0003, scale.k, intervals, degree)
-    s = orbits._solve(start, scale.zeta, ("period", "eps"), levels=levels, intervals=intervals)
+def solved(intervals, levels, degree=DEGREE):
+    scale = _Scale.of(PAPER_MODE, CONTACT)
+    ((period, eps),) = _df_guesses(scale.zeta, scale.k, scale.omega_n * 0.0003)
+    start = _start(period, eps, scale.omega_n * 0.0003, scale.k, intervals, degree)
+    s = _solve(start, scale.zeta, ("period", "eps"), levels=levels, intervals=intervals)
     return s.eps, s.period
 
 
@@ -272,24 +276,24 @@ def test_a_row_start_extrapolated_from_two_neighbours_is_second_order_and_finds_
     breakpoints and node values alike). With the neighbours h apart, that start's collocation residual falls as
     h^2 and the nearest neighbour's alone as h (both measured by the residual, against solves from the describing
     function's guess at every delay); solved from either start it is the directly solved orbit to 1e-9."""
-    scale = orbits._Scale.of(PAPER_MODE, CONTACT)
+    scale = _Scale.of(PAPER_MODE, CONTACT)
 
     def from_guess(tau):
-        ((period, eps),) = orbits._df_guesses(scale.zeta, scale.k, tau)
-        return orbits._solve(orbits._start(period, eps, tau, scale.k), scale.zeta, ("period", "eps"))
+        ((period, eps),) = _df_guesses(scale.zeta, scale.k, tau)
+        return _solve(_start(period, eps, tau, scale.k), scale.zeta, ("period", "eps"))
 
     def size(s):
-        return np.max(np.abs(orbits._residual(s, scale.zeta, jacobian=False)[0]))
+        return np.max(np.abs(_residual(s, scale.zeta, jacobian=False)[0]))
 
     sizes = []
     for h in (2e-7, 1e-7, 5e-8):
         taus = scale.omega_n * np.array([0.0003, 0.0003 + h, 0.0003 + 2 * h])
         s0, s1, direct = (from_guess(t) for t in taus)
-        line, plain = orbits._secant([s0], s1, taus[2], scale.zeta), orbits._secant([], s1, taus[2], scale.zeta)
+        line, plain = _secant([s0], s1, taus[2], scale.zeta), _secant([], s1, taus[2], scale.zeta)
         assert plain.mesh is s1.mesh and plain.delay == taus[2] and line.mesh is not s1.mesh
         sizes.append((size(line), size(plain)))
         for start in (line, plain):
-            s = orbits._solve(start, scale.zeta, ("period", "eps"))
+            s = _solve(start, scale.zeta, ("period", "eps"))
             assert s.period == pytest.approx(direct.period, rel=1e-9) and s.eps == pytest.approx(direct.eps, rel=1e-9)
     line, plain = np.log2(np.array(sizes)).T
     assert np.all(np.diff(line) < -1.8) and np.all(np.abs(np.diff(plain) + 1) < 0.2)
@@ -297,19 +301,19 @@ def test_a_row_start_extrapolated_from_two_neighbours_is_second_order_and_finds_
 
 def test_bad_arguments_are_refused_with_the_limit():
     with pytest.raises(ValueError, match="periods of the"):
-        orbits.periodic_orbit(PAPER_MODE, 0.5, CONTACT)
+        periodic_orbit(PAPER_MODE, 0.5, CONTACT)
     with pytest.raises(ValueError, match="delay_s must be"):
-        orbits.periodic_orbit(PAPER_MODE, -1.0, CONTACT)
+        periodic_orbit(PAPER_MODE, -1.0, CONTACT)
     with pytest.raises(ValueError, match="0 < start < stop"):
-        orbits.orbit_branches(PAPER_MODE, CONTACT, 0.0004, 0.0003)
+        orbit_branches(PAPER_MODE, CONTACT, 0.0004, 0.0003)
 
 
 def test_a_branch_born_unstable_gains_stability_at_a_torus_bifurcation():
     """On the paper's third lobe the branch born at 1.444 ms is unstable (the equilibrium has other unstable
     roots) until a torus bifurcation at 1.4927 ms, then stable up to its edge. A simulation between birth and
     torus grows without bound; one past the torus settles on the orbit's amplitude."""
-    (branch,) = [b for b in orbits.orbit_branches(PAPER_MODE, CONTACT, 0.00144, 0.00145) if b.birth < 0.00145]
-    start_kind, start, end_kind, end = orbits.stable_band(branch)
+    (branch,) = [b for b in orbit_branches(PAPER_MODE, CONTACT, 0.00144, 0.00145) if b.birth < 0.00145]
+    start_kind, start, end_kind, end = stable_band(branch)
     assert not branch.points[0].stable and start_kind == "torus" and end_kind == "edge"
     torus = next(f for f in branch.bifurcations if f.kind == "torus")
     assert abs(abs(torus.multiplier) - 1) < 1e-6 and abs(torus.multiplier.imag) > 0.1
@@ -317,7 +321,7 @@ def test_a_branch_born_unstable_gains_stability_at_a_torus_bifurcation():
     pulse = Excitation(2.0 * 5e-6 * PAPER_MODE.natural_frequency_rad_s / 1e-4, 1e-3, 1e-4)
     grew = simulate(PAPER_MODE, before, 1.0, 1e-6, "hermite", pulse, CONTACT)
     assert np.max(np.abs(grew.x_m)) > 1e6 * 5e-6
-    orbit = orbits.periodic_orbit(PAPER_MODE, after, CONTACT).point
+    orbit = periodic_orbit(PAPER_MODE, after, CONTACT).point
     assert orbit.stable
     x_max, _, freq, spread = settled_cycle(PAPER_MODE, after, CONTACT, orbit.floquet_max_abs, dt=1e-6)
     assert spread < 1e-5

@@ -19,7 +19,7 @@ from squeal_delay.pipeline.scorecard import NOT_APPLICABLE, STATUSES, evaluate_c
 from squeal_delay.stability.direct import analyse
 from squeal_delay.stability.tables import stability_summary
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "paper"
+DATA = Path(__file__).resolve().parents[2] / "data" / "paper"
 
 
 def sweep_json(expected, holds=True, against=False, shrinks=True):

@@ -3,20 +3,24 @@
 import ast
 from pathlib import Path
 
-import squeal_delay.plotting as plotting
-
-SCIENCE = {"stability", "maps", "sensitivity", "simulations", "simulate", "timefreq", "spectrum", "modesheet", "model"}
+from squeal_delay.plotting.signals import plot_timefreq
+from squeal_delay.plotting.simulation import plot_map
+from squeal_delay.plotting.style import STYLE, save_figure
 
 
 def test_plotting_imports_no_science_module():
-    tree = ast.parse(Path(plotting.__file__).read_text())
+    """Every figure module imports only the base io and its own style: the views draw what rules computed."""
+    import squeal_delay.plotting as plotting
+
     imported = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("squeal_delay"):
-            imported.add(node.module.split(".")[-1])
-        elif isinstance(node, ast.Import):
-            imported |= {a.name.split(".")[-1] for a in node.names if a.name.startswith("squeal_delay")}
-    assert imported <= {"io"}, imported & SCIENCE
+    for path in Path(plotting.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("squeal_delay"):
+                imported.add(node.module)
+            elif isinstance(node, ast.Import):
+                imported |= {a.name for a in node.names if a.name.startswith("squeal_delay")}
+    assert len(list(Path(plotting.__file__).parent.glob("*.py"))) > 3  # the walk found the figure modules
+    assert imported <= {"squeal_delay.io", "squeal_delay.plotting.style"}, imported
 
 
 def test_the_spectrogram_has_no_stray_ridge_point_and_its_legend_and_colour_bar_are_readable():
@@ -37,7 +41,7 @@ def test_the_spectrogram_has_no_stray_ridge_point_and_its_legend_and_colour_bar_
     view = timefreq_view(sig.values, sig.sampling_rate_hz, metrics, tf.window_s, tf.hop_s, tf.detail_halfwidth_s)
     assert len(view.ridge_f_hz) > 50
     assert np.all((view.ridge_f_hz > 1680) & (view.ridge_f_hz < 1740))
-    fig = plotting.plot_timefreq(view, metrics, "stand-in")
+    fig = plot_timefreq(view, metrics, "stand-in")
     spectrogram_axes = fig.axes[0]
     legend = spectrogram_axes.get_legend()
     assert legend.get_frame().get_visible() and legend.get_frame().get_facecolor()[:3] == (1.0, 1.0, 1.0)
@@ -54,7 +58,7 @@ def test_a_figure_saved_as_svg_keeps_its_text_searchable_and_its_ids_its_own(tmp
     import matplotlib.pyplot as plt
 
     def figure():
-        with plt.rc_context(plotting.STYLE):
+        with plt.rc_context(STYLE):
             fig, ax = plt.subplots()
             ax.plot([0.0, 0.001], [1.0, 2.0], label="direct method")
             ax.set_xlabel("delay τ (s)")
@@ -62,8 +66,8 @@ def test_a_figure_saved_as_svg_keeps_its_text_searchable_and_its_ids_its_own(tmp
         return fig
 
     png, a, b = tmp_path / "f.png", tmp_path / "a.svg", tmp_path / "b.svg"
-    plotting.save_figure(figure(), png, a)
-    plotting.save_figure(figure(), b)
+    save_figure(figure(), png, a)
+    save_figure(figure(), b)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     text_a = a.read_text()
     assert "delay τ (s)" in text_a and "direct method" in text_a
@@ -73,7 +77,7 @@ def test_a_figure_saved_as_svg_keeps_its_text_searchable_and_its_ids_its_own(tmp
 
     assert referenced(text_a) and not referenced(text_a) & referenced(b.read_text())
     first = a.read_bytes()
-    plotting.save_figure(figure(), a)
+    save_figure(figure(), a)
     assert a.read_bytes() == first and b"<dc:date>" not in first
 
 
@@ -95,7 +99,7 @@ def test_every_curve_of_the_map_is_in_its_legend(tmp_path):
         },
     )
     curves = [(1.0, 1, 0, np.array([2e-4, 3e-4])), (0.5, -1, 0, np.array([4e-4, 5e-4]))]
-    fig = plotting.plot_map(path, "amplitude_m", "coupling", "log", 3e6, curves)
+    fig = plot_map(path, "amplitude_m", "coupling", "log", 3e6, curves)
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     for words in ("destabilizing", "(stabilizing)", "k_n/2", "configured mode's k_n", "unbounded", "not settled"):
         assert any(words in t for t in labels), (words, labels)

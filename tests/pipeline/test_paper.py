@@ -14,7 +14,7 @@ from squeal_delay.pipeline.paper import (
 )
 from squeal_delay.stability.direct import analyse
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "paper"
+DATA = Path(__file__).resolve().parents[2] / "data" / "paper"
 
 
 @pytest.mark.parametrize(

@@ -13,7 +13,7 @@ from scipy.io import wavfile
 from squeal_delay.errors import SignalError
 from squeal_delay.signals.measured import BurstSpec, burst_signal, read_signal
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STANDIN = ROOT / "data" / "test_signal"
 
 

@@ -1,10 +1,6 @@
 """The golden comparison names what moved, tolerates floating-point noise, and nothing more."""
 
 import shutil
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import golden_check  # noqa: E402
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from squeal_delay.model.mode import ModeArrays, ModeParameters
-from squeal_delay.simulation.batched import LANES, constant_delay_offsets, ring_length
+from squeal_delay.simulation.kernels import LANES, constant_delay_offsets, ring_length
 from squeal_delay.simulation.simulate import (
     ContactSeparation,
     Excitation,

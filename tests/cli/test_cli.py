@@ -199,7 +199,7 @@ def test_simulate_bad_output_path(tmp_path, name):
 
 
 def test_tf_metrics_json_keys(capsys):
-    path = Path(__file__).resolve().parents[1] / "data/test_signal/test_signal.csv"
+    path = Path(__file__).resolve().parents[2] / "data/test_signal/test_signal.csv"
     out = run(["tf-metrics", str(path), "--column", "accel_m_s2", "--format", "json"], capsys)
     data = json.loads(out)
     assert {"f_grow_hz", "f_bounded_hz", "drop_rel", "t_bounded_s", "f_fade_hz", "asymmetry"} <= set(data)
@@ -538,12 +538,12 @@ def test_the_accuracy_bound_is_where_rk4s_amplitude_drifts_by_1e_3_a_period(caps
 
     import pyarrow.parquet as pq
 
-    from squeal_delay.cli.main import _RK4_ACCURATE
+    from squeal_delay.cli.simulation import RK4_ACCURATE
 
     def drift(y):
         return (1 - abs(complex(1 - y * y / 2 + y**4 / 24, y - y**3 / 6))) * 2 * math.pi / y
 
-    assert drift(_RK4_ACCURATE) < 1e-3 < drift(_RK4_ACCURATE * 1.1)
+    assert drift(RK4_ACCURATE) < 1e-3 < drift(RK4_ACCURATE * 1.1)
     # the paper's mode: |s|_max = sqrt(omega_n^2 + k_n) + 2 n = 11 003 1/s, so the bound is dt = 4.09e-5 s
     for dt, accurate in (("4e-5", True), ("6e-5", False)):
         out = tmp_path / f"run{dt}.parquet"
@@ -570,12 +570,12 @@ def test_the_accuracy_bound_is_where_rk4s_amplitude_drifts_by_1e_3_a_period(caps
         warned = "leaves the range where RK4 is accurate" in capsys.readouterr().err
         meta = json.loads(pq.ParquetFile(out).schema_arrow.metadata[b"squeal_delay"])
         assert meta["accurate"] is accurate and warned is not accurate
-        assert meta["accurate_dt_s_max"] == pytest.approx(_RK4_ACCURATE / 11003.3, rel=1e-3)
+        assert meta["accurate_dt_s_max"] == pytest.approx(RK4_ACCURATE / 11003.3, rel=1e-3)
 
 
 # --- sweep, chart, map: the pipeline's files without Snakemake ---------------------------------------------------
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _golden_compare(built: Path, golden: Path):

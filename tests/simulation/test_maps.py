@@ -8,6 +8,7 @@ from scipy.integrate import quad
 
 from squeal_delay.io import write_columns
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.orbits.maps import map_orbit_cells, orbit_map_summary
 from squeal_delay.pipeline.specs import default_specs
 from squeal_delay.simulation.maps import (
     deal_by_cost,
@@ -15,9 +16,7 @@ from squeal_delay.simulation.maps import (
     gather_shards,
     map_axes,
     map_cells,
-    map_orbit_cells,
     map_plan,
-    orbit_map_summary,
     orbit_shard_cells,
     rightmost_growth_rates,
     shard_range,
@@ -221,7 +220,7 @@ def test_every_settled_cell_has_its_stable_orbit(band_cells):
 
 
 def test_cells_past_the_band_edge_have_no_stable_orbit(band_cells):
-    """Past the exact edge (0.000310436 s at k_n = 3e7, squeal_delay.orbits.core) the simulations grow unbounded."""
+    """Past the exact edge (0.000310436 s at k_n = 3e7, squeal_delay.orbits) the simulations grow unbounded."""
     sim, orb = band_cells
     grew = sim["status"] == "unbounded"
     assert grew.any()
@@ -247,7 +246,7 @@ def test_orbit_shards_deal_whole_rows_and_join_to_the_unsharded_map(band_cells):
 
 def test_a_preload_map_scales_one_row_of_orbits():
     """Rows of a preload map differ only in N0, which scales the orbit; checked against a direct computation."""
-    from squeal_delay.orbits.core import periodic_orbit
+    from squeal_delay.orbits.orbit import periodic_orbit
 
     spec = replace(BAND, parameter="normal_force", start=10.0, stop=200.0, points=3, tau_points=3)
     cols = map_orbit_cells(spec, PAPER_MODE, CONTACT, range(9))

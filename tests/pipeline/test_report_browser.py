@@ -2,13 +2,8 @@
 parameters used missing from the first screen."""
 
 import base64
-import sys
-from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
 from report_browser import check_report, chromium_path  # noqa: E402
 
 pytestmark = pytest.mark.skipif(chromium_path() is None, reason="needs Debian's chromium")

@@ -9,20 +9,13 @@ import yaml
 
 from squeal_delay.errors import ConfigError
 from squeal_delay.model.mode import PAPER_MODE, ModeParameters
-from squeal_delay.pipeline.specs import (
-    build_specs,
-    coerce,
-    default_config,
-    default_specs,
-    load_specs,
-    schema_default,
-    validate_config,
-)
+from squeal_delay.pipeline.config import coerce, default_config, schema_default, validate_config
+from squeal_delay.pipeline.specs import build_specs, default_specs, load_specs
 from squeal_delay.schemas import load_schema
 from squeal_delay.simulation.maps import MapSpec
 from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_text_is_read_as_the_type_the_schema_gives():
@@ -179,11 +172,11 @@ def test_config_readme_holds_the_generated_reference_of_every_key():
     against default_config(), which fills them by validation, not by reading the tables)."""
     from pathlib import Path
 
-    from squeal_delay.pipeline.specs import CONFIG_REFERENCE_MARK, config_reference, default_config
+    from squeal_delay.pipeline.config import CONFIG_REFERENCE_MARK, config_reference, default_config
 
-    readme = (Path(__file__).resolve().parents[1] / "config" / "README.md").read_text(encoding="utf-8")
+    readme = (Path(__file__).resolve().parents[2] / "config" / "README.md").read_text(encoding="utf-8")
     generated = readme.split(CONFIG_REFERENCE_MARK, 1)[1].lstrip("\n")
-    assert generated == config_reference(), "out of date: run python -m squeal_delay.pipeline.specs config/README.md"
+    assert generated == config_reference(), "out of date: run python -m squeal_delay.pipeline.config config/README.md"
     rows = {}
     for line in generated.splitlines():
         if line.startswith("| `"):

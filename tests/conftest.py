@@ -1,0 +1,22 @@
+"""Shared by every test: the helpers beside this file (strategies, method_of_steps, golden_check, report_browser)
+are importable from the subfolders, which mirror the package (tests/<subpackage>/test_<module>.py).
+
+Tests marked ``slow`` (``@pytest.mark.slow``, or every test of a module in ``SLOW_MODULES``: each starts
+Snakemake, builds the package or drives a browser) are left out of ``make test-fast``; ``make test`` runs all.
+"""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+#: Modules whose every test is slow.
+SLOW_MODULES = {"test_workflow", "test_hostile_input", "test_package", "test_report_browser", "test_slurm"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.stem in SLOW_MODULES:
+            item.add_marker(pytest.mark.slow)
