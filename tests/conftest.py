@@ -1,8 +1,9 @@
 """Shared by every test: the helpers beside this file (strategies, method_of_steps, golden_check, report_browser)
 are importable from the subfolders, which mirror the package (tests/<subpackage>/test_<module>.py).
 
-Tests marked ``slow`` (``@pytest.mark.slow``, or every test of a module in ``SLOW_MODULES``: each starts
-Snakemake, builds the package or drives a browser) are left out of ``make test-fast``; ``make test`` runs all.
+Tests marked ``slow`` (``@pytest.mark.slow``: more than about a second each; or every test of a module in
+``SLOW_MODULES``, which start Snakemake or the command line as a process, build the package or drive a browser)
+are left out of ``make test-fast``; ``make test`` runs all.
 """
 
 import sys
@@ -13,7 +14,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 #: Modules whose every test is slow.
-SLOW_MODULES = {"test_workflow", "test_hostile_input", "test_package", "test_report_browser", "test_slurm"}
+SLOW_MODULES = {"test_workflow", "test_hostile_input", "test_package", "test_report_browser", "test_slurm", "test_cli"}
 
 
 def pytest_collection_modifyitems(config, items):

@@ -142,3 +142,51 @@ def test_no_module_is_over_600_lines():
         if (n := len(p.read_text(encoding="utf-8").splitlines())) > 600
     }
     assert long == {}
+
+
+#: Third-party libraries whose import is worth deferring (each costs 0.1-0.5 s of a job's or a command's start).
+HEAVY = {"numba", "llvmlite", "scipy", "matplotlib", "jsonschema", "pandas", "pyarrow"}
+#: Modules that defer the stages they use: a command loads only what its subcommand needs, and a job that
+#: unpickles its specs only the stages those specs hold (the start-up each saves is in docs/architecture.md).
+DEFERRING = {"squeal_delay.pipeline.specs", "squeal_delay.pipeline.config"}
+
+
+def top_level_imports(path: Path, modules: set[str]) -> set[str]:
+    out = set()
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            out.add(node.module)
+    return out
+
+
+def loads_heavy(module: str, paths: dict[str, Path], seen: set[str]) -> bool:
+    """Whether importing ``module`` imports a :data:`HEAVY` library, through its packages and its top-level
+    imports."""
+    parts = module.split(".")
+    for name in (".".join(parts[:i]) for i in range(1, len(parts) + 1)):
+        if name in seen or name not in paths:
+            continue
+        seen.add(name)
+        for imported in top_level_imports(paths[name], set(paths)):
+            if imported.split(".")[0] in HEAVY:
+                return True
+            if imported.startswith("squeal_delay") and loads_heavy(imported, paths, seen):
+                return True
+    return False
+
+
+def test_the_packages_own_imports_sit_at_the_top_unless_they_defer_a_heavy_library():
+    paths = {module_name(p): p for p in PACKAGE.rglob("*.py")}
+    lazy = []
+    for module, path in sorted(paths.items()):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        top = {id(n) for n in tree.body} | {id(x) for n in tree.body if isinstance(n, ast.If) for x in ast.walk(n)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and id(node) not in top and (node.module or "").startswith("squeal"):
+                if module.startswith("squeal_delay.cli.") or module in DEFERRING:
+                    continue
+                if not loads_heavy(node.module, paths, set()):
+                    lazy.append(f"{module}:{node.lineno} {node.module}")
+    assert lazy == []

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import jsonschema
 
+from squeal_delay.io import decode_utf8, input_file_problem
+
 __all__ = ["MAX_SHEET_ROWS", "MAX_SHEET_BYTES", "read_sheet"]
 
 #: The most rows a sheet may hold.
@@ -90,7 +92,6 @@ def read_sheet(path, schema: dict, what: str, key: str, error, max_rows: int = M
     ``what`` names the sheet in messages ("mode sheet"), ``key`` the column whose values must be unique,
     ``error`` the exception class raised (its message names the file, the row, the line and the column).
     """
-    from squeal_delay.io import decode_utf8, input_file_problem
 
     def fail(problem):
         raise error(f"{path}: {problem}")

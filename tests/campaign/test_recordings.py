@@ -45,6 +45,7 @@ def write_campaign(d):
     return sheet
 
 
+@pytest.mark.slow
 def test_every_recording_is_read_and_its_events_found(tmp_path):
     recordings = read_recording_sheet(write_campaign(tmp_path))
     assert [r.name for r in recordings] == ["dyno", "mic", "quiet"]
@@ -97,6 +98,7 @@ def test_a_bad_recording_sheet_is_named_by_row_and_column(tmp_path, rows, proble
         read_recording_sheet(sheet, mode_names=("m1", "m2"))
 
 
+@pytest.mark.slow
 def test_the_stand_in_campaign_is_deterministic_and_holds_its_stated_events(tmp_path):
     from squeal_delay.campaign.recordings import STAND_IN_CAMPAIGN, write_stand_in_campaign
 

@@ -99,6 +99,7 @@ def test_floquet_multiplier_is_the_simulations_rate_of_approach(paper_orbit):
     assert math.exp(slope) == pytest.approx(mu, abs=2e-4)
 
 
+@pytest.mark.slow
 def test_no_orbit_below_the_first_crossing_and_none_stable_past_the_edge():
     tau_star = minimum_destabilizing_delay(PAPER_MODE)
     below = periodic_orbit(PAPER_MODE, tau_star * 0.999, CONTACT)
@@ -126,6 +127,7 @@ def amplitude_growth_per_period(mode, delay_s, periods=200):
     return (peaks[-1] / peaks[len(peaks) // 2]) ** (1.0 / (len(peaks) - 1 - len(peaks) // 2))
 
 
+@pytest.mark.slow
 def test_band_edge_is_where_the_homogeneous_growth_changes_sign():
     """At eps = 0 the orbit has infinite amplitude: the edge tau_e is where large vibrations stop decaying.
     Simulated well above the opening amplitude, they shrink just below tau_e and grow just above it."""
@@ -139,6 +141,7 @@ def test_band_edge_is_where_the_homogeneous_growth_changes_sign():
     )
 
 
+@pytest.mark.slow
 def test_describing_function_edge_is_the_half_coupling_crossing_and_wrong():
     (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
     df = describing_function_edge(branch, PAPER_MODE)
@@ -161,6 +164,7 @@ def test_amplitude_scales_with_the_preload_and_shape_does_not():
     assert b.floquet_max_abs == pytest.approx(a.floquet_max_abs, rel=1e-10)
 
 
+@pytest.mark.slow
 def test_branch_is_born_at_the_crossing_with_its_frequency():
     (branch,) = orbit_branches(PAPER_MODE, CONTACT, 0.00028, 0.00032)
     first = branch.points[0]
@@ -230,6 +234,7 @@ def band_points():
     return points + [(NEGATIVE_COUPLING, branch.birth + 0.3 * (edge - branch.birth))]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", range(7))
 def test_random_band_points_agree_with_long_simulations(band_points, index):
     mode, delay_s = band_points[index]
@@ -308,6 +313,7 @@ def test_bad_arguments_are_refused_with_the_limit():
         orbit_branches(PAPER_MODE, CONTACT, 0.0004, 0.0003)
 
 
+@pytest.mark.slow
 def test_a_branch_born_unstable_gains_stability_at_a_torus_bifurcation():
     """On the paper's third lobe the branch born at 1.444 ms is unstable (the equilibrium has other unstable
     roots) until a torus bifurcation at 1.4927 ms, then stable up to its edge. A simulation between birth and

@@ -3,6 +3,7 @@
 import re
 
 import nbformat
+import pytest
 from nbformat.v4 import new_code_cell, new_notebook
 
 from squeal_delay.pipeline.notebooks import build_report, normalize_notebook
@@ -38,6 +39,7 @@ def test_normalize_removes_times_and_paths():
     assert [c["id"] for c in nb.cells] == ["cell-000", "cell-001"]
 
 
+@pytest.mark.slow
 def test_report_is_self_contained(tmp_path):
     nb = new_notebook(cells=[nbformat.v4.new_markdown_cell("# Title\n\nSome $x^2$ text.")])
     path = tmp_path / "a.ipynb"

@@ -3,6 +3,8 @@
 import ast
 from pathlib import Path
 
+import pytest
+
 from squeal_delay.plotting.signals import plot_timefreq
 from squeal_delay.plotting.simulation import plot_map
 from squeal_delay.plotting.style import STYLE, save_figure
@@ -23,6 +25,7 @@ def test_plotting_imports_no_science_module():
     assert imported <= {"squeal_delay.io", "squeal_delay.plotting.style"}, imported
 
 
+@pytest.mark.slow
 def test_the_spectrogram_has_no_stray_ridge_point_and_its_legend_and_colour_bar_are_readable():
     """The "stray ridge point near 1910 Hz" of Figs 22/23 was the legend's marker: its black label vanished on the
     dark spectrogram. The ridge of the bundled stand-in stays within the frequencies the signal is made of

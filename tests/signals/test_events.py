@@ -44,6 +44,7 @@ def seeded_set():
     return [(spec, detect(spec)) for spec in map(random_record, range(220))]
 
 
+@pytest.mark.slow
 def test_no_event_is_missed_split_or_spurious_in_220_random_records(seeded_set):
     true_count = sum(len(spec.events) for spec, _ in seeded_set)
     empty = sum(1 for spec, _ in seeded_set if not spec.events)
@@ -52,6 +53,7 @@ def test_no_event_is_missed_split_or_spurious_in_220_random_records(seeded_set):
         match(spec, events)
 
 
+@pytest.mark.slow
 def test_events_are_measured_to_the_stated_accuracy(seeded_set):
     checked = {"start": 0, "end": 0, "f_grow": 0, "t_bounded": 0, "plateau": 0}
     for spec, events in seeded_set:
@@ -100,6 +102,7 @@ def test_a_record_that_squeals_at_its_ends_has_one_event_and_says_what_it_lacks(
         assert m[key] is None and why in m["reasons"][key]
 
 
+@pytest.mark.slow
 def test_noise_alone_has_no_event():
     for seed in range(20):
         spec = RecordSpec((), duration_s=2.0, noise_rms=1.0, seed=seed)
@@ -114,6 +117,7 @@ def test_an_absolute_threshold_keeps_only_what_reaches_it():
     assert loud.center_freq_hz == pytest.approx(1690.0, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_the_simulated_squeal_grows_at_the_rightmost_root_frequency(tmp_path):
     """Issue 12's case: simulate's own output (squealing from the impulse to its last sample) is one event,
     growing at the frequency of the rightmost characteristic root (collocation + Newton, an independent method)."""
@@ -136,6 +140,7 @@ def test_the_simulated_squeal_grows_at_the_rightmost_root_frequency(tmp_path):
     assert event.to_record_end and m["f_bounded_hz"] < m["f_grow_hz"]  # the drop Sec. 4.2.1 describes
 
 
+@pytest.mark.slow
 def test_two_tones_at_once_are_two_events_and_a_slow_trend_or_low_tone_is_none():
     fs = 25600.0
     t = np.arange(int(2 * fs)) / fs

@@ -74,6 +74,7 @@ def test_unknown_column_is_named(tmp_path):
         read_signal(path, channel="force")
 
 
+@pytest.mark.slow
 def test_the_generator_reproduces_the_committed_stand_in(tmp_path):
     """Same card byte for byte; same samples to 1e-12 relative. numpy's SIMD exp and sin differ by processor in
     the last bit (an AMD EPYC and an Intel Xeon give values one ulp apart), so the CSV text may differ there."""

@@ -93,6 +93,7 @@ def test_metrics_recover_the_truth_of_the_default_burst():
     seed=st.integers(0, 2**16),
     reciprocating=st.sampled_from([0.0, 0.5]),
 )
+@pytest.mark.slow
 def test_metrics_recover_the_truth_at_30_db(f_grow, drop, growth, decay, harmonic, seed, reciprocating):
     spec = BurstSpec(
         f_grow_hz=f_grow,

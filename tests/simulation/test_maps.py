@@ -109,6 +109,7 @@ def test_unstable_cells_end_bounded_unbounded_or_flagged():
     assert not np.any((out["predicted"] == "unbounded") & (out["status"] == "bounded"))
 
 
+@pytest.mark.slow
 def test_the_joined_map_does_not_depend_on_the_shard_count(tmp_path):
     """Shards dealt by run length (the pipeline's map_plan and map_shard) or contiguous ranges: one map."""
     whole = map_cells(SMALL, PAPER_MODE, CONTACT, PULSE, range(SMALL.points * SMALL.tau_points))
@@ -129,6 +130,7 @@ def test_the_joined_map_does_not_depend_on_the_shard_count(tmp_path):
                 np.testing.assert_array_equal(joined[key], whole[key])
 
 
+@pytest.mark.slow
 def test_shards_dealt_by_cost_are_balanced():
     rng = np.random.default_rng(1)
     cost = np.concatenate([rng.lognormal(0.0, 1.5, 5000), np.zeros(3000)])
@@ -244,6 +246,7 @@ def test_orbit_shards_deal_whole_rows_and_join_to_the_unsharded_map(band_cells):
         np.testing.assert_array_equal(joined[k][order], v)
 
 
+@pytest.mark.slow
 def test_a_preload_map_scales_one_row_of_orbits():
     """Rows of a preload map differ only in N0, which scales the orbit; checked against a direct computation."""
     from squeal_delay.orbits.orbit import periodic_orbit

@@ -49,6 +49,7 @@ def smooth_reference():
         ("rk6", "quintic", 6.0, [4e-5, 2e-5, 1e-5]),
     ],
 )
+@pytest.mark.slow
 def test_convergence_order(smooth_reference, scheme, history, order, steps):
     """Error against the independent reference falls as dt^4 (RK4, Hermite history), dt^2 (RK4, linear) or
     dt^6 (RK6, quintic history: the interpolant keeps the scheme's order); tau = 0.293 ms is a multiple of none
@@ -99,6 +100,7 @@ def test_scheme_and_history_must_match():
         simulate(PAPER_MODE, 0.0003, 0.01, 8e-5, "quintic", PULSE, scheme="rk6")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("delay, tol", [(0.0003, 2e-3), (0.00082, 1e-4)])
 def test_rectangular_pulse_and_separation_agree_with_the_reference(delay, tol):
     """At 0.82 ms the run stays linear (fourth order); at 0.3 ms the contact opens and the kink of the

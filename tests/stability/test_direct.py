@@ -146,6 +146,7 @@ def _delays_away_from_crossings(analysis, fractions):
     return [u * tau_max for u in fractions if np.min(np.abs(marks - u * tau_max)) > 2e-3 * tau_max]
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, derandomize=True)
 @given(modes(), st.lists(st.floats(0.0, 1.0), min_size=6, max_size=6))
 def test_direct_count_equals_spectral_count(mode, fractions):

@@ -165,6 +165,7 @@ def test_comments_and_a_missing_label_are_fine(tmp_path):
     assert sheet.names == ("a", "b") and sheet.labels == ("", "")
 
 
+@pytest.mark.slow
 def test_ten_thousand_modes_through_the_command_line(tmp_path):
     rng = np.random.default_rng(7)
     rows = many_modes(rng, 10_000)

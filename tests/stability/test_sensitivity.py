@@ -66,6 +66,7 @@ def test_sweep_matches_an_independent_computation_point_for_point(spec):
             assert onset == pytest.approx(onset_ref, rel=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec", DEFAULT_SPECS, ids=lambda s: s.parameter)
 def test_sweep_against_bisection_on_the_spectral_root(spec):
     """On a sample of each sweep, tau* to 1e-9 relative by bisection on the sign of the rightmost Re s."""
@@ -195,6 +196,7 @@ def test_fig14_follows_the_rightmost_root_between_the_crossings():
 # --- the stability charts ----------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("parameter, spec", [("coupling", DEFAULT_SPECS[2]), ("natural_frequency", DEFAULT_SPECS[0])])
 def test_chart_cells_agree_with_spectral_counts(parameter, spec):
     axes = chart_axes(parameter, spec.start, spec.stop, 1000, spec.spacing, 0.004, 1000)

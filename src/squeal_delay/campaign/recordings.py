@@ -19,7 +19,8 @@ import numpy as np
 
 from squeal_delay.errors import RecordingSheetError
 from squeal_delay.schemas import load_schema
-from squeal_delay.signals.measured import EventSpec, RecordSpec
+from squeal_delay.signals.events import squeal_events
+from squeal_delay.signals.measured import EventSpec, RecordSpec, read_signal, record_signal
 
 __all__ = [
     "Recording",
@@ -52,7 +53,6 @@ class Recording:
 
     def read(self, min_duration_s: float = 0.0):
         """The recording's signal (:func:`squeal_delay.signals.measured.read_signal`)."""
-        from squeal_delay.signals.measured import read_signal
 
         return read_signal(
             self.path, self.sampling_rate_hz, self.channel, min_duration_s=min_duration_s, time_unit=self.time_unit
@@ -130,7 +130,6 @@ def recording_event_rows(
     recording: Recording, window_s: float = 0.05, hop_s: float = 0.005, threshold: float | None = None
 ) -> list[dict]:
     """The squeal events of ``recording`` as rows of :data:`RECORDING_EVENT_COLUMNS` (none: no row)."""
-    from squeal_delay.signals.events import squeal_events
 
     sig = recording.read(min_duration_s=2 * window_s)
     events = squeal_events(sig.values, sig.sampling_rate_hz, window_s, hop_s, threshold)
@@ -233,8 +232,6 @@ def write_stand_in_campaign(folder) -> str:
     its recording sheet's text (paths inside ``folder``). Deterministic: the same bytes on every run."""
     import soundfile as sf
     from nptdms import ChannelObject, GroupObject, TdmsWriter
-
-    from squeal_delay.signals.measured import record_signal
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

@@ -9,11 +9,14 @@ from dataclasses import replace
 import numpy as np
 
 from squeal_delay.errors import OrbitSolveError
+from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.orbits.collocation import _one_blas_thread, _solve
 from squeal_delay.orbits.continuation import Branch, _birth_state, _continue, _fixed_parameter_solve
 from squeal_delay.orbits.orbit import _df_x_max, periodic_orbit
 from squeal_delay.orbits.points import OrbitPoint, _Scale, _summary, check_delay_periods
 from squeal_delay.progress import Step
+from squeal_delay.simulation.simulate import STATUS, simulate_summaries
+from squeal_delay.stability.direct import analyse
 
 #: Columns of :func:`band_edge_rows`.
 BAND_COLUMNS = (
@@ -39,8 +42,6 @@ def describing_function_edge(branch: Branch, mode, delay_s: float | None = None)
     In delay: the nearest crossing of the k_n / 2 model beyond the birth, in the direction the branch runs. In
     coupling (fixed delay): the critical frequency does not depend on the coupling, so the edge is at twice the
     birth's coupling."""
-    from squeal_delay.model.mode import ModeParameters
-    from squeal_delay.stability.direct import analyse
 
     if branch.parameter == "coupling":
         return 2.0 * branch.birth
@@ -280,8 +281,6 @@ def band_checks(mode, contact, meta, count: int, dt_s: float, duration_s: float,
     the kink of max() makes the engine's settled peaks jitter by about 1e-4 there, 1e-6 at 1e-6 s); the bound is
     1e6 times the opening amplitude (so that the large orbits near the band's edge are not taken for unbounded
     growth)."""
-    from squeal_delay.model.mode import ModeArrays, ModeParameters
-    from squeal_delay.simulation.simulate import STATUS, simulate_summaries
 
     rows = []
     floor = contact.friction_coefficient * contact.normal_force_N / contact.modal_mass_kg
@@ -351,8 +350,6 @@ def band_edges_over_coupling(mode, contact, couplings, tau_min_s: float, tau_max
     has no other unstable root there (else the orbit is born unstable); ``end`` is ``edge``, or where a branch that
     does not reach eps = 0 ends (``birth``: at another crossing, the whole lobe between them bounded). Couplings
     with |k_n| >= omega_n^2 are skipped (:func:`check_orbit_coupling`)."""
-    from squeal_delay.model.mode import ModeParameters
-    from squeal_delay.stability.direct import analyse
 
     check_delay_periods(tau_max_s, mode.natural_frequency_hz)
     rows = []

@@ -31,6 +31,7 @@ from squeal_delay.orbits.points import (
     check_orbit_coupling,
 )
 from squeal_delay.progress import Step
+from squeal_delay.stability.direct import analyse, crossing_frequencies
 
 #: Continuation parameters: name -> the scalar of (P) it is.
 PARAMETERS = {"delay": "delay", "coupling": "coupling"}
@@ -257,7 +258,6 @@ def _births_in_delay(mode, start_s: float, stop_s: float) -> list[tuple[float, f
     every crossing inside, and of each crossing frequency the nearest one below the range that destabilizes and
     the nearest one above that restabilizes (a branch lies on the unstable side of its birth, and ends before
     the next crossing of its frequency)."""
-    from squeal_delay.stability.direct import analyse
 
     _, freqs = crossing_frequencies_of(mode)
     if not freqs:
@@ -276,7 +276,6 @@ def _births_in_delay(mode, start_s: float, stop_s: float) -> list[tuple[float, f
 
 
 def crossing_frequencies_of(mode):
-    from squeal_delay.stability.direct import crossing_frequencies
 
     return crossing_frequencies(mode)
 

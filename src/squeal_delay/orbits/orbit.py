@@ -21,6 +21,7 @@ from squeal_delay.orbits.points import (
     check_delay_periods,
     check_orbit_coupling,
 )
+from squeal_delay.stability.direct import analyse
 
 
 @dataclass(frozen=True)
@@ -82,7 +83,6 @@ def periodic_orbit(mode, delay_s: float, contact, points: int = 256, progress=No
     collocation; if none gives a stable orbit, the branches born at the stability chart's crossings are
     continued to this delay, which finds the orbits the describing function misses near the band's edges.
     The stable orbit is returned if there is one (the most stable if several), else an unstable one."""
-    from squeal_delay.stability.direct import analyse
 
     delay_s = float(delay_s)
     if not (math.isfinite(delay_s) and delay_s > 0):

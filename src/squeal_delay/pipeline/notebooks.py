@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from squeal_delay.io import json_text, write_text
+from squeal_delay.pipeline.scorecard import scorecard_css
 
 __all__ = [
     "normalize_notebook",
@@ -250,7 +251,6 @@ def build_report(
     ``specs`` (mode, simulation, mode_sheet, is_paper_mode) give the parameters box of the first screen. The
     table of contents lists the notebooks in the order given: the scorecard first, then the paper's sections,
     then under "Beyond the paper" the notebooks named (by stem) in ``extensions``."""
-    from squeal_delay.pipeline.scorecard import scorecard_css
 
     sections, paper, beyond, lead = [], [], [], [("parameters", "Parameters used")] if specs is not None else []
     for path in notebooks:

@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, _rows_where, _segments
 
 __all__ = ["plot_orbit_branch", "plot_map_orbits"]
@@ -21,8 +22,6 @@ def plot_orbit_branch(rows_csv, meta_json, checks_csv, parameter: str):
     import json
 
     import numpy as np
-
-    from squeal_delay.io import read_csv_columns
 
     rows = read_csv_columns(rows_csv)
     meta = json.loads(Path(meta_json).read_text())
@@ -95,8 +94,6 @@ def plot_map_orbits(map_parquet, orbit_parquet, parameter: str, spacing: str):
     import numpy as np
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
-
-    from squeal_delay.io import read_columns
 
     data = read_columns(map_parquet)
     orbits = read_columns(orbit_parquet)

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from squeal_delay.io import read_columns, read_csv_columns, read_metadata
 from squeal_delay.plotting.style import STYLE
 
 __all__ = [
@@ -26,7 +27,6 @@ __all__ = [
 
 def _run_delay_label(path) -> str:
     """The delay a stored run was made with, from its metadata (all its digits), for a panel's title."""
-    from squeal_delay.io import read_metadata
 
     metadata = read_metadata(path)
     if metadata is None:
@@ -37,7 +37,6 @@ def _run_delay_label(path) -> str:
 def plot_runs(parquet_paths, title: str):
     """Figs 12, 13: displacement (µm) over time of linear runs, one panel per run, titled by the delay each run
     records in its metadata."""
-    from squeal_delay.io import read_columns
 
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(
@@ -56,7 +55,6 @@ def plot_runs(parquet_paths, title: str):
 
 def plot_contact_run(parquet_path, delay_s: float, contact):
     """Fig. 16: the response with contact separation (a) and the net normal force (b)."""
-    from squeal_delay.io import read_columns
 
     data = read_columns(parquet_path)
     with plt.rc_context(STYLE):
@@ -81,8 +79,6 @@ def plot_contact_run(parquet_path, delay_s: float, contact):
 def plot_amplitude_vs_preload(csv_path, delay_s: float):
     """Fig. 17: the largest displacement of the limit cycle against the preload, with the line through 0."""
     import numpy as np
-
-    from squeal_delay.io import read_csv_columns
 
     data = read_csv_columns(csv_path)
     with plt.rc_context(STYLE):
@@ -132,8 +128,6 @@ def plot_disappearance(run_parquet, envelopes_parquet, summary_json):
     """Fig. 20: acceleration of the disappearance run (a); envelope against the frozen-delay prediction (b)."""
     import json
 
-    from squeal_delay.io import read_columns
-
     run = read_columns(run_parquet)
     env = read_columns(envelopes_parquet)
     summary = json.loads(Path(summary_json).read_text())
@@ -160,7 +154,6 @@ def plot_disappearance(run_parquet, envelopes_parquet, summary_json):
 
 def plot_delay_rising(run_parquet):
     """The reverse case of Sec. 4.2.2: displacement and delay as tau rises through the threshold."""
-    from squeal_delay.io import read_columns
 
     run = read_columns(run_parquet)
     with plt.rc_context(STYLE):
@@ -182,8 +175,6 @@ def plot_map(parquet_path, quantity: str, parameter: str, spacing: str, base_cou
     the bounded band)."""
     import numpy as np
     from matplotlib.colors import LogNorm
-
-    from squeal_delay.io import read_columns
 
     data = read_columns(parquet_path)
     delays = np.unique(data["delay_s"])

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, _numbers
 
 __all__ = ["plot_unstable_count", "plot_sweep", "plot_onset_frequency", "plot_chart", "plot_propensity"]
@@ -19,7 +20,6 @@ __all__ = ["plot_unstable_count", "plot_sweep", "plot_onset_frequency", "plot_ch
 def plot_unstable_count(scan_csv, table_csv):
     """Number of roots in Re s > 0 over the delay (direct method, line; spectral count, dots) and the
     growth rate of the rightmost root (paper Sec. 3.1, Table 1)."""
-    from squeal_delay.io import read_csv_columns
 
     scan = read_csv_columns(scan_csv)
     table = read_csv_columns(table_csv)
@@ -82,8 +82,6 @@ def plot_sweep(csv_path, json_path, kind: str):
 
     import numpy as np
 
-    from squeal_delay.io import read_csv_columns
-
     data = read_csv_columns(csv_path)
     summary = json.loads(Path(json_path).read_text())
     column = summary["column"]
@@ -124,8 +122,6 @@ def plot_onset_frequency(csv_path, table_csv, sim_csv=None):
     frequencies of Table 1 at the ends and, if given, the simulated frequencies and growth rates over it."""
     import numpy as np
 
-    from squeal_delay.io import read_csv_columns
-
     data = read_csv_columns(csv_path)
     table = read_csv_columns(table_csv)
     sim = read_csv_columns(sim_csv) if sim_csv is not None else None
@@ -161,8 +157,6 @@ def plot_chart(counts_npy, axes_json, curves_parquet):
 
     import numpy as np
     from matplotlib.colors import BoundaryNorm, ListedColormap
-
-    from squeal_delay.io import read_columns
 
     counts = np.load(counts_npy, allow_pickle=False)
     axes = json.loads(Path(axes_json).read_text())
@@ -219,8 +213,6 @@ def plot_propensity(csv_path, shown: int = 30):
     of each (b): which mode squeals first as the delay grows, and at what pitch. At most ``shown`` modes are
     named in (a); (b) shows every mode that a delay can destabilize."""
     import numpy as np
-
-    from squeal_delay.io import read_csv_columns
 
     data = read_csv_columns(csv_path, text_columns=("mode", "label"))
     tau = _numbers(data["min_delay_s"])

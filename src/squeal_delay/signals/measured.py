@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from squeal_delay.errors import SignalError
+from squeal_delay.io import input_file_problem
+from squeal_delay.signals.readers import read_recording
 from squeal_delay.signals.samples import MAX_SIGNAL_SAMPLES
 
 __all__ = [
@@ -70,8 +72,6 @@ def read_signal(
     :data:`MAX_SIGNAL_SAMPLES` samples. ``path`` must be a regular file (a folder or a device is refused before
     anything is read, so reading cannot hang).
     """
-    from squeal_delay.io import input_file_problem
-    from squeal_delay.signals.readers import read_recording
 
     if str(path).strip() == "":
         raise SignalError("the signal path is empty: give a signal file")

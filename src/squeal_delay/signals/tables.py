@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from squeal_delay.io import decode_utf8
 from squeal_delay.signals.samples import (
     TIME_UNITS,
     Recording,
@@ -22,7 +23,6 @@ from squeal_delay.signals.samples import (
 
 
 def _decode(path: Path) -> str:
-    from squeal_delay.io import decode_utf8
 
     data = path.read_bytes()
     text, problem = decode_utf8(data)

@@ -27,7 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.io import read_columns
 from squeal_delay.model.mode import ModeArrays, ModeParameters
+from squeal_delay.progress import Step
 from squeal_delay.simulation.simulate import STATUS, ContactSeparation, Excitation, simulate_summaries
 from squeal_delay.stability.direct import (
     crossing_delay_curves,
@@ -347,7 +349,6 @@ def propensity_map(
 
     The cells are simulated in ``chunks`` pieces of about equal run time; after each ``progress``, if given, is
     called with a :class:`squeal_delay.progress.Step` counting the seconds of simulated time done."""
-    from squeal_delay.progress import Step
 
     plan = map_plan(spec, base, contact, excitation, 1)
     cost = np.asarray(plan["max_duration_s"], dtype=float)
@@ -389,7 +390,6 @@ def map_crossing_curves(spec: MapSpec, base: ModeParameters) -> list[tuple[float
 
 def gather_shards(paths) -> dict[str, np.ndarray]:
     """Join shard tables into one, ordered by cell; every cell must appear exactly once."""
-    from squeal_delay.io import read_columns
 
     parts = [read_columns(p) for p in paths]
     columns = {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from squeal_delay.model.mode import ModeArrays, ModeParameters
+from squeal_delay.progress import Step
 
 __all__ = [
     "HISTORY_KINDS",
@@ -325,8 +326,6 @@ def _steps_done(x) -> int:
 def _watched(run, x, steps: int, progress) -> None:
     """Run the compiled ``run`` (which releases the GIL) in a thread, reporting its steps to ``progress``."""
     import threading
-
-    from squeal_delay.progress import Step
 
     failure: list[BaseException] = []
 

@@ -33,8 +33,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.io import atomic_path, write_columns, write_csv, write_json
 from squeal_delay.model.mode import ModeArrays, ModeParameters
-from squeal_delay.stability.direct import minimum_delay
+from squeal_delay.stability.direct import crossing_delay_curves, minimum_delay, unstable_count_grid
+from squeal_delay.stability.tables import rows_from_columns
 
 __all__ = [
     "write_sweep",
@@ -276,8 +278,6 @@ def write_sweep(spec: SweepSpec, base: ModeParameters, csv_path, json_path) -> d
     """Sweep ``spec`` around ``base`` (:func:`sweep`) and write the table (CSV: the swept column, then
     :data:`SWEEP_COLUMNS`) and its summary (JSON, :func:`sweep_summary`); returns the summary. What the
     pipeline's sweep rule and ``squeal-delay sweep`` write (Sec. 3.2-3.4, Figs 7-10)."""
-    from squeal_delay.io import write_csv, write_json
-    from squeal_delay.stability.tables import rows_from_columns
 
     data = sweep(spec.parameter, sweep_values(spec), base)
     write_csv(csv_path, (SWEEP_PARAMETERS[spec.parameter][2], *SWEEP_COLUMNS), rows_from_columns(data))
@@ -369,7 +369,6 @@ def chart_axes(
 
 def stability_chart(base: ModeParameters, axes: dict) -> np.ndarray:
     """Unstable-root counts over (parameter, delay): rows follow ``axes['values']``, columns ``axes['delay_s']``."""
-    from squeal_delay.stability.direct import unstable_count_grid
 
     return unstable_count_grid(axes["delay_s"], modes_along(axes["parameter"], axes["values"], base))
 
@@ -396,7 +395,6 @@ def stability_chart_of(
     base: ModeParameters, axis: SweepSpec, tau_max_s: float, tau_points: int, marked_delays_s=()
 ) -> StabilityChart:
     """The chart of ``base`` over ``axis`` (the swept parameter's values) and delays 0..tau_max_s."""
-    from squeal_delay.stability.direct import crossing_delay_curves, unstable_count_grid
 
     modes = modes_along(axis.parameter, sweep_values(axis), base)
     counts = unstable_count_grid(np.linspace(0.0, tau_max_s, tau_points), modes).astype(np.int16)
@@ -432,7 +430,6 @@ def chart_for_mode(mode: ModeParameters, sheet_spec) -> StabilityChart:
 def write_chart(chart: StabilityChart, counts_npy, axes_json, curves_parquet) -> None:
     """Write a chart: counts as .npy (int16), axes and summary as JSON, crossing curves as Parquet (long form:
     one row per curve and axis value, with the curve's root tendency and index l)."""
-    from squeal_delay.io import atomic_path, write_columns, write_json
 
     with atomic_path(counts_npy, suffix=".npy") as tmp:
         np.save(tmp, chart.counts, allow_pickle=False)
