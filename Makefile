@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 CORES ?= all
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: setup report test test-slurm lint format check-repro bench lock clean
+.PHONY: setup report docs test test-fast test-slurm lint format check-repro bench lock clean
 
 setup: $(STAMP) ## create .venv with the pinned environment and install the package
 
@@ -35,9 +35,18 @@ format: setup
 	$(BIN)/ruff format src tests workflow benchmarks
 	$(BIN)/snakefmt Snakefile workflow/rules
 
-test: setup lint ## lint, the test suite, then two clean pipeline builds compared byte for byte
+test: setup lint docs ## lint, the documentation site, the test suite, then two clean pipeline builds compared byte for byte
 	$(BIN)/python -m pytest
 	$(BIN)/python tests/reproducibility_check.py
+
+docs: setup ## the documentation site (docs/*.md and the API from the docstrings) into results/docs; warnings fail
+	rm -rf results/docs
+	$(BIN)/python -m sphinx -E -W --keep-going -q -b html -d .snakemake/docs-doctrees docs results/docs
+	@echo "Documentation: $(abspath results/docs/index.html)"
+
+test-fast: setup ## the edit-test loop: ruff, then the tests not marked slow (under a minute); make test runs all
+	$(BIN)/ruff check src tests workflow benchmarks
+	$(BIN)/python -m pytest -q -m "not slow and not slurm" -p no:cacheprovider
 
 bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench.txt); results/benchmarks/
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements-bench.txt -c envs/constraints.txt
