@@ -38,7 +38,8 @@ from bench_charts import best_time, cpu_model  # noqa: E402
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters  # noqa: E402
 from squeal_delay.plotting.style import STYLE, save_figure
-from squeal_delay.simulation.simulate import Excitation, simulate, simulate_ensemble  # noqa: E402
+from squeal_delay.simulation.inputs import Excitation
+from squeal_delay.simulation.simulate import simulate, simulate_ensemble
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 TAU = 0.00029

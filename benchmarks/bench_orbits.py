@@ -36,7 +36,8 @@ from squeal_delay.orbits.continuation import coupling_branches, orbit_branches  
 from squeal_delay.orbits.guesses import _df_guesses, _start  # noqa: E402
 from squeal_delay.orbits.orbit import periodic_orbit  # noqa: E402
 from squeal_delay.orbits.points import _Scale  # noqa: E402
-from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate_summaries  # noqa: E402
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+from squeal_delay.simulation.simulate import simulate_summaries
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 CONTACT = ContactSeparation(50.0, 0.3, 0.1)

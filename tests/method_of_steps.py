@@ -15,7 +15,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from squeal_delay.model.mode import ModeParameters
-from squeal_delay.simulation.simulate import ContactSeparation, Excitation
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
 
 __all__ = ["method_of_steps"]
 

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from squeal_delay.errors import InputError
+
 __all__ = [
     "TABLE_FORMATS",
     "write_columns",
@@ -195,7 +197,7 @@ def write_columns(path, columns: Mapping[str, object], progress=None, metadata: 
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in TABLE_FORMATS:
-        raise ValueError(f"{path}: the file ending must be one of {', '.join(TABLE_FORMATS)}")
+        raise InputError(f"{path}: the file ending must be one of {', '.join(TABLE_FORMATS)}", parameter="path")
     arrays = {k: np.asarray(v) for k, v in columns.items()}
     lengths = {len(a) for a in arrays.values()}
     if len(lengths) > 1:
@@ -343,7 +345,7 @@ def read_csv_columns(path, text_columns: Sequence[str] = ()) -> dict[str, np.nda
         rows = [r for r in reader if r]
     for k, r in enumerate(rows):
         if len(r) != len(header):
-            raise ValueError(f"{path}: line {k + 2} has {len(r)} fields, the header {len(header)}")
+            raise InputError(f"{path}: line {k + 2} has {len(r)} fields, the header {len(header)}", parameter="path")
     cells = list(zip(*rows)) if rows else [()] * len(header)
     out = {}
     for name, column in zip(header, cells):

@@ -124,7 +124,8 @@ SIM = ["simulate", *PAPER_ARGS, "--duration", "0.05"]
 def test_simulate_writes_the_columns(tmp_path, suffix):
     from squeal_delay.io import read_columns
     from squeal_delay.model.mode import PAPER_MODE
-    from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
+    from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+    from squeal_delay.simulation.simulate import simulate
 
     out = tmp_path / f"run{suffix}"
     assert main([*SIM, "--delay", "0.0003", "--contact-separation", "--normal-force", "50", "--out", str(out)]) == 0
@@ -142,7 +143,8 @@ def test_simulate_writes_the_columns(tmp_path, suffix):
 def test_simulate_sixth_order_scheme(tmp_path):
     from squeal_delay.io import read_columns
     from squeal_delay.model.mode import PAPER_MODE
-    from squeal_delay.simulation.simulate import Excitation, simulate
+    from squeal_delay.simulation.inputs import Excitation
+    from squeal_delay.simulation.simulate import simulate
 
     out = tmp_path / "run.csv"
     assert main([*SIM, "--delay", "0.0003", "--scheme", "rk6", "--out", str(out)]) == 0

@@ -21,7 +21,8 @@ from squeal_delay.orbits.guesses import _df_guesses, _start
 from squeal_delay.orbits.orbit import periodic_orbit
 from squeal_delay.orbits.points import _Scale
 from squeal_delay.orbits.rows import _secant
-from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+from squeal_delay.simulation.simulate import simulate
 from squeal_delay.stability.direct import analyse, minimum_destabilizing_delay
 
 CONTACT = ContactSeparation(50.0, 0.3, 0.1)

@@ -12,8 +12,8 @@ from squeal_delay.model.mode import PAPER_MODE, ModeParameters
 from squeal_delay.pipeline.config import coerce, default_config, schema_default, validate_config
 from squeal_delay.pipeline.specs import build_specs, default_specs, load_specs
 from squeal_delay.schemas import load_schema
+from squeal_delay.simulation.inputs import ContactSeparation, DelaySchedule, Excitation
 from squeal_delay.simulation.maps import MapSpec
-from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -22,7 +22,7 @@ def test_plotting_imports_no_science_module():
             elif isinstance(node, ast.Import):
                 imported |= {a.name for a in node.names if a.name.startswith("squeal_delay")}
     assert len(list(Path(plotting.__file__).parent.glob("*.py"))) > 3  # the walk found the figure modules
-    assert imported <= {"squeal_delay.io", "squeal_delay.plotting.style"}, imported
+    assert imported <= {"squeal_delay.errors", "squeal_delay.io", "squeal_delay.plotting.style"}, imported
 
 
 @pytest.mark.slow

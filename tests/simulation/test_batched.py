@@ -11,14 +11,9 @@ import numpy as np
 import pytest
 
 from squeal_delay.model.mode import ModeArrays, ModeParameters
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
 from squeal_delay.simulation.kernels import LANES, constant_delay_offsets, ring_length
-from squeal_delay.simulation.simulate import (
-    ContactSeparation,
-    Excitation,
-    simulate,
-    simulate_ensemble,
-    simulate_summaries,
-)
+from squeal_delay.simulation.simulate import simulate, simulate_ensemble, simulate_summaries
 
 PULSE = Excitation(100.0, 0.005, 1e-4)
 DT = 1e-5

@@ -10,6 +10,7 @@ from squeal_delay.io import write_columns
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.orbits.maps import map_orbit_cells, orbit_map_summary
 from squeal_delay.pipeline.specs import default_specs
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
 from squeal_delay.simulation.maps import (
     deal_by_cost,
     describing_function,
@@ -22,7 +23,7 @@ from squeal_delay.simulation.maps import (
     shard_range,
     simulate_plan,
 )
-from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate, simulate_summaries
+from squeal_delay.simulation.simulate import simulate, simulate_summaries
 from squeal_delay.stability.spectrum import rightmost_roots
 
 PULSE = Excitation(100.0, 0.01, 1e-4)

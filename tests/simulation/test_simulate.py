@@ -8,14 +8,8 @@ from method_of_steps import method_of_steps
 
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.signals.timefreq import fit_damped_sinusoid
-from squeal_delay.simulation.simulate import (
-    ContactSeparation,
-    DelaySchedule,
-    Excitation,
-    parse_delay_schedule,
-    simulate,
-    simulate_ensemble,
-)
+from squeal_delay.simulation.inputs import ContactSeparation, DelaySchedule, Excitation, parse_delay_schedule
+from squeal_delay.simulation.simulate import simulate, simulate_ensemble
 from squeal_delay.stability.spectrum import rightmost_roots
 
 SMOOTH = Excitation(100.0, 0.001, 0.002, "smooth")
@@ -301,7 +295,8 @@ def test_a_watched_run_reports_its_steps_and_gives_the_same_bits():
     import numpy as np
 
     from squeal_delay.model.mode import PAPER_MODE
-    from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate
+    from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+    from squeal_delay.simulation.simulate import simulate
 
     for scheme, history in (("rk4", "hermite"), ("rk6", "quintic")):
         args = (PAPER_MODE, 0.0003, 2.0, 1e-6, history, Excitation(10.0, 0.0, 1e-4), ContactSeparation(50.0, 0.3, 1.0))

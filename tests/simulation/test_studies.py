@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from squeal_delay.model.mode import PAPER_MODE
-from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation, simulate
+from squeal_delay.simulation.inputs import ContactSeparation, DelaySchedule, Excitation
+from squeal_delay.simulation.simulate import simulate
 from squeal_delay.simulation.studies import cycle_envelope, frozen_delay_prediction
 from squeal_delay.stability.direct import minimum_destabilizing_delay
 

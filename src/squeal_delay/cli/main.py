@@ -1,5 +1,6 @@
-"""The ``squeal-delay`` command: parse, run the subcommand's handler, and turn a user's mistake into one line on
-stderr with exit status 2.
+"""The ``squeal-delay`` command: parse, run the subcommand's handler, and turn a user's mistake (an
+:class:`squeal_delay.errors.InputError`) into one line on stderr with exit status 2. Any other exception is a
+programming error, and shows its traceback.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from squeal_delay.cli.parser import (
     unit_slip_warnings,
     unknown_option_message,
 )
+from squeal_delay.errors import InputError
 
 __all__ = ["main"]
 
@@ -47,7 +49,7 @@ def main(argv=None) -> int:
         print(f"{parser.prog} {args.command}: warning: {warning}", file=sys.stderr)
     try:
         text = args.handler(args)
-    except ValueError as err:  # a user's mistake found after parsing, or a limit of the method reached
+    except InputError as err:  # a user's mistake found after parsing; any other error is a bug: a traceback
         parser.exit(2, f"{parser.prog} {args.command}: error: {err}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog} {args.command}: interrupted; nothing was written\n")

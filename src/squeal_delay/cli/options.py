@@ -143,6 +143,31 @@ def mode_of(args) -> ModeParameters:
     return ModeParameters(args.natural_frequency_hz, args.damping_ratio, args.coupling_per_s2)
 
 
+#: The library's parameter names (:attr:`squeal_delay.errors.InputError.parameter`) as the commands' options.
+OPTIONS = {
+    "natural_frequency_hz": "--natural-frequency-hz",
+    "damping_ratio": "--damping-ratio",
+    "coupling_per_s2": "--coupling-per-s2",
+    "delay_s": "--delay-s",
+    "delay_schedule": "--delay-schedule",
+    "tau_max_s": "--tau-max-s",
+    "dt_s": "--dt-s",
+    "duration_s": "--duration-s",
+    "scheme": "--scheme",
+    "history": "--history",
+    "normal_force_N": "--normal-force-N",
+    "friction_coefficient": "--friction-coefficient",
+    "modal_mass_kg": "--modal-mass-kg",
+}
+
+#: ``simulate``'s pulse: the :class:`squeal_delay.simulation.simulate.Excitation` fields as its options.
+SIMULATE_OPTIONS = OPTIONS | {
+    "amplitude_m_s2": "--impulse-amplitude-m-s2",
+    "start_s": "--impulse-start-s",
+    "width_s": "--impulse-width-s",
+}
+
+
 def blame(err: ValueError, options: dict[str, str], default: str) -> UsageError:
     """``err`` as the command line's error: the option that names the parameter the library blames (``options``
     maps the library's parameter names to this command's options), else ``default``."""
@@ -151,7 +176,7 @@ def blame(err: ValueError, options: dict[str, str], default: str) -> UsageError:
 
 
 def contact_of(args):
-    from squeal_delay.simulation.simulate import ContactSeparation
+    from squeal_delay.simulation.inputs import ContactSeparation
 
     if not args.contact_separation:
         raise UsageError(

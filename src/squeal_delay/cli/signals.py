@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from squeal_delay.errors import SignalError, UsageError
+from squeal_delay.errors import InputError, SignalError, UsageError
 from squeal_delay.io import csv_text, json_text
 
 
@@ -23,7 +23,7 @@ def run_tf_metrics(args) -> str:
         print(f"searching {sig.duration_s:.0f} s of signal for squeal events ...", file=sys.stderr, flush=True)
     try:
         events = squeal_events(sig.values, sig.sampling_rate_hz, window_s=args.window_s, threshold=args.threshold)
-    except ValueError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit
+    except InputError as err:  # a window the signal's rate cannot fill, or a spectrogram past its size limit
         option = "--window-s" if args.sampling_rate_hz is None else "--sampling-rate-hz or --window-s"
         raise UsageError(option, f"for {sig.path}: {err}") from None
     loudest = loudest_metrics(events, args.threshold).as_dict()

@@ -8,8 +8,18 @@ import sys
 from pathlib import Path
 
 from squeal_delay import __version__
-from squeal_delay.cli.options import ProgressBar, blame, check_output_file, contact_of, interactive, mode_of, warn
-from squeal_delay.errors import UsageError
+from squeal_delay.cli.options import (
+    OPTIONS,
+    SIMULATE_OPTIONS,
+    ProgressBar,
+    blame,
+    check_output_file,
+    contact_of,
+    interactive,
+    mode_of,
+    warn,
+)
+from squeal_delay.errors import InputError, UsageError
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.model.mode import ModeParameters
 from squeal_delay.pipeline.config import schema_default
@@ -28,8 +38,8 @@ def run_orbit(args) -> str:
             orbit = periodic_orbit(mode_of(args), args.delay_s, contact, progress=bar)
         finally:
             bar.close()
-    except ValueError as err:
-        raise blame(err, {"coupling_per_s2": "--coupling-per-s2"}, "--delay-s") from None
+    except InputError as err:
+        raise blame(err, OPTIONS, "--delay-s") from None
     if args.waveform is not None:
         if orbit.point is None:
             raise UsageError("--waveform", f"no orbit to write: the status at this delay is {orbit.status}")
@@ -138,9 +148,12 @@ def run_orbit_branch(args) -> str:
             branches = coupling_branches(
                 mode, contact, args.delay_s, args.coupling_from_per_s2, args.coupling_to_per_s2, progress=bar
             )
-    except ValueError as err:
-        options = {"start": "--coupling-from-per-s2", "stop": "--coupling-to-per-s2", "stop_s": "--delay-to-s"}
-        options["coupling_per_s2"] = "--coupling-per-s2"
+    except InputError as err:
+        options = OPTIONS | {
+            "start": "--coupling-from-per-s2",
+            "stop": "--coupling-to-per-s2",
+            "stop_s": "--delay-to-s",
+        }
         raise blame(err, options, "--delay-to-s" if delay_range else "--delay-s") from None
     rows = [
         r
@@ -187,15 +200,8 @@ def run_simulate(args) -> str:
     from tqdm import tqdm
 
     from squeal_delay.io import TABLE_FORMATS, write_columns
-    from squeal_delay.model.mode import ModeArrays
-    from squeal_delay.simulation.simulate import (
-        MAX_STORED_VALUES,
-        ContactSeparation,
-        Excitation,
-        check_resolved,
-        parse_delay_schedule,
-        simulate,
-    )
+    from squeal_delay.simulation.inputs import ContactSeparation, Excitation, parse_delay_schedule
+    from squeal_delay.simulation.simulate import SCHEMES, simulate
 
     if Path(args.out).suffix.lower() not in TABLE_FORMATS:
         raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
@@ -211,81 +217,42 @@ def run_simulate(args) -> str:
         "--friction-coefficient": args.friction_coefficient,
         "--modal-mass-kg": args.modal_mass_kg,
     }
-    if args.contact_separation:
-        if args.normal_force_N is None:
-            raise UsageError("--normal-force-N", "is required with --contact-separation")
-        mu = args.friction_coefficient
-        mass = args.modal_mass_kg
-        contact = ContactSeparation(
-            args.normal_force_N,
-            schema_default("simulation.contact.friction_coefficient") if mu is None else mu,
-            schema_default("simulation.contact.modal_mass_kg") if mass is None else mass,
-        )
-    else:
-        given = [k for k, v in contact_options.items() if v is not None]
-        if given:
-            raise UsageError(given[0], "only applies with --contact-separation")
-        contact = None
-    if args.delay_schedule is not None:
-        try:
-            delay = parse_delay_schedule(args.delay_schedule)
-        except ValueError as err:
-            raise UsageError("--delay-schedule", str(err)) from None
-    else:
-        delay = args.delay_s
-    shortest = delay if isinstance(delay, float) else min(delay.delays_s)
-    if shortest < args.dt_s * (1 - 1e-12):
-        option = "--delay-s" if isinstance(delay, float) else "--delay-schedule"
-        raise UsageError(option, f"every delay must be >= --dt-s ({args.dt_s:g} s), got {shortest:g} s")
-    if args.duration_s < args.dt_s:
-        raise UsageError("--duration-s", f"must be at least one step --dt-s ({args.dt_s:g} s)")
-    if args.duration_s / args.dt_s > MAX_STORED_VALUES / 4:
-        raise UsageError(
-            "--duration-s",
-            f"{args.duration_s / args.dt_s:.3g} steps would need {args.duration_s / args.dt_s * 64 / 1e9:.3g} GB; "
-            f"at most {MAX_STORED_VALUES // 4:g} steps: use a larger --dt-s or at most "
-            f"{MAX_STORED_VALUES / 4 * args.dt_s:.3g} s",
-        )
-    steps = int(round(args.duration_s / args.dt_s))
-    try:
-        check_resolved(ModeArrays.of(mode_of(args)), args.dt_s, args.scheme)
-    except ValueError as err:
-        raise UsageError("--dt-s", str(err)) from None
-    from squeal_delay.simulation.simulate import SCHEMES
-
-    if args.history is None:
+    if args.contact_separation and args.normal_force_N is None:
+        raise UsageError("--normal-force-N", "is required with --contact-separation")
+    given = [k for k, v in contact_options.items() if v is not None]
+    if given and not args.contact_separation:
+        raise UsageError(given[0], "only applies with --contact-separation")
+    if args.history is None:  # this command's default history depends on its scheme
         args.history = schema_default("simulation.history") if args.scheme == "rk4" else SCHEMES[args.scheme][0]
-    if args.history not in SCHEMES[args.scheme]:
-        raise UsageError(
-            "--history",
-            f"{args.history} is not a history of --scheme {args.scheme}: it takes {' or '.join(SCHEMES[args.scheme])}",
-        )
-    if args.impulse_width_s < args.dt_s / 2:
-        raise UsageError(
-            "--impulse-width-s",
-            f"{args.impulse_width_s:g} s is under half a step (--dt-s {args.dt_s:g} s): the pulse would fall between "
-            "steps and the response stay zero",
-        )
-    if args.impulse_start_s >= args.duration_s:
-        raise UsageError(
-            "--impulse-start-s",
-            f"{args.impulse_start_s:g} s is not within the run (--duration-s {args.duration_s:g} s)",
-        )
-    if not args.impulse_start_s + args.impulse_width_s < args.duration_s:
-        raise UsageError(
-            "--impulse-width-s",
-            f"the pulse from {args.impulse_start_s:g} s lasting {args.impulse_width_s:g} s does not end within the run "
-            f"(--duration-s {args.duration_s:g} s): at most {args.duration_s - args.impulse_start_s:.6g} s",
-        )
-    excitation = Excitation(args.impulse_amplitude_m_s2, args.impulse_start_s, args.impulse_width_s)
-    watch = ProgressBar("simulate", "step") if interactive() else None
+    options = {  # the library's parameters as this command's options: the library checks every value once
+        **SIMULATE_OPTIONS,
+        "delay_s": "--delay-s" if args.delay_schedule is None else "--delay-schedule",
+    }
+    watch = None
     try:
+        if args.delay_schedule is not None:
+            delay = parse_delay_schedule(args.delay_schedule)
+        else:
+            delay = args.delay_s
+        contact = None
+        if args.contact_separation:
+            mu, mass = args.friction_coefficient, args.modal_mass_kg
+            contact = ContactSeparation(
+                args.normal_force_N,
+                schema_default("simulation.contact.friction_coefficient") if mu is None else mu,
+                schema_default("simulation.contact.modal_mass_kg") if mass is None else mass,
+            )
+        excitation = Excitation(args.impulse_amplitude_m_s2, args.impulse_start_s, args.impulse_width_s)
+        watch = ProgressBar("simulate", "step") if interactive() else None
         result = simulate(
             mode_of(args), delay, args.duration_s, args.dt_s, args.history, excitation, contact, args.scheme, watch
         )
+    except InputError as err:
+        raise blame(err, options, "--delay-s") from None
     finally:
         if watch is not None:
             watch.close()
+    steps = len(result.t_s) - 1
     big = steps > 400_000 and interactive()
     bar = (lambda it: tqdm(it, desc=f"writing {args.out}", unit="chunk", file=sys.stderr, delay=1.0)) if big else None
     import numpy as np
@@ -335,7 +302,7 @@ RK4_ACCURATE = 0.45
 
 def rk4_drift(dt_s: float, mode: ModeParameters) -> float:
     from squeal_delay.model.mode import ModeArrays
-    from squeal_delay.simulation.simulate import MAX_RATE_STEP, largest_step_s
+    from squeal_delay.simulation.inputs import MAX_RATE_STEP, largest_step_s
 
     y = dt_s * MAX_RATE_STEP / float(largest_step_s(ModeArrays.of(mode).atleast_1d())[0])
     return 2 * math.pi * y**5 / 144
@@ -345,7 +312,7 @@ def accuracy_margin(mode: ModeParameters, dt_s: float, scheme: str) -> float:
     """How many times over the step could grow and stay accurate (>= 1: accurate): RK4 within dt |s|_max <= 0.45,
     RK6 wherever it resolves the mode (its amplitude error is 2.4e-6 a step at its limit)."""
     from squeal_delay.model.mode import ModeArrays
-    from squeal_delay.simulation.simulate import MAX_RATE_STEP, largest_step_s
+    from squeal_delay.simulation.inputs import MAX_RATE_STEP, largest_step_s
 
     largest = float(largest_step_s(ModeArrays.of(mode).atleast_1d(), scheme)[0])
     if scheme == "rk6":

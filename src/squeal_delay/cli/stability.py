@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 import sys
 
-from squeal_delay.cli.options import blame, mode_of
-from squeal_delay.errors import ModeSheetError, UsageError
+from squeal_delay.cli.options import OPTIONS, blame, mode_of
+from squeal_delay.errors import InputError, ModeSheetError, UsageError
 from squeal_delay.io import csv_text, json_text
 from squeal_delay.stability.direct import REGIMES, analyse
 from squeal_delay.stability.tables import (
@@ -24,8 +24,8 @@ from squeal_delay.stability.tables import (
 def run_stability(args) -> str:
     try:
         analysis = analyse(mode_of(args), args.tau_max_s)
-    except ValueError as err:
-        raise UsageError("--tau-max-s", str(err)) from None
+    except InputError as err:
+        raise blame(err, OPTIONS, "--tau-max-s") from None
     rows = stability_rows(analysis)
     if args.format == "csv":
         return csv_text(STABILITY_COLUMNS, rows)
@@ -85,8 +85,8 @@ def run_roots(args) -> str:
     mode = mode_of(args)
     try:
         roots = rightmost_roots(mode, args.delay_s, args.count, progress=report_collocation)
-    except ValueError as err:
-        raise blame(err, {"count": "--count", "delay_s": "--delay-s"}, "--delay-s") from None
+    except InputError as err:
+        raise blame(err, OPTIONS | {"count": "--count"}, "--delay-s") from None
     rows = root_rows(roots)
     if args.format == "csv":
         return csv_text(ROOT_COLUMNS, rows)

@@ -11,8 +11,8 @@ import numpy as np
 from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.orbits.points import MAX_DELAY_PERIODS
 from squeal_delay.orbits.rows import orbits_along_delays
+from squeal_delay.simulation.inputs import ContactSeparation
 from squeal_delay.simulation.maps import MapSpec, _map_rows, map_axes
-from squeal_delay.simulation.simulate import ContactSeparation
 from squeal_delay.stability.direct import (
     unstable_count_grid,
 )

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
-from squeal_delay.errors import ConfigError
+from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.schemas import load_schema
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
@@ -233,7 +233,7 @@ def _cross_checks(c: dict) -> None:
             f"a grid of {rows} x {cols} = {rows * cols:g} cells is more than {MAX_GRID_CELLS:g} (each cell needs "
             "some 100 bytes while it is computed)",
         )
-    from squeal_delay.simulation.simulate import check_run_size
+    from squeal_delay.simulation.inputs import check_run_size
 
     # every stored run must fit in memory (before the spectrogram of a run, whose size follows from it)
     for key, duration, arrays in (
@@ -246,7 +246,7 @@ def _cross_checks(c: dict) -> None:
     ):
         try:
             check_run_size(dt, duration, arrays)
-        except ValueError as err:
+        except InputError as err:
             raise ConfigError(f"{key} (with simulation.dt_s = {dt:g} s)", str(err)) from None
     from squeal_delay.signals.timefreq import (
         check_spectrogram_size,  # scipy.signal: imported only when a config is checked
@@ -257,7 +257,7 @@ def _cross_checks(c: dict) -> None:
     for key, duration in (("disappearance.duration_s", d["duration_s"]),):
         try:
             check_spectrogram_size(round(duration / dt), 1.0 / dt, tf["window_s"], tf["hop_s"])
-        except ValueError as err:
+        except InputError as err:
             raise ConfigError("timefreq.hop_s", f"for the simulated run ({key}): {err}") from None
     m = c["maps"]
     _check(

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from decimal import ROUND_DOWN, ROUND_HALF_EVEN, Decimal, InvalidOperation
 from pathlib import Path
 
+from squeal_delay.errors import InputError
 from squeal_delay.stability.direct import StabilityAnalysis
 
 __all__ = [
@@ -82,7 +83,7 @@ def printed_match(value: float, printed: str) -> str:
     try:
         target = Decimal(printed.strip())
     except InvalidOperation:
-        raise ValueError(f"not a printed number: {printed!r}") from None
+        raise InputError(f"not a printed number: {printed!r}") from None
     exact = Decimal(repr(float(value)))
     quantum = Decimal(1).scaleb(target.as_tuple().exponent)
     if exact.quantize(quantum, rounding=ROUND_HALF_EVEN) == target:
@@ -98,10 +99,12 @@ def _read_csv(path, fields: tuple[str, ...]) -> list[dict]:
         with open(path, newline="", encoding="utf-8") as handle:
             reader = csv.DictReader(handle)
             if tuple(reader.fieldnames or ()) != fields:
-                raise ValueError(f"{path}: expected the columns {','.join(fields)}, found {reader.fieldnames}")
+                raise InputError(
+                    f"{path}: expected the columns {','.join(fields)}, found {reader.fieldnames}", parameter="path"
+                )
             return list(reader)
     except FileNotFoundError:
-        raise ValueError(f"{path}: file not found") from None
+        raise InputError(f"{path}: file not found", parameter="path") from None
 
 
 def read_table1(path) -> list[PrintedTableRow]:

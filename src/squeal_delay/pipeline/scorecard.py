@@ -17,6 +17,7 @@ import csv
 import json
 from pathlib import Path
 
+from squeal_delay.errors import InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeParameters
 from squeal_delay.pipeline.paper import printed_match
 
@@ -338,7 +339,10 @@ def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPE
     rows = []
     for c in claims:
         if c["depends_on_mode"] not in ("yes", "no"):
-            raise ValueError(f"claim {c['claim_id']}: depends_on_mode must be yes or no, got {c['depends_on_mode']!r}")
+            raise InputError(
+                f"claim {c['claim_id']}: depends_on_mode must be yes or no, got {c['depends_on_mode']!r}",
+                parameter="depends_on_mode",
+            )
         if mode != PAPER_MODE and c["depends_on_mode"] == "yes":
             reason = (
                 f"the claim is about the paper's mode (f_n = {PAPER_MODE.natural_frequency_hz:g} Hz, zeta = "
@@ -378,7 +382,7 @@ def evaluate_claims(claims: list[dict], paths: dict, mode: ModeParameters = PAPE
             "freq_return": _freq_return,
         }.get(name)
         if fn is None:
-            raise ValueError(f"claim {c['claim_id']}: unknown evaluator {c['evaluator']!r}")
+            raise InputError(f"claim {c['claim_id']}: unknown evaluator {c['evaluator']!r}", parameter="evaluator")
         computed, status, reason = fn(results, *args)
         rows.append(
             {k: c[k] for k in ("claim_id", "location", "claim", "paper_value", "link")}

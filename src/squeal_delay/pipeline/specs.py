@@ -16,14 +16,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 import yaml
 
-from squeal_delay.errors import ConfigError
+from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
     pass
 if TYPE_CHECKING:  # the science modules are imported when specs are built, so that reading a default is quick
+    from squeal_delay.simulation.inputs import ContactSeparation, DelaySchedule, Excitation
     from squeal_delay.simulation.maps import MapSpec
-    from squeal_delay.simulation.simulate import ContactSeparation, DelaySchedule, Excitation
     from squeal_delay.stability.sensitivity import SweepSpec
 from squeal_delay.pipeline.config import validate_config
 
@@ -338,15 +338,18 @@ class PipelineSpecs:
 
 
 def _build(key: str, factory, *args, **kwargs):
-    """Call a constructor, turning its ValueError into a ConfigError naming ``key``."""
+    """Call a constructor, turning the library's InputError into a ConfigError naming the config key: ``key``'s
+    own key for the parameter the library blames, where ``key`` is a section given that parameter by name (a
+    ModeParameters refusing ``damping_ratio`` under ``mode`` blames ``mode.damping_ratio``), else ``key``."""
     try:
         return factory(*args, **kwargs)
-    except ValueError as err:
-        raise ConfigError(key, str(err)) from None
+    except InputError as err:
+        blamed = f"{key}.{err.parameter}" if err.parameter in kwargs else key
+        raise ConfigError(blamed, str(err)) from None
 
 
 def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScenario:
-    from squeal_delay.simulation.simulate import DelaySchedule, Excitation
+    from squeal_delay.simulation.inputs import DelaySchedule, Excitation
 
     schedule = _build(
         key, DelaySchedule.ramp, r["tau_initial_s"], r["ramp_start_s"], r["ramp_rate_s_per_s"], r["tau_final_s"]
@@ -362,8 +365,8 @@ def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScen
 
 def build_specs(config: dict) -> PipelineSpecs:
     """Validate ``config`` (see :func:`validate_config`) and turn it into :class:`PipelineSpecs`."""
+    from squeal_delay.simulation.inputs import ContactSeparation, Excitation, check_resolved
     from squeal_delay.simulation.maps import MapSpec, map_axes
-    from squeal_delay.simulation.simulate import ContactSeparation, Excitation, check_resolved
     from squeal_delay.stability.sensitivity import SweepSpec
 
     c = validate_config(config)

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from squeal_delay.errors import InputError
 from squeal_delay.io import read_columns, read_csv_columns, read_metadata
 from squeal_delay.plotting.style import STYLE
 
@@ -30,7 +31,9 @@ def _run_delay_label(path) -> str:
 
     metadata = read_metadata(path)
     if metadata is None:
-        raise ValueError(f"{path}: the run records no metadata (written by an older squeal-delay?): rebuild it")
+        raise InputError(
+            f"{path}: the run records no metadata (written by an older squeal-delay?): rebuild it", parameter="path"
+        )
     return repr(float(metadata["parameters"]["delay_s"]))
 
 

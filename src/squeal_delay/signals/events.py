@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.signals.timefreq import (
     METRIC_KEYS,
     TFMetrics,
@@ -305,9 +306,10 @@ def squeal_events(
     check_spectrogram_size(len(x), fs, window_s, hop_s)  # a window the rate cannot fill: a time column in ms?
     f_lo, f_hi = max(MIN_FREQUENCY_HZ, 5.0 / window_s), 0.45 * fs
     if not f_lo < f_hi:
-        raise ValueError(
+        raise InputError(
             f"a sampling rate of {fs:g} Hz cannot show squeal: the search runs from {f_lo:g} Hz to 0.45 times the "
-            "rate (is the rate right? a time column in ms rather than s gives a rate 1000 times too low)"
+            "rate (is the rate right? a time column in ms rather than s gives a rate 1000 times too low)",
+            parameter="sampling_rate_hz",
         )
     # high-passed at half the lowest frequency searched (4th-order Butterworth, both ways): trends and slow
     # vibration leak through a window into every bin and would stand out of the noise like a tone

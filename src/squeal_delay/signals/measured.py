@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from squeal_delay.errors import SignalError
+from squeal_delay.errors import InputError, SignalError
 from squeal_delay.io import input_file_problem
 from squeal_delay.signals.readers import read_recording
 from squeal_delay.signals.samples import MAX_SIGNAL_SAMPLES
@@ -149,7 +149,7 @@ def burst_signal(spec: BurstSpec) -> dict[str, np.ndarray]:
     ``0.3 + 0.7 |cos(2 pi f_r t)|``; otherwise it is stationary. The noise is seeded (numpy PCG64).
     """
     if spec.harmonic >= 0.25:
-        raise ValueError("harmonic must be < 0.25 (the peaks are then exactly 1 +- harmonic)")
+        raise InputError("harmonic must be < 0.25 (the peaks are then exactly 1 +- harmonic)", parameter="harmonic")
     fs = spec.sampling_rate_hz
     t = np.arange(int(round(spec.duration_s * fs))) / fs
     a_b = spec.amplitude

@@ -46,6 +46,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from squeal_delay.errors import InputError
+
 __all__ = [
     "METRIC_KEYS",
     "fit_damped_sinusoid",
@@ -80,18 +82,18 @@ def fit_damped_sinusoid(t_s, x) -> tuple[float, float]:
     t = np.asarray(t_s, dtype=float)
     x = np.asarray(x, dtype=float)
     if len(t) < 8:
-        raise ValueError("need at least 8 samples to fit a damped sinusoid")
+        raise InputError("need at least 8 samples to fit a damped sinusoid")
     h = float(np.mean(np.diff(t)))
     if not np.allclose(np.diff(t), h, rtol=1e-6, atol=0):
-        raise ValueError("the samples must be evenly spaced in time")
+        raise InputError("the samples must be evenly spaced in time")
     scale = np.max(np.abs(x))
     if not (math.isfinite(scale) and scale > 0):
-        raise ValueError("the signal must be finite and not all zero")
+        raise InputError("the signal must be finite and not all zero")
     y = x / scale
     A = np.column_stack([y[1:-1], y[:-2]])
     (c1, c2), *_ = np.linalg.lstsq(A, y[2:], rcond=None)
     if not c2 < 0:
-        raise ValueError("the record is not a damped or growing oscillation")
+        raise InputError("the record is not a damped or growing oscillation")
     r = math.sqrt(-c2)
     sigma = math.log(r) / h
     omega = math.acos(max(-1.0, min(1.0, c1 / (2.0 * r)))) / h
@@ -151,21 +153,26 @@ def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: floa
     """Refuse a spectrogram past :data:`MAX_SPECTROGRAM_VALUES`, saying which hop would do."""
     n = window_s * sampling_rate_hz
     if n < 8:
-        raise ValueError(
+        raise InputError(
             f"a {window_s:g} s window holds {n:.3g} samples at {sampling_rate_hz:g} Hz (at least 8 are needed): is "
-            "the sampling rate right (a time column in ms rather than s gives a rate 1000 times too low)?"
+            "the sampling rate right (a time column in ms rather than s gives a rate 1000 times too low)?",
+            parameter="window_s",
         )
     if n > samples:
-        raise ValueError(f"the {window_s:g} s window is longer than the signal ({samples / sampling_rate_hz:g} s)")
+        raise InputError(
+            f"the {window_s:g} s window is longer than the signal ({samples / sampling_rate_hz:g} s)",
+            parameter="window_s",
+        )
     size = spectrogram_values(samples, sampling_rate_hz, window_s, hop_s)
     if not size <= MAX_SPECTROGRAM_VALUES:
         bins = 4 * window_s * sampling_rate_hz / 2 + 1
         frames = MAX_SPECTROGRAM_VALUES / bins - 1
         advice = f"a hop of at least {samples / frames / sampling_rate_hz:.3g} s" if frames >= 1 else "a shorter window"
-        raise ValueError(
+        raise InputError(
             f"a spectrogram with a {window_s:g} s window every {hop_s:g} s of this {samples / sampling_rate_hz:g} s "
             f"signal would hold {size:.3g} values ({size * 8 / 1e9:.3g} GB; at most {MAX_SPECTROGRAM_VALUES:g}): use "
-            f"{advice}"
+            f"{advice}",
+            parameter="hop_s",
         )
 
 
@@ -182,7 +189,10 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
     n = int(round(window_s * sampling_rate_hz))
     hop = max(int(round(hop_s * sampling_rate_hz)), 1)
     if n < 8 or n > len(x):
-        raise ValueError(f"the window ({window_s} s = {n} samples) must be between 8 samples and the signal length")
+        raise InputError(
+            f"the window ({window_s} s = {n} samples) must be between 8 samples and the signal length",
+            parameter="window_s",
+        )
     sft = signal.ShortTimeFFT(
         signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
     )

@@ -27,10 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.io import read_columns
 from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.progress import Step
-from squeal_delay.simulation.simulate import STATUS, ContactSeparation, Excitation, simulate_summaries
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+from squeal_delay.simulation.simulate import STATUS, simulate_summaries
 from squeal_delay.stability.direct import (
     crossing_delay_curves,
     rekasius_T,
@@ -108,13 +110,15 @@ class MapSpec:
 
     def __post_init__(self) -> None:
         if self.parameter not in MAP_PARAMETERS:
-            raise ValueError(f"parameter must be one of {', '.join(MAP_PARAMETERS)}, got {self.parameter!r}")
+            raise InputError(
+                f"parameter must be one of {', '.join(MAP_PARAMETERS)}, got {self.parameter!r}", parameter="parameter"
+            )
         if not self.start < self.stop:
-            raise ValueError(f"need start < stop, got {self.start!r}, {self.stop!r}")
+            raise InputError(f"need start < stop, got {self.start!r}, {self.stop!r}", parameter="stop")
         if not (0 < self.tau_min_s < self.tau_max_s):
-            raise ValueError("need 0 < tau_min_s < tau_max_s")
+            raise InputError("need 0 < tau_min_s < tau_max_s", parameter="tau_min_s")
         if self.tau_min_s < self.dt_s:
-            raise ValueError(f"tau_min_s ({self.tau_min_s}) must be at least dt_s ({self.dt_s})")
+            raise InputError(f"tau_min_s ({self.tau_min_s}) must be at least dt_s ({self.dt_s})", parameter="tau_min_s")
 
 
 def describing_function(amplitude_m, coupling_per_s2: float, floor_m_s2: float):
@@ -139,7 +143,7 @@ def cell_count(spec: MapSpec) -> int:
 def shard_range(spec: MapSpec, shard: int, shards: int) -> range:
     """Cell numbers of shard ``shard`` (0-based) of ``shards``: contiguous and balanced."""
     if not (shards >= 1 and 0 <= shard < shards):
-        raise ValueError(f"need 0 <= shard < shards, got shard {shard} of {shards}")
+        raise InputError(f"need 0 <= shard < shards, got shard {shard} of {shards}", parameter="shard")
     n = cell_count(spec)
     return range(shard * n // shards, (shard + 1) * n // shards)
 
@@ -151,7 +155,7 @@ def orbit_shard_cells(spec: MapSpec, shard: int, shards: int) -> np.ndarray:
     cost varies smoothly over the parameter axis (it follows the unstable region and the band), so dealing them
     in turn balances the shards whatever that cost is, where contiguous halves differ by a quarter."""
     if not (shards >= 1 and 0 <= shard < shards):
-        raise ValueError(f"need 0 <= shard < shards, got shard {shard} of {shards}")
+        raise InputError(f"need 0 <= shard < shards, got shard {shard} of {shards}", parameter="shard")
     rows = np.arange(shard, spec.points, shards, dtype=np.int64)
     return (rows[:, None] * spec.tau_points + np.arange(spec.tau_points, dtype=np.int64)[None, :]).ravel()
 
@@ -235,7 +239,7 @@ def deal_by_cost(cost, shards: int) -> np.ndarray:
     import heapq
 
     if shards < 1:
-        raise ValueError(f"need shards >= 1, got {shards}")
+        raise InputError(f"need shards >= 1, got {shards}", parameter="shards")
     cost = np.asarray(cost, dtype=float)
     dealt = np.empty(len(cost), dtype=np.int64)
     heap = [(0.0, 0, s) for s in range(shards)]

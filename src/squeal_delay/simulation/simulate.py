@@ -38,146 +38,36 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.progress import Step
+from squeal_delay.simulation.inputs import (
+    PULSE_SHAPES,
+    ContactSeparation,
+    DelaySchedule,
+    Excitation,
+    check_delay,
+    check_pulse,
+    check_resolved,
+    check_run_size,
+)
 
 __all__ = [
     "HISTORY_KINDS",
     "SCHEMES",
-    "MAX_RATE_STEP_RK6",
-    "Excitation",
-    "ContactSeparation",
-    "DelaySchedule",
     "SimulationResult",
     "simulate",
     "simulate_ensemble",
-    "parse_delay_schedule",
     "STATUS",
     "simulate_summaries",
-    "MAX_RATE_STEP",
-    "MAX_STORED_VALUES",
-    "check_run_size",
-    "largest_step_s",
-    "check_resolved",
 ]
 
+
 HISTORY_KINDS = {"hermite": 0, "linear": 1}
+
+
 #: Integration schemes and the history interpolants each takes (the first is its default).
 SCHEMES = {"rk4": ("hermite", "linear"), "rk6": ("quintic",)}
-_SHAPES = {"rect": 0, "smooth": 1}
-
-
-@dataclass(frozen=True)
-class Excitation:
-    """An acceleration pulse p(t) (m/s^2): ``amplitude`` from ``start_s`` for ``width_s`` seconds.
-
-    ``shape="rect"`` is the paper's pair of steps (Sec. 4.1); the engine puts its edges on the step grid
-    (rounded to the nearest step), so give start and width as multiples of the step for exact timing;
-    ``shape="smooth"`` is the infinitely smooth bump ``amplitude * exp(1 - 1 / (1 - u^2))``,
-    u = 2 (t - start) / width - 1, for convergence studies.
-    """
-
-    amplitude_m_s2: float
-    start_s: float
-    width_s: float
-    shape: str = "rect"
-
-    def __post_init__(self) -> None:
-        for name in ("amplitude_m_s2", "start_s", "width_s"):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
-        if self.start_s < 0:
-            raise ValueError(f"start_s must be >= 0, got {self.start_s!r}")
-        if not self.width_s > 0:
-            raise ValueError(f"width_s must be > 0, got {self.width_s!r}")
-        if self.shape not in _SHAPES:
-            raise ValueError(f"shape must be one of {', '.join(_SHAPES)}, got {self.shape!r}")
-
-
-@dataclass(frozen=True)
-class ContactSeparation:
-    """Contact separation (Sec. 4.2.1): preload ``normal_force_N``, friction coefficient, modal mass (kg).
-
-    The paper gives the preload (50 N in Fig. 16) but not mu or m; the pipeline's values (the config schema's
-    defaults) are assumptions stated in the config and the report.
-    """
-
-    normal_force_N: float
-    friction_coefficient: float
-    modal_mass_kg: float
-
-    def __post_init__(self) -> None:
-        for name in ("normal_force_N", "friction_coefficient", "modal_mass_kg"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-
-    @property
-    def friction_floor_m_s2(self) -> float:
-        """The least varying friction per unit mass, -mu N0 / m (m/s^2): reached when the contact opens."""
-        return -self.friction_coefficient * self.normal_force_N / self.modal_mass_kg
-
-    def contact_stiffness_N_m(self, mode: ModeParameters) -> float:
-        """kappa = k_n m / mu (N/m), so that mu kappa / m = k_n."""
-        return mode.coupling_per_s2 * self.modal_mass_kg / self.friction_coefficient
-
-
-@dataclass(frozen=True)
-class DelaySchedule:
-    """A delay tau(t) (s) piecewise linear through knots (t_i, tau_i), constant outside them."""
-
-    times_s: tuple[float, ...]
-    delays_s: tuple[float, ...]
-
-    def __post_init__(self) -> None:
-        t = np.asarray(self.times_s, dtype=float)
-        d = np.asarray(self.delays_s, dtype=float)
-        if t.ndim != 1 or len(t) == 0 or len(t) != len(d):
-            raise ValueError("a delay schedule needs as many knot times as delays, at least one")
-        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(d))):
-            raise ValueError("delay schedule knots must be finite")
-        if np.any(np.diff(t) <= 0):
-            raise ValueError("delay schedule knot times must increase strictly")
-        if np.any(d <= 0):
-            raise ValueError("delays must be > 0")
-        object.__setattr__(self, "times_s", tuple(float(v) for v in t))
-        object.__setattr__(self, "delays_s", tuple(float(v) for v in d))
-
-    @classmethod
-    def constant(cls, delay_s: float) -> DelaySchedule:
-        return cls((0.0,), (float(delay_s),))
-
-    @classmethod
-    def ramp(cls, tau_initial_s: float, ramp_start_s: float, rate_s_per_s: float, tau_final_s: float) -> DelaySchedule:
-        """tau(t): ``tau_initial_s`` until ``ramp_start_s``, then a ramp at ``rate_s_per_s`` to ``tau_final_s``, held
-        (Sec. 4.2.2, Fig. 19). The rate's sign must lead from the initial to the final delay."""
-        if rate_s_per_s == 0 or (tau_final_s - tau_initial_s) / rate_s_per_s <= 0:
-            raise ValueError("the ramp rate must be nonzero and lead from tau_initial_s to tau_final_s")
-        end = ramp_start_s + (tau_final_s - tau_initial_s) / rate_s_per_s
-        return cls((0.0, ramp_start_s, end), (tau_initial_s, tau_initial_s, tau_final_s))
-
-    def at(self, t_s):
-        """tau(t) in s (array-like t)."""
-        return np.interp(t_s, self.times_s, self.delays_s)
-
-    @property
-    def is_constant(self) -> bool:
-        return len(set(self.delays_s)) == 1
-
-
-def parse_delay_schedule(text: str) -> DelaySchedule:
-    """Parse ``"t0:tau0,t1:tau1,..."`` (seconds) into a :class:`DelaySchedule`."""
-    times, delays = [], []
-    for item in text.split(","):
-        parts = item.strip().split(":")
-        if len(parts) != 2:
-            raise ValueError(f"expected time:delay pairs separated by commas, got {item.strip()!r}")
-        try:
-            times.append(float(parts[0]))
-            delays.append(float(parts[1]))
-        except ValueError:
-            raise ValueError(f"not a number in {item.strip()!r}") from None
-    return DelaySchedule(tuple(times), tuple(delays))
 
 
 @dataclass(frozen=True)
@@ -210,9 +100,10 @@ class SimulationResult:
         """The run itself, or a ValueError saying when its response passed the floating-point range."""
         k = self.overflow_index
         if k is not None:
-            raise ValueError(
+            raise InputError(
                 f"the response grew past the floating-point range at t = {self.t_s[k]:.6g} s: the mode is unstable "
-                "at this delay for this long; shorten the run or change the delay"
+                "at this delay for this long; shorten the run or change the delay",
+                parameter="duration_s",
             )
         return self
 
@@ -222,92 +113,6 @@ class SimulationResult:
         if self.normal_force_N is not None:
             out["normal_force_N"] = self.normal_force_N
         return out
-
-
-# --- the Python API --------------------------------------------------------------------------------------
-
-
-#: The most stored values (steps x stored arrays x runs) a run or an ensemble may hold: 4e7 doubles, 320 MB,
-#: so that a run and its written copy stay well under a gigabyte. A single run stores four arrays (t, x, v, a):
-#: 1e7 steps, 100 s at the paper's step.
-MAX_STORED_VALUES = 40_000_000
-
-
-def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
-    """The number of steps of a run, refused past :data:`MAX_STORED_VALUES` stored values (``arrays`` per step)."""
-    if not (math.isfinite(dt_s) and dt_s > 0):
-        raise ValueError(f"dt_s must be a finite number > 0, got {dt_s!r}")
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise ValueError(f"duration_s must be a finite number > 0, got {duration_s!r}")
-    steps = duration_s / dt_s
-    if not steps * arrays <= MAX_STORED_VALUES:
-        raise ValueError(
-            f"duration_s / dt_s = {steps:.3g} steps would store {steps * arrays * 8 / 1e9:.3g} GB; at most "
-            f"{MAX_STORED_VALUES // arrays:g} steps ({MAX_STORED_VALUES * 8 / 1e9:.2g} GB): use a larger dt_s "
-            f"or a run of at most {MAX_STORED_VALUES / arrays * dt_s:.3g} s"
-        )
-    steps = int(round(steps))
-    if steps < 1:
-        raise ValueError(f"duration_s ({duration_s!r}) must be at least one step dt_s ({dt_s!r})")
-    return steps
-
-
-#: The largest |s| dt a run may take, |s| the fastest rate it must follow (:func:`largest_step_s`). Classical RK4
-#: is unstable past |s| dt of about 2.8 (on the imaginary axis); 1.5 keeps four steps per period of the fastest
-#: oscillation and a margin of 1.9 from instability, and admits the coarsest step the paper used, 1e-4 s for its
-#: mode (Sec. 4.1: |s| dt = 1.1).
-MAX_RATE_STEP = 1.5
-
-#: The same limit for the sixth-order scheme. Butcher's method amplifies an undamped oscillation slightly:
-#: |R(i y)| - 1 = 6e-12 at y = |s| dt = 0.1, 2.4e-6 at 0.5, 5.4e-4 at 1 (its stability polynomial is the
-#: exponential's Taylor polynomial of degree 6 less z^7 / 2160). At 0.5 any damping ratio above 5e-6 outweighs it.
-MAX_RATE_STEP_RK6 = 0.5
-
-
-def largest_step_s(modes: ModeArrays, scheme: str = "rk4") -> np.ndarray:
-    """The largest step dt_s (s) that resolves each mode: ``MAX_RATE_STEP / |s|_max`` (``MAX_RATE_STEP_RK6`` for
-    the sixth-order scheme) with
-    ``|s|_max = sqrt(omega_n^2 + |k_n|) + 2 n``, which bounds the frequency of any root with Re s >= 0
-    (|s^2 + 2 n s + omega_n^2| = |k_n| there) and the rates of the delay-free part (omega_n, or up to 2 n
-    when overdamped), the eigenvalues an explicit step must keep stable."""
-    rate = np.sqrt(modes.omega_n_sq + np.abs(modes.coupling_per_s2)) + 2.0 * modes.damping_rate_1_s
-    return (MAX_RATE_STEP_RK6 if scheme == "rk6" else MAX_RATE_STEP) / rate
-
-
-def check_resolved(modes: ModeArrays, dt_s: float, scheme: str = "rk4") -> None:
-    """Refuse a step that cannot resolve every one of ``modes`` (see :func:`largest_step_s`): a larger one
-    would make the integrator itself blow up, and the blow-up would look like squeal."""
-    largest = largest_step_s(modes.atleast_1d(), scheme)
-    worst = int(np.argmin(largest))
-    if dt_s > largest[worst]:
-        f = float(modes.atleast_1d().natural_frequency_hz[worst])
-        raise ValueError(
-            f"the time step dt_s = {dt_s:g} s cannot resolve the mode (f_n = {f:g} Hz, k_n = "
-            f"{float(modes.atleast_1d().coupling_per_s2[worst]):g} 1/s^2): it needs dt_s <= {largest[worst]:.3g} s "
-            + (
-                "(the sixth-order scheme amplifies oscillations past that, which would look like squeal)"
-                if scheme == "rk6"
-                else "(RK4 itself grows without bound past about 2.8 times that, which would look like squeal)"
-            )
-        )
-
-
-def _check_pulse(excitation: Excitation, dt_s: float, duration_s: float) -> None:
-    """Refuse a pulse the run would not see: one that starts after the run, or a rectangular one under half a
-    step wide (its edges fall on the step grid, so it would vanish)."""
-    if excitation.start_s >= duration_s:
-        raise ValueError(f"the pulse starts at {excitation.start_s:g} s, after the run ({duration_s:g} s)")
-    if excitation.shape == "rect" and excitation.width_s < 0.5 * dt_s:
-        raise ValueError(f"the pulse is {excitation.width_s:g} s wide, under half a step ({dt_s:g} s): it would vanish")
-
-
-def _check_delay(schedule: DelaySchedule, dt_s: float) -> None:
-    shortest = min(schedule.delays_s)
-    if shortest < dt_s * (1.0 - 1e-12):
-        raise ValueError(
-            f"the delay ({shortest!r} s) must be at least the time step dt_s ({dt_s!r} s): a shorter delay would "
-            "need the state inside the step being computed; reduce dt_s"
-        )
 
 
 def _steps_done(x) -> int:
@@ -367,17 +172,18 @@ def simulate(
     counting the steps done (the compiled run goes on in a thread; the numbers are the same either way).
     """
     if scheme not in SCHEMES:
-        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+        raise InputError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}", parameter="scheme")
     if history not in SCHEMES[scheme]:
-        raise ValueError(
+        raise InputError(
             f"history must be {' or '.join(SCHEMES[scheme])} with scheme {scheme}, got {history!r} "
-            "(rk4 takes hermite or linear, rk6 quintic)"
+            "(rk4 takes hermite or linear, rk6 quintic)",
+            parameter="history",
         )
     steps = check_run_size(dt_s, duration_s)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
-    _check_delay(schedule, dt_s)
+    check_delay(schedule, dt_s)
     check_resolved(ModeArrays.of(mode), dt_s, scheme)
-    _check_pulse(excitation, dt_s, duration_s)
+    check_pulse(excitation, dt_s, duration_s)
     floor = contact.friction_floor_m_s2 if contact is not None else -math.inf
     if schedule.is_constant:  # one knot: the engine reads the history at fixed offsets
         schedule = DelaySchedule.constant(schedule.delays_s[0])
@@ -396,7 +202,7 @@ def simulate(
         np.asarray(schedule.times_s),
         np.asarray(schedule.delays_s),
     )
-    pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, _SHAPES[excitation.shape])
+    pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, PULSE_SHAPES[excitation.shape])
     if scheme == "rk6":
         run = functools.partial(_integrate6, *common, *pulse, x, v, a)
     else:
@@ -433,17 +239,22 @@ def simulate_ensemble(
     steps = check_run_size(dt_s, duration_s, arrays=count)
     delays = np.asarray(delays_s, dtype=float)
     if delays.shape != (count,):
-        raise ValueError(f"delays_s must have one delay per mode ({count}), got shape {delays.shape}")
-    _check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
+        raise InputError(
+            f"delays_s must have one delay per mode ({count}), got shape {delays.shape}", parameter="delays_s"
+        )
+    check_delay(DelaySchedule((0.0,), (float(delays.min()),)), dt_s)
     check_resolved(modes, dt_s)
     if history not in HISTORY_KINDS:
-        raise ValueError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}")
+        raise InputError(f"history must be one of {', '.join(HISTORY_KINDS)}, got {history!r}", parameter="history")
     if friction_floors_m_s2 is None:
         floor = np.full(count, -np.inf)
     else:
         floor = np.asarray(friction_floors_m_s2, dtype=float)
         if floor.shape != (count,):
-            raise ValueError(f"friction_floors_m_s2 must have one value per mode ({count}), got shape {floor.shape}")
+            raise InputError(
+                f"friction_floors_m_s2 must have one value per mode ({count}), got shape {floor.shape}",
+                parameter="friction_floors_m_s2",
+            )
     amp = np.full(count, excitation.amplitude_m_s2)
     out = np.empty((count, steps + 1))
     if history == "hermite":
@@ -460,7 +271,7 @@ def simulate_ensemble(
             amp,
             excitation.start_s,
             excitation.width_s,
-            _SHAPES[excitation.shape],
+            PULSE_SHAPES[excitation.shape],
             out,
         )
         return out
@@ -478,13 +289,11 @@ def simulate_ensemble(
         amp,
         excitation.start_s,
         excitation.width_s,
-        _SHAPES[excitation.shape],
+        PULSE_SHAPES[excitation.shape],
         out,
     )
     return out
 
-
-# --- the summary ensemble: many long runs, statistics only (for propensity maps) ---------------------------
 
 #: Status codes of :func:`simulate_summaries`.
 STATUS = {0: "not simulated", 1: "bounded", 2: "unbounded", 3: "decayed", 4: "not settled"}
@@ -526,9 +335,14 @@ def simulate_summaries(
     floor, delays, durations, bound = np.broadcast_arrays(*arrays)
     floor, delays, durations, bound = (np.ascontiguousarray(a) for a in (floor, delays, durations, bound))
     if delays.shape != wn2.shape:
-        raise ValueError(f"need one delay, duration, floor and bound per mode ({len(wn2)}), got shape {delays.shape}")
+        raise InputError(
+            f"need one delay, duration, floor and bound per mode ({len(wn2)}), got shape {delays.shape}",
+            parameter="delays_s",
+        )
     if np.any(delays[durations > 0] < dt_s * (1 - 1e-12)):
-        raise ValueError(f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)")
+        raise InputError(
+            f"every simulated delay must be at least the time step dt_s ({dt_s!r} s)", parameter="delays_s"
+        )
     if np.any(durations > 0):
         check_resolved(modes[durations > 0], dt_s)
     max_steps = np.round(durations / dt_s).astype(np.int64)
@@ -536,7 +350,7 @@ def simulate_summaries(
     out = np.zeros((len(wn2), 6))
     amp = np.full(len(wn2), excitation.amplitude_m_s2)
     if kernel not in ("batched", "scalar"):
-        raise ValueError(f"kernel must be batched or scalar, got {kernel!r}")
+        raise InputError(f"kernel must be batched or scalar, got {kernel!r}", parameter="kernel")
     if kernel == "batched":
         out[:, 1:] = np.nan  # rows not simulated keep status 0 and NaN
         from squeal_delay.simulation.batched import summaries_batched

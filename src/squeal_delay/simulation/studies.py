@@ -12,7 +12,8 @@ import numpy as np
 
 from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.signals.timefreq import fit_damped_sinusoid, psd_peak_frequency
-from squeal_delay.simulation.simulate import ContactSeparation, Excitation, simulate, simulate_ensemble
+from squeal_delay.simulation.inputs import ContactSeparation, Excitation
+from squeal_delay.simulation.simulate import simulate, simulate_ensemble
 from squeal_delay.stability.spectrum import rightmost_roots
 
 __all__ = [

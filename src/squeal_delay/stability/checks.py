@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.model.mode import ModeParameters
 from squeal_delay.stability.direct import analyse
 from squeal_delay.stability.spectrum import roots_right_of
@@ -33,7 +34,7 @@ def stability_scan(mode: ModeParameters, tau_max_s: float, points: int, progress
     ``progress``, if given, wraps the iteration over delays (e.g. ``tqdm.tqdm``) to report progress.
     """
     if points < 2:
-        raise ValueError(f"points must be >= 2, got {points}")
+        raise InputError(f"points must be >= 2, got {points}", parameter="points")
     analysis = analyse(mode, tau_max_s)
     delays = np.linspace(0.0, tau_max_s, points)
     crossing_delays = np.array([c.delay_s for c in analysis.crossings] or [np.inf])

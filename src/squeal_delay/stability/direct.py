@@ -154,7 +154,7 @@ class StabilityAnalysis:
         """
         delay = np.asarray(delay_s, dtype=float)
         if np.any(delay < 0) or np.any(delay > self.tau_max_s):
-            raise ValueError(f"delay_s must lie in [0, {self.tau_max_s!r}] s for this analysis")
+            raise InputError(f"delay_s must lie in [0, {self.tau_max_s!r}] s for this analysis", parameter="delay_s")
         taus = np.array([c.delay_s for c in self.crossings])
         steps = np.array([c.unstable_after - c.unstable_before for c in self.crossings], dtype=int)
         levels = np.concatenate([[self.unstable_after_zero_delay], self.unstable_after_zero_delay + np.cumsum(steps)])

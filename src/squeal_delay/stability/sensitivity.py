@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeal_delay.errors import InputError
 from squeal_delay.io import atomic_path, write_columns, write_csv, write_json
 from squeal_delay.model.mode import ModeArrays, ModeParameters
 from squeal_delay.stability.direct import crossing_delay_curves, minimum_delay, unstable_count_grid
@@ -87,15 +88,17 @@ class SweepSpec:
 
     def __post_init__(self) -> None:
         if self.parameter not in SWEEP_PARAMETERS:
-            raise ValueError(f"parameter must be one of {', '.join(SWEEP_PARAMETERS)}, got {self.parameter!r}")
+            raise InputError(
+                f"parameter must be one of {', '.join(SWEEP_PARAMETERS)}, got {self.parameter!r}", parameter="parameter"
+            )
         if self.spacing not in ("linear", "log"):
-            raise ValueError(f"spacing must be 'linear' or 'log', got {self.spacing!r}")
+            raise InputError(f"spacing must be 'linear' or 'log', got {self.spacing!r}", parameter="spacing")
         if self.points < 2:
-            raise ValueError(f"points must be >= 2, got {self.points}")
+            raise InputError(f"points must be >= 2, got {self.points}", parameter="points")
         if not (math.isfinite(self.start) and math.isfinite(self.stop) and self.start < self.stop):
-            raise ValueError(f"need finite start < stop, got {self.start!r}, {self.stop!r}")
+            raise InputError(f"need finite start < stop, got {self.start!r}, {self.stop!r}", parameter="stop")
         if self.spacing == "log" and self.start <= 0:
-            raise ValueError(f"log spacing needs start > 0, got {self.start!r}")
+            raise InputError(f"log spacing needs start > 0, got {self.start!r}", parameter="start")
 
 
 def spaced_values(start: float, stop: float, points: int, spacing: str) -> np.ndarray:
@@ -202,7 +205,9 @@ def boundaries(parameter: str, base: ModeParameters) -> list[dict]:
                 }
             )
     else:
-        raise ValueError(f"parameter must be one of {', '.join(SWEEP_PARAMETERS)}, got {parameter!r}")
+        raise InputError(
+            f"parameter must be one of {', '.join(SWEEP_PARAMETERS)}, got {parameter!r}", parameter="parameter"
+        )
     return out
 
 
@@ -223,7 +228,7 @@ def trend_report(x, tau, expected: str) -> dict:
     delay-independent stability), with the reason. Returns a JSON-ready mapping.
     """
     if expected not in ("increasing", "decreasing"):
-        raise ValueError(f"expected must be 'increasing' or 'decreasing', got {expected!r}")
+        raise InputError(f"expected must be 'increasing' or 'decreasing', got {expected!r}", parameter="expected")
     x = np.asarray(x, dtype=float)
     tau = np.asarray(tau, dtype=float)
     sign = 1.0 if expected == "increasing" else -1.0

@@ -107,7 +107,7 @@ def chebyshev_differentiation(order: int) -> tuple[np.ndarray, np.ndarray]:
     each diagonal entry is minus the sum of its row's others, so constants differentiate to zero.
     """
     if order < 1:
-        raise ValueError(f"order must be >= 1, got {order}")
+        raise InputError(f"order must be >= 1, got {order}", parameter="order")
     j = np.arange(order + 1)
     x = np.cos(np.pi * j / order)
     c = np.ones(order + 1)
@@ -122,7 +122,7 @@ def chebyshev_differentiation(order: int) -> tuple[np.ndarray, np.ndarray]:
 def collocation_matrix(mode: ModeParameters, delay_s: float, order: int) -> np.ndarray:
     """The 2 (N + 1) square collocation of the infinitesimal generator of Eq. (1) (see module doc)."""
     if not delay_s > 0.0:
-        raise ValueError(f"delay_s must be > 0 for the collocation, got {delay_s!r}")
+        raise InputError(f"delay_s must be > 0 for the collocation, got {delay_s!r}", parameter="delay_s")
     n = mode.damping_rate_1_s
     wn2 = mode.natural_frequency_rad_s**2
     a0 = np.array([[0.0, 1.0], [-wn2, -2.0 * n]])
@@ -150,10 +150,11 @@ def collocation_size(mode: ModeParameters, delay_s: float, radius_1_s: float) ->
     """
     size = 1.2 * delay_s * radius_1_s + 24
     if not size <= MAX_COLLOCATION_POINTS:
-        raise ValueError(
+        raise InputError(
             f"delay_s * |s| is too large for the dense collocation (it needs N = {size:.3g} > "
             f"{MAX_COLLOCATION_POINTS} points, {_solve_cost(size)}): use a delay of at "
-            f"most {(MAX_COLLOCATION_POINTS - 24) / (1.2 * radius_1_s):.3g} s for this mode"
+            f"most {(MAX_COLLOCATION_POINTS - 24) / (1.2 * radius_1_s):.3g} s for this mode",
+            parameter="delay_s",
         )
     return int(math.ceil(size))
 
@@ -316,13 +317,15 @@ def continue_root(mode: ModeParameters, s0: complex, delays_s) -> list[RefinedRo
     """
     delays = np.asarray(delays_s, dtype=float)
     if delays.ndim != 1 or len(delays) == 0 or np.any(np.diff(delays) <= 0):
-        raise ValueError("delays_s must be a non-empty increasing sequence")
+        raise InputError("delays_s must be a non-empty increasing sequence", parameter="delays_s")
     roots = [newton_refine(s0, mode, float(delays[0]))]
     for prev, tau in zip(delays[:-1], delays[1:]):
         s_prev = roots[-1].value
         step = complex(root_velocity(s_prev, float(prev), mode)) * (tau - prev)
         root = newton_refine(s_prev + step, mode, float(tau))
         if abs(root.value - (s_prev + step)) > 0.1 * abs(step) + 1e-9 * abs(s_prev):
-            raise ValueError(f"continuation step to tau = {tau!r} s is too coarse to follow the root reliably")
+            raise InputError(
+                f"continuation step to tau = {tau!r} s is too coarse to follow the root reliably", parameter="delays_s"
+            )
         roots.append(root)
     return roots
