@@ -63,4 +63,5 @@ rule all:
         rules.orbits.input,
         rules.campaign.input,
         rules.scorecard.output,
+        all_records(),
         "results/report/report.html",

@@ -27,6 +27,7 @@ dependencies:
   - papermill=2.7.0
   - nbconvert=7.18.0
   - nbformat=5.11.1
+  - jinja2=3.1.6
   - ipykernel=7.4.0
   - pip:  # not on conda-forge under their PyPI names
       - soundfile==0.14.0

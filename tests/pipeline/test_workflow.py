@@ -72,6 +72,26 @@ def test_a_number_yaml_reads_as_text_is_taken_as_the_number(workdir):
     assert summary["mode"]["coupling_per_s2"] == 4e7
 
 
+
+def test_a_table_records_the_values_it_was_made_with(workdir):
+    """Each CSV table has its companion <name>.csv.json: the rule, and every value of its spec with all digits."""
+    from squeal_delay.io import read_metadata
+
+    proc = snakemake(workdir, "table1", "--config", "mode={coupling_per_s2: 31234567.89012}")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    record = read_metadata(workdir / "results/tables/table1_stability.csv")
+    assert record["rule"] == "stability_table"
+    assert record["parameters"]["mode"] == {
+        "natural_frequency_hz": 1500.0,
+        "damping_ratio": 0.005,
+        "coupling_per_s2": 31234567.89012,
+    }
+    assert record["parameters"]["stability"]["tau_max_s"] == 0.0035  # the config's value
+    assert "library" not in record["parameters"]
+    for name in ("table1_vs_paper.csv", "rekasius_pairs_vs_paper.csv"):
+        assert read_metadata(workdir / "results/tables" / name)["rule"] == "table1_vs_paper"
+
+
 def test_defaults_fill_a_partial_config(workdir):
     (workdir / "config" / "config.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\n")
     proc = snakemake(workdir, "-n", "table1")
@@ -265,7 +285,8 @@ def test_a_delay_of_eleven_digits_is_simulated_at_exactly_that_delay(workdir):
     import pyarrow.parquet as pq
 
     from squeal_delay.model.mode import PAPER_MODE
-    from squeal_delay.simulation.simulate import Excitation, simulate
+    from squeal_delay.simulation.inputs import Excitation
+    from squeal_delay.simulation.simulate import simulate
 
     delay = 0.00029123456
     proc = snakemake(

@@ -11,11 +11,11 @@ rule campaign_stand_in:
         [f"{STAND_IN_FOLDER}/{file}" for _, file, *_ in STAND_IN_CAMPAIGN],
         sheet=f"{STAND_IN_FOLDER}/recordings.tsv",
     log:
-        "results/logs/campaign_stand_in.log",
+        RESULTS.log("campaign_stand_in"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/campaign_stand_in.py"
 
@@ -24,9 +24,10 @@ rule recording_events:
     input:
         lambda wildcards: RECORDINGS[wildcards.recording].path,
     output:
-        "results/recordings/{recording}/events.csv",
+        RESULTS.recordings("{recording}/events.csv"),
+        record=record(RESULTS.recordings("{recording}/events.csv")),
     log:
-        "results/logs/recordings/{recording}.log",
+        RESULTS.log("recordings/{recording}"),
     conda:
         CONDA_ENV
     threads: SPECS.campaign.threads_per_job
@@ -34,7 +35,6 @@ rule recording_events:
         mem_mb=SPECS.campaign.mem_mb_per_job,
         runtime=SPECS.campaign.runtime_min_per_job,
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs(
             "timefreq", "campaign", recording=RECORDINGS[wildcards.recording]
         ),
@@ -44,16 +44,19 @@ rule recording_events:
 
 rule campaign_events:
     input:
-        events=expand("results/recordings/{recording}/events.csv", recording=RECORDINGS),
+        events=expand(
+            RESULTS.recordings("{recording}/events.csv"), recording=RECORDINGS
+        ),
         mode_sheet=SPECS.mode_sheet.path,
     output:
-        "results/recordings/events.csv",
+        RESULTS.recordings("events.csv"),
+        record=record(RESULTS.recordings("events.csv")),
     log:
-        "results/logs/campaign_events.log",
+        RESULTS.log("campaign_events"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         given={r.name: r.mode for r in RECORDINGS.values() if r.mode is not None},
     script:
         "../scripts/campaign_events.py"
@@ -61,38 +64,28 @@ rule campaign_events:
 
 rule fig_campaign:
     input:
-        events="results/recordings/events.csv",
+        events=RESULTS.recordings("events.csv"),
         mode_sheet=SPECS.mode_sheet.path,
     output:
-        reported("results/figures/fig_campaign.png", "fig_campaign"),
-        "results/figures/fig_campaign.svg",
+        **figure_outputs("fig_campaign"),
     log:
-        "results/logs/fig_campaign.log",
+        RESULTS.log("fig_campaign"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         kind="frequency",
     script:
         "../scripts/fig_campaign.py"
 
 
-rule fig_campaign_drops:
-    input:
-        events="results/recordings/events.csv",
-        mode_sheet=SPECS.mode_sheet.path,
+use rule fig_campaign as fig_campaign_drops with:
     output:
-        reported("results/figures/fig_campaign_drops.png", "fig_campaign_drops"),
-        "results/figures/fig_campaign_drops.svg",
+        **figure_outputs("fig_campaign_drops"),
     log:
-        "results/logs/fig_campaign_drops.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("fig_campaign_drops"),
     params:
-        library=LIBRARY,
         kind="drops",
-    script:
-        "../scripts/fig_campaign.py"
 
 
 rule campaign:

@@ -16,12 +16,14 @@ try:
     )
     from squeal_delay.errors import (
         ConfigError,
+        InputError,
         ModeSheetError,
         RecordingSheetError,
         SignalError,
     )
+    from squeal_delay.pipeline.captions import read_captions
     from squeal_delay.pipeline.integrity import damaged_files
-    from squeal_delay.io import input_file_problem
+    from squeal_delay.io import companion_json, input_file_problem
     from squeal_delay.pipeline.layout import RESULTS
     from squeal_delay.stability.modesheet import (
         MAX_PIPELINE_MODES,
@@ -57,9 +59,7 @@ if len(MODE_SHEET) > MAX_PIPELINE_MODES:
 
 
 def library_digest():
-    """Content hash of the library's sources. Every rule carries it as a parameter, so that editing the
-    library reruns the rules (Snakemake tracks a rule's own script, not the modules it imports).
-    """
+    """Content hash of the library's sources, which every job's :func:`specs` carries."""
     digest = hashlib.sha256()
     source = Path(workflow.basedir, "src", "squeal_delay")
     for path in sorted([*source.rglob("*.py"), *source.rglob("*.yaml")]):
@@ -85,7 +85,7 @@ try:  # and so does a spectrogram of it that would not fit in memory
         SPECS.timefreq.window_s,
         SPECS.timefreq.hop_s,
     )
-except ValueError as err:
+except InputError as err:
     raise WorkflowError(
         f"Invalid configuration: timefreq.hop_s: for {SPECS.timefreq.signal.path}: {err}"
     ) from None
@@ -112,7 +112,7 @@ def remove_damaged_outputs(root="results"):
 remove_damaged_outputs()
 
 
-STAND_IN_FOLDER = "results/campaign/stand_in"
+STAND_IN_FOLDER = RESULTS.campaign("stand_in")
 if (
     SPECS.campaign.sheet is None
 ):  # the bundled stand-in campaign, written by rule campaign_stand_in
@@ -140,11 +140,13 @@ else:
 
 
 def specs(*names, **extra):
-    """The named specs (attributes of SPECS) and ``extra`` ones, as one mapping for a rule's params.
+    """A job's parameters: the named specs (attributes of SPECS), the ``extra`` ones, and the library's digest.
 
-    Snakemake reruns a job when the repr of a params mapping changes; the specs' reprs list every field.
+    Every rule's ``params.specs`` is one of these. Snakemake reruns a job when the repr of its params changes; the
+    specs' reprs list every field, and ``library`` (:func:`library_digest`) reruns every job when the library's
+    sources change (Snakemake tracks a rule's own script, not the modules it imports).
     """
-    return {name: getattr(SPECS, name) for name in names} | extra
+    return {name: getattr(SPECS, name) for name in names} | extra | {"library": LIBRARY}
 
 
 SWEEPS = list(SPECS.sweeps)
@@ -158,21 +160,57 @@ def linear_runs(names):
 
 def figures(*names):
     """Paths of the named figures' SVG (the report inlines them), by name."""
-    return {name: f"results/figures/{name}.svg" for name in names}
+    return {name: RESULTS.figure(name)["svg"] for name in names}
+
+
+ORBIT_BRANCHES = ["delay", "coupling"]
+# every record() a rule declares; rule all asks for each, so that a table built before it had one gets it
+RECORDS = []
+
+
+def record(csv):
+    """The companion of a CSV output, ``<name>.csv.json``: the values its job was made with, which the job writes
+    (squeal_delay.pipeline.jobs) and squeal_delay.io.read_metadata reads back."""
+    path = str(companion_json(csv))
+    RECORDS.append(path)
+    return path
+
+
+def all_records():
+    """Every declared record, its wildcards expanded (rule all's input)."""
+    values = {
+        "parameter": SWEEPS,
+        "mode": MODES,
+        "recording": list(RECORDINGS),
+        "branch": ORBIT_BRANCHES,
+    }
+    out = []
+    for pattern in dict.fromkeys(RECORDS):
+        names = re.findall(r"{(\w+)}", pattern)
+        out += expand(pattern, **{name: values[name] for name in names})
+    return out
+
+
+def figure_outputs(name):
+    """A figure rule's outputs: the ``png`` (in ``snakemake --report``, with its caption) and the ``svg`` (which
+    report.html inlines, with the same caption)."""
+    paths = RESULTS.figure(name)
+    return {"png": reported(paths["png"], name), "svg": paths["svg"]}
 
 
 def notebook_parameters(wildcards, input):
-    """The notebook's inputs by name (figures as a mapping by stem), for papermill."""
+    """The notebook's inputs by name (figures as a mapping by name), and the figures' captions, for papermill."""
     out = {}
     for name, value in input.items():
         if name == "notebook":
             continue
         out[name] = {Path(f).stem: f for f in value} if name == "figures" else value
+    out["captions"] = {name: CAPTIONS[name] for name in out.get("figures", {})}
     return out
 
 
 # Snakemake's own report (snakemake --report): the key outputs by paper section, each with its caption
-# (workflow/report/<name>.rst) and its provenance.
+# (workflow/report/<name>.rst, which report.html shows too) and its provenance.
 REPORT_SECTIONS = {
     "SCORECARD": "0. The reproduction scorecard",
     "STABILITY": "1. Stability (Sec. 2.2, 3.1)",
@@ -218,6 +256,14 @@ REPORT_ITEMS = {
     "orbit_band_edges": "ORBITS",
     "scorecard": "SCORECARD",
 }
+
+
+try:  # the captions of both reports, from one source (squeal_delay.pipeline.captions)
+    CAPTIONS = read_captions(
+        Path(workflow.basedir, "workflow", "report"), REPORT_ITEMS, config
+    )
+except ValueError as err:
+    raise WorkflowError(f"Invalid caption: {err}") from None
 
 
 def reported(path, name):

@@ -5,45 +5,39 @@
 
 rule simulate_disappearance:
     output:
-        "results/simulations/disappearance.parquet",
+        RESULTS.simulations("disappearance.parquet"),
     log:
-        "results/logs/simulate_disappearance.log",
+        RESULTS.log("simulate_disappearance"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation", scenario=SPECS.disappearance.falling),
     script:
         "../scripts/simulate_scenario.py"
 
 
-rule simulate_delay_rising:
+use rule simulate_disappearance as simulate_delay_rising with:
     output:
-        "results/simulations/delay_rising.parquet",
+        RESULTS.simulations("delay_rising.parquet"),
     log:
-        "results/logs/simulate_delay_rising.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("simulate_delay_rising"),
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation", scenario=SPECS.disappearance.rising),
-    script:
-        "../scripts/simulate_scenario.py"
 
 
 rule disappearance_prediction:
     input:
-        "results/simulations/disappearance.parquet",
+        RESULTS.simulations("disappearance.parquet"),
     output:
-        table="results/tables/disappearance_prediction.csv",
-        summary="results/tables/disappearance_prediction.json",
-        envelopes="results/simulations/disappearance_envelopes.parquet",
+        table=RESULTS.tables("disappearance_prediction.csv"),
+        summary=RESULTS.tables("disappearance_prediction.json"),
+        envelopes=RESULTS.simulations("disappearance_envelopes.parquet"),
+        record=record(RESULTS.tables("disappearance_prediction.csv")),
     log:
-        "results/logs/disappearance_prediction.log",
+        RESULTS.log("disappearance_prediction"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "disappearance"),
     script:
         "../scripts/disappearance_prediction.py"
@@ -51,14 +45,12 @@ rule disappearance_prediction:
 
 rule fig19:
     output:
-        reported("results/figures/fig19.png", "fig19"),
-        "results/figures/fig19.svg",
+        **figure_outputs("fig19"),
     log:
-        "results/logs/fig19.log",
+        RESULTS.log("fig19"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "disappearance"),
     script:
         "../scripts/fig19.py"
@@ -66,33 +58,31 @@ rule fig19:
 
 rule fig20:
     input:
-        run="results/simulations/disappearance.parquet",
-        envelopes="results/simulations/disappearance_envelopes.parquet",
-        summary="results/tables/disappearance_prediction.json",
+        run=RESULTS.simulations("disappearance.parquet"),
+        envelopes=RESULTS.simulations("disappearance_envelopes.parquet"),
+        summary=RESULTS.tables("disappearance_prediction.json"),
     output:
-        reported("results/figures/fig20.png", "fig20"),
-        "results/figures/fig20.svg",
+        **figure_outputs("fig20"),
     log:
-        "results/logs/fig20.log",
+        RESULTS.log("fig20"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig20.py"
 
 
 rule fig_delay_rising:
     input:
-        "results/simulations/delay_rising.parquet",
+        RESULTS.simulations("delay_rising.parquet"),
     output:
-        reported("results/figures/fig_delay_rising.png", "fig_delay_rising"),
-        "results/figures/fig_delay_rising.svg",
+        **figure_outputs("fig_delay_rising"),
     log:
-        "results/logs/fig_delay_rising.log",
+        RESULTS.log("fig_delay_rising"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig_delay_rising.py"

@@ -3,14 +3,13 @@
 
 rule map_plan:
     output:
-        "results/maps/plan.parquet",
+        RESULTS.maps("plan.parquet"),
     log:
-        "results/logs/map_plan.log",
+        RESULTS.log("map_plan"),
     priority: 10
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "maps"),
     script:
         "../scripts/map_plan.py"
@@ -18,11 +17,11 @@ rule map_plan:
 
 rule map_shard:
     input:
-        "results/maps/plan.parquet",
+        RESULTS.maps("plan.parquet"),
     output:
-        "results/maps/shards/shard_{shard}.parquet",
+        RESULTS.maps("shards/shard_{shard}.parquet"),
     log:
-        "results/logs/map_shard_{shard}.log",
+        RESULTS.log("map_shard_{shard}"),
     priority: 10
     conda:
         CONDA_ENV
@@ -31,7 +30,6 @@ rule map_shard:
         mem_mb=SPECS.maps.mem_mb_per_shard,
         runtime=SPECS.maps.runtime_min_per_shard,
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs("mode", "maps", shard=int(wildcards.shard)),
     script:
         "../scripts/map_shard.py"
@@ -40,50 +38,40 @@ rule map_shard:
 rule map_gather:
     input:
         expand(
-            "results/maps/shards/shard_{shard}.parquet",
+            RESULTS.maps("shards/shard_{shard}.parquet"),
             shard=range(SPECS.maps.shards),
         ),
     output:
         **RESULTS.propensity_map(),
     log:
-        "results/logs/map_gather.log",
+        RESULTS.log("map_gather"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/map_gather.py"
 
 
 rule map_amplitude:
     input:
-        "results/maps/propensity_map.parquet",
+        RESULTS.maps("propensity_map.parquet"),
     output:
-        reported("results/figures/map_amplitude.png", "map_amplitude"),
-        "results/figures/map_amplitude.svg",
+        **figure_outputs("map_amplitude"),
     log:
-        "results/logs/map_amplitude.log",
+        RESULTS.log("map_amplitude"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "maps", quantity="amplitude_m"),
     script:
         "../scripts/fig_map.py"
 
 
-rule map_frequency:
-    input:
-        "results/maps/propensity_map.parquet",
+use rule map_amplitude as map_frequency with:
     output:
-        reported("results/figures/map_frequency.png", "map_frequency"),
-        "results/figures/map_frequency.svg",
+        **figure_outputs("map_frequency"),
     log:
-        "results/logs/map_frequency.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("map_frequency"),
     params:
-        library=LIBRARY,
         specs=specs("mode", "maps", quantity="freq_hz"),
-    script:
-        "../scripts/fig_map.py"

@@ -10,13 +10,13 @@ rule mode_stability:
     input:
         SPECS.mode_sheet.path,
     output:
-        "results/modes/{mode}/stability.csv",
+        RESULTS.modes("{mode}/stability.csv"),
+        record=record(RESULTS.modes("{mode}/stability.csv")),
     log:
-        "results/logs/modes/{mode}_stability.log",
+        RESULTS.log("modes/{mode}_stability"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs(
             "mode_sheet", sheet_mode=MODE_SHEET.mode(wildcards.mode)
         ),
@@ -28,15 +28,12 @@ rule mode_chart_data:
     input:
         SPECS.mode_sheet.path,
     output:
-        counts="results/modes/{mode}/chart.npy",
-        axes="results/modes/{mode}/chart.json",
-        curves="results/modes/{mode}/chart_curves.parquet",
+        **RESULTS.mode_chart("{mode}"),
     log:
-        "results/logs/modes/{mode}_chart_data.log",
+        RESULTS.log("modes/{mode}_chart_data"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs(
             "mode_sheet", sheet_mode=MODE_SHEET.mode(wildcards.mode)
         ),
@@ -44,57 +41,50 @@ rule mode_chart_data:
         "../scripts/stability_chart.py"
 
 
-rule mode_chart:
+use rule chart_tau_coupling as mode_chart with:
     input:
-        counts="results/modes/{mode}/chart.npy",
-        axes="results/modes/{mode}/chart.json",
-        curves="results/modes/{mode}/chart_curves.parquet",
+        **RESULTS.mode_chart("{mode}"),
     output:
-        reported("results/modes/{mode}/chart.png", "mode_chart"),
+        reported(RESULTS.modes("{mode}/chart.png"), "mode_chart"),
     log:
-        "results/logs/modes/{mode}_chart.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-    script:
-        "../scripts/fig_chart.py"
+        RESULTS.log("modes/{mode}_chart"),
 
 
 rule propensity_table:
     input:
         SPECS.mode_sheet.path,
     output:
-        "results/modes/propensity.csv",
+        RESULTS.modes("propensity.csv"),
+        record=record(RESULTS.modes("propensity.csv")),
     log:
-        "results/logs/modes/propensity_table.log",
+        RESULTS.log("modes/propensity_table"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/propensity_table.py"
 
 
 rule propensity:
     input:
-        "results/modes/propensity.csv",
+        RESULTS.modes("propensity.csv"),
     output:
-        reported("results/modes/propensity.png", "propensity"),
-        "results/modes/propensity.svg",
+        reported(RESULTS.modes("propensity.png"), "propensity"),
+        RESULTS.modes("propensity.svg"),
     log:
-        "results/logs/modes/propensity.log",
+        RESULTS.log("modes/propensity"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig_propensity.py"
 
 
 rule modes:
     input:
-        "results/modes/propensity.csv",
-        "results/modes/propensity.png",
-        expand("results/modes/{mode}/stability.csv", mode=MODES),
-        expand("results/modes/{mode}/chart.png", mode=MODES),
+        RESULTS.modes("propensity.csv"),
+        RESULTS.modes("propensity.png"),
+        expand(RESULTS.modes("{mode}/stability.csv"), mode=MODES),
+        expand(RESULTS.modes("{mode}/chart.png"), mode=MODES),

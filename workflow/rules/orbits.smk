@@ -5,47 +5,43 @@
 
 rule orbit_branch_delay:
     output:
-        table="results/orbits/branch_delay.csv",
-        meta="results/orbits/branch_delay.json",
+        table=RESULTS.orbits("branch_delay.csv"),
+        meta=RESULTS.orbits("branch_delay.json"),
+        record=record(RESULTS.orbits("branch_delay.csv")),
     log:
-        "results/logs/orbit_branch_delay.log",
+        RESULTS.log("orbit_branch_delay"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "orbits", parameter="delay"),
     script:
         "../scripts/orbit_branch.py"
 
 
-rule orbit_branch_coupling:
+use rule orbit_branch_delay as orbit_branch_coupling with:
     output:
-        table="results/orbits/branch_coupling.csv",
-        meta="results/orbits/branch_coupling.json",
+        table=RESULTS.orbits("branch_coupling.csv"),
+        meta=RESULTS.orbits("branch_coupling.json"),
+        record=record(RESULTS.orbits("branch_coupling.csv")),
     log:
-        "results/logs/orbit_branch_coupling.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("orbit_branch_coupling"),
     params:
-        library=LIBRARY,
         specs=specs("mode", "orbits", parameter="coupling"),
-    script:
-        "../scripts/orbit_branch.py"
 
 
 rule orbit_checks:
     input:
-        meta="results/orbits/branch_{parameter}.json",
+        meta=RESULTS.orbits("branch_{branch}.json"),
     output:
-        "results/orbits/checks_{parameter}.csv",
+        RESULTS.orbits("checks_{branch}.csv"),
+        record=record(RESULTS.orbits("checks_{branch}.csv")),
     log:
-        "results/logs/orbit_checks_{parameter}.log",
+        RESULTS.log("orbit_checks_{branch}"),
     wildcard_constraints:
-        parameter="delay|coupling",
+        branch="|".join(ORBIT_BRANCHES),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "orbits", "simulation"),
     script:
         "../scripts/orbit_checks.py"
@@ -53,63 +49,57 @@ rule orbit_checks:
 
 rule orbit_band_edges:
     input:
-        "results/orbits/branch_delay.json",
-        "results/orbits/branch_coupling.json",
+        RESULTS.orbits("branch_delay.json"),
+        RESULTS.orbits("branch_coupling.json"),
     output:
-        reported("results/tables/orbit_band_edges.csv", "orbit_band_edges"),
+        reported(RESULTS.tables("orbit_band_edges.csv"), "orbit_band_edges"),
+        record=record(RESULTS.tables("orbit_band_edges.csv")),
     log:
-        "results/logs/orbit_band_edges.log",
+        RESULTS.log("orbit_band_edges"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/orbit_band_edges.py"
 
 
 rule fig_orbit_delay:
     input:
-        table="results/orbits/branch_delay.csv",
-        meta="results/orbits/branch_delay.json",
-        checks="results/orbits/checks_delay.csv",
+        table=RESULTS.orbits("branch_delay.csv"),
+        meta=RESULTS.orbits("branch_delay.json"),
+        checks=RESULTS.orbits("checks_delay.csv"),
     output:
-        reported("results/figures/fig_orbit_delay.png", "fig_orbit_delay"),
-        "results/figures/fig_orbit_delay.svg",
+        **figure_outputs("fig_orbit_delay"),
     log:
-        "results/logs/fig_orbit_delay.log",
+        RESULTS.log("fig_orbit_delay"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         parameter="delay",
     script:
         "../scripts/fig_orbit_branch.py"
 
 
-rule fig_orbit_coupling:
+use rule fig_orbit_delay as fig_orbit_coupling with:
     input:
-        table="results/orbits/branch_coupling.csv",
-        meta="results/orbits/branch_coupling.json",
-        checks="results/orbits/checks_coupling.csv",
+        table=RESULTS.orbits("branch_coupling.csv"),
+        meta=RESULTS.orbits("branch_coupling.json"),
+        checks=RESULTS.orbits("checks_coupling.csv"),
     output:
-        reported("results/figures/fig_orbit_coupling.png", "fig_orbit_coupling"),
-        "results/figures/fig_orbit_coupling.svg",
+        **figure_outputs("fig_orbit_coupling"),
     log:
-        "results/logs/fig_orbit_coupling.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("fig_orbit_coupling"),
     params:
-        library=LIBRARY,
         parameter="coupling",
-    script:
-        "../scripts/fig_orbit_branch.py"
 
 
 rule map_orbit_shard:
     output:
-        "results/maps/orbit_shards/shard_{shard}.parquet",
+        RESULTS.maps("orbit_shards/shard_{shard}.parquet"),
     log:
-        "results/logs/map_orbit_shard_{shard}.log",
+        RESULTS.log("map_orbit_shard_{shard}"),
     priority: 10
     conda:
         CONDA_ENV
@@ -118,7 +108,6 @@ rule map_orbit_shard:
         mem_mb=SPECS.maps.mem_mb_per_shard,
         runtime=SPECS.maps.runtime_min_per_shard,
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs("mode", "maps", shard=int(wildcards.shard)),
     script:
         "../scripts/map_orbit_shard.py"
@@ -127,21 +116,21 @@ rule map_orbit_shard:
 rule map_orbits:
     input:
         shards=expand(
-            "results/maps/orbit_shards/shard_{shard}.parquet",
+            RESULTS.maps("orbit_shards/shard_{shard}.parquet"),
             shard=range(SPECS.maps.shards),
         ),
-        map="results/maps/propensity_map.parquet",
-        edges="results/maps/band_edges.csv",
+        map=RESULTS.maps("propensity_map.parquet"),
+        edges=RESULTS.maps("band_edges.csv"),
     output:
-        table="results/maps/orbit_map.parquet",
-        summary="results/maps/orbit_vs_simulation.json",
-        edges="results/maps/band_edges_vs_simulation.json",
+        table=RESULTS.maps("orbit_map.parquet"),
+        summary=RESULTS.maps("orbit_vs_simulation.json"),
+        edges=RESULTS.maps("band_edges_vs_simulation.json"),
     log:
-        "results/logs/map_orbits.log",
+        RESULTS.log("map_orbits"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         parameter=SPECS.maps.map.parameter,
     script:
         "../scripts/map_orbits.py"
@@ -149,14 +138,14 @@ rule map_orbits:
 
 rule map_band_edges:
     output:
-        "results/maps/band_edges.csv",
+        RESULTS.maps("band_edges.csv"),
+        record=record(RESULTS.maps("band_edges.csv")),
     log:
-        "results/logs/map_band_edges.log",
+        RESULTS.log("map_band_edges"),
     priority: 10
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "maps"),
     script:
         "../scripts/map_band_edges.py"
@@ -164,17 +153,15 @@ rule map_band_edges:
 
 rule fig_map_orbits:
     input:
-        map="results/maps/propensity_map.parquet",
-        orbits="results/maps/orbit_map.parquet",
+        map=RESULTS.maps("propensity_map.parquet"),
+        orbits=RESULTS.maps("orbit_map.parquet"),
     output:
-        reported("results/figures/fig_map_orbits.png", "fig_map_orbits"),
-        "results/figures/fig_map_orbits.svg",
+        **figure_outputs("fig_map_orbits"),
     log:
-        "results/logs/fig_map_orbits.log",
+        RESULTS.log("fig_map_orbits"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("maps"),
     script:
         "../scripts/fig_map_orbits.py"

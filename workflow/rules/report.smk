@@ -7,50 +7,45 @@ REPORT_EXTENSIONS = ["modes", "campaign", "maps", "orbits"]
 rule notebook_scorecard:
     input:
         notebook="notebooks/scorecard.ipynb",
-        scorecard_csv="results/tables/scorecard.csv",
+        scorecard_csv=RESULTS.tables("scorecard.csv"),
     output:
-        "results/notebooks/scorecard.ipynb",
+        RESULTS.notebook("scorecard"),
     log:
-        "results/logs/notebook_scorecard.log",
+        RESULTS.log("notebook_scorecard"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
         | {"is_paper_mode": SPECS.is_paper_mode},
     script:
         "../scripts/run_notebook.py"
 
 
-rule notebook_stability:
+use rule notebook_scorecard as notebook_stability with:
     input:
         notebook="notebooks/stability.ipynb",
-        table_csv="results/tables/table1_stability.csv",
-        table_json="results/tables/table1_stability.json",
-        vs_paper_csv="results/tables/table1_vs_paper.csv",
-        pairs_csv="results/tables/rekasius_pairs_vs_paper.csv",
-        scan_csv="results/tables/stability_scan.csv",
-        figure_svg="results/figures/fig_unstable_count.svg",
+        table_csv=RESULTS.tables("table1_stability.csv"),
+        table_json=RESULTS.tables("table1_stability.json"),
+        vs_paper_csv=RESULTS.tables("table1_vs_paper.csv"),
+        pairs_csv=RESULTS.tables("rekasius_pairs_vs_paper.csv"),
+        scan_csv=RESULTS.tables("stability_scan.csv"),
+        figures=list(figures("fig_unstable_count").values()),
     output:
-        "results/notebooks/stability.ipynb",
+        RESULTS.notebook("stability"),
     log:
-        "results/logs/notebook_stability.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_stability"),
     params:
-        library=LIBRARY,
         parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
         | {"is_paper_mode": SPECS.is_paper_mode},
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_sensitivity:
+use rule notebook_scorecard as notebook_sensitivity with:
     input:
         notebook="notebooks/sensitivity.ipynb",
-        sweeps=expand("results/sweeps/min_delay_vs_{parameter}.json", parameter=SWEEPS),
-        onset="results/sweeps/onset_frequency_vs_delay.json",
-        charts=expand("results/charts/chart_{plane}.json", plane=CHARTS),
+        sweeps=expand(RESULTS.sweeps("min_delay_vs_{parameter}.json"), parameter=SWEEPS),
+        onset=RESULTS.sweeps("onset_frequency_vs_delay.json"),
+        charts=expand(RESULTS.charts("chart_{plane}.json"), plane=CHARTS),
         figures=list(
             figures(
                 "fig07",
@@ -63,174 +58,135 @@ rule notebook_sensitivity:
             ).values()
         ),
     output:
-        "results/notebooks/sensitivity.ipynb",
+        RESULTS.notebook("sensitivity"),
     log:
-        "results/logs/notebook_sensitivity.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_sensitivity"),
     params:
-        library=LIBRARY,
         parameters=lambda wildcards, input: {
             "sweep_json": dict(zip(SWEEPS, input.sweeps)),
             "onset_json": input.onset,
             "chart_json": dict(zip(CHARTS, input.charts)),
             "figures": {Path(f).stem: f for f in input.figures},
+            "captions": {Path(f).stem: CAPTIONS[Path(f).stem] for f in input.figures},
         },
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_modes:
+use rule notebook_scorecard as notebook_modes with:
     input:
         notebook="notebooks/modes.ipynb",
-        propensity_csv="results/modes/propensity.csv",
-        figures=["results/modes/propensity.svg"],
+        propensity_csv=RESULTS.modes("propensity.csv"),
+        figures=[RESULTS.modes("propensity.svg")],
     output:
-        "results/notebooks/modes.ipynb",
+        RESULTS.notebook("modes"),
     log:
-        "results/logs/notebook_modes.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_modes"),
     params:
-        library=LIBRARY,
         parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
         | {"sheet_path": SPECS.mode_sheet.path},
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_campaign:
+use rule notebook_scorecard as notebook_campaign with:
     input:
         notebook="notebooks/campaign.ipynb",
-        events_csv="results/recordings/events.csv",
+        events_csv=RESULTS.recordings("events.csv"),
         figures=[
-            "results/figures/fig_campaign.svg",
-            "results/figures/fig_campaign_drops.svg",
+            RESULTS.figure("fig_campaign")["svg"],
+            RESULTS.figure("fig_campaign_drops")["svg"],
         ],
     output:
-        "results/notebooks/campaign.ipynb",
+        RESULTS.notebook("campaign"),
     log:
-        "results/logs/notebook_campaign.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_campaign"),
     params:
-        library=LIBRARY,
         parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
         | {
             "sheet_path": SPECS.campaign.sheet or "(the bundled stand-in campaign)",
             "recordings": len(RECORDINGS),
         },
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_simulation:
+use rule notebook_scorecard as notebook_simulation with:
     input:
         notebook="notebooks/simulation.ipynb",
-        summary_json="results/tables/simulation_summary.json",
-        sim_vs_roots_csv="results/tables/sim_vs_roots.csv",
-        amplitude_csv="results/tables/amplitude_vs_preload.csv",
+        summary_json=RESULTS.tables("simulation_summary.json"),
+        sim_vs_roots_csv=RESULTS.tables("sim_vs_roots.csv"),
+        amplitude_csv=RESULTS.tables("amplitude_vs_preload.csv"),
         figures=list(figures("fig12", "fig13", "fig14", "fig16", "fig17").values()),
     output:
-        "results/notebooks/simulation.ipynb",
+        RESULTS.notebook("simulation"),
     log:
-        "results/logs/notebook_simulation.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_simulation"),
     params:
-        library=LIBRARY,
         parameters=notebook_parameters,
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_disappearance:
+use rule notebook_scorecard as notebook_disappearance with:
     input:
         notebook="notebooks/disappearance.ipynb",
-        prediction_json="results/tables/disappearance_prediction.json",
-        prediction_csv="results/tables/disappearance_prediction.csv",
+        prediction_json=RESULTS.tables("disappearance_prediction.json"),
+        prediction_csv=RESULTS.tables("disappearance_prediction.csv"),
         figures=list(figures("fig19", "fig20", "fig_delay_rising").values()),
     output:
-        "results/notebooks/disappearance.ipynb",
+        RESULTS.notebook("disappearance"),
     log:
-        "results/logs/notebook_disappearance.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_disappearance"),
     params:
-        library=LIBRARY,
         parameters=notebook_parameters,
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_timefrequency:
+use rule notebook_scorecard as notebook_timefrequency with:
     input:
         notebook="notebooks/timefrequency.ipynb",
-        comparison_csv="results/tables/tf_comparison.csv",
-        metrics_simulation_json="results/tables/tf_metrics_simulation.json",
-        metrics_signal_json="results/tables/tf_metrics_signal.json",
+        comparison_csv=RESULTS.tables("tf_comparison.csv"),
+        metrics_simulation_json=RESULTS.tables("tf_metrics_simulation.json"),
+        metrics_signal_json=RESULTS.tables("tf_metrics_signal.json"),
         figures=list(figures("fig21", "fig22", "fig23").values()),
     output:
-        "results/notebooks/timefrequency.ipynb",
+        RESULTS.notebook("timefrequency"),
     log:
-        "results/logs/notebook_timefrequency.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_timefrequency"),
     params:
-        library=LIBRARY,
         parameters=lambda wildcards, input: notebook_parameters(wildcards, input)
         | {"signal_label": SPECS.timefreq.signal.label},
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_maps:
+use rule notebook_scorecard as notebook_maps with:
     input:
         notebook="notebooks/maps.ipynb",
-        summary_json="results/maps/propensity_map.json",
+        summary_json=RESULTS.maps("propensity_map.json"),
         figures=list(figures("map_amplitude", "map_frequency").values()),
     output:
-        "results/notebooks/maps.ipynb",
+        RESULTS.notebook("maps"),
     log:
-        "results/logs/notebook_maps.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_maps"),
     params:
-        library=LIBRARY,
         parameters=notebook_parameters,
-    script:
-        "../scripts/run_notebook.py"
 
 
-rule notebook_orbits:
+use rule notebook_scorecard as notebook_orbits with:
     input:
         notebook="notebooks/orbits.ipynb",
-        edges_csv="results/tables/orbit_band_edges.csv",
-        delay_json="results/orbits/branch_delay.json",
-        checks_delay_csv="results/orbits/checks_delay.csv",
-        checks_coupling_csv="results/orbits/checks_coupling.csv",
-        map_json="results/maps/orbit_vs_simulation.json",
-        map_edges_json="results/maps/band_edges_vs_simulation.json",
+        edges_csv=RESULTS.tables("orbit_band_edges.csv"),
+        delay_json=RESULTS.orbits("branch_delay.json"),
+        checks_delay_csv=RESULTS.orbits("checks_delay.csv"),
+        checks_coupling_csv=RESULTS.orbits("checks_coupling.csv"),
+        map_json=RESULTS.maps("orbit_vs_simulation.json"),
+        map_edges_json=RESULTS.maps("band_edges_vs_simulation.json"),
         figures=list(
             figures("fig_orbit_delay", "fig_orbit_coupling", "fig_map_orbits").values()
         ),
     output:
-        "results/notebooks/orbits.ipynb",
+        RESULTS.notebook("orbits"),
     log:
-        "results/logs/notebook_orbits.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("notebook_orbits"),
     params:
-        library=LIBRARY,
         parameters=notebook_parameters,
-    script:
-        "../scripts/run_notebook.py"
 
 
 rule report:
     input:
         notebooks=expand(
-            "results/notebooks/{name}.ipynb",
+            RESULTS.notebook("{name}"),
             name=[
                 "scorecard",
                 "stability",
@@ -242,13 +198,12 @@ rule report:
             ],
         ),
     output:
-        "results/report/report.html",
+        RESULTS.report("report.html"),
     log:
-        "results/logs/report.log",
+        RESULTS.log("report"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs(
             "mode", "simulation", "mode_sheet", is_paper_mode=SPECS.is_paper_mode
         ),

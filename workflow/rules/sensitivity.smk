@@ -10,12 +10,12 @@ wildcard_constraints:
 rule sweep:
     output:
         **RESULTS.sweep("{parameter}"),
+        record=record(RESULTS.sweep("{parameter}")["csv"]),
     log:
         RESULTS.log("sweep_{parameter}"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs("mode", sweep=SPECS.sweeps[wildcards.parameter]),
     script:
         "../scripts/sweep.py"
@@ -23,14 +23,14 @@ rule sweep:
 
 rule onset_frequency_vs_delay:
     output:
-        csv="results/sweeps/onset_frequency_vs_delay.csv",
-        json="results/sweeps/onset_frequency_vs_delay.json",
+        csv=RESULTS.sweeps("onset_frequency_vs_delay.csv"),
+        json=RESULTS.sweeps("onset_frequency_vs_delay.json"),
+        record=record(RESULTS.sweeps("onset_frequency_vs_delay.csv")),
     log:
-        "results/logs/onset_frequency_vs_delay.log",
+        RESULTS.log("onset_frequency_vs_delay"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "onset"),
     script:
         "../scripts/onset_frequency_vs_delay.py"
@@ -44,7 +44,6 @@ rule stability_chart:
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs("mode", chart=SPECS.charts[wildcards.plane]),
     script:
         "../scripts/stability_chart.py"
@@ -52,134 +51,92 @@ rule stability_chart:
 
 rule fig07:
     input:
-        "results/sweeps/min_delay_vs_natural_frequency.csv",
-        "results/sweeps/min_delay_vs_natural_frequency.json",
+        **RESULTS.sweep("natural_frequency"),
     output:
-        reported("results/figures/fig07.png", "fig07"),
-        "results/figures/fig07.svg",
+        **figure_outputs("fig07"),
     log:
-        "results/logs/fig07.log",
+        RESULTS.log("fig07"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         kind="min_delay",
     script:
         "../scripts/fig_sweep.py"
 
 
-rule fig08:
-    input:
-        "results/sweeps/min_delay_vs_natural_frequency.csv",
-        "results/sweeps/min_delay_vs_natural_frequency.json",
+use rule fig07 as fig08 with:
     output:
-        reported("results/figures/fig08.png", "fig08"),
-        "results/figures/fig08.svg",
+        **figure_outputs("fig08"),
     log:
-        "results/logs/fig08.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("fig08"),
     params:
-        library=LIBRARY,
         kind="onset_frequency",
-    script:
-        "../scripts/fig_sweep.py"
 
 
-rule fig09:
+use rule fig07 as fig09 with:
     input:
-        "results/sweeps/min_delay_vs_damping_ratio.csv",
-        "results/sweeps/min_delay_vs_damping_ratio.json",
+        **RESULTS.sweep("damping_ratio"),
     output:
-        reported("results/figures/fig09.png", "fig09"),
-        "results/figures/fig09.svg",
+        **figure_outputs("fig09"),
     log:
-        "results/logs/fig09.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        kind="min_delay",
-    script:
-        "../scripts/fig_sweep.py"
+        RESULTS.log("fig09"),
 
 
-rule fig10:
+use rule fig07 as fig10 with:
     input:
-        "results/sweeps/min_delay_vs_coupling.csv",
-        "results/sweeps/min_delay_vs_coupling.json",
+        **RESULTS.sweep("coupling"),
     output:
-        reported("results/figures/fig10.png", "fig10"),
-        "results/figures/fig10.svg",
+        **figure_outputs("fig10"),
     log:
-        "results/logs/fig10.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-        kind="min_delay",
-    script:
-        "../scripts/fig_sweep.py"
+        RESULTS.log("fig10"),
 
 
 rule fig14:
     input:
-        "results/sweeps/onset_frequency_vs_delay.csv",
-        "results/tables/table1_stability.csv",
-        "results/tables/sim_vs_roots.csv",
+        RESULTS.sweeps("onset_frequency_vs_delay.csv"),
+        RESULTS.tables("table1_stability.csv"),
+        RESULTS.tables("sim_vs_roots.csv"),
     output:
-        reported("results/figures/fig14.png", "fig14"),
-        "results/figures/fig14.svg",
+        **figure_outputs("fig14"),
     log:
-        "results/logs/fig14.log",
+        RESULTS.log("fig14"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig14.py"
 
 
 rule chart_tau_coupling:
     input:
-        counts="results/charts/chart_tau_coupling.npy",
-        axes="results/charts/chart_tau_coupling.json",
-        curves="results/charts/chart_tau_coupling_curves.parquet",
+        **RESULTS.chart("tau_coupling"),
     output:
-        reported("results/figures/chart_tau_coupling.png", "chart_tau_coupling"),
-        "results/figures/chart_tau_coupling.svg",
+        **figure_outputs("chart_tau_coupling"),
     log:
-        "results/logs/chart_tau_coupling.log",
+        RESULTS.log("chart_tau_coupling"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig_chart.py"
 
 
-rule chart_tau_frequency:
+use rule chart_tau_coupling as chart_tau_frequency with:
     input:
-        counts="results/charts/chart_tau_frequency.npy",
-        axes="results/charts/chart_tau_frequency.json",
-        curves="results/charts/chart_tau_frequency_curves.parquet",
+        **RESULTS.chart("tau_frequency"),
     output:
-        reported("results/figures/chart_tau_frequency.png", "chart_tau_frequency"),
-        "results/figures/chart_tau_frequency.svg",
+        **figure_outputs("chart_tau_frequency"),
     log:
-        "results/logs/chart_tau_frequency.log",
-    conda:
-        CONDA_ENV
-    params:
-        library=LIBRARY,
-    script:
-        "../scripts/fig_chart.py"
+        RESULTS.log("chart_tau_frequency"),
 
 
 rule sweep_all:
     input:
         expand(
-            "results/sweeps/min_delay_vs_{parameter}.{ext}",
+            RESULTS.sweeps("min_delay_vs_{parameter}.{ext}"),
             parameter=SWEEPS,
             ext=["csv", "json"],
         ),

@@ -15,7 +15,6 @@ rule simulate_linear:
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=lambda wildcards: specs(
             "mode", "simulation", run=SPECS.simulation.linear_run(wildcards.run)
         ),
@@ -31,7 +30,6 @@ rule simulate_contact:
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation", run=SPECS.simulation.contact_run),
     script:
         "../scripts/simulate_run.py"
@@ -39,13 +37,13 @@ rule simulate_contact:
 
 rule sim_vs_roots:
     output:
-        "results/tables/sim_vs_roots.csv",
+        RESULTS.tables("sim_vs_roots.csv"),
+        record=record(RESULTS.tables("sim_vs_roots.csv")),
     log:
-        "results/logs/sim_vs_roots.log",
+        RESULTS.log("sim_vs_roots"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation"),
     script:
         "../scripts/sim_vs_roots.py"
@@ -53,13 +51,13 @@ rule sim_vs_roots:
 
 rule amplitude_vs_preload:
     output:
-        "results/tables/amplitude_vs_preload.csv",
+        RESULTS.tables("amplitude_vs_preload.csv"),
+        record=record(RESULTS.tables("amplitude_vs_preload.csv")),
     log:
-        "results/logs/amplitude_vs_preload.log",
+        RESULTS.log("amplitude_vs_preload"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation"),
     script:
         "../scripts/amplitude_vs_preload.py"
@@ -69,48 +67,39 @@ rule fig12:
     input:
         linear_runs(SPECS.simulation.linear.unstable_runs),
     output:
-        reported("results/figures/fig12.png", "fig12"),
-        "results/figures/fig12.svg",
+        **figure_outputs("fig12"),
     log:
-        "results/logs/fig12.log",
+        RESULTS.log("fig12"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
         title="Fig. 12: unstable vibration (linear model)",
     script:
         "../scripts/fig_runs.py"
 
 
-rule fig13:
+use rule fig12 as fig13 with:
     input:
         linear_runs(SPECS.simulation.linear.stable_runs),
     output:
-        reported("results/figures/fig13.png", "fig13"),
-        "results/figures/fig13.svg",
+        **figure_outputs("fig13"),
     log:
-        "results/logs/fig13.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("fig13"),
     params:
-        library=LIBRARY,
         title="Fig. 13: stable vibration (linear model)",
-    script:
-        "../scripts/fig_runs.py"
 
 
 rule fig16:
     input:
         RESULTS.contact_run(),
     output:
-        reported("results/figures/fig16.png", "fig16"),
-        "results/figures/fig16.svg",
+        **figure_outputs("fig16"),
     log:
-        "results/logs/fig16.log",
+        RESULTS.log("fig16"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("simulation"),
     script:
         "../scripts/fig16.py"
@@ -118,16 +107,14 @@ rule fig16:
 
 rule fig17:
     input:
-        "results/tables/amplitude_vs_preload.csv",
+        RESULTS.tables("amplitude_vs_preload.csv"),
     output:
-        reported("results/figures/fig17.png", "fig17"),
-        "results/figures/fig17.svg",
+        **figure_outputs("fig17"),
     log:
-        "results/logs/fig17.log",
+        RESULTS.log("fig17"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("simulation"),
     script:
         "../scripts/fig17.py"
@@ -137,15 +124,14 @@ rule simulation_summary:
     input:
         linear=linear_runs(SPECS.simulation.linear.runs),
         contact=RESULTS.contact_run(),
-        amplitudes="results/tables/amplitude_vs_preload.csv",
+        amplitudes=RESULTS.tables("amplitude_vs_preload.csv"),
     output:
-        "results/tables/simulation_summary.json",
+        RESULTS.tables("simulation_summary.json"),
     log:
-        "results/logs/simulation_summary.log",
+        RESULTS.log("simulation_summary"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "simulation"),
     script:
         "../scripts/simulation_summary.py"

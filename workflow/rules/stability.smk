@@ -3,15 +3,15 @@
 
 rule stability_table:
     output:
-        csv=reported("results/tables/table1_stability.csv", "table1_stability"),
-        md="results/tables/table1_stability.md",
-        json="results/tables/table1_stability.json",
+        csv=reported(RESULTS.tables("table1_stability.csv"), "table1_stability"),
+        md=RESULTS.tables("table1_stability.md"),
+        json=RESULTS.tables("table1_stability.json"),
+        record=record(RESULTS.tables("table1_stability.csv")),
     log:
-        "results/logs/stability_table.log",
+        RESULTS.log("stability_table"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "stability"),
     script:
         "../scripts/stability_table.py"
@@ -22,14 +22,15 @@ rule table1_vs_paper:
         table1=SPECS.paper_table1,
         pairs=SPECS.paper_rekasius_pairs,
     output:
-        table1="results/tables/table1_vs_paper.csv",
-        pairs="results/tables/rekasius_pairs_vs_paper.csv",
+        table1=RESULTS.tables("table1_vs_paper.csv"),
+        pairs=RESULTS.tables("rekasius_pairs_vs_paper.csv"),
+        record_table1=record(RESULTS.tables("table1_vs_paper.csv")),
+        record_pairs=record(RESULTS.tables("rekasius_pairs_vs_paper.csv")),
     log:
-        "results/logs/table1_vs_paper.log",
+        RESULTS.log("table1_vs_paper"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "stability"),
     script:
         "../scripts/table1_vs_paper.py"
@@ -37,13 +38,13 @@ rule table1_vs_paper:
 
 rule stability_scan:
     output:
-        "results/tables/stability_scan.csv",
+        RESULTS.tables("stability_scan.csv"),
+        record=record(RESULTS.tables("stability_scan.csv")),
     log:
-        "results/logs/stability_scan.log",
+        RESULTS.log("stability_scan"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("mode", "stability"),
     script:
         "../scripts/stability_scan.py"
@@ -51,17 +52,16 @@ rule stability_scan:
 
 rule fig_unstable_count:
     input:
-        scan="results/tables/stability_scan.csv",
-        table="results/tables/table1_stability.csv",
+        scan=RESULTS.tables("stability_scan.csv"),
+        table=RESULTS.tables("table1_stability.csv"),
     output:
-        reported("results/figures/fig_unstable_count.png", "fig_unstable_count"),
-        "results/figures/fig_unstable_count.svg",
+        **figure_outputs("fig_unstable_count"),
     log:
-        "results/logs/fig_unstable_count.log",
+        RESULTS.log("fig_unstable_count"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/fig_unstable_count.py"
 

@@ -4,15 +4,14 @@
 
 rule tf_metrics_simulation:
     input:
-        "results/simulations/disappearance.parquet",
+        RESULTS.simulations("disappearance.parquet"),
     output:
-        "results/tables/tf_metrics_simulation.json",
+        RESULTS.tables("tf_metrics_simulation.json"),
     log:
-        "results/logs/tf_metrics_simulation.log",
+        RESULTS.log("tf_metrics_simulation"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("timefreq", signal=None),
     script:
         "../scripts/tf_metrics.py"
@@ -22,13 +21,12 @@ rule tf_metrics_signal:
     input:
         SPECS.timefreq.signal.path,
     output:
-        "results/tables/tf_metrics_signal.json",
+        RESULTS.tables("tf_metrics_signal.json"),
     log:
-        "results/logs/tf_metrics_signal.log",
+        RESULTS.log("tf_metrics_signal"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs("timefreq", signal=SPECS.timefreq.signal),
     script:
         "../scripts/tf_metrics.py"
@@ -36,16 +34,17 @@ rule tf_metrics_signal:
 
 rule tf_comparison:
     input:
-        simulation="results/tables/tf_metrics_simulation.json",
-        signal="results/tables/tf_metrics_signal.json",
+        simulation=RESULTS.tables("tf_metrics_simulation.json"),
+        signal=RESULTS.tables("tf_metrics_signal.json"),
     output:
-        reported("results/tables/tf_comparison.csv", "tf_comparison"),
+        reported(RESULTS.tables("tf_comparison.csv"), "tf_comparison"),
+        record=record(RESULTS.tables("tf_comparison.csv")),
     log:
-        "results/logs/tf_comparison.log",
+        RESULTS.log("tf_comparison"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
+        specs=specs(),
     script:
         "../scripts/tf_comparison.py"
 
@@ -54,14 +53,12 @@ rule fig21:
     input:
         SPECS.timefreq.signal.path,
     output:
-        reported("results/figures/fig21.png", "fig21"),
-        "results/figures/fig21.svg",
+        **figure_outputs("fig21"),
     log:
-        "results/logs/fig21.log",
+        RESULTS.log("fig21"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs(signal=SPECS.timefreq.signal),
     script:
         "../scripts/fig21.py"
@@ -69,17 +66,15 @@ rule fig21:
 
 rule fig22:
     input:
-        signal="results/simulations/disappearance.parquet",
-        metrics="results/tables/tf_metrics_simulation.json",
+        signal=RESULTS.simulations("disappearance.parquet"),
+        metrics=RESULTS.tables("tf_metrics_simulation.json"),
     output:
-        reported("results/figures/fig22.png", "fig22"),
-        "results/figures/fig22.svg",
+        **figure_outputs("fig22"),
     log:
-        "results/logs/fig22.log",
+        RESULTS.log("fig22"),
     conda:
         CONDA_ENV
     params:
-        library=LIBRARY,
         specs=specs(
             "timefreq", signal=None, label="simulated disappearance run (Fig. 20)"
         ),
@@ -87,23 +82,15 @@ rule fig22:
         "../scripts/fig_timefreq.py"
 
 
-rule fig23:
+use rule fig22 as fig23 with:
     input:
         signal=SPECS.timefreq.signal.path,
-        metrics="results/tables/tf_metrics_signal.json",
+        metrics=RESULTS.tables("tf_metrics_signal.json"),
     output:
-        reported("results/figures/fig23.png", "fig23"),
-        "results/figures/fig23.svg",
+        **figure_outputs("fig23"),
     log:
-        "results/logs/fig23.log",
-    conda:
-        CONDA_ENV
+        RESULTS.log("fig23"),
     params:
-        library=LIBRARY,
         specs=specs(
-            "timefreq",
-            signal=SPECS.timefreq.signal,
-            label=SPECS.timefreq.signal.label,
+            "timefreq", signal=SPECS.timefreq.signal, label=SPECS.timefreq.signal.label
         ),
-    script:
-        "../scripts/fig_timefreq.py"

@@ -1,9 +1,10 @@
 """Rule amplitude_vs_preload: the limit-cycle amplitude against the preload N0 (paper Fig. 17)."""
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import AMPLITUDE_COLUMNS, amplitude_vs_preload
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     sim = s["simulation"]
     pre = sim.preload

@@ -3,7 +3,8 @@
 from pathlib import Path
 
 from squeal_delay.campaign.recordings import write_stand_in_campaign
-from squeal_delay.io import redirect_output, write_text
+from squeal_delay.io import write_text
+from squeal_delay.pipeline.jobs import job
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     write_text(snakemake.output.sheet, write_stand_in_campaign(Path(snakemake.output.sheet).parent))

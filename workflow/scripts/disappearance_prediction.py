@@ -2,11 +2,12 @@
 
 import numpy as np
 
-from squeal_delay.io import read_columns, redirect_output, write_columns, write_csv, write_json
+from squeal_delay.io import read_columns, write_columns, write_csv, write_json
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import PREDICTION_COLUMNS, frozen_delay_prediction
 from squeal_delay.stability.direct import minimum_destabilizing_delay
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     mode, d = s["mode"], s["disappearance"]
     scenario = d.falling

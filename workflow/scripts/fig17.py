@@ -1,9 +1,9 @@
 """Rule fig17: the limit-cycle amplitude against the preload (paper Fig. 17)."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.simulation import plot_amplitude_vs_preload
 from squeal_delay.plotting.style import save_figure
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     delay_s = snakemake.params.specs["simulation"].contact.delay_s
     save_figure(plot_amplitude_vs_preload(snakemake.input[0], delay_s), *snakemake.output)

@@ -2,12 +2,12 @@
 
 import numpy as np
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.simulation import plot_delay_schedules
 from squeal_delay.plotting.style import save_figure
 from squeal_delay.stability.direct import minimum_destabilizing_delay
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     d = s["disappearance"]
     curves = []

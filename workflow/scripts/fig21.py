@@ -1,10 +1,10 @@
 """Rule fig21: the measured (by default the stand-in) signal over time (paper Fig. 21)."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.signals import plot_signal
 from squeal_delay.plotting.style import save_figure
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     signal = snakemake.params.specs["signal"]
     sig = signal.read()
     save_figure(plot_signal(sig, signal.label), *snakemake.output)

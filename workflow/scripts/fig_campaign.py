@@ -2,12 +2,12 @@
 frequencies; the distribution of frequency drops."""
 
 from squeal_delay.campaign.recordings import read_campaign_table
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.signals import plot_campaign_drops, plot_campaign_frequency
 from squeal_delay.plotting.style import save_figure
 from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     events = read_campaign_table(snakemake.input.events)
     if snakemake.params.kind == "frequency":
         fig = plot_campaign_frequency(events, propensity_table(read_mode_sheet(snakemake.input.mode_sheet)))

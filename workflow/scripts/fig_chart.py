@@ -1,9 +1,9 @@
 """Rules chart_tau_coupling, chart_tau_frequency, mode_chart: the exact stability chart with its crossing curves."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.stability import plot_chart
 from squeal_delay.plotting.style import save_figure
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     i = snakemake.input
     save_figure(plot_chart(i.counts, i.axes, i.curves), *snakemake.output)

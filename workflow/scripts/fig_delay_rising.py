@@ -1,8 +1,8 @@
 """Rule fig_delay_rising: the reverse case, the delay rising through the threshold and squeal starting."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.simulation import plot_delay_rising
 from squeal_delay.plotting.style import save_figure
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     save_figure(plot_delay_rising(snakemake.input[0]), *snakemake.output)

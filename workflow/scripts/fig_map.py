@@ -1,11 +1,11 @@
 """Rules map_amplitude, map_frequency: a propensity map with the exact stability boundaries drawn over it."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.simulation import plot_map
 from squeal_delay.plotting.style import save_figure
 from squeal_delay.simulation.maps import map_crossing_curves
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     spec = s["maps"].map
     curves = map_crossing_curves(spec, s["mode"])

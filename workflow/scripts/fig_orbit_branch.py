@@ -1,10 +1,10 @@
 """Rules fig_orbit_delay, fig_orbit_coupling: the branches of periodic orbits with the describing function and
 long simulations."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.orbits import plot_orbit_branch
 from squeal_delay.plotting.style import save_figure
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     i = snakemake.input
     save_figure(plot_orbit_branch(i.table, i.meta, i.checks, snakemake.params.parameter), *snakemake.output)

@@ -3,13 +3,13 @@
 import json
 from pathlib import Path
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.signals import plot_timefreq
 from squeal_delay.plotting.style import save_figure
 from squeal_delay.signals.measured import read_signal
 from squeal_delay.signals.timefreq import timefreq_view
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     tf, signal = s["timefreq"], s["signal"]
     if signal is None:  # the simulated run

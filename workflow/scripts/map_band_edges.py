@@ -1,10 +1,11 @@
 """Rule map_band_edges: the exact edge of every bounded band over the map's k_n axis."""
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
 from squeal_delay.orbits.bands import AXIS_EDGE_COLUMNS, band_edges_over_coupling
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import map_axes
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     spec, mode = s["maps"].map, s["mode"]
     values, _ = map_axes(spec)

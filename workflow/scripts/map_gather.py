@@ -1,9 +1,10 @@
 """Rule map_gather: join the shards (ordered by cell) into one map, and summarize it."""
 
-from squeal_delay.io import redirect_output, write_columns, write_json
+from squeal_delay.io import write_columns, write_json
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import gather_shards, map_summary
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     columns = gather_shards(list(snakemake.input))
     write_columns(snakemake.output.table, columns)
     write_json(snakemake.output.summary, map_summary(columns))

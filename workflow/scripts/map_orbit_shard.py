@@ -1,10 +1,11 @@
 """Rule map_orbit_shard: the periodic orbit of every cell of one shard of the propensity map."""
 
-from squeal_delay.io import redirect_output, write_columns
+from squeal_delay.io import write_columns
 from squeal_delay.orbits.maps import map_orbit_cells
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import orbit_shard_cells
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     m = s["maps"]
     cells = orbit_shard_cells(m.map, s["shard"], m.shards)

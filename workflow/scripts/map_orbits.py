@@ -1,11 +1,12 @@
 """Rule map_orbits: join the orbit shards, and set the orbits and the exact band edges beside the simulations."""
 
-from squeal_delay.io import read_columns, redirect_output, write_columns, write_json
+from squeal_delay.io import read_columns, write_columns, write_json
 from squeal_delay.orbits.bands import read_axis_edges
 from squeal_delay.orbits.maps import band_edges_vs_map, orbit_map_summary
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import gather_shards
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     i, o = snakemake.input, snakemake.output
     orbits = gather_shards(list(i.shards))
     sim = read_columns(i.map)

@@ -1,9 +1,10 @@
 """Rule map_plan: every cell's exact counts, growth rate and run length, and its shard (dealt by run length)."""
 
-from squeal_delay.io import redirect_output, write_columns
+from squeal_delay.io import write_columns
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import map_plan
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     jobs = s["maps"]
     plan = map_plan(jobs.map, s["mode"], jobs.contact, jobs.excitation, jobs.shards)

@@ -2,10 +2,11 @@
 
 import numba
 
-from squeal_delay.io import read_columns, redirect_output, write_columns
+from squeal_delay.io import read_columns, write_columns
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import simulate_plan
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     numba.set_num_threads(max(1, min(snakemake.threads, numba.config.NUMBA_NUM_THREADS)))
     s = snakemake.params.specs
     jobs = s["maps"]

@@ -1,10 +1,11 @@
 """Rule mode_stability: the crossing table (Table 1's columns) of one mode of the mode sheet."""
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.direct import analyse
 from squeal_delay.stability.tables import STABILITY_COLUMNS, stability_rows
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     mode = s["sheet_mode"]
     analysis = analyse(mode, s["mode_sheet"].tau_max_periods / mode.natural_frequency_hz)

@@ -1,10 +1,11 @@
 """Rule onset_frequency_vs_delay: the rightmost root followed over the delay (paper Sec. 4.1, Fig. 14)."""
 
-from squeal_delay.io import redirect_output, write_csv, write_json
+from squeal_delay.io import write_csv, write_json
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.sensitivity import linear_fit, rightmost_root_along_delay
 from squeal_delay.stability.tables import rows_from_columns
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     onset = s["onset"]
     data = rightmost_root_along_delay(s["mode"], onset.start_s, onset.stop_s, onset.points)

@@ -3,9 +3,10 @@
 import json
 from pathlib import Path
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
 from squeal_delay.orbits.bands import EDGE_TABLE_COLUMNS
+from squeal_delay.pipeline.jobs import job
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     rows = [row for path in snakemake.input for row in json.loads(Path(path).read_text())]
     write_csv(snakemake.output[0], EDGE_TABLE_COLUMNS, rows)

@@ -4,10 +4,11 @@
 import json
 from pathlib import Path
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
 from squeal_delay.orbits.bands import CHECK_COLUMNS, band_checks
+from squeal_delay.pipeline.jobs import job
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     o, sim = s["orbits"], s["simulation"]
     meta = json.loads(Path(snakemake.input.meta).read_text())

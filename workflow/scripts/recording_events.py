@@ -1,9 +1,10 @@
 """Rule recording_events: the squeal events of one recording of the campaign (one row each)."""
 
 from squeal_delay.campaign.recordings import RECORDING_EVENT_COLUMNS, recording_event_rows
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     tf, recording = s["timefreq"], s["recording"]
     rows = recording_event_rows(recording, tf.metrics_window_s, tf.hop_s, s["campaign"].threshold)

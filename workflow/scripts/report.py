@@ -1,8 +1,8 @@
 """Rule report: the executed notebooks as one self-contained HTML page."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.pipeline.notebooks import build_report
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     p = snakemake.params
     build_report(snakemake.input.notebooks, snakemake.output[0], p.title, dict(p.config), p.specs, p.extensions)

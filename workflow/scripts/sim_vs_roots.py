@@ -1,9 +1,10 @@
 """Rule sim_vs_roots: simulated frequency (PSD peak, fit) of linear runs beside the rightmost root (Sec. 4.1)."""
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import SIM_VS_ROOTS_COLUMNS, sim_vs_roots
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     sim = s["simulation"]
     lin = sim.linear

@@ -4,11 +4,12 @@ The run's values come in its spec (``params.specs["run"]``), never from its file
 metadata.
 """
 
-from squeal_delay.io import redirect_output, write_columns
+from squeal_delay.io import write_columns
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.simulate import simulate
 from squeal_delay.simulation.studies import run_metadata
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     mode, sim, run = s["mode"], s["simulation"], s["run"]
     result = simulate(mode, run.delay_s, run.duration_s, sim.dt_s, sim.history, sim.excitation, run.contact)

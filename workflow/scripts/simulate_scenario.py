@@ -1,9 +1,10 @@
 """Rules simulate_disappearance, simulate_delay_rising: a run with a ramped delay and contact separation."""
 
-from squeal_delay.io import redirect_output, write_columns
+from squeal_delay.io import write_columns
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.simulate import simulate
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     sc, sim = s["scenario"], s["simulation"]
     result = simulate(s["mode"], sc.schedule, sc.duration_s, sim.dt_s, sim.history, sc.excitation, sim.contact.contact)

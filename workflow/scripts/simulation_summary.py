@@ -2,10 +2,11 @@
 
 import pandas as pd
 
-from squeal_delay.io import read_columns, redirect_output, write_json
+from squeal_delay.io import read_columns, write_json
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import contact_run_summary, linear_run_summary, proportionality
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     mode, sim = s["mode"], s["simulation"]
     linear = []

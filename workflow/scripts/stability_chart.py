@@ -1,10 +1,10 @@
 """Rules stability_chart, mode_chart_data: exact unstable-root counts over (delay, parameter) with the crossing
 curves, stored as .npy (counts), JSON (axes) and Parquet (curves)."""
 
-from squeal_delay.io import redirect_output
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.sensitivity import chart_for_mode, chart_from_spec, write_chart
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     if "chart" in s:  # the configured mode's charts
         chart = chart_from_spec(s["mode"], s["chart"])

@@ -5,10 +5,11 @@ from functools import partial
 
 from tqdm import tqdm
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.checks import SCAN_COLUMNS, stability_scan
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     bar = partial(tqdm, desc="stability scan", unit="delay", mininterval=1.0, file=sys.stderr)
     rows = stability_scan(s["mode"], s["stability"].tau_max_s, s["stability"].scan_points, progress=bar)

@@ -1,10 +1,11 @@
 """Rule stability_table: the paper's Table 1 (Sec. 3.1) for the configured mode, by the direct method."""
 
-from squeal_delay.io import redirect_output, write_csv, write_json, write_text
+from squeal_delay.io import write_csv, write_json, write_text
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.direct import analyse
 from squeal_delay.stability.tables import STABILITY_COLUMNS, stability_markdown, stability_rows, stability_summary
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     analysis = analyse(s["mode"], s["stability"].tau_max_s)
     write_csv(snakemake.output.csv, STABILITY_COLUMNS, stability_rows(analysis))

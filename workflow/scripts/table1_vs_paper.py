@@ -1,6 +1,7 @@
 """Rule table1_vs_paper: the computed Table 1 and (omega, T) pairs beside the paper's printed values."""
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.pipeline.paper import (
     PAIR_COMPARISON_COLUMNS,
     TABLE1_COMPARISON_COLUMNS,
@@ -11,7 +12,7 @@ from squeal_delay.pipeline.paper import (
 )
 from squeal_delay.stability.direct import analyse
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     analysis = analyse(s["mode"], s["stability"].tau_max_s)
     rows = compare_table1(analysis, read_table1(snakemake.input.table1))

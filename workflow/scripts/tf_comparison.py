@@ -3,10 +3,11 @@
 import json
 from pathlib import Path
 
-from squeal_delay.io import redirect_output, write_csv
+from squeal_delay.io import write_csv
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.signals.timefreq import COMPARISON_COLUMNS, compare_metrics
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     sim = json.loads(Path(snakemake.input.simulation).read_text())
     sig = json.loads(Path(snakemake.input.signal).read_text())
     write_csv(snakemake.output[0], COMPARISON_COLUMNS, compare_metrics(sim, sig))

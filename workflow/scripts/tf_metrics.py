@@ -1,10 +1,11 @@
 """Rules tf_metrics_simulation, tf_metrics_signal: the time-frequency metrics of one signal (Sec. 5)."""
 
-from squeal_delay.io import redirect_output, write_json
+from squeal_delay.io import write_json
+from squeal_delay.pipeline.jobs import job
 from squeal_delay.signals.events import tf_metrics
 from squeal_delay.signals.measured import read_signal
 
-with redirect_output(snakemake.log[0]):
+with job(snakemake):
     s = snakemake.params.specs
     tf, signal = s["timefreq"], s["signal"]
     path = snakemake.input[0]

@@ -37,6 +37,11 @@ class ResultsLayout:
         stem = self.path("charts", f"chart_{plane}")
         return {"counts": f"{stem}.npy", "axes": f"{stem}.json", "curves": f"{stem}_curves.parquet"}
 
+    def mode_chart(self, mode: str) -> dict[str, str]:
+        """The stability chart of one mode of the mode sheet, by its name: as :meth:`chart`."""
+        stem = self.path("modes", mode, "chart")
+        return {"counts": f"{stem}.npy", "axes": f"{stem}.json", "curves": f"{stem}_curves.parquet"}
+
     # -- Sec. 4.1, 4.2.1: simulations ----------------------------------------------------------------------------
     def linear_run(self, run: str) -> str:
         """One linear run of Figs 12, 13, by its run name (:attr:`squeal_delay.pipeline.specs.LinearRunsSpec.runs`)."""
@@ -51,6 +56,51 @@ class ResultsLayout:
         """The gathered propensity map: its ``table`` (Parquet) and ``summary`` (JSON)."""
         stem = self.path("maps", "propensity_map")
         return {"table": f"{stem}.parquet", "summary": f"{stem}.json"}
+
+    # -- the folders, one per kind of result: each takes a file name (which may hold a wildcard) -------------------
+    def tables(self, file: str) -> str:
+        """A table (CSV, JSON, Markdown) of any stage: ``results/tables/<file>``."""
+        return self.path("tables", file)
+
+    def sweeps(self, file: str) -> str:
+        """A one-parameter sweep (Sec. 3.2-3.4): ``results/sweeps/<file>``."""
+        return self.path("sweeps", file)
+
+    def charts(self, file: str) -> str:
+        """A two-parameter stability chart: ``results/charts/<file>``."""
+        return self.path("charts", file)
+
+    def simulations(self, file: str) -> str:
+        """A time history (Sec. 4): ``results/simulations/<file>``."""
+        return self.path("simulations", file)
+
+    def maps(self, file: str) -> str:
+        """A propensity map, its plan, shards and checks: ``results/maps/<file>``."""
+        return self.path("maps", file)
+
+    def orbits(self, file: str) -> str:
+        """A branch of periodic orbits and its checks: ``results/orbits/<file>``."""
+        return self.path("orbits", file)
+
+    def modes(self, file: str) -> str:
+        """The mode sheet's results (``<mode>/...`` for one mode): ``results/modes/<file>``."""
+        return self.path("modes", file)
+
+    def recordings(self, file: str) -> str:
+        """The campaign's events (``<recording>/...`` for one recording): ``results/recordings/<file>``."""
+        return self.path("recordings", file)
+
+    def campaign(self, file: str) -> str:
+        """The bundled stand-in campaign's recordings and sheet: ``results/campaign/<file>``."""
+        return self.path("campaign", file)
+
+    def notebook(self, name: str) -> str:
+        """The executed notebook ``name``: ``results/notebooks/<name>.ipynb``."""
+        return self.path("notebooks", f"{name}.ipynb")
+
+    def report(self, file: str = "report.html") -> str:
+        """The report (``report.html``) and Snakemake's provenance report: ``results/report/<file>``."""
+        return self.path("report", file)
 
     # -- every stage ---------------------------------------------------------------------------------------------
     def figure(self, name: str) -> dict[str, str]:

@@ -27,6 +27,7 @@ __all__ = [
     "section_headings",
     "contents_html",
     "build_report",
+    "show_figure",
     "REPORT_CSS",
 ]
 
@@ -48,6 +49,19 @@ def normalize_notebook(nb):
             if not cpm:
                 cell.metadata.pop("papermill")
     return nb
+
+
+def show_figure(svg_path, caption: str | None = None) -> None:
+    """In a notebook: the figure at ``svg_path`` and under it its ``caption`` (as text; markup is escaped).
+
+    The notebooks' captions are the ones ``snakemake --report`` shows (:mod:`squeal_delay.pipeline.captions`);
+    a notebook run on its own, without them, shows the figure alone.
+    """
+    from IPython.display import HTML, SVG, display
+
+    display(SVG(filename=str(svg_path)))
+    if caption:
+        display(HTML(f'<p class="caption">{html.escape(caption)}</p>'))
 
 
 def execute_notebook(source, output, parameters: dict) -> Path:
@@ -102,6 +116,7 @@ table { border-collapse: collapse; margin: 0.8rem 0; font-size: 0.85rem; display
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.45rem; text-align: right; }
 th { background: #f3f3f3; }
 img, svg.figure { max-width: 100%; height: auto; display: block; }
+p.caption { font-size: 0.88rem; color: #444; margin: 0.2rem 0 1.2rem; }
 pre { background: #f7f7f7; padding: 0.6rem; overflow-x: auto; font-size: 0.8rem; }
 nav#contents { border: 1px solid #ddd; padding: 0.4rem 1rem; margin: 1rem 0; }
 nav#contents h3 { margin: 0.6rem 0 0.2rem; font-size: 0.95rem; }
