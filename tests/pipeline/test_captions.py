@@ -40,3 +40,13 @@ def test_a_caption_naming_a_missing_key_fails_naming_its_file(tmp_path):
     (tmp_path / "figx.rst").write_text("at {{ snakemake.config.no_such_key }} s")
     with pytest.raises(ValueError, match="figx.rst"):
         read_captions(tmp_path, ["figx"], {"mode": {}})
+
+
+def test_every_caption_is_clean_restructuredtext_for_snakemake_s_report():
+    """snakemake --report passes each rendered caption through docutils: a stray |x| or *x* would be markup."""
+    from docutils.core import publish_parts
+
+    names = sorted(p.stem for p in CAPTIONS.glob("*.rst"))
+    for name, text in read_captions(CAPTIONS, names, config()).items():
+        body = publish_parts(text, writer="html", settings_overrides={"halt_level": 2, "report_level": 5})
+        assert "system-message" not in body["body"], name
