@@ -72,7 +72,6 @@ def test_a_number_yaml_reads_as_text_is_taken_as_the_number(workdir):
     assert summary["mode"]["coupling_per_s2"] == 4e7
 
 
-
 def test_a_table_records_the_values_it_was_made_with(workdir):
     """Each CSV table has its companion <name>.csv.json: the rule, and every value of its spec with all digits."""
     from squeal_delay.io import read_metadata
