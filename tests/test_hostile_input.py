@@ -5,6 +5,8 @@ status 2 (the command line) or stop before any job (snakemake), with a message n
 no traceback, and nothing written.
 """
 
+import csv
+import io
 import json
 import math
 import resource
@@ -78,6 +80,10 @@ def make_files(d: Path) -> None:
     np.save(d / "cut.npy", x)
     (d / "cut.npy").write_bytes((d / "cut.npy").read_bytes()[:100_000])
     (d / "inf.csv").write_text("t_s,v\n0,1\n0.001,inf\n0.002,1\n")
+    t6 = np.arange(154) / 25600.0  # 6 ms: two frames of a 5 ms window
+    wavfile.write(d / "six_ms.wav", 25600, (np.sin(2 * np.pi * 1700 * t6) * 30000).astype(np.int16))
+    (d / "dup.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\nmode:\n  damping_ratio: 0.01\n")
+    (d / "octal.yaml").write_text("mode:\n  natural_frequency_hz: 01500\n")
     (d / "backwards.csv").write_text("t_s,v\n0,1\n0.002,2\n0.001,1\n")
     (d / "twice.csv").write_text("t_s,v,v\n0,1,1\n0.001,2,2\n")
     (d / "latin1.csv").write_bytes("t_s,Beschleunigung_m_s\xb2\n0,1\n0.001,2\n".encode("latin-1"))
@@ -430,6 +436,20 @@ CLI_CASES = [
         ],
         "argument --coupling-from-per-s2: the range of k_n",
     ),
+    # second round: silent wrong answers
+    (
+        ["stability", *MODE[:4], "--coupling", "0", "--natural-frequency-hz", "1e-200", "--tau-max-s", "0.01"],
+        "--natural-frequency-hz",
+    ),
+    (["tf-metrics", "{d}/six_ms.wav", "--window-s", "0.005"], "shorter than one analysis window"),
+    (
+        ["sweep", "--configfile", "{d}/dup.yaml", "--results-dir", "out"],
+        "config key 'mode' is given twice, on lines 1 and 3",
+    ),
+    (
+        ["sweep", "--configfile", "{d}/octal.yaml", "--results-dir", "out"],
+        "'mode.natural_frequency_hz' = 01500 (line 2)",
+    ),
     # propensity
     (["propensity", "{d}/nowhere.tsv"], "nowhere.tsv"),
     (["propensity", "{d}/dup.tsv"], "row 2"),
@@ -530,6 +550,8 @@ def workdir(tmp_path_factory):
     (d / "long_text.yaml").write_text(
         "a: &a '" + "x" * 199 + "'\nreport: {title: *a}\nb: [" + ", ".join(["*a"] * 600) + "]\n"
     )
+    (d / "dup.yaml").write_text("mode:\n  natural_frequency_hz: 2.0e+7\nmode:\n  damping_ratio: 0.01\n")
+    (d / "octal.yaml").write_text("mode:\n  natural_frequency_hz: 0700\n")
     header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
     return d
@@ -580,6 +602,12 @@ CONFIG_CASES = [
     (["--config", "campaign={sheet: nowhere.tsv}"], "campaign.sheet: nowhere.tsv: file not found"),
     (["--config", "campaign={threshold: -1}"], "campaign.threshold"),
     (["--config", "campaign={mem_mb_per_job: 10}"], "campaign.mem_mb_per_job"),
+    # second round: silent wrong answers
+    (["--configfile", "dup.yaml"], "config key 'mode' is given twice, on lines 1 and 3"),
+    (["--configfile", "octal.yaml"], "config key 'mode.natural_frequency_hz' = 0700 (line 2) has a leading zero"),
+    (["--config", "mode={natural_frequency_hz: 1.0e-200}"], "mode.natural_frequency_hz"),
+    (["--config", "sweeps={natural_frequency: {start: 1.0e-200, stop: 3000.0}}"], "sweeps.natural_frequency.start"),
+    (["--config", "simulation={linear: {stable_delays_s: []}}"], "simulation.linear.stable_delays_s"),
 ]
 
 
@@ -666,3 +694,30 @@ def test_a_response_past_the_floating_point_range_is_cut_not_written_as_nan(tmp_
     assert "grew past the floating-point range at t = " in proc.stdout
     data = pd.read_parquet(out)
     assert np.isfinite(data.to_numpy()).all() and 0 < len(data) < 2_000_001
+
+
+@pytest.mark.parametrize(
+    "rate_hz, duration_s, tone_hz, window_s",
+    [(25600, 0.015, 1700.0, 0.005), (1_000_000, 0.012, 20_000.0, 0.001), (1e9, 12e-6, 2e7, 1e-6)],
+)
+def test_a_short_record_keeps_its_clear_tone(tmp_path, rate_hz, duration_s, tone_hz, window_s):
+    """The hop scales with a short window: a clean tone filling a short record is one event at its frequency
+    (with the 5 ms hop these gave no event, and at 1 GHz a NaN noise floor)."""
+    t = np.arange(int(round(duration_s * rate_hz))) / rate_hz
+    x = np.sin(2 * np.pi * tone_hz * t) + 0.01 * np.random.default_rng(7).standard_normal(len(t))
+    path = tmp_path / "short.csv"
+    pd.DataFrame({"t_s": t, "v": x}).to_csv(path, index=False, float_format="%.17g")  # pandas writes it, not we
+    command = ["tf-metrics", str(path), "--window-s", repr(window_s), "--format", "csv"]
+    proc = run([str(BIN / "squeal-delay"), *command], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    assert "Warning" not in proc.stderr and "nan" not in proc.stdout.lower(), proc.stderr + proc.stdout
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert len(rows) == 1
+    assert float(rows[0]["center_freq_hz"]) == pytest.approx(tone_hz, rel=2e-3)
+
+
+def test_a_config_file_of_comments_only_is_an_empty_config(files, tmp_path):
+    (tmp_path / "comments.yaml").write_text("# nothing set here: the defaults hold\n")
+    proc = run([str(BIN / "squeal-delay"), "sweep", "--configfile", "comments.yaml", "--results-dir", "out"], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    assert (tmp_path / "out" / "sweeps" / "min_delay_vs_coupling.csv").is_file()

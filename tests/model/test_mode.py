@@ -50,3 +50,19 @@ def test_eq4_matches_the_root_tracked_numerically(tau):
     numeric = (up - down) / (2 * h)
     analytic = complex(root_velocity(root, tau, PAPER_MODE))
     assert abs(numeric - analytic) <= 1e-5 * abs(analytic)
+
+
+def test_a_natural_frequency_below_the_floor_is_refused():
+    """Below 1e-3 Hz omega_n^4 nears underflow; at 1e-200 Hz it is 0 and the analysis called the mode a double
+    root with no stable interval, although with k_n = 0 it is stable at every delay."""
+    from squeal_delay.errors import InputError
+    from squeal_delay.model.mode import MIN_NATURAL_FREQUENCY_HZ
+    from squeal_delay.stability.direct import analyse
+
+    assert (2 * math.pi * 1e-200) ** 4 == 0.0  # the underflow the floor keeps away
+    with pytest.raises(InputError) as caught:
+        ModeParameters(1e-200, 0.005, 0.0)
+    assert caught.value.parameter == "natural_frequency_hz"
+    lowest = analyse(ModeParameters(MIN_NATURAL_FREQUENCY_HZ, 0.005, 0.0), 0.01)
+    assert len(lowest.crossings) == 0 and lowest.unstable_at_zero_delay == 0
+    assert not lowest.zero_root and lowest.regime != "double_root"

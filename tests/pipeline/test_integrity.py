@@ -64,3 +64,10 @@ def test_the_walk_skips_logs_and_hidden_temporaries(tmp_path):
     assert [(p.relative_to(tmp_path).as_posix(), bool(m)) for p, m in damaged_files(tmp_path)] == [
         ("tables/cut.csv", True)
     ]
+
+
+def test_a_folder_named_as_an_output_is_found(tmp_path):
+    (tmp_path / "tables" / "table1_stability.csv").mkdir(parents=True)
+    (tmp_path / "tables" / "subfolder").mkdir()
+    found = [(p.relative_to(tmp_path).as_posix(), m) for p, m in damaged_files(tmp_path)]
+    assert found == [("tables/table1_stability.csv", "a folder where the pipeline writes a file")]

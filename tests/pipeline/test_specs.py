@@ -40,7 +40,7 @@ def test_text_that_is_not_a_number_stays_text_and_is_named():
     with pytest.raises(ConfigError) as err:
         validate_config({"mode": {"natural_frequency_hz": "fast"}})
     assert err.value.key == "mode.natural_frequency_hz"
-    assert "'fast' is not of type 'number'" in str(err.value) and "0 < value <= 1e6" in str(err.value)
+    assert "'fast' is not of type 'number'" in str(err.value) and "1e-3 <= value <= 1e6" in str(err.value)
     assert "3.0e+7" not in str(err.value)
 
 

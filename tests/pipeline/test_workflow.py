@@ -43,7 +43,7 @@ def write_config(workdir, overrides):
 @pytest.mark.parametrize(
     "overrides, expected",
     [
-        ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "0 < value"]),
+        ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "1e-3 <= value"]),
         ({"mode.damping_ratio": -0.01}, ["mode.damping_ratio", "0 <= value"]),
         ({"mode.coupling_per_s2": "fast"}, ["mode.coupling_per_s2", "'fast' is not of type 'number'"]),
         ({"stability.tau_max_s": "long"}, ["stability.tau_max_s", "not of type 'number'"]),
@@ -410,6 +410,21 @@ def test_a_damaged_intermediate_is_rebuilt_not_trusted(workdir):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "removed, so that its rule rebuilds it" in proc.stdout + proc.stderr
     assert table.read_bytes() == whole
+    # a folder where the table belongs (rm; mkdir) is not taken for the table: an empty one is replaced, a full one
+    # stops the run before any job, naming it, and nothing in it is deleted
+    table.unlink()
+    table.mkdir()
+    dry = snakemake(workdir, "-n", "table1")
+    assert "a folder where the pipeline writes a file" in dry.stdout + dry.stderr and table.is_dir()
+    proc = snakemake(workdir, "table1")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert table.is_file() and table.read_bytes() == whole
+    table.unlink()
+    table.mkdir()
+    (table / "mine.txt").write_text("keep me")
+    proc = snakemake(workdir, "table1")
+    assert proc.returncode != 0 and "is a folder, with files in it" in proc.stdout + proc.stderr
+    assert (table / "mine.txt").read_text() == "keep me"
 
 
 def test_the_stand_in_campaign_builds_with_its_events(workdir):

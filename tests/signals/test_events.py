@@ -157,3 +157,17 @@ def test_a_rate_too_low_for_squeal_is_refused_with_the_reason():
         squeal_events(noise, 300.0)
     with pytest.raises(ValueError, match="time column in ms"):
         squeal_events(noise, 25.6)  # a 0.05 s window of 1.3 samples
+
+
+def test_a_record_of_too_few_frames_is_refused_not_judged():
+    """Two frames cannot tell a tone from noise: the search refuses, naming the window, instead of saying
+    'no squeal'."""
+    from squeal_delay.errors import InputError
+    from squeal_delay.signals.events import MIN_FRAMES, default_hop_s
+
+    fs = 25600.0
+    t = np.arange(int(0.0065 * fs)) / fs
+    with pytest.raises(InputError, match="spectrogram frames") as caught:
+        squeal_events(np.sin(2 * np.pi * 1700 * t), fs, window_s=0.005)
+    assert caught.value.parameter == "window_s"
+    assert MIN_FRAMES == 8 and default_hop_s(0.05) == 0.005 and default_hop_s(0.005) == 0.0005

@@ -132,7 +132,7 @@ BAD_SHEETS = [
     ("mode\tnatural_frequency_hz\tcoupling_per_s2\na\t1500\t3e7\n", ["missing column", "'damping_ratio'"]),
     (HEADER + "a\tfast\t0.005\t3e7\t\n", ["row 1", "'natural_frequency_hz'", "text where a number belongs"]),
     (HEADER + "a\t1500\t-0.01\t3e7\t\n", ["row 1", "'damping_ratio'", "0 <= value"]),
-    (HEADER + "a\t0\t0.005\t3e7\t\n", ["row 1", "'natural_frequency_hz'", "0 < value"]),
+    (HEADER + "a\t0\t0.005\t3e7\t\n", ["row 1", "'natural_frequency_hz'", "1e-3 <= value"]),
     ("", ["empty"]),
     (HEADER, ["no mode"]),
     (HEADER.replace("\t", ","), ["separated by commas", "tab-separated"]),

@@ -22,6 +22,7 @@ try:
         SignalError,
     )
     from squeal_delay.pipeline.captions import read_captions
+    from squeal_delay.pipeline.configfile import read_config_file
     from squeal_delay.pipeline.integrity import damaged_files
     from squeal_delay.io import companion_json, input_file_problem
     from squeal_delay.pipeline.layout import RESULTS
@@ -37,6 +38,16 @@ except ImportError as err:
     ) from None
 
 CONDA_ENV = "../../envs/squeal-delay.yaml"
+
+for (
+    _configfile
+) in (
+    workflow.configfiles
+):  # what YAML would get silently wrong (a key twice, 01500 as octal)
+    try:
+        read_config_file(_configfile)
+    except ConfigError as err:
+        raise WorkflowError(f"Invalid configuration: {err}") from None
 
 try:
     SPECS = build_specs(config)
@@ -102,11 +113,16 @@ def remove_damaged_outputs(root="results"):
             logger.warning(
                 f"{path} is damaged ({problem}): a run will remove and rebuild it"
             )
+        elif path.is_dir() and any(path.iterdir()):
+            raise WorkflowError(
+                f"{path} is a folder, with files in it, where the pipeline writes a file: move it away (nothing "
+                "is deleted for you)"
+            )
         else:
             logger.warning(
                 f"{path} is damaged ({problem}): removed, so that its rule rebuilds it"
             )
-            path.unlink()
+            path.rmdir() if path.is_dir() else path.unlink()
 
 
 remove_damaged_outputs()

@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 
 from squeal_delay.cli.options import ProgressBar, make_folders, steps_bar
-from squeal_delay.errors import UsageError
+from squeal_delay.errors import ConfigError, UsageError
 from squeal_delay.pipeline.layout import ResultsLayout
 
 
@@ -18,21 +18,16 @@ def pipeline_specs(args):
     then each --configfile, key by key. Returns the specs and the files read."""
     import copy
 
-    import yaml
-
+    from squeal_delay.pipeline.configfile import read_config_file
     from squeal_delay.pipeline.specs import _merge, build_specs, default_specs
 
     files = (["config/config.yaml"] if Path("config/config.yaml").is_file() else []) + list(args.configfile or [])
     merged = copy.deepcopy(default_specs().config)
     for f in files:
-        if not Path(f).is_file():
-            raise UsageError("--configfile", f"{f!r} is not a file")
         try:
-            update = yaml.safe_load(Path(f).read_text(encoding="utf-8")) or {}
-        except yaml.YAMLError as err:
-            raise UsageError("--configfile", f"{f!r} is not valid YAML: {err}") from None
-        if not isinstance(update, dict):
-            raise UsageError("--configfile", f"{f!r} must hold a mapping of config keys, got {type(update).__name__}")
+            update = read_config_file(f)
+        except ConfigError as err:
+            raise UsageError("--configfile", str(err)) from None
         _merge(merged, update)
     return build_specs(merged), files
 

@@ -22,6 +22,7 @@ import numpy as np
 from squeal_delay.errors import InputError
 
 __all__ = [
+    "MIN_NATURAL_FREQUENCY_HZ",
     "PAPER_MODE",
     "ModeParameters",
     "ModeArrays",
@@ -30,6 +31,13 @@ __all__ = [
     "root_velocity",
     "delay_free_coefficients",
 ]
+
+
+#: The lowest natural frequency taken, Hz. The direct method's quadratic in omega^2 (Eq. (3)) holds omega_n^4: it
+#: underflows to zero below 2e-78 Hz, and near it loses its digits (at 1e-100 Hz a stable mode was called a
+#: double root). At 1e-3 Hz omega_n^4 = 1.6e-9, far inside the normal range, as is every other term for any
+#: damping ratio and coupling the ranges allow; no structural mode lies below it.
+MIN_NATURAL_FREQUENCY_HZ = 1e-3
 
 
 def _require_finite(name: str, value: float) -> float:
@@ -49,7 +57,7 @@ class ModeParameters:
     Attributes
     ----------
     natural_frequency_hz:
-        Natural frequency f_n of the mode, Hz (> 0). ``omega_n = 2 pi f_n``.
+        Natural frequency f_n of the mode, Hz (>= :data:`MIN_NATURAL_FREQUENCY_HZ`). ``omega_n = 2 pi f_n``.
     damping_ratio:
         Damping ratio zeta (>= 0). The paper's damping rate is ``n = zeta * omega_n``
         (its example: n = 0.005 omega_n).
@@ -66,8 +74,12 @@ class ModeParameters:
         f = _require_finite("natural_frequency_hz", self.natural_frequency_hz)
         z = _require_finite("damping_ratio", self.damping_ratio)
         k = _require_finite("coupling_per_s2", self.coupling_per_s2)
-        if f <= 0.0:
-            raise InputError(f"natural_frequency_hz must be > 0, got {f!r}", parameter="natural_frequency_hz")
+        if not f >= MIN_NATURAL_FREQUENCY_HZ:
+            raise InputError(
+                f"natural_frequency_hz must be >= {MIN_NATURAL_FREQUENCY_HZ:g} Hz (below it omega_n^4 nears underflow "
+                f"and the stability analysis loses its digits), got {f!r}",
+                parameter="natural_frequency_hz",
+            )
         if z < 0.0:
             raise InputError(f"damping_ratio must be >= 0, got {z!r}", parameter="damping_ratio")
         object.__setattr__(self, "natural_frequency_hz", f)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 import yaml
 
 from squeal_delay.errors import ConfigError, InputError
+from squeal_delay.model.mode import MIN_NATURAL_FREQUENCY_HZ
 from squeal_delay.schemas import load_schema
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
@@ -181,6 +182,12 @@ def _cross_checks(c: dict) -> None:
         _check(sweep["start"] < sweep["stop"], f"sweeps.{name}", "start must be < stop")
         if sweep["spacing"] == "log":
             _check(sweep["start"] > 0, f"sweeps.{name}", "log spacing needs start > 0")
+    low = c["sweeps"]["natural_frequency"]["start"]
+    _check(
+        low >= MIN_NATURAL_FREQUENCY_HZ,
+        "sweeps.natural_frequency.start",
+        f"= {low!r}: natural frequencies start at {MIN_NATURAL_FREQUENCY_HZ:g} Hz (mode.natural_frequency_hz's floor)",
+    )
     onset = c["onset_vs_delay"]
     _check(onset["start_s"] < onset["stop_s"], "onset_vs_delay", "start_s must be < stop_s")
     sim = c["simulation"]

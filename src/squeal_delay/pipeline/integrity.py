@@ -20,10 +20,16 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CHECKED_SUFFIXES", "damage", "damaged_files"]
+__all__ = ["CHECKED_SUFFIXES", "OUTPUT_SUFFIXES", "FOLDER_PROBLEM", "damage", "damaged_files"]
 
 #: File endings :func:`damage` knows how to check.
 CHECKED_SUFFIXES = (".parquet", ".npy", ".png", ".svg", ".json", ".ipynb", ".csv")
+
+#: The endings of the files the pipeline writes: a folder named so stands where a file belongs.
+OUTPUT_SUFFIXES = (*CHECKED_SUFFIXES, ".md", ".html", ".tsv", ".wav", ".flac", ".tdms", ".mf4", ".uff")
+
+#: What :func:`damaged_files` says of such a folder.
+FOLDER_PROBLEM = "a folder where the pipeline writes a file"
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_END = b"IEND\xaeB`\x82"
@@ -90,7 +96,9 @@ def damage(path) -> str | None:
 
 
 def damaged_files(root, skip=("logs", "benchmarks")) -> list[tuple[Path, str]]:
-    """Every file under ``root`` that :func:`damage` finds damaged, with the problem, in path order.
+    """Every file under ``root`` that :func:`damage` finds damaged, with the problem, in path order; and every
+    folder named with the ending of a file the pipeline writes (:data:`OUTPUT_SUFFIXES`), which Snakemake would
+    otherwise take for its output, up to date.
 
     Folders named in ``skip`` directly under ``root`` and hidden files (temporaries being written) are left out.
     """
@@ -102,6 +110,10 @@ def damaged_files(root, skip=("logs", "benchmarks")) -> list[tuple[Path, str]]:
         if Path(folder) == root:
             dirs[:] = [d for d in dirs if d not in skip]
         dirs.sort()
+        for name in dirs:  # a folder named as a file the pipeline writes (mkdir where a table was): not an output
+            if Path(name).suffix.lower() in OUTPUT_SUFFIXES:
+                found.append((Path(folder) / name, FOLDER_PROBLEM))
+        dirs[:] = [d for d in dirs if Path(d).suffix.lower() not in OUTPUT_SUFFIXES]
         for name in sorted(files):
             if name.startswith("."):
                 continue

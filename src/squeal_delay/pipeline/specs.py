@@ -14,10 +14,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import yaml
 
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.pipeline.configfile import read_config_file
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
     pass
@@ -484,8 +484,7 @@ def load_specs(*paths) -> PipelineSpecs:
     """Specs from YAML config files, later files overriding earlier ones key by key (as ``--configfile``)."""
     merged: dict = {}
     for path in paths:
-        text = Path(path).read_text(encoding="utf-8")
-        _merge(merged, yaml.safe_load(text) or {})
+        _merge(merged, read_config_file(path))
     return build_specs(merged)
 
 

@@ -32,10 +32,10 @@ properties:
     properties:
       natural_frequency_hz:
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-3
         maximum: 1.0e+6
         default: 1500.0
-        description: natural frequency f_n in Hz, 0 < value <= 1e6
+        description: natural frequency f_n in Hz, 1e-3 <= value <= 1e6 (the floor keeps omega_n^4 far from underflow)
       damping_ratio:
         type: number
         minimum: 0
@@ -194,8 +194,8 @@ properties:
         default: {}
         properties:
           duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.6, description: "run length in s, 0 < value <= 100"}
-          unstable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000292], description: "delays of Fig 12 in s"}
-          stable_delays_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.000290, 0.00082], description: "delays of Fig 13 in s"}
+          unstable_delays_s: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, default: [0.000292], description: "delays of Fig 12 in s (at least one)"}
+          stable_delays_s: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, default: [0.000290, 0.00082], description: "delays of Fig 13 in s (at least one)"}
           table_delays_s:
             type: object
             additionalProperties: false

@@ -14,9 +14,9 @@ properties:
       a letter or digit, at most 100 characters
   natural_frequency_hz:
     type: number
-    exclusiveMinimum: 0
+    minimum: 1.0e-3
     maximum: 1.0e+6
-    description: natural frequency f_n in Hz, 0 < value <= 1e6
+    description: natural frequency f_n in Hz, 1e-3 <= value <= 1e6 (the floor keeps omega_n^4 far from underflow)
   damping_ratio:
     type: number
     minimum: 0

@@ -59,6 +59,9 @@ from squeal_delay.signals.timefreq import (
 
 __all__ = [
     "DEFAULT_PROMINENCE",
+    "DEFAULT_HOP_S",
+    "MIN_FRAMES",
+    "default_hop_s",
     "SquealEvent",
     "EVENT_COLUMNS",
     "squeal_events",
@@ -74,10 +77,18 @@ MIN_FREQUENCY_HZ = 200.0
 #: A tonal frame's peak over the broadband floor (power ratio): 20 dB.
 DEFAULT_PROMINENCE = 100.0
 
+#: The spectrogram hop for windows of 50 ms and longer, s (shorter windows hop a tenth of their length).
+DEFAULT_HOP_S = 0.005
+
+#: The fewest spectrogram frames a record is judged from: an event needs two tonal frames, gaps of two are
+#: closed, and the noise floor is a median over the frames.
+MIN_FRAMES = 8
+
 #: An event's extent: where its envelope is at least this fraction of its peak (-20 dB).
 EXTENT_LEVEL = 0.1
 
-#: The shortest event (s): four hops of the default spectrogram; squeal lasts tens of milliseconds or more.
+#: The shortest event (s): four hops of the default spectrogram; squeal lasts tens of milliseconds or more. A
+#: window under 50 ms scales it down in proportion (as it does the hop, :func:`default_hop_s`).
 MIN_EVENT_S = 0.02
 
 #: How far an event's peak must rise over its extent's level (amplitude ratio, about 10 dB).
@@ -262,11 +273,17 @@ def burst_metrics(
     return TFMetrics(values, reasons, details)
 
 
+def default_hop_s(window_s: float) -> float:
+    """The spectrogram hop for a window of ``window_s`` (s): 5 ms, or a tenth of a window shorter than 50 ms, so
+    that a short record analysed with a short window still has frames enough to judge."""
+    return min(DEFAULT_HOP_S, window_s / 10.0)
+
+
 def squeal_events(
     x,
     sampling_rate_hz: float,
     window_s: float = 0.05,
-    hop_s: float = 0.005,
+    hop_s: float | None = None,
     threshold: float | None = None,
     prominence: float = DEFAULT_PROMINENCE,
     band_rel: float = 0.25,
@@ -274,8 +291,11 @@ def squeal_events(
     """Every squeal event of the record ``x`` sampled at ``sampling_rate_hz`` (Hz), in time order (module doc).
 
     ``threshold`` (the signal's unit) replaces the relative detection by an absolute amplitude, for a rig whose
-    noise level is known.
+    noise level is known. ``hop_s`` defaults to :func:`default_hop_s` of the window. A record with fewer than
+    :data:`MIN_FRAMES` spectrogram frames is refused (an InputError naming ``window_s``): it cannot be judged.
     """
+    if hop_s is None:
+        hop_s = default_hop_s(window_s)
     from dataclasses import replace
 
     from scipy import signal
@@ -304,6 +324,15 @@ def squeal_events(
         return out
     fs = float(sampling_rate_hz)
     check_spectrogram_size(len(x), fs, window_s, hop_s)  # a window the rate cannot fill: a time column in ms?
+    n_window, n_hop = int(round(window_s * fs)), max(int(round(hop_s * fs)), 1)
+    frames = 1 + (len(x) - n_window) // n_hop
+    if frames < MIN_FRAMES:
+        raise InputError(
+            f"a {len(x) / fs:.6g} s record holds {frames} spectrogram frames of {window_s:g} s every {hop_s:g} s, "
+            f"fewer than the {MIN_FRAMES} needed to tell a tone from noise: give a longer record or a shorter "
+            f"window (at most {(len(x) / fs) / (1 + (MIN_FRAMES - 1) / 10):.3g} s)",
+            parameter="window_s",
+        )
     f_lo, f_hi = max(MIN_FREQUENCY_HZ, 5.0 / window_s), 0.45 * fs
     if not f_lo < f_hi:
         raise InputError(
@@ -339,7 +368,10 @@ def squeal_events(
     candidates = [(a, b) for a, b in candidates if b - a >= 2]
 
     t = np.arange(len(x)) / fs
-    edge = int(round(0.005 * fs))
+    # a window under 50 ms shortens the time scales with it: the edges the band-pass leaves out, the shortest event
+    # and the envelope's averaging (at 50 ms and over they are 5, 20 and 10 ms, the default spectrogram's)
+    short = min(1.0, window_s / 0.05)
+    edge = int(round(0.005 * short * fs))
     half = int(round(0.5 * window_s * fs))
     bands: dict = {}
 
@@ -354,7 +386,7 @@ def squeal_events(
             eta = math.sqrt(math.pi / 2 * (hi_hz - lo_hz) * floor_psd / math.log(2.0))
             # the extent is read off the envelope averaged over 10 ms: noise at the crossing would move it
             valid = np.isfinite(env)
-            width = int(round(0.01 * fs))
+            width = max(int(round(0.01 * short * fs)), 1)
             total = uniform_filter1d(np.where(valid, env, 0.0), width, mode="nearest")
             count = uniform_filter1d(valid.astype(float), width, mode="nearest")
             with np.errstate(invalid="ignore", divide="ignore"):
@@ -395,7 +427,7 @@ def squeal_events(
             lo = edge + int(before[-1]) + 1 if len(before) else edge
             hi = k_pk + int(after[0]) if len(after) else len(x) - edge
             # shorter, or never rising 10 dB over where it starts: a noise peak on a fading tail, not a squeal
-            if hi - lo >= MIN_EVENT_S * fs and a_pk >= RISE * relative:
+            if hi - lo >= MIN_EVENT_S * short * fs and a_pk >= RISE * relative:
                 found.append([lo, hi, k_pk, a_pk, f_c, band, env, phase, eta])
             # the frames this extent covers are done; what is left of the candidate is looked at again
             covered = (spec.t_s >= t[lo] - 0.5 * window_s) & (spec.t_s <= t[hi - 1] + 0.5 * window_s)
@@ -423,7 +455,7 @@ def squeal_events(
 
 
 def tf_metrics(
-    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float = 0.005, threshold: float | None = None
+    x, sampling_rate_hz: float, window_s: float = 0.05, hop_s: float | None = None, threshold: float | None = None
 ) -> TFMetrics:
     """The time-frequency metrics of the loudest squeal event of ``x`` sampled at ``sampling_rate_hz`` (Hz).
 

@@ -1,0 +1,62 @@
+"""Config files read strictly: what YAML would get silently wrong is refused, naming the key and the lines."""
+
+import os
+
+import pytest
+import yaml
+
+from squeal_delay.errors import ConfigError
+from squeal_delay.pipeline.configfile import check_config_text, read_config_file
+
+
+def test_a_key_given_twice_is_refused_with_both_lines():
+    text = "mode:\n  natural_frequency_hz: 1800.0\nstability: {tau_max_s: 0.003}\nmode:\n  damping_ratio: 0.01\n"
+    assert yaml.safe_load(text)["mode"] == {"damping_ratio": 0.01}  # what YAML alone does: the first is dropped
+    with pytest.raises(ConfigError, match=r"config key 'mode' is given twice, on lines 1 and 4"):
+        check_config_text(text, "c.yaml")
+
+
+def test_a_nested_key_given_twice_names_its_path():
+    with pytest.raises(ConfigError, match=r"'simulation.contact.delay_s' is given twice, on lines 3 and 4"):
+        check_config_text("simulation:\n  contact:\n    delay_s: 0.0003\n    delay_s: 0.0004\n", "c.yaml")
+
+
+# YAML 1.1 reads 01500 as octal; 0800 is no octal, so it is text, which the schema's coercion then takes for 800
+@pytest.mark.parametrize("written, yaml_reads", [("01500", 832), ("0700", 448), ("0800", "0800"), ("-007", -7)])
+def test_a_zero_padded_number_is_refused(written, yaml_reads):
+    text = f"mode:\n  natural_frequency_hz: {written}\n"
+    assert yaml.safe_load(text)["mode"]["natural_frequency_hz"] == yaml_reads  # YAML 1.1, as Snakemake reads it
+    with pytest.raises(ConfigError, match=rf"'mode.natural_frequency_hz' = {written} \(line 2\) has a leading zero"):
+        check_config_text(text, "c.yaml")
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("mode: {natural_frequency_hz: 1500, damping_ratio: 0.005}\n", {"natural_frequency_hz": 1500}),
+        ("a: 0\nb: 0.5\nc: '01500'\nd: 0x1F\n", None),
+        ("# comments only\n", None),
+        ("", None),
+    ],
+)
+def test_a_clean_file_reads_as_yaml_does(text, expected):
+    data = check_config_text(text, "c.yaml")
+    assert data == (yaml.safe_load(text) or {})
+    if expected is not None:
+        assert data["mode"]["natural_frequency_hz"] == expected["natural_frequency_hz"]
+
+
+@pytest.mark.parametrize("text", ["42\n", "~\n", "- a\n- b\n"])
+def test_a_file_not_holding_a_mapping_is_refused_by_name(text):
+    with pytest.raises(ConfigError, match=r"^c\.yaml: a config file holds a mapping"):
+        check_config_text(text, "c.yaml")
+
+
+def test_files_that_are_not_regular_utf8_yaml_are_refused_by_name(tmp_path):
+    (tmp_path / "latin1.yaml").write_bytes("report: {title: 'M\xf6de'}\n".encode("latin-1"))
+    os.mkfifo(tmp_path / "fifo.yaml")
+    for name, problem in [("latin1.yaml", "not UTF-8"), ("fifo.yaml", "not a regular file"), ("no.yaml", "no such")]:
+        with pytest.raises(ConfigError, match=problem):
+            read_config_file(tmp_path / name)
+    with pytest.raises(ConfigError, match="not a regular file"):
+        read_config_file(tmp_path)
