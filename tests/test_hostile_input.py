@@ -450,6 +450,9 @@ CLI_CASES = [
         ["sweep", "--configfile", "{d}/octal.yaml", "--results-dir", "out"],
         "'mode.natural_frequency_hz' = 01500 (line 2)",
     ),
+    # second round: messages cut to a readable length
+    (["stability", *MODE, "--tau-max-s", "1" * 100_001], "characters)..."),
+    (["tf-metrics", "{d}/good.wav", "--channel", "x" * 100_000], "characters)..."),
     # propensity
     (["propensity", "{d}/nowhere.tsv"], "nowhere.tsv"),
     (["propensity", "{d}/dup.tsv"], "row 2"),
@@ -500,6 +503,7 @@ def test_the_command_line_refuses_by_name(cli_results, files, index):
     assert proc.returncode == 2, (proc.returncode, proc.stdout[-500:], proc.stderr[-1500:])
     assert named.replace("{d}", str(files)) in proc.stderr, proc.stderr[-1500:]
     assert "Traceback" not in proc.stderr and proc.stdout == ""
+    assert len(proc.stderr) < 3000  # the usage lines and one readable message, never an echo of a huge value
     assert left_in_cwd == []
     assert after == before  # nothing written beside the inputs, no temporary left
 
@@ -551,6 +555,17 @@ def workdir(tmp_path_factory):
         "a: &a '" + "x" * 199 + "'\nreport: {title: *a}\nb: [" + ", ".join(["*a"] * 600) + "]\n"
     )
     (d / "dup.yaml").write_text("mode:\n  natural_frequency_hz: 2.0e+7\nmode:\n  damping_ratio: 0.01\n")
+    wavfile.write(d / "tone.wav", 25600, (np.sin(2 * np.pi * 1700 * np.arange(25600) / 25600) * 3e4).astype(np.int16))
+    (d / "noise.wav").write_bytes(np.random.default_rng(3).bytes(4096))
+    sheet = "recording\tpath\tchannel\n"
+    (d / "rec_passwd.tsv").write_text(sheet + "r1\t/etc/passwd\t\n")
+    (d / "rec_noise.tsv").write_text(sheet + "r1\tnoise.wav\t\n")
+    (d / "rec_pad.tsv").write_text(sheet + "r1\ttone.wav\tPad\n")
+    (d / "rec_events.tsv").write_text(sheet + "events.csv\ttone.wav\t1\n")
+    (d / "rec_long.tsv").write_text(sheet + "a" * 100 + "\ttone.wav\t1\n")
+    mode_header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
+    (d / "modes_propensity.tsv").write_text(mode_header + "propensity.csv\t1500\t0.005\t3e7\n")
+    (d / "modes_zeros.tsv").write_text(mode_header + "m" + "0" * 20 + "\t1500\t0.005\t3e7\n")
     (d / "octal.yaml").write_text("mode:\n  natural_frequency_hz: 0700\n")
     header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
@@ -608,6 +623,14 @@ CONFIG_CASES = [
     (["--config", "mode={natural_frequency_hz: 1.0e-200}"], "mode.natural_frequency_hz"),
     (["--config", "sweeps={natural_frequency: {start: 1.0e-200, stop: 3000.0}}"], "sweeps.natural_frequency.start"),
     (["--config", "simulation={linear: {stable_delays_s: []}}"], "simulation.linear.stable_delays_s"),
+    # second round: start checks that came too late
+    (["--config", "campaign={sheet: rec_passwd.tsv}"], "recording 'r1': /etc/passwd: unknown file type"),
+    (["--config", "campaign={sheet: rec_noise.tsv}"], "noise.wav: not a readable WAV file"),
+    (["--config", "campaign={sheet: rec_pad.tsv}"], "channels of a sound file are numbered from 1"),
+    (["--config", "campaign={sheet: rec_events.tsv}"], "'events.csv' ends in .csv"),
+    (["--config", "campaign={sheet: rec_long.tsv}"], "repeated 100 times"),
+    (["--config", "mode_sheet=modes_propensity.tsv"], "'propensity.csv' ends in .csv"),
+    (["--config", "mode_sheet=modes_zeros.tsv"], "'0' repeated 20 times"),
 ]
 
 
@@ -721,3 +744,15 @@ def test_a_config_file_of_comments_only_is_an_empty_config(files, tmp_path):
     proc = run([str(BIN / "squeal-delay"), "sweep", "--configfile", "comments.yaml", "--results-dir", "out"], tmp_path)
     assert proc.returncode == 0, proc.stderr[-1500:]
     assert (tmp_path / "out" / "sweeps" / "min_delay_vs_coupling.csv").is_file()
+
+
+def test_a_run_that_overflows_at_once_has_a_summary_that_agrees_with_itself(tmp_path):
+    """An amplitude of -1e308 overflows in the first step of the pulse: the warning says so (it said "|x| = 0 m,
+    past 1 m") and the metadata's largest |x| is infinite, as its grew_past_1_m says."""
+    out = tmp_path / "o.csv"
+    args = [*MODE, "--delay", "0.0003", "--duration", "0.05", "--impulse-amplitude", "-1e308", "--out", str(out)]
+    proc = run([str(BIN / "squeal-delay"), "simulate", *args], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    assert "passes the floating-point range at t = 0.01" in proc.stderr and "|x| = 0 m" not in proc.stderr
+    meta = json.loads((tmp_path / "o.csv.json").read_text())
+    assert meta["grew_past_1_m"] is True and meta["max_abs_x_m"] == "inf" and meta["overflow_at_s"] > 0.01

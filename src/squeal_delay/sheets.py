@@ -86,6 +86,31 @@ def _quick_checks(schema: dict):
     return checks
 
 
+#: The endings of the files the pipeline writes. A run name (a mode, a recording) names a folder of results beside
+#: such files (``results/modes/propensity.csv``), so it may not end in one.
+RESERVED_ENDINGS = (".csv", ".json", ".parquet", ".npy", ".png", ".svg", ".ipynb", ".html", ".md", ".log")
+
+# a name ending in a part repeated 20 times or more ("aaaa...", "m" and 20 zeros): Snakemake takes such a wildcard
+# for a rule that feeds itself and stops (PeriodicWildcardError)
+_PERIODIC_TAIL = re.compile(r"((.+?)\2{19,})$")
+
+
+def run_name_problem(name: str) -> str | None:
+    """Why ``name`` cannot name a run (a mode of a mode sheet, a recording of a recording sheet) in the results
+    layout, or None: it ends in the ending of a file the pipeline writes, or in a part repeated 20 times or more."""
+    lowered = name.lower()
+    ending = next((e for e in RESERVED_ENDINGS if lowered.endswith(e)), None)
+    if ending is not None:
+        return f"ends in {ending}, which would name a folder of results as one of the pipeline's files: rename it"
+    periodic = _PERIODIC_TAIL.search(name)
+    if periodic is not None:
+        return (
+            f"ends in {periodic.group(2)!r} repeated {len(periodic.group(1)) // len(periodic.group(2))} times, which "
+            "Snakemake takes for a rule feeding itself: rename it"
+        )
+    return None
+
+
 def read_sheet(path, schema: dict, what: str, key: str, error, max_rows: int = MAX_SHEET_ROWS) -> list[dict]:
     """The rows of the tab-separated sheet ``path`` as dicts, checked against ``schema`` (one row's schema).
 
@@ -108,7 +133,9 @@ def read_sheet(path, schema: dict, what: str, key: str, error, max_rows: int = M
     text, problem = decode_utf8(path.read_bytes())
     if problem is not None:
         fail(problem)
-    lines = [(i + 1, line) for i, line in enumerate(text.splitlines()) if line.strip() and not line.startswith("#")]
+    # only \n and \r\n end a row: str.splitlines would also split at U+2028, U+0085 and the like inside a label
+    rows = (line.removesuffix("\r") for line in text.split("\n"))
+    lines = [(i + 1, line) for i, line in enumerate(rows) if line.strip() and not line.startswith("#")]
     allowed = schema["properties"]
     required = list(schema.get("required", []))
     optional = [c for c in allowed if c not in required]
@@ -174,6 +201,9 @@ def read_sheet(path, schema: dict, what: str, key: str, error, max_rows: int = M
         for name in numeric:
             if name in record and not math.isfinite(record[name]):
                 fail(f"{where}, column '{name}': {record[name]!r} is not finite")
+        problem = run_name_problem(str(record[key]))
+        if problem is not None:
+            fail(f"{where}, column '{key}': {record[key]!r} {problem}")
         if record[key] in seen:
             fail(
                 f"{where}, column '{key}': {record[key]!r} is also the name of row {seen[record[key]]}; "

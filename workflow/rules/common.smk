@@ -31,6 +31,7 @@ try:
         read_mode_sheet,
     )
     from squeal_delay.pipeline.specs import CHARTS, build_specs
+    from squeal_delay.signals.readers import probe_recording
     from squeal_delay.signals.timefreq import check_spectrogram_size
 except ImportError as err:
     raise WorkflowError(
@@ -153,6 +154,13 @@ else:
                 f"Invalid configuration: campaign.sheet: {SPECS.campaign.sheet}: recording "
                 f"{_r.name!r}: {_r.path}: {_problem}"
             )
+        try:  # its ending, and what its header says, before any job reads it
+            probe_recording(_r.path, _r.channel)
+        except SignalError as err:
+            raise WorkflowError(
+                f"Invalid configuration: campaign.sheet: {SPECS.campaign.sheet}: recording "
+                f"{_r.name!r}: {err}"
+            ) from None
 
 
 def specs(*names, **extra):

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import sys
 
+from squeal_delay.cli.options import readable
 from squeal_delay.cli.parser import (
     build_parser,
     normalized_argv,
@@ -43,14 +44,14 @@ def main(argv=None) -> int:
                 break
             if token.startswith("--") and token.partition("=")[0] not in known:
                 flags = [f for f in known if f.startswith("--")]
-                parser.exit(2, f"{parser.prog} {command}: error: {unknown_option_message(token, flags)}\n")
+                parser.exit(2, f"{parser.prog} {command}: error: {readable(unknown_option_message(token, flags))}\n")
     args = parser.parse_args(argv)
     for warning in unit_slip_warnings(args):
         print(f"{parser.prog} {args.command}: warning: {warning}", file=sys.stderr)
     try:
         text = args.handler(args)
     except InputError as err:  # a user's mistake found after parsing; any other error is a bug: a traceback
-        parser.exit(2, f"{parser.prog} {args.command}: error: {err}\n")
+        parser.exit(2, f"{parser.prog} {args.command}: error: {readable(str(err))}\n")
     except KeyboardInterrupt:
         parser.exit(130, f"{parser.prog} {args.command}: interrupted; nothing was written\n")
     except OSError as err:  # the output could not be written (disk full, permissions)

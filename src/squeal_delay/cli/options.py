@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -15,6 +16,14 @@ from squeal_delay.model.mode import ModeParameters
 from squeal_delay.pipeline.config import schema_default
 from squeal_delay.progress import Step
 from squeal_delay.schemas import load_schema
+
+_LONG_WORD = re.compile(r"\S{121,}")
+
+
+def readable(message: str) -> str:
+    """``message`` with every echoed word over 120 characters cut to its start and end (a 100 000-digit number
+    or a 100 kB channel name is refused by name, not printed whole)."""
+    return _LONG_WORD.sub(lambda m: f"{m[0][:60]}...({len(m[0])} characters)...{m[0][-20:]}", message)
 
 
 def number_type(text: str) -> float:

@@ -14,6 +14,7 @@ from squeal_delay.cli.options import (
     bounded_type,
     count_type,
     number_type,
+    readable,
     schema_range,
     whole_type,
 )
@@ -44,7 +45,7 @@ class _Parser(argparse.ArgumentParser):
             close = difflib.get_close_matches(match[1], list(self._subcommands), n=1, cutoff=0.6)
             if close:
                 message += f"; did you mean {close[0]}?"
-        super().error(message)
+        super().error(readable(message))
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -266,7 +266,7 @@ def run_simulate(args) -> str:
         "made_by": f"squeal-delay {__version__} simulate",
         "parameters": run_parameters(args),
         "rows": len(finite.t_s),
-        "max_abs_x_m": peak,
+        "max_abs_x_m": math.inf if overflow is not None else peak,  # of the run, not only of the rows written
         "grew_past_1_m": peak > 1.0 or overflow is not None,
         "overflow_at_s": None if overflow is None else float(result.t_s[overflow]),
         "accurate": accurate,
@@ -280,7 +280,13 @@ def run_simulate(args) -> str:
             f"{rk4_drift(args.dt_s, mode_of(args)):.1e} per period (under 1e-3 needs --dt-s <= "
             f"{args.dt_s * margin:.3g}, or --scheme rk6)",
         )
-    if peak > 1.0 or overflow is not None:
+    if overflow is not None:
+        warn(
+            args,
+            f"the response passes the floating-point range at t = {result.t_s[overflow]:.6g} s: it grows without "
+            "bound, far outside a brake's vibration (--contact-separation bounds it where the model allows)",
+        )
+    elif peak > 1.0:
         warn(
             args,
             f"the response grows to |x| = {peak:.3g} m, past 1 m: far outside a brake's vibration (linear growth "

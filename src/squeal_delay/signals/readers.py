@@ -32,11 +32,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from squeal_delay.signals.instruments import _read_mdf, _read_sound, _read_tdms, _read_uff
+from squeal_delay.signals.instruments import _channel_number, _read_mdf, _read_sound, _read_tdms, _read_uff
 from squeal_delay.signals.samples import TIME_UNITS, Recording, _error
 from squeal_delay.signals.tables import _read_csv, _read_npy, _read_parquet
 
-__all__ = ["FORMATS", "read_recording"]
+__all__ = ["FORMATS", "read_recording", "probe_recording"]
 
 
 #: File endings and the format each is read as.
@@ -76,3 +76,37 @@ def read_recording(path, sampling_rate_hz=None, channel=None, time_unit=None, ti
     if time_unit is not None and time_unit not in TIME_UNITS:
         _error(path, f"unknown time unit {time_unit!r}; use one of {', '.join(TIME_UNITS)}", "--time-unit")
     return _READERS[kind](path, sampling_rate_hz, channel, time_unit, time_column)
+
+
+def probe_recording(path, channel=None) -> None:
+    """Check, without reading the samples, what can be checked of ``path`` before a job reads it: an ending of a
+    format read, and for a sound file a readable header and a channel numbered within it, for an NPY file a
+    readable header. Raises :class:`squeal_delay.errors.SignalError` naming the file (the workflow's start check
+    of every recording of a recording sheet; a job finds the rest).
+    """
+    path = Path(path)
+    kind = FORMATS.get(path.suffix.lower())
+    if kind is None:
+        _error(
+            path,
+            f"unknown file type {path.suffix or '(no ending)'!r}; the formats read are {', '.join(sorted(FORMATS))}",
+        )
+    if kind == "sound":
+        import soundfile as sf
+
+        try:
+            info = sf.info(str(path))
+        except Exception as err:  # libsndfile's own message says what it could not read
+            _error(path, f"not a readable {path.suffix[1:].upper()} file ({str(err).split(':', 1)[-1].strip()[:160]})")
+        _channel_number(path, channel, info.channels)
+    elif kind == "npy":
+        import numpy as np
+
+        with open(path, "rb") as handle:
+            try:
+                version = np.lib.format.read_magic(handle)
+                (np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0)(
+                    handle
+                )
+            except ValueError as err:
+                _error(path, f"not a readable NPY file ({err})")
