@@ -83,6 +83,7 @@ def make_files(d: Path) -> None:
     t6 = np.arange(154) / 25600.0  # 6 ms: two frames of a 5 ms window
     wavfile.write(d / "six_ms.wav", 25600, (np.sin(2 * np.pi * 1700 * t6) * 30000).astype(np.int16))
     (d / "dup.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\nmode:\n  damping_ratio: 0.01\n")
+    (d / "loop.csv").symlink_to("loop.csv")
     (d / "octal.yaml").write_text("mode:\n  natural_frequency_hz: 01500\n")
     (d / "backwards.csv").write_text("t_s,v\n0,1\n0.002,2\n0.001,1\n")
     (d / "twice.csv").write_text("t_s,v,v\n0,1,1\n0.001,2,2\n")
@@ -450,6 +451,14 @@ CLI_CASES = [
         ["sweep", "--configfile", "{d}/octal.yaml", "--results-dir", "out"],
         "'mode.natural_frequency_hz' = 01500 (line 2)",
     ),
+    # second round: odd paths
+    (["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "{d}/loop.csv"], "symlink loop"),
+    (
+        ["simulate", *MODE, "--delay", "0.0003", "--duration", "0.05", "--out", "{d}/good.wav/o.csv"],
+        "is a file, not a folder",
+    ),
+    (["tf-metrics", "{d}/loop.csv"], "loop.csv: a symlink loop"),
+    (["propensity", "{d}/loop.csv"], "symlink loop"),
     # second round: messages cut to a readable length
     (["stability", *MODE, "--tau-max-s", "1" * 100_001], "characters)..."),
     (["tf-metrics", "{d}/good.wav", "--channel", "x" * 100_000], "characters)..."),

@@ -170,3 +170,30 @@ def test_a_csv_row_of_the_wrong_length_names_the_file_and_line(tmp_path):
     path = write_text(tmp_path / "bad.csv", "a,b\n1,2\n3\n")
     with pytest.raises(ValueError, match=r"bad.csv: line 3 has 1 fields, the header 2"):
         read_csv_columns(path)
+
+
+def test_a_short_write_names_the_file_and_the_likely_cause(tmp_path):
+    """numpy's "1000000 requested and 524224 written" (a full disk) names neither file nor cause: atomic writes
+    re-raise it naming the file they were writing, and leave nothing behind."""
+    from squeal_delay.io import atomic_path
+
+    target = tmp_path / "run.npy"
+    with pytest.raises(OSError) as caught:
+        with atomic_path(target) as tmp:
+            tmp.write_bytes(b"partial")
+            raise OSError("1000000 requested and 524224 written")
+    assert caught.value.filename == str(target) and "is the disk full?" in caught.value.strerror
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_output_and_input_problems_name_what_is_wrong(tmp_path):
+    from squeal_delay.io import input_file_problem, output_file_problem
+
+    (tmp_path / "loop.csv").symlink_to("loop.csv")
+    (tmp_path / "a_file").write_text("x")
+    assert "symlink loop" in output_file_problem(tmp_path / "loop.csv")
+    assert "symlink loop" in input_file_problem(tmp_path / "loop.csv")
+    assert output_file_problem(tmp_path / "a_file" / "o.csv") == f"{tmp_path / 'a_file'} is a file, not a folder"
+    assert "does not exist" in output_file_problem(tmp_path / "no" / "o.csv")
+    assert output_file_problem(tmp_path) == "is a folder; give a file name"
+    assert output_file_problem(tmp_path / "o.csv") is None

@@ -8,6 +8,7 @@ beside the target and renamed into place, so a failed run never leaves a half-wr
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -33,6 +34,7 @@ __all__ = [
     "write_json",
     "redirect_output",
     "input_file_problem",
+    "output_file_problem",
     "decode_utf8",
 ]
 
@@ -119,6 +121,13 @@ def atomic_path(path, suffix: str = ".tmp"):
     try:
         yield Path(tmp)
         os.replace(tmp, path)
+    except OSError as err:  # the file it was for, and the cause, in one line (numpy's short write names neither)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        if err.filename not in (None, tmp, str(tmp)):
+            raise
+        cause = err.strerror or f"{err} (is the disk full?)"
+        raise OSError(err.errno, cause, str(path)) from err
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
@@ -353,9 +362,20 @@ def read_csv_columns(path, text_columns: Sequence[str] = ()) -> dict[str, np.nda
     return out
 
 
+def _is_symlink_loop(path: Path) -> bool:
+    try:
+        os.stat(path)
+    except OSError as err:
+        return err.errno == errno.ELOOP
+    return False
+
+
 def input_file_problem(path) -> str | None:
-    """What is wrong with ``path`` as an input file (a folder, a device, missing, empty), or None if nothing."""
+    """What is wrong with ``path`` as an input file (a folder, a device, missing, empty, a symlink loop), or None if
+    nothing."""
     path = Path(path)
+    if _is_symlink_loop(path):
+        return "a symlink loop (its links lead back to themselves)"
     if path.is_dir():
         return "is a folder, not a file"
     if not path.exists():
@@ -364,6 +384,27 @@ def input_file_problem(path) -> str | None:
         return "not a regular file (a device, pipe or socket)"
     if path.stat().st_size == 0:
         return "the file is empty"
+    return None
+
+
+def output_file_problem(path) -> str | None:
+    """What stops ``path`` from being written as a file (a folder, a symlink loop, a folder of it that is a file,
+    missing or not writable), or None if nothing."""
+    path = Path(path)
+    if _is_symlink_loop(path):
+        return "a symlink loop (its links lead back to themselves)"
+    if path.is_dir():
+        return "is a folder; give a file name"
+    parent = Path(os.path.abspath(path)).parent
+    ancestor = parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if ancestor.exists() and not ancestor.is_dir():
+        return f"{ancestor} is a file, not a folder"
+    if not parent.is_dir():
+        return f"its folder {parent} does not exist"
+    if not os.access(parent, os.W_OK) or parent.parts[1:2] in (("proc",), ("sys",), ("dev",)):
+        return f"cannot write into its folder {parent}"
     return None
 
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 import sys
 from pathlib import Path
 
 from squeal_delay.errors import UsageError
+from squeal_delay.io import output_file_problem
 from squeal_delay.model.mode import ModeParameters
 from squeal_delay.pipeline.config import schema_default
 from squeal_delay.progress import Step
@@ -207,12 +207,9 @@ def check_output_file(option: str, path: str, endings) -> None:
     out = Path(path)
     if out.suffix.lower() not in endings:
         raise UsageError(option, f"the file ending must be one of {', '.join(endings)}, got {path!r}")
-    if out.is_dir():
-        raise UsageError(option, f"{path!r} is a folder; give a file name")
-    if not out.resolve().parent.is_dir():
-        raise UsageError(option, f"the folder of {path!r} does not exist")
-    if not os.access(out.resolve().parent, os.W_OK):
-        raise UsageError(option, f"cannot write into the folder of {path!r}")
+    problem = output_file_problem(out)
+    if problem is not None:
+        raise UsageError(option, f"{path!r}: {problem}")
 
 
 def make_folders(paths) -> None:

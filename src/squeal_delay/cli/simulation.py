@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import math
-import os
 import sys
-from pathlib import Path
 
 from squeal_delay import __version__
 from squeal_delay.cli.options import (
@@ -203,15 +201,7 @@ def run_simulate(args) -> str:
     from squeal_delay.simulation.inputs import ContactSeparation, Excitation, parse_delay_schedule
     from squeal_delay.simulation.simulate import SCHEMES, simulate
 
-    if Path(args.out).suffix.lower() not in TABLE_FORMATS:
-        raise UsageError("--out", f"the file ending must be one of {', '.join(TABLE_FORMATS)}, got {args.out!r}")
-    out = Path(args.out)
-    if out.is_dir():
-        raise UsageError("--out", f"{args.out!r} is a folder; give a file name ending in .csv or .parquet")
-    if not out.resolve().parent.is_dir():
-        raise UsageError("--out", f"the folder of {args.out!r} does not exist")
-    if not os.access(out.resolve().parent, os.W_OK) or out.resolve().parts[1:2] in (("proc",), ("sys",), ("dev",)):
-        raise UsageError("--out", f"cannot write into the folder of {args.out!r}")
+    check_output_file("--out", args.out, TABLE_FORMATS)
     contact_options = {
         "--normal-force-N": args.normal_force_N,
         "--friction-coefficient": args.friction_coefficient,
