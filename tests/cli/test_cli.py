@@ -638,7 +638,7 @@ def test_a_users_config_file_changes_what_sweep_writes(tmp_path, capsys):
     [
         (["sweep", "stiffness"], "argument PARAMETER: 'stiffness' is not one of the config's sweeps"),
         (["chart", "tau_damping"], "argument PLANE: 'tau_damping' is not one of the config's charts"),
-        (["sweep", "--configfile", "no/such.yaml"], "argument --configfile: 'no/such.yaml' is not a file"),
+        (["sweep", "--configfile", "no/such.yaml"], "argument --configfile: no/such.yaml: no such file"),
         (["map", "--results-dir", "README.md"], "argument --results-dir: 'README.md' is a file, not a folder"),
         (["map", "--results-dir", "/proc/x"], "argument --results-dir: cannot write under '/proc/x'"),
         (["sweep", "--results-dir", ""], "argument --results-dir: must name a folder, got an empty string"),
