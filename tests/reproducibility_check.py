@@ -88,14 +88,14 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
     common = (copy / "workflow/rules/common.smk").read_text()
     sections = re.findall(r'^    "[A-Z]+": "([^"]+)",$', common.split("REPORT_ITEMS")[0], flags=re.M)
     problems = [f"section {s!r} missing" for s in sections if s not in html]
-    marked = re.findall(
-        r'reported\(\s*"([^"]+)",\s*"([^"]+)"',
-        "".join(f.read_text() for f in sorted((copy / "workflow/rules").glob("*.smk"))),
-    )
+    rules = "".join(f.read_text() for f in sorted((copy / "workflow/rules").glob("*.smk")))
+    # a figure's PNG (figure_outputs("name")) and every other output marked reported(RESULTS.<folder>("file"), "name")
+    marked = [(f"{name}.png", name) for name in re.findall(r'figure_outputs\("(\w+)"\)', rules)]
+    marked += re.findall(r'reported\(\s*RESULTS\.\w+\("([^"]+)"\),\s*"(\w+)"', rules)
     if len(marked) < 30:
         problems.append(f"only {len(marked)} outputs are marked with report()")
     for path, name in marked:
-        caption = (copy / "workflow/report" / f"{name}.rst").read_text().split(":")[0][:40]
+        caption = (copy / "workflow/report" / f"{name}.rst").read_text().split("{{")[0].split(":")[0][:40]
         if Path(path).name not in html:
             problems.append(f"{path} missing")
         if caption not in html:
