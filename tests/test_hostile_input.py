@@ -765,3 +765,68 @@ def test_a_run_that_overflows_at_once_has_a_summary_that_agrees_with_itself(tmp_
     assert "passes the floating-point range at t = 0.01" in proc.stderr and "|x| = 0 m" not in proc.stderr
     meta = json.loads((tmp_path / "o.csv.json").read_text())
     assert meta["grew_past_1_m"] is True and meta["max_abs_x_m"] == "inf" and meta["overflow_at_s"] > 0.01
+
+
+def _burst_csv(path, seconds, rate_hz=51200.0, float_format="%.9g"):
+    """A clean 1700 Hz tone under noise, as pandas writes a table: time to nine significant digits, so the later
+    stamps are coarser than the early ones (1e-6 s from 100 s on, 1e-11 s at the start)."""
+    t = np.arange(int(seconds * rate_hz)) / rate_hz
+    x = np.sin(2 * np.pi * 1700.0 * t) + 0.01 * np.random.default_rng(0).standard_normal(len(t))
+    pd.DataFrame({"t_s": t, "a_m_s2": x}).to_csv(path, index=False, float_format=float_format)
+    return path
+
+
+def test_a_46_mb_csv_of_2_million_rows_is_analysed_in_bounded_memory(tmp_path):
+    """39 s at 51.2 kHz: it ran out of memory under 2 GB (the resolution check made a string per row, and the
+    spectrogram was refused with advice to use a hop option tf-metrics does not have)."""
+    path = _burst_csv(tmp_path / "long.csv", 39.0625)
+    assert path.stat().st_size > 40e6
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(path), "--format", "csv"], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert len(rows) == 1 and float(rows[0]["center_freq_hz"]) == pytest.approx(1700.0, rel=1e-4)
+
+
+def test_stamps_written_to_significant_digits_are_judged_each_by_its_own(tmp_path):
+    """``%.6g`` writes 256 Hz stamps exact below 1 s, to 1e-4 s from 10 s and to 1e-3 s from 100 s: each is
+    within its own rounding, so the table is uniform (the finest resolution of any stamp, applied to all, called
+    it uneven); a sample dropped at 150 s is still found."""
+    rate = 256.0
+    t = np.arange(int(200 * rate)) / rate
+    x = np.sin(2 * np.pi * 40.0 * t)
+    frame = pd.DataFrame({"t_s": t, "v": x})
+    frame.to_csv(tmp_path / "g.csv", index=False, float_format="%.6g")
+    from squeal_delay.signals.measured import read_signal
+
+    assert read_signal(tmp_path / "g.csv").sampling_rate_hz == pytest.approx(rate, rel=1e-6)
+    frame.drop(index=int(150 * rate)).to_csv(tmp_path / "gap.csv", index=False, float_format="%.6g")
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", "gap.csv"], tmp_path)
+    assert proc.returncode == 2 and "unevenly spaced (a step of 0.008 s" in proc.stderr
+    assert f"at row {int(150 * rate) + 1}" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_39_s_wav_at_51_2_khz_is_analysed(tmp_path):
+    """It was refused with "use a hop of at least 0.008 s", an option tf-metrics does not have."""
+    t = np.arange(int(39 * 51200)) / 51200.0
+    x = 0.5 * np.sin(2 * np.pi * 2300.0 * t) * (t > 10) * (t < 30)
+    x += 0.001 * np.random.default_rng(1).standard_normal(len(t))
+    wavfile.write(tmp_path / "long.wav", 51200, (x * 32767).astype(np.int16))
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", "long.wav", "--format", "csv"], tmp_path)
+    assert proc.returncode == 0, proc.stderr[-1500:]
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert len(rows) == 1 and float(rows[0]["center_freq_hz"]) == pytest.approx(2300.0, rel=1e-4)
+    assert float(rows[0]["start_s"]) == pytest.approx(10.0, abs=0.05)
+    assert float(rows[0]["end_s"]) == pytest.approx(30.0, abs=0.05)
+
+
+def test_a_table_longer_than_the_limit_is_refused_before_it_is_parsed(tmp_path):
+    """1.1e7 rows: counted in the pass that finds the encoding, refused at once with the memory it would need."""
+    path = tmp_path / "long.csv"
+    with open(path, "w") as handle:
+        handle.write("t_s,v\n")
+        block = "".join(f"{k},{k % 3}\n" for k in range(100_000))
+        for _ in range(110):
+            handle.write(block)
+    proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(path), "--sampling-rate-hz", "1"], tmp_path)
+    assert proc.returncode == 2 and "1.1e+07 samples, more than the 1e+07 allowed" in proc.stderr
+    assert "Traceback" not in proc.stderr

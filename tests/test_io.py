@@ -4,6 +4,7 @@ import json
 import os
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from squeal_delay.io import csv_text, format_value, json_text, write_columns, write_text
@@ -197,3 +198,23 @@ def test_output_and_input_problems_name_what_is_wrong(tmp_path):
     assert "does not exist" in output_file_problem(tmp_path / "no" / "o.csv")
     assert output_file_problem(tmp_path) == "is a folder; give a file name"
     assert output_file_problem(tmp_path / "o.csv") is None
+
+
+def test_a_long_csv_is_written_without_a_copy_of_every_column(tmp_path):
+    """A frame per chunk: the peak traced memory is one chunk's text, under 75% of the columns' size (a frame of
+    the whole run copied every column at once, and a 9e6-step simulate --out ran out of memory there)."""
+    import tracemalloc
+
+    n = 100_000
+    columns = {name: np.linspace(k, k + 1, n) for k, name in enumerate(("t_s", "x_m", "v_m_s", "a_m_s2"))}
+    size = sum(a.nbytes for a in columns.values())
+    write_columns(tmp_path / "warm.csv", {k: a[:10] for k, a in columns.items()})  # pandas' first-call caches
+    tracemalloc.start()
+    try:
+        write_columns(tmp_path / "run.csv", columns, chunk_rows=n // 50)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 0.75 * size, f"{peak / 1e6:.1f} MB traced for {size / 1e6:.0f} MB of columns"
+    back = pd.read_csv(tmp_path / "run.csv")
+    assert np.array_equal(back["a_m_s2"].to_numpy(), columns["a_m_s2"])

@@ -194,14 +194,17 @@ def companion_json(path) -> Path:
     return path.with_name(path.name + ".json")
 
 
-def write_columns(path, columns: Mapping[str, object], progress=None, metadata: Mapping | None = None) -> Path:
+def write_columns(
+    path, columns: Mapping[str, object], progress=None, metadata: Mapping | None = None, chunk_rows: int = 200_000
+) -> Path:
     """Write equal-length columns (arrays) as CSV or Parquet, chosen by the file ending, atomically.
 
     CSV floats use the shortest round-trip form (as :func:`format_value`); Parquet is written by pyarrow
     with zstd compression and no timestamps. ``progress``, if given, wraps the CSV's chunk loop
     (e.g. ``tqdm``) for large outputs. ``metadata`` (how the file was made: the command's parameters, what the
     run did) goes into the Parquet file's key-value metadata under :data:`METADATA_KEY`, or for a CSV file into
-    its companion JSON (:func:`companion_json`), as sorted JSON.
+    its companion JSON (:func:`companion_json`), as sorted JSON. A CSV is formatted ``chunk_rows`` rows at a
+    time, so its memory is the columns and one chunk's text.
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -223,13 +226,15 @@ def write_columns(path, columns: Mapping[str, object], progress=None, metadata: 
         return path
     import pandas as pd
 
-    frame = pd.DataFrame(arrays)
+    rows = lengths.pop() if lengths else 0
     with atomic_path(path, suffix=suffix) as tmp:
-        chunk = 200_000
-        starts = range(0, max(len(frame), 1), chunk)
+        chunk = chunk_rows
+        starts = range(0, max(rows, 1), chunk)
         with open(tmp, "w", encoding="utf-8", newline="") as handle:
             for k, i in enumerate(progress(starts) if progress else starts):
-                frame.iloc[i : i + chunk].to_csv(handle, index=False, header=(k == 0), lineterminator="\n")
+                # a frame per chunk: one of the whole run would copy every column at once
+                frame = pd.DataFrame({name: a[i : i + chunk] for name, a in arrays.items()})
+                frame.to_csv(handle, index=False, header=(k == 0), lineterminator="\n")
     if metadata is not None:
         write_json(companion_json(path), metadata)
     return path

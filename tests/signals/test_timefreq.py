@@ -130,3 +130,27 @@ def test_noise_alone_has_no_metrics():
     m = tf_metrics(rng.standard_normal(int(0.5 * FS)), FS).as_dict()
     assert all(m[k] is None for k in METRIC_KEYS)
     assert set(m["reasons"]) == set(METRIC_KEYS)
+
+
+@pytest.mark.parametrize("window_s, hop_s", [(0.05, 0.005), (0.02, 0.002), (0.005, 0.0005)])
+def test_spectrogram_frames_lie_inside_the_signal_and_the_track_is_the_whole_spectrograms(window_s, hop_s):
+    """Every frame kept lies within the record (the first was centred at t = 0, half of it padding); and the
+    ridge, computed a block of frames at a time, equals the whole spectrogram's, bit for bit."""
+    from squeal_delay.signals import timefreq
+
+    t, x = tone(1700.0, seconds=2.0)
+    spec = spectrogram(x, FS, window_s, hop_s, zero_pad=2)
+    n = int(round(window_s * FS))
+    assert spec.t_s[0] - n / 2 / FS >= -1.5 / FS and spec.t_s[-1] + n / 2 / FS <= t[-1] + 2 / FS  # a sample: centring
+    assert len(spec.t_s) == 1 + (len(x) - n) // int(round(hop_s * FS))
+    f_ridge, p_ridge = ridge(spec, 400.0, 10_000.0)
+    original = timefreq._TRACK_BLOCK_VALUES
+    try:
+        timefreq._TRACK_BLOCK_VALUES = 50_000  # many blocks
+        track = timefreq.ridge_track(x, FS, window_s, hop_s, 400.0, 10_000.0, zero_pad=2)
+    finally:
+        timefreq._TRACK_BLOCK_VALUES = original
+    inside = (spec.f_hz >= 400.0) & (spec.f_hz <= 10_000.0)
+    assert np.array_equal(track.t_s, spec.t_s) and np.array_equal(track.f_hz, f_ridge)
+    assert np.array_equal(track.power, p_ridge)
+    assert np.array_equal(track.band_median, np.median(spec.power[inside], axis=0))

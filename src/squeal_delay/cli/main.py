@@ -31,8 +31,22 @@ def _stop_on_sigterm() -> None:
         signal.signal(signal.SIGTERM, handler)
 
 
+def _use_the_system_allocator_for_arrow() -> None:
+    """Let pyarrow (Parquet, large CSV) allocate with malloc, unless the user chose otherwise.
+
+    Its default allocator reserves about 1 GB of address space on first use. Memory it is not, but an
+    address-space limit counts it (``ulimit -v``, and clusters that cap virtual memory), so a job under a 2 GB
+    cap would have 1 GB left for its data. The command is a process of its own, so this choice is its to make;
+    the library leaves it alone.
+    """
+    import os
+
+    os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
+
+
 def main(argv=None) -> int:
     _stop_on_sigterm()
+    _use_the_system_allocator_for_arrow()
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     argv = normalized_argv(argv, option_table(parser))

@@ -52,9 +52,8 @@ from squeal_delay.signals.timefreq import (
     TFMetrics,
     _power_of_two_scale,
     bandpass,
-    check_spectrogram_size,
-    ridge,
-    spectrogram,
+    check_window,
+    ridge_track,
 )
 
 __all__ = [
@@ -323,7 +322,7 @@ def squeal_events(
             out.append(replace(e, peak_level=e.peak_level * scale, metrics=metrics))
         return out
     fs = float(sampling_rate_hz)
-    check_spectrogram_size(len(x), fs, window_s, hop_s)  # a window the rate cannot fill: a time column in ms?
+    check_window(len(x), fs, window_s)  # a window the rate cannot fill: a time column in ms?
     n_window, n_hop = int(round(window_s * fs)), max(int(round(hop_s * fs)), 1)
     frames = 1 + (len(x) - n_window) // n_hop
     if frames < MIN_FRAMES:
@@ -343,10 +342,9 @@ def squeal_events(
     # high-passed at half the lowest frequency searched (4th-order Butterworth, both ways): trends and slow
     # vibration leak through a window into every bin and would stand out of the noise like a tone
     sos = signal.butter(4, 0.5 * MIN_FREQUENCY_HZ, btype="highpass", fs=fs, output="sos")
-    spec = spectrogram(signal.sosfiltfilt(sos, x), fs, window_s, hop_s, zero_pad=2)
-    inside = (spec.f_hz >= f_lo) & (spec.f_hz <= f_hi)
-    f_ridge, p_ridge = ridge(spec, f_lo, f_hi)
-    floor_psd = float(np.median(np.median(spec.power[inside], axis=0)))
+    track = ridge_track(signal.sosfiltfilt(sos, x), fs, window_s, hop_s, f_lo, f_hi, zero_pad=2)
+    f_ridge, p_ridge = track.f_hz, track.power
+    floor_psd = float(np.median(track.band_median))
     enbw_hz = 1.5 / window_s  # Hann window: a tone of amplitude a has peak density a^2 / 2 / ENBW
     if threshold is not None:
         tonal = np.sqrt(2.0 * p_ridge * enbw_hz) >= threshold
@@ -376,8 +374,10 @@ def squeal_events(
     bands: dict = {}
 
     def band_of(f_c: float):
-        """The band-passed signal around f_c, its smoothed envelope, unwrapped phase and noise level (cached)."""
+        """The band-passed signal around f_c, its smoothed envelope, unwrapped phase and noise level (the last band
+        is kept: each holds five copies of the record, so a long record with many bands would not fit)."""
         if f_c not in bands:
+            bands.clear()
             lo_hz, hi_hz = f_c * (1 - band_rel), min(f_c * (1 + band_rel), 0.49 * fs)
             band = bandpass(x, fs, lo_hz, hi_hz)
             analytic = signal.hilbert(band)
@@ -410,8 +410,8 @@ def squeal_events(
             loud = same[p_ridge[same] >= 0.25 * p_ridge[j]]
             f_c = float(np.median(f_ridge[loud]))
             band, env, phase, eta, slow = band_of(f_c)
-            i0 = max(int(round(spec.t_s[c] * fs)) - half, edge)
-            i1 = min(int(round(spec.t_s[d - 1] * fs)) + half, len(x) - edge)
+            i0 = max(int(round(track.t_s[c] * fs)) - half, edge)
+            i1 = min(int(round(track.t_s[d - 1] * fs)) + half, len(x) - edge)
             left[c:d] = False
             if i1 <= i0 or not np.isfinite(env[i0:i1]).any():
                 continue
@@ -428,9 +428,9 @@ def squeal_events(
             hi = k_pk + int(after[0]) if len(after) else len(x) - edge
             # shorter, or never rising 10 dB over where it starts: a noise peak on a fading tail, not a squeal
             if hi - lo >= MIN_EVENT_S * short * fs and a_pk >= RISE * relative:
-                found.append([lo, hi, k_pk, a_pk, f_c, band, env, phase, eta])
+                found.append([lo, hi, k_pk, a_pk, f_c])
             # the frames this extent covers are done; what is left of the candidate is looked at again
-            covered = (spec.t_s >= t[lo] - 0.5 * window_s) & (spec.t_s <= t[hi - 1] + 0.5 * window_s)
+            covered = (track.t_s >= t[lo] - 0.5 * window_s) & (track.t_s <= t[hi - 1] + 0.5 * window_s)
             left[c:d] = ~covered[c:d]
             left[j] = False
 
@@ -445,7 +445,8 @@ def squeal_events(
     merged.sort(key=lambda e: e[0])
 
     events = []
-    for lo, hi, _, a_pk, f_c, band, env, phase, eta in merged:
+    for lo, hi, _, a_pk, f_c in merged:
+        band, env, phase, eta, _ = band_of(f_c)
         at_start, at_end = lo <= edge, hi >= len(x) - edge
         metrics = burst_metrics(x, band, env, phase, fs, f_c, eta, lo, hi, at_start, at_end)
         start_s = float(t[0]) if at_start else float(t[lo])  # under way at the record's first or last sample

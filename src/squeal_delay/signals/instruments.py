@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from squeal_delay.signals.samples import (
+    MAX_UFF_BYTES,
     TIME_UNITS,
     Recording,
     _check_samples,
@@ -249,7 +250,7 @@ _UFF_FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: 
 def _read_uff(path: Path, rate, channel, time_unit, time_column) -> Recording:
     import pyuff
 
-    _check_text_size(path)
+    _check_text_size(path, MAX_UFF_BYTES)
     try:
         handle = pyuff.UFF(str(path))
         types = list(handle.get_set_types())

@@ -94,7 +94,7 @@ def read_signal(
     duration = len(values) / rate
     if duration < min_duration_s:
         _fail(where, f"{duration:.6g} s long, shorter than one analysis window ({min_duration_s:g} s)")
-    return Signal(values.astype(float), float(rate), str(path), rec.channel)
+    return Signal(values.astype(float, copy=False), float(rate), str(path), rec.channel)
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,20 @@ __all__ = ["TIME_UNITS", "Recording", "time_unit_of"]
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 
 
-#: The most samples a signal may hold (a float64 copy is 240 MB; 10 min at 51.2 kHz). Longer records are
-#: refused before they are read, so memory stays bounded whatever the file declares.
-MAX_SIGNAL_SAMPLES = 30_000_000
+#: The most samples a signal may hold: 1e7, 195 s at 51.2 kHz. Finding the squeal events of a record this long
+#: peaks at 1.6 GB (measured: about 145 bytes a sample, for the band-passed, analytic and smoothed copies), so it
+#: runs under a 2 GB address-space limit. Longer records are refused before they are read (from a file's header or
+#: metadata where it has one), so memory stays bounded whatever the file declares.
+MAX_SIGNAL_SAMPLES = 10_000_000
 
 
-#: The largest text file read (CSV, TSV, UFF: parsing text costs several times its size in memory).
+#: The largest CSV or TSV read: 10^7 rows of two columns are about 250 MB of text, read in chunks.
 MAX_TEXT_BYTES = 512 * 2**20
+
+
+#: The largest UFF read: pyuff parses the whole text at once, at about ten times its size (a 40 MB file of 2e6
+#: samples peaks at 0.42 GB).
+MAX_UFF_BYTES = 128 * 2**20
 
 
 #: The column the pipeline and ``squeal-delay simulate`` write the acceleration to: the default channel.
@@ -61,17 +68,18 @@ def _check_samples(path, count: int, what: str = "the signal") -> None:
     if count > MAX_SIGNAL_SAMPLES:
         _error(
             path,
-            f"{what} holds {count:.4g} samples, more than the {MAX_SIGNAL_SAMPLES:.3g} allowed "
-            f"({8 * count / 1e9:.3g} GB as float64): cut the record to the event to analyse",
+            f"{what} holds {count:.4g} samples, more than the {MAX_SIGNAL_SAMPLES:.3g} allowed (its analysis needs "
+            f"about 145 bytes a sample, {145 * count / 1e9:.3g} GB): cut the record into parts of at most "
+            f"{MAX_SIGNAL_SAMPLES:.3g} samples (at 51.2 kHz, {MAX_SIGNAL_SAMPLES / 51200:.0f} s)",
         )
 
 
-def _check_text_size(path: Path) -> None:
+def _check_text_size(path: Path, limit: int = MAX_TEXT_BYTES) -> None:
     size = path.stat().st_size
-    if size > MAX_TEXT_BYTES:
+    if size > limit:
         _error(
             path,
-            f"a {size / 2**20:.0f} MB text file is more than the {MAX_TEXT_BYTES >> 20} MB read as text: save the "
+            f"a {size / 2**20:.0f} MB text file is more than the {limit >> 20} MB read as text: save the "
             "record as WAV, FLAC, TDMS, MDF4, NPY or Parquet",
         )
 
@@ -103,56 +111,80 @@ def _choose(path, names: list[str], channel, what: str = "column", skip=()) -> s
     return ACCELERATION_COLUMN if ACCELERATION_COLUMN in others else others[0]
 
 
-def _uniform_rate(path, t: np.ndarray, name: str, resolution_s: float, given_hz: float | None) -> float:
+#: Stamps checked at a time.
+_BLOCK = 2**20
+
+
+def _uniform_rate(path, t: np.ndarray, name: str, resolution_s, given_hz: float | None) -> float:
     """The sampling rate of the time stamps ``t`` (s), checked uniform to their written ``resolution_s``.
 
-    A stamp rounded to r is off its sample's true time by at most r / 2, so the stamps may stray from the
-    straight line through the first and last by up to r (plus 1% of a step for a clock's jitter); a missing
-    sample moves every later stamp by a whole step. Stamps too coarse to tell one sample from the next need
+    ``resolution_s`` is the step each stamp was written to (an array, one per stamp, or one number for all; 0 for
+    stamps stored as binary numbers). A stamp rounded to r is off its sample's true time by at most r / 2, and the
+    straight line through the first and last stamps is off by at most half the coarser of theirs, so stamp i may
+    stray from that line by (r_i + max(r_first, r_last)) / 2 (plus 1% of a step for a clock's jitter). A writer of
+    significant digits (``%.9g``) writes later stamps coarser than early ones, and each is judged by its own. A
+    missing sample moves every later stamp by a whole step. Stamps too coarse to tell one sample from the next need
     ``given_hz``; a given rate that disagrees with the stamps is an error naming both.
     """
     n = len(t)
     if n < 2:
         return given_hz
-    steps = np.diff(t)
-    coarse_stamps = t[-1] > t[0] and resolution_s >= 0.45 * (t[-1] - t[0]) / (n - 1)
-    if not np.all(steps >= 0 if coarse_stamps else steps > 0):  # coarse stamps may repeat, never go back
-        row = int(np.argmax(~(steps >= 0 if coarse_stamps else steps > 0))) + 2
-        _error(
-            path,
-            f"the time column {name!r} does not increase at row {row} ({float(t[row - 2])!r} then "
-            f"{float(t[row - 1])!r})",
-        )
+    resolution_s = np.broadcast_to(np.asarray(resolution_s, dtype=float), (n,))
+    typical = float(np.median(resolution_s[:: max(n // 100_000, 1)]))
+    ends = max(float(resolution_s[0]), float(resolution_s[-1]))
     span = float(t[-1] - t[0])
     dt = span / (n - 1)
-    exact = 0.01 * dt + 8 * float(np.spacing(np.max(np.abs(t))))
-    off = np.abs(t - (t[0] + dt * np.arange(n)))
-    worst = float(off.max())
-    coarse = resolution_s >= 0.45 * dt
-    if worst > exact + resolution_s:  # more than rounding to the written resolution explains
-        tol_step = 2 * resolution_s + 2 * exact
-        bad = np.flatnonzero(np.abs(steps - np.median(steps)) > tol_step)
+    coarse = span > 0 and typical >= 0.45 * dt  # stamps too coarse to tell one sample from the next
+    exact = 0.01 * dt + 8 * float(np.spacing(max(abs(float(t[0])), abs(float(t[-1])))))
+    worst, beyond = 0.0, None
+    for start in range(0, n, _BLOCK):  # in blocks: a long record's memory is t and a block's temporaries
+        stop = min(start + _BLOCK + 1, n)
+        block = t[start:stop]
+        steps = np.diff(block)
+        rising = steps >= 0 if coarse else steps > 0  # coarse stamps may repeat, never go back
+        if not np.all(rising):
+            row = start + int(np.argmax(~rising)) + 2
+            _error(
+                path,
+                f"the time column {name!r} does not increase at row {row} ({float(t[row - 2])!r} then "
+                f"{float(t[row - 1])!r})",
+            )
+        off = np.arange(start, stop, dtype=float)  # |t - the line through the first and last stamps|
+        off *= dt
+        off += t[0]
+        np.subtract(block, off, out=off)
+        np.abs(off, out=off)
+        worst = max(worst, float(off.max()))
+        off -= 0.5 * resolution_s[start:stop]
+        if beyond is None and np.any(off > exact + 0.5 * ends):  # more than rounding to the written steps explains
+            beyond = start + int(np.argmax(off > exact + 0.5 * ends))
+    if beyond is not None:
+        steps = np.diff(t)
+        median = float(np.median(steps))
+        tolerance = resolution_s[1:] + resolution_s[:-1] + 2 * exact
+        bad = np.flatnonzero(np.abs(steps - median) > tolerance)
+        first = int(bad[0]) + 1 if len(bad) else beyond
         where = (
-            f"a step of {float(steps[bad[0]]):.6g} s at row {int(bad[0]) + 2} where the others are "
-            f"{float(np.median(steps)):.6g} s"
+            f"a step of {float(steps[bad[0]]):.6g} s at row {first + 1} where the others are {median:.6g} s"
             if len(bad)
             else f"the stamps drift from a uniform clock by up to {worst:.3g} s"
         )
         _error(
             path,
-            f"the time column {name!r} is unevenly spaced ({where}; the stamps are written to {resolution_s:.3g} s)",
+            f"the time column {name!r} is unevenly spaced ({where}; the stamps are written to "
+            f"{float(resolution_s[first]):.3g} s)",
         )
     if worst > exact and coarse and given_hz is None:  # rounded stamps that cannot tell one sample from the next
         _error(
             path,
-            f"the time column {name!r} is written to {resolution_s:.3g} s, too coarse for its sampling step of "
+            f"the time column {name!r} is written to {typical:.3g} s, too coarse for its sampling step of "
             f"{dt:.3g} s to show a missing sample: give the sampling rate",
             "--sampling-rate-hz",
         )
     from_stamps = (n - 1) / span
     if given_hz is not None:
-        # the stamps fix the span to within 2 r, so the rate to within 2 r / span
-        tolerance = max(1e-3, 2 * resolution_s / span + 1e-6)
+        # the stamps fix the span to within the end stamps' resolution, so the rate to within 2 r / span
+        tolerance = max(1e-3, 2 * ends / span + 1e-6)
         if abs(given_hz - from_stamps) > tolerance * from_stamps:
             _error(
                 path,

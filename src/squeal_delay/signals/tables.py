@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import io
 import re
 from pathlib import Path
 
 import numpy as np
 
-from squeal_delay.io import decode_utf8
+from squeal_delay.errors import SignalError
 from squeal_delay.signals.samples import (
+    MAX_SIGNAL_SAMPLES,
     TIME_UNITS,
     Recording,
     _check_samples,
@@ -21,16 +21,53 @@ from squeal_delay.signals.samples import (
     time_unit_of,
 )
 
+#: Bytes read at a time: the streamed pass that finds the encoding, and the head that holds the header.
+_BLOCK_BYTES = 16 * 2**20
 
-def _decode(path: Path) -> str:
+#: Rows parsed at a time (runs of spaces), and text parsed at a time (any other delimiter): text cells exist for
+#: one chunk only, so memory does not grow with the file's text. Larger chunks are no faster, and the allocator
+#: keeps what they leave.
+CHUNK_ROWS = 50_000
+_CSV_BLOCK_BYTES = 2**20
 
-    data = path.read_bytes()
-    text, problem = decode_utf8(data)
-    if text is None:  # Excel in Western Europe writes Windows-1252; only the header's names are not ASCII
-        text = data.decode("cp1252", errors="replace")
+#: The first bytes read as text, for the header and the lines the delimiter is told from.
+_HEAD_BYTES = 2**20
+
+
+def _encoding(path: Path) -> tuple[str, str, int]:
+    """The encoding of the text table ``path`` (UTF-8, with or without a byte-order mark, else Windows-1252, which
+    Excel writes in Western Europe), its first lines as text and how many lines it has at most, found in one
+    streamed pass."""
+    import codecs
+
+    decoder = codecs.getincrementaldecoder("utf-8")()
+    encoding = "utf-8"
+    with open(path, "rb") as handle:
+        head = handle.read(_BLOCK_BYTES)
+        block, newlines, returns = head, 0, 0
+        while block:
+            newlines += block.count(b"\n")
+            returns += block.count(b"\r")
+            if encoding == "utf-8":
+                try:
+                    decoder.decode(block)
+                except UnicodeDecodeError:
+                    encoding = "cp1252"
+            block = handle.read(_BLOCK_BYTES)
+        if encoding == "utf-8":
+            try:
+                decoder.decode(b"", final=True)
+            except UnicodeDecodeError:
+                encoding = "cp1252"
+    if encoding == "utf-8" and head.startswith(codecs.BOM_UTF8):
+        encoding = "utf-8-sig"
+    head = head[:_HEAD_BYTES] if len(head) > _HEAD_BYTES else head
+    whole = path.stat().st_size <= len(head)
+    cut = len(head) if whole else head.rfind(b"\n") + 1  # whole lines only
+    text = head[: cut or len(head)].decode(encoding, errors="replace")
     if "\x00" in text[:4096]:
         _error(path, "holds NUL bytes: not a text table (is it a binary file with a .csv ending?)")
-    return text
+    return encoding, text, (newlines or returns) + 1
 
 
 def _sniff(path, lines: list[str]) -> tuple[str, str]:
@@ -55,52 +92,93 @@ def _sniff(path, lines: list[str]) -> tuple[str, str]:
     return delimiter, decimal
 
 
-def _resolution(cells, unit_s: float, decimal: str) -> float:
-    """The step the time stamps were written to, in s: 10^-d for the most decimals d any stamp shows (scaled by its
-    exponent). A writer that drops trailing zeros writes 0.5 for 0.500000, exact at the other stamps' d."""
-    text = cells.str.strip()
-    mantissa = text.str.extract(r"^[+-]?\d*(?:[.,](\d*))?(?:[eE]([+-]?\d+))?$")
-    decimals = mantissa[0].fillna("").str.len().to_numpy(dtype=float)
-    exponent = mantissa[1].fillna("0").astype(float).to_numpy()
-    return float(np.min(10.0 ** (exponent - decimals))) * unit_s
+def _resolution(cells) -> np.ndarray:
+    """The power of ten each time stamp of ``cells`` (a pyarrow string array of numbers) was written to, in its
+    unit: -d for a stamp showing d decimals, plus its exponent."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    pool = {"memory_pool": pa.system_memory_pool()}  # freed memory goes back at once: the peak stays the floats
+    text = pc.utf8_lower(pc.utf8_trim_whitespace(cells, **pool), **pool)  # numbers: _numbers checked them
+    marker = pc.find_substring(text, "e", **pool)
+    has_exponent = pc.greater_equal(marker, 0, **pool)
+    mantissa_end = pc.if_else(has_exponent, marker, pc.utf8_length(text, **pool), **pool)
+    point = pc.find_substring(pc.replace_substring(text, ",", ".", **pool), ".", **pool)
+    after_point = pc.subtract(pc.subtract(mantissa_end, point, **pool), 1, **pool)
+    decimals = pc.if_else(pc.greater_equal(point, 0, **pool), after_point, 0, **pool)
+    exponent = pc.if_else(has_exponent, pc.replace_substring_regex(text, r"^.*e", "", **pool), "0", **pool)
+    powers = pc.subtract(pc.cast(exponent, pa.int32(), **pool), pc.cast(decimals, pa.int32(), **pool), **pool)
+    return np.clip(powers.to_numpy(zero_copy_only=False), -400, 400).astype(np.int16)
 
 
-def _numbers(path, raw, name: str, decimal: str) -> np.ndarray:
-    """Column ``raw`` (text cells) as finite floats, or a message naming the first cell that is not a number."""
-    import pandas as pd
+def _stamp_resolution(t: np.ndarray, powers: np.ndarray) -> np.ndarray:
+    """The power of ten each stamp of ``t`` is rounded to: the finest that any stamp of at least its magnitude shows.
 
-    text = raw.str.strip()
+    Writers round to fixed decimals (and may drop trailing zeros: 0.5 for 0.500000) or to significant digits
+    (``%.9g``: stamps grow coarser as they grow). Either way the rounding step does not shrink as the magnitude
+    grows, so a stamp showing fewer decimals than a larger one is exact to the larger one's.
+    """
+    if len(t) and t[0] >= 0:  # rising from zero or more: the magnitude grows along the record
+        backwards = powers[::-1]
+        np.minimum.accumulate(backwards, out=backwards)
+        return powers
+    order = np.argsort(-np.abs(t), kind="stable")
+    out = np.empty_like(powers)
+    out[order] = np.minimum.accumulate(powers[order])
+    return out
+
+
+#: A number as a table writes it (ASCII digits; NaN and infinities are numbers here, refused as not finite).
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE | re.ASCII)
+
+
+def _numbers(path, cells, name: str, decimal: str, offset: int = 0) -> np.ndarray:
+    """Column ``cells`` (a pyarrow string array, rows ``offset`` on) as finite floats, or a message naming the first
+    cell that is not a number."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    pool = pa.system_memory_pool()  # freed memory goes back at once: the peak stays the floats
+    text = pc.utf8_trim_whitespace(cells, memory_pool=pool)
     if decimal == ",":
-        text = text.str.replace(",", ".", regex=False)
-    values = pd.to_numeric(text, errors="coerce").to_numpy(dtype=float)
-    missing = raw.isna().to_numpy() | (text == "").to_numpy()
-    spelled_nan = text.str.lower().isin(["nan", "+nan", "-nan"]).to_numpy()
-    bad_text = np.isnan(values) & ~missing & ~spelled_nan
-    if missing.any() or bad_text.any():
-        first = int(np.argmax(missing | bad_text))
-        shown = "an empty cell" if missing[first] else f"{str(raw.iloc[first])[:40]!r}"
-        _error(path, f"column {name!r} holds {shown} at row {first + 1} (line {first + 2}), not a number")
+        text = pc.replace_substring(text, ",", ".", memory_pool=pool)
+    try:
+        values = pc.cast(text, pa.float64(), memory_pool=pool).to_numpy(zero_copy_only=False)
+    except pa.ArrowInvalid:
+        values = None
+    if values is not None and np.all(np.isfinite(values)):
+        return values
+    if values is None:  # cells the fast parser refuses: each read as Python reads it, or named as not a number
+        strings = text.to_numpy(zero_copy_only=False)
+        values = np.full(len(strings), np.nan)
+        for k, cell in enumerate(strings):
+            if not _NUMBER.fullmatch(cell):
+                shown = "an empty cell" if cell == "" else f"{str(cells[k].as_py())[:40]!r}"
+                row = offset + k + 1
+                _error(path, f"column {name!r} holds {shown} at row {row} (line {row + 1}), not a number")
+            values[k] = float(cell)
+        if np.all(np.isfinite(values)):
+            return values
     bad = ~np.isfinite(values)
-    if bad.any():
-        first = int(np.argmax(bad))
-        _error(
-            path,
-            f"{int(bad.sum())} value(s) in column {name!r} are NaN or infinite (the first, {float(values[first])!r}, "
-            f"at row {first + 1}, line {first + 2})",
-        )
-    return values
+    first = int(np.argmax(bad))
+    row = offset + first + 1
+    _error(
+        path,
+        f"{int(bad.sum())} value(s) in column {name!r} are NaN or infinite (the first, {float(values[first])!r}, "
+        f"at row {row}, line {row + 1})",
+    )
 
 
-def _read_csv(path: Path, rate, channel, time_unit, time_column) -> Recording:
+def _header(path: Path, head: str) -> tuple[list[str], str | None, str, int]:
+    """The column names, delimiter and decimal mark of a text table whose first lines are ``head``, and the number
+    of lines up to and including the header's."""
     import csv
 
-    import pandas as pd
-
-    _check_text_size(path)
-    text = _decode(path)
-    lines = [line for line in text.splitlines() if line.strip()]
+    physical = re.split(r"\r\n|\n|\r", head)  # only these end a row
+    lines = [line for line in physical if line.strip()]
     if not lines:
         _error(path, "no header line")
+    skip = next(k for k, line in enumerate(physical) if line.strip()) + 1
     delimiter, decimal = _sniff(path, lines)
     if delimiter is None:
         header = lines[0].split()
@@ -117,6 +195,67 @@ def _read_csv(path: Path, rate, channel, time_unit, time_column) -> Recording:
         if name in seen:
             _error(path, f"the column name {name!r} appears twice in the header: give each column its own name")
         seen.add(name)
+    if len(lines) < 2:
+        _error(path, "no data rows")
+    return header, delimiter, decimal, skip
+
+
+def _text_chunks(path: Path, encoding: str, header, skip: int, delimiter, usecols):
+    """The columns ``usecols`` of a text table, chunk by chunk, as pyarrow string arrays (by pyarrow's CSV reader,
+    which parses in C++ threads; by pandas for columns split by runs of spaces, which pyarrow does not read)."""
+    import pandas as pd
+    import pyarrow as pa
+
+    if delimiter is None:
+        chunks = pd.read_csv(
+            path,
+            sep=r"\s+",
+            header=0,
+            names=header,
+            usecols=usecols,
+            dtype=object,
+            keep_default_na=False,
+            skip_blank_lines=True,
+            engine="c",
+            encoding=encoding,
+            encoding_errors="replace",
+            chunksize=CHUNK_ROWS,
+        )
+        with chunks:
+            for frame in chunks:
+                yield {name: pa.array(frame[name].to_numpy(), type=pa.string()) for name in usecols}
+        return
+    import pyarrow.csv as pv
+
+    reader = pv.open_csv(
+        path,
+        memory_pool=pa.system_memory_pool(),
+        read_options=pv.ReadOptions(
+            block_size=_CSV_BLOCK_BYTES,
+            skip_rows=skip,
+            column_names=header,
+            encoding=encoding.replace("-sig", ""),
+            use_threads=False,
+        ),
+        parse_options=pv.ParseOptions(delimiter=delimiter),
+        convert_options=pv.ConvertOptions(
+            include_columns=usecols, column_types={name: pa.string() for name in usecols}, strings_can_be_null=False
+        ),
+    )
+    with reader:
+        for batch in reader:
+            yield {name: batch.column(name) for name in usecols}
+
+
+def _read_csv(path: Path, rate, channel, time_unit, time_column) -> Recording:
+    """A text table read in chunks: its memory is the samples' floats and one chunk's text, whatever the file's
+    size."""
+    import pyarrow as pa
+
+    _check_text_size(path)
+    encoding, head, lines = _encoding(path)
+    header, delimiter, decimal, skip = _header(path, head)
+    del head
     if time_column is not None and time_column in header:
         tcol = time_column
     else:
@@ -129,36 +268,51 @@ def _read_csv(path: Path, rate, channel, time_unit, time_column) -> Recording:
             "--sampling-rate-hz",
         )
     vcol = _choose(path, header, channel, skip=(tcol,) if tcol else ())
-    if len(lines) < 2:
-        _error(path, "no data rows")
-    _check_samples(path, len(lines) - 1)
     usecols = [c for c in (tcol, vcol) if c is not None]
+    _check_samples(path, lines - 1 - skip, "the table")  # its lines, counted in the pass that found the encoding
+    # filled in place: a list of chunks joined at the end would hold every sample twice
+    capacity = min(lines, MAX_SIGNAL_SAMPLES + 1)
+    values = np.empty(capacity)
+    t = np.empty(capacity if tcol else 0)
+    powers = np.empty(capacity if tcol else 0, dtype=np.int16)
+    rows = 0
     try:
-        frame = pd.read_csv(
-            io.StringIO(text),
-            sep=r"\s+" if delimiter is None else delimiter,
-            header=0,
-            names=header,
-            usecols=usecols,
-            dtype=str,
-            keep_default_na=False,
-            na_values=[""],
-            skipinitialspace=True,
-            skip_blank_lines=True,
-            engine="c" if delimiter is not None else "python",
-        )
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, ValueError) as err:
-        _error(path, f"not readable as CSV ({str(err).strip().splitlines()[-1][:200]})")
-    if frame.empty:
+        for chunk in _text_chunks(path, encoding, header, skip, delimiter, usecols):
+            count = len(chunk[vcol])
+            _check_samples(path, rows + count)
+            if rows + count > capacity:  # lines ended by a lone carriage return among newlines: grow
+                capacity = max(2 * capacity, rows + count)
+                values, t, powers = (np.resize(a, capacity if len(a) else 0) for a in (values, t, powers))
+            values[rows : rows + count] = _numbers(path, chunk[vcol], vcol, decimal, rows)
+            if tcol is not None:
+                t[rows : rows + count] = _numbers(path, chunk[tcol], tcol, decimal, rows)
+                powers[rows : rows + count] = _resolution(chunk[tcol])
+            rows += count
+            del chunk
+    except SignalError:
+        raise
+    except (pa.ArrowInvalid, ValueError) as err:  # a row that does not split into the header's columns
+        _error(path, f"not readable as CSV ({_parse_problem(err)})")
+    if not rows:
         _error(path, "no data rows")
-    values = _numbers(path, frame[vcol], vcol, decimal)
+    values = values[:rows]
     if tcol is None:
         return Recording(values, rate, vcol)
-    unit = time_unit or time_unit_of(tcol) or "s"
-    scale = TIME_UNITS[unit]
-    t = _numbers(path, frame[tcol], tcol, decimal) * scale
-    resolution = _resolution(frame[tcol], scale, decimal)
+    scale = TIME_UNITS[time_unit or time_unit_of(tcol) or "s"]
+    t = t[:rows]
+    t *= scale
+    resolution = _stamp_resolution(t, powers[:rows])
+    del powers
+    resolution = resolution.astype(np.float32)  # 7 digits are plenty for a tolerance
+    np.power(np.float32(10.0), resolution, out=resolution)
+    resolution *= scale
     return Recording(values, _uniform_rate(path, t, tcol, resolution, rate), vcol)
+
+
+def _parse_problem(err: Exception) -> str:
+    """The reader's own words for a table it cannot split into rows, cut to one line."""
+    text = str(err).strip().splitlines()[-1] if str(err).strip() else err.__class__.__name__
+    return re.sub(r"^CSV parse error: ", "", text)[:200]
 
 
 def _read_parquet(path: Path, rate, channel, time_unit, time_column) -> Recording:

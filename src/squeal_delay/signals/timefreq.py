@@ -54,8 +54,11 @@ __all__ = [
     "psd_peak_frequency",
     "Spectrogram",
     "MAX_SPECTROGRAM_VALUES",
+    "RidgeTrack",
+    "ridge_track",
     "spectrogram_values",
     "check_spectrogram_size",
+    "check_window",
     "spectrogram",
     "ridge",
     "bandpass",
@@ -149,8 +152,9 @@ def spectrogram_values(
     return (zero_pad * n / 2 + 1) * (samples / hop + 1)
 
 
-def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: float, hop_s: float) -> None:
-    """Refuse a spectrogram past :data:`MAX_SPECTROGRAM_VALUES`, saying which hop would do."""
+def check_window(samples: int, sampling_rate_hz: float, window_s: float) -> None:
+    """Refuse a window of ``window_s`` (s) that holds fewer than 8 samples at ``sampling_rate_hz`` (Hz), or more
+    than the ``samples`` of the signal."""
     n = window_s * sampling_rate_hz
     if n < 8:
         raise InputError(
@@ -163,6 +167,12 @@ def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: floa
             f"the {window_s:g} s window is longer than the signal ({samples / sampling_rate_hz:g} s)",
             parameter="window_s",
         )
+
+
+def check_spectrogram_size(samples: int, sampling_rate_hz: float, window_s: float, hop_s: float) -> None:
+    """Refuse a spectrogram past :data:`MAX_SPECTROGRAM_VALUES`, saying which hop would do (and a window that
+    :func:`check_window` refuses)."""
+    check_window(samples, sampling_rate_hz, window_s)
     size = spectrogram_values(samples, sampling_rate_hz, window_s, hop_s)
     if not size <= MAX_SPECTROGRAM_VALUES:
         bins = 4 * window_s * sampling_rate_hz / 2 + 1
@@ -196,10 +206,9 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
     sft = signal.ShortTimeFFT(
         signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
     )
-    power = sft.spectrogram(x)
-    first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]
-    t = sft.t(len(x))[first:last]
-    return Spectrogram(t, sft.f, power[:, first:last])
+    first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]  # slice indices, not columns
+    power = sft.spectrogram(x, p0=first, p1=last)
+    return Spectrogram(sft.t(len(x), p0=first, p1=last), sft.f, power)
 
 
 def ridge(spec: Spectrogram, f_min_hz: float = 0.0, f_max_hz: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
@@ -212,6 +221,62 @@ def ridge(spec: Spectrogram, f_min_hz: float = 0.0, f_max_hz: float = math.inf) 
     cols = np.arange(spec.power.shape[1])
     offsets = np.array([_parabola_offset(spec.power[kk - 1 : kk + 2, j]) for kk, j in zip(k, cols)])
     return spec.f_hz[k] + offsets * df, spec.power[k, cols]
+
+
+#: Spectrogram values computed at a time by :func:`ridge_track` (frequency bins x frames): 32 MB.
+_TRACK_BLOCK_VALUES = 4_000_000
+
+
+@dataclass(frozen=True)
+class RidgeTrack:
+    """A spectrogram's ridge within a band, frame by frame: the time (s), the peak's frequency (Hz, parabola-refined)
+    and power spectral density (unit^2/Hz), and the median density over the band's bins."""
+
+    t_s: np.ndarray
+    f_hz: np.ndarray
+    power: np.ndarray
+    band_median: np.ndarray
+
+
+def ridge_track(
+    x, sampling_rate_hz: float, window_s: float, hop_s: float, f_min_hz: float, f_max_hz: float, zero_pad: int = 4
+) -> RidgeTrack:
+    """:func:`ridge` of :func:`spectrogram` within [f_min_hz, f_max_hz], and each frame's median density there.
+
+    The spectrogram is computed a block of frames at a time and only these four numbers per frame are kept, so a
+    record of any length needs memory for its samples and one block (the frames are those :func:`spectrogram`
+    keeps, each computed as it computes them).
+    """
+    from scipy import signal
+
+    x = np.asarray(x, dtype=float)
+    n = int(round(window_s * sampling_rate_hz))
+    hop = max(int(round(hop_s * sampling_rate_hz)), 1)
+    if n < 8 or n > len(x):
+        raise InputError(
+            f"the window ({window_s} s = {n} samples) must be between 8 samples and the signal length",
+            parameter="window_s",
+        )
+    sft = signal.ShortTimeFFT(
+        signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
+    )
+    first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]
+    f_hz = sft.f
+    band = np.nonzero((f_hz >= f_min_hz) & (f_hz <= f_max_hz))[0]
+    lo, hi = max(band[0], 1), min(band[-1], len(f_hz) - 2)
+    df = f_hz[1] - f_hz[0]
+    step = max(_TRACK_BLOCK_VALUES // len(f_hz), 1)
+    frequency, power, median = [], [], []
+    for p0 in range(first, last, step):
+        block = sft.spectrogram(x, p0=p0, p1=min(p0 + step, last))
+        k = np.argmax(block[lo : hi + 1], axis=0) + lo
+        cols = np.arange(block.shape[1])
+        offsets = np.array([_parabola_offset(block[kk - 1 : kk + 2, j]) for kk, j in zip(k, cols)])
+        frequency.append(f_hz[k] + offsets * df)
+        power.append(block[k, cols])
+        median.append(np.median(block[band], axis=0))
+    joined = [np.concatenate(a) if a else np.empty(0) for a in (frequency, power, median)]
+    return RidgeTrack(sft.t(len(x), p0=first, p1=last), *joined)
 
 
 # --- instantaneous frequency -------------------------------------------------------------------------------
