@@ -342,6 +342,16 @@ CLI_CASES = [
         ["orbit-branch", *MODE, "--delay-from", "0.0003", "--contact-separation", "--normal-force", "50"],
         "argument --delay-to-s: is required",
     ),
+    (  # one ulp wide: no continuation step fell inside, and only comments were printed
+        ["orbit-branch", *MODE, "--delay-from", "0.0003", "--delay-to", "0.00030000000000000003"]
+        + ["--contact-separation", "--normal-force", "50"],
+        "argument --delay-to-s: the range 0.0003 .. 0.00030000000000000003 s is narrower than 1e-9",
+    ),
+    (  # 5000 points ran 61 s with nothing on a pipe for 30 s
+        ["orbit-branch", *MODE, "--delay-from", "0.0003", "--delay-to", "0.0004", "--points", "5000"]
+        + ["--contact-separation", "--normal-force", "50"],
+        "argument --points: must be a whole number 2..1000",
+    ),
     (
         [
             "orbit-branch",
@@ -830,3 +840,21 @@ def test_a_table_longer_than_the_limit_is_refused_before_it_is_parsed(tmp_path):
     proc = run([str(BIN / "squeal-delay"), "tf-metrics", str(path), "--sampling-rate-hz", "1"], tmp_path)
     assert proc.returncode == 2 and "1.1e+07 samples, more than the 1e+07 allowed" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_an_interrupted_sweep_leaves_no_folder_behind(tmp_path):
+    """``sweep --results-dir out`` stopped mid-run left an empty ``out/sweeps``: the folders a write makes go with
+    it when it fails."""
+    import signal
+    import time
+
+    (tmp_path / "long.yaml").write_text(
+        "sweeps:\n  coupling:\n    start: 1.0e+7\n    stop: 1.0e+8\n    points: 10000000\n"
+    )
+    command = [str(BIN / "squeal-delay"), "sweep", "--configfile", "long.yaml", "--results-dir", "out", "coupling"]
+    proc = subprocess.Popen(command, cwd=tmp_path, stderr=subprocess.PIPE, text=True, preexec_fn=limited)
+    time.sleep(3.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert "interrupted; nothing was written" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

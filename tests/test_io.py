@@ -218,3 +218,17 @@ def test_a_long_csv_is_written_without_a_copy_of_every_column(tmp_path):
     assert peak < 0.75 * size, f"{peak / 1e6:.1f} MB traced for {size / 1e6:.0f} MB of columns"
     back = pd.read_csv(tmp_path / "run.csv")
     assert np.array_equal(back["a_m_s2"].to_numpy(), columns["a_m_s2"])
+
+
+def test_a_failed_write_removes_the_folders_it_made_and_only_those(tmp_path):
+    """``sweep --results-dir out`` interrupted left an empty ``out/sweeps`` behind."""
+    from squeal_delay.io import atomic_path
+
+    (tmp_path / "kept").mkdir()
+    with pytest.raises(RuntimeError), atomic_path(tmp_path / "kept" / "new" / "deeper" / "t.csv") as tmp:
+        tmp.write_text("half")
+        raise RuntimeError("interrupted")
+    assert [p.name for p in tmp_path.rglob("*")] == ["kept"]
+    with atomic_path(tmp_path / "kept" / "new" / "t.csv") as tmp:
+        tmp.write_text("whole")
+    assert (tmp_path / "kept" / "new" / "t.csv").read_text() == "whole"

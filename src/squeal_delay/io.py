@@ -113,9 +113,14 @@ def atomic_path(path, suffix: str = ".tmp"):
     is gone (killed too hard to clean up) are removed first.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    _remove_stale_temporaries(path, suffix)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=f".partial{suffix}", dir=path.parent)
+    created = [d for d in (path.parent, *path.parent.parents) if not d.exists()]  # removed again on failure
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _remove_stale_temporaries(path, suffix)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=f".partial{suffix}", dir=path.parent)
+    except BaseException:
+        _remove_empty(created)
+        raise
     os.close(fd)
     os.chmod(tmp, _default_mode())
     try:
@@ -124,6 +129,7 @@ def atomic_path(path, suffix: str = ".tmp"):
     except OSError as err:  # the file it was for, and the cause, in one line (numpy's short write names neither)
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        _remove_empty(created)
         if err.filename not in (None, tmp, str(tmp)):
             raise
         cause = err.strerror or f"{err} (is the disk full?)"
@@ -131,7 +137,17 @@ def atomic_path(path, suffix: str = ".tmp"):
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        _remove_empty(created)
         raise
+
+
+def _remove_empty(folders) -> None:
+    """Remove the folders (innermost first) that a failed write created, where nothing else has been put in them."""
+    for folder in folders:
+        try:
+            folder.rmdir()
+        except OSError:
+            return
 
 
 def write_csv(path, columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> Path:

@@ -212,11 +212,6 @@ def check_output_file(option: str, path: str, endings) -> None:
         raise UsageError(option, f"{path!r}: {problem}")
 
 
-def make_folders(paths) -> None:
-    for p in paths:
-        Path(p).parent.mkdir(parents=True, exist_ok=True)
-
-
 def steps_bar(names, what: str):
     """``names`` one by one, with a progress bar when there are several and they take over a second."""
     bar = ProgressBar(what, what)

@@ -28,6 +28,10 @@ from squeal_delay.schemas import load_schema
 
 __all__ = ["build_parser"]
 
+#: The most points ``orbit-branch --points`` gives a branch: each is an orbit solved, about 10 ms (1000 points of
+#: one branch take 11 s; 5000 took 61 s, with nothing on a pipe for 30 s).
+MAX_BRANCH_POINTS = 1000
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse without abbreviations (``--natural-frequency`` is not ``--natural-frequency-hz``), and a nearest
@@ -284,10 +288,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_contact_options(p)
     p.add_argument(
         "--points",
-        type=whole_type(2, 5000),
+        type=whole_type(2, MAX_BRANCH_POINTS),
         metavar="N",
-        help="give every branch at N evenly spaced values of the parameter (2..5000; default: the continuation's "
-        "own points, closer where the orbit changes fast)",
+        help=f"give every branch at N evenly spaced values of the parameter (2..{MAX_BRANCH_POINTS}, about 10 ms "
+        "each; default: the continuation's own points, closer where the orbit changes fast)",
     )
     p.set_defaults(handler=run_orbit_branch)
 

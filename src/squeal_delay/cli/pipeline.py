@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from squeal_delay.cli.options import ProgressBar, make_folders, steps_bar
+from squeal_delay.cli.options import ProgressBar, steps_bar
 from squeal_delay.errors import ConfigError, UsageError
 from squeal_delay.pipeline.layout import ResultsLayout
 
@@ -70,7 +70,6 @@ def run_pipeline_step(args) -> str:
 
         for n in steps_bar(names, "sweeps"):
             paths = [Path(p) for p in layout.sweep(n).values()]
-            make_folders(paths)
             write_sweep(specs.sweeps[n], specs.mode, *paths)
             written += paths
     elif args.command == "chart":
@@ -78,7 +77,6 @@ def run_pipeline_step(args) -> str:
 
         for n in steps_bar(names, "charts"):
             paths = [Path(p) for p in layout.chart(n).values()]
-            make_folders(paths)
             write_chart(chart_from_spec(specs.mode, specs.charts[n]), *paths)
             written += paths
     else:
@@ -92,7 +90,6 @@ def run_pipeline_step(args) -> str:
         finally:
             bar.close()
         paths = [Path(p) for p in layout.propensity_map().values()]
-        make_folders(paths)
         write_columns(paths[0], columns)
         write_json(paths[1], map_summary(columns))
         written += paths
@@ -121,7 +118,6 @@ def draw_figures(command: str, names, specs, root: Path) -> list[Path]:
 
     def save(fig, name):
         paths = [Path(p) for p in layout.figure(name).values()]
-        make_folders(paths)
         save_figure(fig, *paths)
         out.extend(paths)
 

@@ -138,6 +138,13 @@ def run_orbit_branch(args) -> str:
     lo, hi = (
         (args.delay_from_s, args.delay_to_s) if delay_range else (args.coupling_from_per_s2, args.coupling_to_per_s2)
     )
+    if hi - lo < 1e-9 * hi:  # no continuation step falls inside: it printed only comments
+        flag = "--delay-to-s" if delay_range else "--coupling-to-per-s2"
+        raise UsageError(
+            flag,
+            f"the range {lo!r} .. {hi!r} {unit} is narrower than 1e-9 of its values: for the orbit at one value use "
+            "squeal-delay orbit --delay-s TAU (with --coupling-per-s2 K)",
+        )
     bar = ProgressBar("orbit-branch", "branch", lines=True)
     try:
         if delay_range:
