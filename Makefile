@@ -5,6 +5,10 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 CORES ?= all
+# config files of your own, in override order: checked by squeal-delay check-config before Snakemake reads them
+# (Snakemake reads --configfile first, and waits for ever on a FIFO)
+CONFIG ?=
+CONFIGFILES := $(foreach f,$(CONFIG),--configfile $(f))
 export PATH := $(abspath $(BIN)):$(PATH)
 
 .PHONY: setup report docs test test-fast test-slurm lint format check-repro bench lock clean
@@ -19,9 +23,10 @@ $(STAMP): envs/requirements.txt envs/requirements-test.txt envs/constraints.txt 
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	@touch $(STAMP)
 
-report: setup ## run the whole pipeline; the report is results/report/report.html
-	$(BIN)/snakemake --cores $(CORES)
-	$(BIN)/snakemake --report results/report/provenance.html
+report: setup ## run the whole pipeline (CONFIG="a.yaml b.yaml": your config files, checked first); the report is results/report/report.html
+	$(if $(strip $(CONFIG)),$(BIN)/squeal-delay check-config $(CONFIG))
+	$(BIN)/snakemake --cores $(CORES) $(CONFIGFILES)
+	$(BIN)/snakemake --report results/report/provenance.html $(CONFIGFILES)
 	@echo "Report: $(abspath results/report/report.html) (provenance: results/report/provenance.html)"
 
 lint: setup ## ruff, snakefmt and snakemake --lint

@@ -9,6 +9,7 @@ import csv
 import io
 import json
 import math
+import os
 import resource
 import shutil
 import subprocess
@@ -78,6 +79,10 @@ def make_files(d: Path) -> None:
         np.lib.format.write_array_header_1_0(handle, {"descr": "<f8", "fortran_order": False, "shape": (10**12,)})
         handle.write(bytes(64))
     np.save(d / "cut.npy", x)
+    os.mkfifo(d / "fifo.yaml")  # snakemake --configfile waits on it for ever
+    (d / "n42.yaml").write_text("42\n")
+    (d / "tilde.yaml").write_text("~\n")
+    (d / "long_key.yaml").write_text("a" * 1_000_000 + ": 1\n")
     (d / "cut.npy").write_bytes((d / "cut.npy").read_bytes()[:100_000])
     (d / "inf.csv").write_text("t_s,v\n0,1\n0.001,inf\n0.002,1\n")
     t6 = np.arange(154) / 25600.0  # 6 ms: two frames of a 5 ms window
@@ -488,6 +493,13 @@ CLI_CASES = [
     (["propensity", "{d}"], "is a folder"),
     (["propensity", "/dev/null"], "not a regular file"),
     (["propensity", "{d}/control.tsv"], "column 'label'"),
+    # check-config: the files snakemake --configfile reads before the workflow's own checks
+    (["check-config", "{d}/fifo.yaml"], "argument FILE: {d}/fifo.yaml: not a regular file"),
+    (["check-config", "/dev/zero"], "argument FILE: /dev/zero: not a regular file"),
+    (["check-config", "{d}/n42.yaml"], "argument FILE: {d}/n42.yaml: a config file holds a mapping"),
+    (["check-config", "{d}/tilde.yaml"], "argument FILE: {d}/tilde.yaml: a config file holds a mapping"),
+    (["check-config", "{d}/long_key.yaml"], "argument FILE: {d}/long_key.yaml: "),
+    (["check-config", "{d}/latin1.tsv"], "argument FILE: {d}/latin1.tsv: "),
 ]
 
 

@@ -711,3 +711,19 @@ def test_the_map_shows_a_progress_bar_on_a_terminal_and_none_in_a_pipe(tmp_path)
     assert a.read_bytes() == b.read_bytes()
     summary = tmp_path / "a/maps/propensity_map.json"
     assert _golden_compare(summary, ROOT / "tests/golden/maps/propensity_map.json") == []
+
+
+def test_check_config_accepts_what_the_pipeline_accepts_and_names_the_key_it_refuses(tmp_path, capsys, monkeypatch):
+    """The same file through check-config and through the pipeline's merge: a valid override is valid, a value
+    past the schema's maximum is refused naming its key, and a later file overrides an earlier one."""
+    monkeypatch.chdir(tmp_path)  # no config/config.yaml here: the schema's defaults, then the files
+    (tmp_path / "ok.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\n")
+    (tmp_path / "big.yaml").write_text("mode:\n  natural_frequency_hz: 2.0e+9\n")
+    assert main(["check-config", "ok.yaml"]) == 0
+    assert capsys.readouterr().out == "valid: ok.yaml (merged over the schema's defaults)\n"
+    with pytest.raises(SystemExit) as stop:
+        main(["check-config", "ok.yaml", "big.yaml"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument FILE: config key 'mode.natural_frequency_hz' = 2000000000.0" in err and "maximum" in err
+    assert main(["check-config", "big.yaml", "ok.yaml"]) == 0  # the later file wins, as with snakemake

@@ -18,7 +18,7 @@ from squeal_delay.cli.options import (
     schema_range,
     whole_type,
 )
-from squeal_delay.cli.pipeline import run_pipeline_step
+from squeal_delay.cli.pipeline import run_check_config, run_pipeline_step
 from squeal_delay.cli.signals import run_tf_metrics
 from squeal_delay.cli.simulation import run_orbit, run_orbit_branch, run_simulate
 from squeal_delay.cli.stability import run_propensity, run_roots, run_stability
@@ -347,6 +347,19 @@ def build_parser() -> argparse.ArgumentParser:
             + ")",
         )
         p.set_defaults(handler=run_pipeline_step)
+
+    p = sub.add_parser(
+        "check-config",
+        help="check config files as the pipeline would, before snakemake reads them",
+        description="Read and check YAML config files as the pipeline does (merged key by key over "
+        "config/config.yaml of the current folder, if there is one, and the schema's defaults): a key given twice, "
+        "a number with a leading zero, a file that is not a regular UTF-8 file holding a mapping, and every value "
+        "against the schema. Snakemake reads --configfile itself before the workflow's checks run, and some of "
+        "these (a FIFO, /dev/zero, a file holding 42) it reports only with a traceback or waits on for ever: "
+        "run this first, as `make report CONFIG=...` does.",
+    )
+    p.add_argument("configfile", nargs="+", metavar="FILE", help="the config files, in the order snakemake gets them")
+    p.set_defaults(handler=run_check_config)
     return parser
 
 

@@ -12,7 +12,7 @@ from squeal_delay.errors import ConfigError, UsageError
 from squeal_delay.pipeline.layout import ResultsLayout
 
 
-def pipeline_specs(args):
+def pipeline_specs(args, option: str = "--configfile"):
     """The specs the pipeline would use, merged as Snakemake merges them: the schema's complete defaults (the
     paper's set-up), then config/config.yaml of the current folder if there is one (the Snakefile's configfile),
     then each --configfile, key by key. Returns the specs and the files read."""
@@ -27,9 +27,19 @@ def pipeline_specs(args):
         try:
             update = read_config_file(f)
         except ConfigError as err:
-            raise UsageError("--configfile", str(err)) from None
+            raise UsageError(option, str(err)) from None
         _merge(merged, update)
     return build_specs(merged), files
+
+
+def run_check_config(args) -> str:
+    """check-config: the config files read and checked as the pipeline reads them (a mistake is an error naming
+    the file or key, exit 2)."""
+    try:
+        _, files = pipeline_specs(args, "FILE")
+    except ConfigError as err:
+        raise UsageError("FILE", str(err)) from None
+    return f"valid: {' + '.join(files)} (merged over the schema's defaults)\n"
 
 
 def results_dir(option: str, path: str) -> Path:
