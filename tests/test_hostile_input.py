@@ -870,3 +870,22 @@ def test_an_interrupted_sweep_leaves_no_folder_behind(tmp_path):
     _, err = proc.communicate(timeout=30)
     assert "interrupted; nothing was written" in err and "Traceback" not in err
     assert not (tmp_path / "out").exists()
+
+
+def test_an_immutable_results_folder_stops_the_run_before_any_job(tmp_path):
+    """``chattr +i results/tables``: a job failed with a traceback there, then Snakemake's clean-up with another."""
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, tmp_path / name)
+    tables = tmp_path / "results" / "tables"
+    tables.mkdir(parents=True)
+    if subprocess.run(["chattr", "+i", str(tables)], capture_output=True).returncode != 0:
+        pytest.skip("chattr +i is not permitted here")
+    try:
+        proc = run([str(BIN / "snakemake"), "--cores", "1", "table1"], tmp_path)
+    finally:
+        subprocess.run(["chattr", "-i", str(tables)], check=True)
+    assert proc.returncode != 0
+    out = proc.stdout + proc.stderr
+    assert "cannot write in results/tables (Operation not permitted)" in out, out[-2000:]
+    assert "Traceback" not in out and not (tmp_path / "results" / "logs").exists()

@@ -23,7 +23,7 @@ try:
     )
     from squeal_delay.pipeline.captions import read_captions
     from squeal_delay.pipeline.configfile import read_config_file
-    from squeal_delay.pipeline.integrity import damaged_files
+    from squeal_delay.pipeline.integrity import damaged_files, unwritable_folders
     from squeal_delay.io import companion_json, input_file_problem
     from squeal_delay.pipeline.layout import RESULTS
     from squeal_delay.stability.modesheet import (
@@ -127,6 +127,21 @@ def remove_damaged_outputs(root="results"):
 
 
 remove_damaged_outputs()
+
+
+def refuse_unwritable_folders(root="results"):
+    """A folder of results/ that cannot be written (read-only, immutable, a full quota) stops the run before any
+    job, named with the reason: a job there failed with a traceback, and Snakemake's clean-up with another."""
+    if not workflow.is_main_process:
+        return
+    for folder, reason in unwritable_folders(root):
+        raise WorkflowError(
+            f"cannot write in {folder} ({reason}): the pipeline writes its outputs there; make it writable "
+            "(chmod u+w, chattr -i) or build elsewhere"
+        )
+
+
+refuse_unwritable_folders()
 
 
 STAND_IN_FOLDER = RESULTS.campaign("stand_in")

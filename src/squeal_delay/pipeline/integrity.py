@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CHECKED_SUFFIXES", "OUTPUT_SUFFIXES", "FOLDER_PROBLEM", "damage", "damaged_files"]
+__all__ = ["CHECKED_SUFFIXES", "OUTPUT_SUFFIXES", "FOLDER_PROBLEM", "damage", "damaged_files", "unwritable_folders"]
 
 #: File endings :func:`damage` knows how to check.
 CHECKED_SUFFIXES = (".parquet", ".npy", ".png", ".svg", ".json", ".ipynb", ".csv")
@@ -124,4 +124,28 @@ def damaged_files(root, skip=("logs", "benchmarks")) -> list[tuple[Path, str]]:
                 problem = f"cannot be read ({err.strerror})"
             if problem is not None:
                 found.append((path, problem))
+    return found
+
+
+def unwritable_folders(root) -> list[tuple[Path, str]]:
+    """The folders under ``root`` (and ``root``) that a file cannot be created in, each with the system's reason.
+
+    Each is tried by creating and removing a temporary file: permissions do not tell (root may write anywhere but
+    into an immutable folder, ``chattr +i``; a read-only mount refuses everyone). A job writing there failed with
+    a traceback, and Snakemake's own clean-up after it with another.
+    """
+    import tempfile
+
+    found = []
+    root = Path(root)
+    if not root.is_dir():
+        return found
+    for folder, dirs, _ in os.walk(root):
+        dirs.sort()
+        try:
+            with tempfile.TemporaryFile(dir=folder, prefix=".write-probe."):
+                pass
+        except OSError as err:
+            found.append((Path(folder), err.strerror or str(err)))
+            dirs.clear()  # what is under it is not the pipeline's to write either
     return found

@@ -12,12 +12,18 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import enum
+import errno
+import sys
 from collections.abc import Mapping
 from pathlib import PurePath
 
 from squeal_delay.io import companion_json, redirect_output, write_json
 
 __all__ = ["job", "made_with", "plain"]
+
+#: The errors of a file that cannot be written, reported as one line: permission, read-only or immutable, full disk
+#: or quota.
+_CANNOT_WRITE = {errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT}
 
 
 def plain(value):
@@ -58,10 +64,19 @@ def job(snakemake):
     snakemake : snakemake.script.Snakemake
         The object Snakemake hands a rule script (``log``, ``output``, ``params``, ``wildcards``, ``rule``).
     """
-    with redirect_output(snakemake.log[0]) as log:
-        yield log
-        outputs = [str(p) for p in snakemake.output]
-        specs = getattr(snakemake.params, "specs", None) or {}
-        for path in outputs:
-            if path.endswith(".csv") and str(companion_json(path)) in outputs:
-                write_json(companion_json(path), made_with(snakemake.rule, dict(snakemake.wildcards.items()), specs))
+    try:
+        with redirect_output(snakemake.log[0]) as log:
+            yield log
+            outputs = [str(p) for p in snakemake.output]
+            specs = getattr(snakemake.params, "specs", None) or {}
+            for path in outputs:
+                if path.endswith(".csv") and str(companion_json(path)) in outputs:
+                    rows = made_with(snakemake.rule, dict(snakemake.wildcards.items()), specs)
+                    write_json(companion_json(path), rows)
+    except OSError as err:
+        if err.errno not in _CANNOT_WRITE:
+            raise
+        # the log holds the traceback; the console gets one line naming the file and the cause
+        where = err.filename or "an output"
+        sys.stderr.write(f"rule {snakemake.rule}: cannot write {where}: {err.strerror or err}\n")
+        raise SystemExit(1) from None
