@@ -182,3 +182,29 @@ def test_stamps_too_coarse_for_the_rate_need_it_and_a_conflicting_rate_is_named(
     assert read_signal(coarse, sampling_rate_hz=25600.0).sampling_rate_hz == 25600.0
     with pytest.raises(SignalError, match=r"1000 Hz, disagrees with the time column 't_s', which gives 25600 Hz"):
         read_signal(_rounded(tmp_path / "f.csv", t, x, 9), sampling_rate_hz=1000.0)
+
+
+def test_excel_unicode_text_utf16_with_tabs_is_read(tmp_path):
+    """Excel's "Unicode text" is UTF-16 with a byte-order mark and tabs (it was refused as holding NUL bytes)."""
+    t = np.arange(4000) / 8000.0
+    x = np.sin(2 * np.pi * 440.0 * t)
+    for encoding in ("utf-16", "utf-16-be"):
+        path = tmp_path / f"{encoding}.txt"
+        text = pd.DataFrame({"Time [s]": t, "Beschleunigung": x}).to_csv(sep="\t", index=False)
+        path.write_bytes(("\ufeff" + text).encode(encoding) if encoding.endswith("be") else text.encode(encoding))
+        s = read_signal(path)
+        assert s.channel == "Beschleunigung" and s.sampling_rate_hz == pytest.approx(8000.0, rel=1e-9)
+        np.testing.assert_array_equal(s.values, x)
+
+
+def test_a_parquet_clock_column_is_read_in_its_ticks(tmp_path):
+    """A logger's timestamp column (ns since 1970, ticking in us): the rate from the stamps, judged to the us the
+    clock ticks in; a dropped sample is found (timestamps were refused as not numbers)."""
+    k = np.arange(25600)
+    ns = np.int64(1_700_000_000_000_000_000) + np.round(k * 1e6 / 25600).astype(np.int64) * 1000
+    frame = pd.DataFrame({"timestamp": pd.to_datetime(ns), "accel": np.sin(2 * np.pi * 1700.0 * k / 25600)})
+    frame.to_parquet(tmp_path / "clock.parquet")
+    assert read_signal(tmp_path / "clock.parquet").sampling_rate_hz == pytest.approx(25600.0, rel=1e-6)
+    frame.drop(index=5000).to_parquet(tmp_path / "gap.parquet")
+    with pytest.raises(SignalError, match=r"unevenly spaced \(a step of 7.9e-05 s at row 5001.*written to 1e-06 s"):
+        read_signal(tmp_path / "gap.parquet")

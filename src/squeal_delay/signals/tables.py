@@ -35,15 +35,16 @@ _HEAD_BYTES = 2**20
 
 
 def _encoding(path: Path) -> tuple[str, str, int]:
-    """The encoding of the text table ``path`` (UTF-8, with or without a byte-order mark, else Windows-1252, which
-    Excel writes in Western Europe), its first lines as text and how many lines it has at most, found in one
-    streamed pass."""
+    """The encoding of the text table ``path`` (UTF-8, with or without a byte-order mark; UTF-16 with its mark, as
+    Excel saves "Unicode text"; else Windows-1252, which Excel writes in Western Europe), its first lines as text
+    and how many lines it has at most, found in one streamed pass."""
     import codecs
 
     decoder = codecs.getincrementaldecoder("utf-8")()
-    encoding = "utf-8"
     with open(path, "rb") as handle:
         head = handle.read(_BLOCK_BYTES)
+        wide = head.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE))
+        encoding = "utf-16" if wide else "utf-8"
         block, newlines, returns = head, 0, 0
         while block:
             newlines += block.count(b"\n")
@@ -63,7 +64,10 @@ def _encoding(path: Path) -> tuple[str, str, int]:
         encoding = "utf-8-sig"
     head = head[:_HEAD_BYTES] if len(head) > _HEAD_BYTES else head
     whole = path.stat().st_size <= len(head)
-    cut = len(head) if whole else head.rfind(b"\n") + 1  # whole lines only
+    if wide:  # whole characters only; the last line may be cut, and only the first are read
+        cut = len(head) - len(head) % 2
+    else:
+        cut = len(head) if whole else head.rfind(b"\n") + 1  # whole lines only
     text = head[: cut or len(head)].decode(encoding, errors="replace")
     if "\x00" in text[:4096]:
         _error(path, "holds NUL bytes: not a text table (is it a binary file with a .csv ending?)")
@@ -316,6 +320,7 @@ def _parse_problem(err: Exception) -> str:
 
 
 def _read_parquet(path: Path, rate, channel, time_unit, time_column) -> Recording:
+    import pyarrow as pa
     import pyarrow.parquet as pq
 
     try:
@@ -335,9 +340,20 @@ def _read_parquet(path: Path, rate, channel, time_unit, time_column) -> Recordin
     try:
         table = handle.read(columns=[c for c in (tcol, vcol) if c is not None])
         raw = table.column(vcol).to_numpy()
-        t = table.column(tcol).to_numpy() if tcol else None
+        clock = table.column(tcol) if tcol else None
+        stamped = clock is not None and (pa.types.is_timestamp(clock.type) or pa.types.is_duration(clock.type))
+        t = clock.cast(pa.int64()).to_numpy() if stamped else clock.to_numpy() if tcol else None
     except Exception as err:
         _error(path, f"not a readable Parquet file ({err.__class__.__name__})")
+    resolution = 0.0
+    if stamped:  # a logger's clock (timestamp or duration): whole units, in s from the first sample
+        if clock.null_count:
+            _error(path, f"the time column {tcol!r} has {clock.null_count} missing stamp(s)")
+        unit = TIME_UNITS[clock.type.unit]
+        # a clock stored in ns may tick in us: its stamps are then whole multiples of 1000, rounded to that
+        step = next((10**k for k in range(12, 0, -1) if len(t) and not np.any(t % 10**k)), 1)
+        resolution = step * unit
+        t = (t - t[0]).astype(float) * unit if len(t) else t.astype(float)
     for name, data in ((vcol, raw), (tcol, t)):
         if data is not None and not (np.issubdtype(data.dtype, np.floating) or np.issubdtype(data.dtype, np.integer)):
             kind = "text or other objects" if data.dtype == object else f"{data.dtype} values"
@@ -345,11 +361,12 @@ def _read_parquet(path: Path, rate, channel, time_unit, time_column) -> Recordin
     values = np.asarray(raw, dtype=float)
     if t is None:
         return Recording(values, rate, vcol)
-    t = np.asarray(t, dtype=float) * TIME_UNITS[time_unit or time_unit_of(tcol) or "s"]
+    if not stamped:
+        t = np.asarray(t, dtype=float) * TIME_UNITS[time_unit or time_unit_of(tcol) or "s"]
     bad = ~np.isfinite(t)
     if bad.any():
         _error(path, f"the time column {tcol!r} is not finite at row {int(np.argmax(bad)) + 1}")
-    return Recording(values, _uniform_rate(path, t, tcol, 0.0, rate), vcol)
+    return Recording(values, _uniform_rate(path, t, tcol, resolution, rate), vcol)
 
 
 def _read_npy(path: Path, rate, channel, time_unit, time_column) -> Recording:
