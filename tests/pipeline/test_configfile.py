@@ -30,6 +30,16 @@ def test_a_zero_padded_number_is_refused(written, yaml_reads):
         check_config_text(text, "c.yaml")
 
 
+# YAML 1.1 reads 15:00 as base 60 (900): a frequency or a duration written as a clock reads as another number
+@pytest.mark.parametrize("written, yaml_reads", [("15:00", 900), ("1:30.5", 90.5), ("-1:00:00", -3600)])
+def test_a_base_60_number_is_refused(written, yaml_reads):
+    text = f"mode:\n  natural_frequency_hz: {written}\n"
+    assert yaml.safe_load(text)["mode"]["natural_frequency_hz"] == yaml_reads
+    with pytest.raises(ConfigError, match=rf"'mode.natural_frequency_hz' = {written} \(line 2\) is a base-60 number"):
+        check_config_text(text, "c.yaml")
+    assert check_config_text(f"report:\n  title: '{written}'\n", "c.yaml") == {"report": {"title": written}}
+
+
 @pytest.mark.parametrize(
     "text, expected",
     [

@@ -23,6 +23,9 @@ MAX_CONFIG_BYTES = 1_000_000
 
 _LEADING_ZERO = re.compile(r"^[-+]?0[0-9_]+$")  # 01500, 0700, -007 (YAML 1.1 octal, or decimal if it has an 8 or 9)
 
+#: YAML 1.1's base-60 numbers: 15:00 is 900, 1:30.5 is 90.5 (what a clock or a ratio written by hand looks like).
+_SEXAGESIMAL = re.compile(r"^[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?$")
+
 
 def _walk(node, path: tuple, problems: list, seen_nodes: set) -> None:
     if id(node) in seen_nodes:  # an alias: its node is walked once (a "billion laughs" file is 10 nodes, not 9^10)
@@ -45,6 +48,11 @@ def _walk(node, path: tuple, problems: list, seen_nodes: set) -> None:
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
             _walk(item, (*path[:-1], f"{path[-1] if path else ''}[{index}]"), problems, seen_nodes)
+    elif isinstance(node, yaml.ScalarNode) and node.style is None and _SEXAGESIMAL.match(node.value):
+        problems.append(
+            f"config key '{'.'.join(path)}' = {node.value} (line {node.start_mark.line + 1}) is a base-60 number "
+            f"to YAML 1.1 ({node.value} would be read as {yaml.safe_load(node.value)!r}); write the number itself"
+        )
     elif isinstance(node, yaml.ScalarNode) and node.style is None and _LEADING_ZERO.match(node.value):
         dotted = ".".join(path)
         problems.append(

@@ -19,12 +19,12 @@ Without ``channel`` the first channel that is not time is used; in a table that 
 
 CSV and TSV: the delimiter (comma, semicolon, tab, or spaces) and a decimal comma are detected, a byte-order
 mark is dropped, UTF-16 with its mark is read (Excel's "Unicode text"), text that is not UTF-8 is read as
-Windows-1252 (what Excel writes in Western Europe). The time
-column is ``t_s``, ``time``, ``Time [ms]``, ``t_ms``, ``time_us`` and the like; its unit comes from its name, or
-from ``time_unit``. Uniform sampling is checked to the resolution each time stamp was written with: a stamp
-rounded to 6 decimals passes, and so does a table written to significant digits; a missing sample fails. A
-Parquet time column of timestamps or durations is read in seconds from its first stamp. A time column and a ``sampling_rate_hz`` that disagree are
-an error that gives both.
+Windows-1252 (what Excel writes in Western Europe). The time column is ``t_s``, ``time``, ``Time [ms]``, ``t_ms``,
+``time_us`` and the like; its unit comes from its name, or from ``time_unit``. Uniform sampling is checked to the
+resolution each time stamp was written with: a stamp rounded to 6 decimals passes, and so does a table written
+to significant digits; a missing sample fails. A Parquet time column of timestamps or durations is read in
+seconds from its first stamp. A time column and a ``sampling_rate_hz`` that disagree are an error that gives
+both.
 
 No reader unpickles or runs anything from a file. Every problem raises :class:`squeal_delay.errors.SignalError`
 naming the file (``option`` names the command-line option where one is to blame).
