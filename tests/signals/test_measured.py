@@ -208,3 +208,13 @@ def test_a_parquet_clock_column_is_read_in_its_ticks(tmp_path):
     frame.drop(index=5000).to_parquet(tmp_path / "gap.parquet")
     with pytest.raises(SignalError, match=r"unevenly spaced \(a step of 7.9e-05 s at row 5001.*written to 1e-06 s"):
         read_signal(tmp_path / "gap.parquet")
+
+
+def test_a_row_of_the_wrong_length_past_the_first_lines_is_named_by_its_line(tmp_path):
+    rows = "".join(f"{k / 1000!r},{k % 7}\n" for k in range(300))
+    path = text(tmp_path / "extra.csv", "t_s,v\n" + rows + "0.3,1,2\n" + rows)
+    with pytest.raises(SignalError, match=r"not readable as CSV \(line 302: Expected 2 columns, got 3: 0.3,1,2\)"):
+        read_signal(path)
+    quoted = text(tmp_path / "quoted.csv", 't_s,v\n0,1\n0.001,"2\n0.002",1\n' + rows)
+    with pytest.raises(SignalError, match=r"line 3: Expected 2 columns, got 3: 0.001,\"2 0.002\",1\)"):
+        read_signal(quoted)

@@ -314,9 +314,11 @@ def _read_csv(path: Path, rate, channel, time_unit, time_column) -> Recording:
 
 
 def _parse_problem(err: Exception) -> str:
-    """The reader's own words for a table it cannot split into rows, cut to one line."""
-    text = str(err).strip().splitlines()[-1] if str(err).strip() else err.__class__.__name__
-    return re.sub(r"^CSV parse error: ", "", text)[:200]
+    """The reader's own words for a table it cannot split into rows, on one line (a quoted cell may hold a line
+    end: pyarrow's message quotes the row)."""
+    text = " ".join(str(err).split()) or err.__class__.__name__
+    text = re.sub(r"^Row #(\d+): ", r"line \1: ", re.sub(r"^CSV parse error: ", "", text))  # pyarrow counts lines
+    return text[:200]
 
 
 def _read_parquet(path: Path, rate, channel, time_unit, time_column) -> Recording:
