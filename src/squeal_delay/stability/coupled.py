@@ -1,0 +1,362 @@
+"""Exact stability of a coupled model over the delay: every crossing of the imaginary axis, its root tendency and
+multiplicity, the unstable-root count on every interval and the delay margin.
+
+The model is ``M x'' + C x' + K x = D x(t - tau)`` (:class:`squeal_delay.model.coupled.CoupledModel`), with the
+characteristic matrix ``T(s, tau) = A(s) - z D``, ``A(s) = s^2 M + s C + K`` and ``z = exp(-s tau)``. The method
+generalizes the one-mode direct method (:mod:`squeal_delay.stability.direct`, the paper's Sec. 2.2):
+
+1. **Crossing frequencies, algebraically.** A root s = i omega with |z| = 1 has ``A(s) v = z D v`` and, taking
+   complex conjugates (the matrices are real, s-bar = -s, z-bar = 1/z), ``A(-s) w = z^-1 D w`` with w = v-bar.
+   Their Kronecker product removes z: ``[A(s) (x) A(-s) - D (x) D] (v (x) w) = 0``, a polynomial eigenvalue
+   problem of degree 4 in s and size n^2 (Chen, Gu and Nett, Syst. Control Lett. 26 (1995) 107-117, in the
+   polynomial form of Jarlebring and Hochstenbach). Every crossing frequency is among its imaginary
+   eigenvalues; they are found by the eigenvalues of its companion matrix (4 n^2 square), with s scaled by the
+   model's own frequency.
+2. **The delays.** At each candidate omega the eigenvalues z of the pencil (A(i omega), D) on the unit circle give
+   ``tau_0 = -arg(z) / omega (mod 2 pi / omega)`` and the sequence ``tau_k = tau_0 + 2 pi k / omega``.
+3. **Newton's method** refines each (omega, tau_0) on the bordered system ``T(i omega, tau) v = 0, c^H v = 1``
+   to working precision.
+4. **Root tendency** ``sgn Re(ds/dtau) = -sgn Re(u^H T_tau v / u^H T_s v)`` from the left and right null vectors;
+   at a crossing of multiplicity m (the null space of T has dimension m: a disc's doublet modes) the m values
+   ds/dtau are the eigenvalues of ``-(U^H T_s V)^-1 U^H T_tau V``. As for one mode, the tendency is the same at
+   every tau_k of a sequence (Re (ds/dtau)^-1 differs between them by the imaginary tau / s).
+5. **Counts**, in ascending delay, from the delay-free count of ``s^2 M + s C + (K - D)``; delay-free roots on the
+   axis (undamped models) are placed by their tendency at tau = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from squeal_delay.errors import InputError
+from squeal_delay.model.coupled import CoupledModel
+
+__all__ = [
+    "MAX_EXACT_DOF",
+    "MAX_CROSSINGS",
+    "CoupledCrossing",
+    "CoupledStability",
+    "CrossingBranch",
+    "analyse_coupled",
+    "crossing_branches",
+    "delay_free_roots",
+]
+
+#: The most degrees of freedom the exact method takes: its companion matrix is 4 n^2 square, so its cost grows
+#: like n^6 (n = 12 is a 576 x 576 Kronecker problem, a 2304 square eigenproblem).
+MAX_EXACT_DOF = 12
+
+#: The most crossings a table may hold (as for one mode).
+MAX_CROSSINGS = 200_000
+
+_AXIS = 1e-7  # |Re s| / |s| under which a Kronecker eigenvalue is a candidate for the imaginary axis
+_UNIT = 1e-4  # | |z| - 1 | under which a pencil eigenvalue is a candidate for the unit circle
+_NULL = 1e-8  # singular values of T under this fraction of its largest span its null space
+
+
+@dataclass(frozen=True)
+class CrossingBranch:
+    """A root (or m roots) at s = i omega for the delays ``first_delay_s + 2 pi k / omega``, k = 0, 1, ...
+
+    ``tendencies`` holds sgn Re(ds/dtau) of each of the ``multiplicity`` roots (+1 into the right half-plane).
+    """
+
+    omega_rad_s: float
+    first_delay_s: float
+    multiplicity: int
+    tendencies: tuple[int, ...]
+
+    @property
+    def period_s(self) -> float:
+        """2 pi / omega: the spacing of the branch's delays, s."""
+        return 2.0 * math.pi / self.omega_rad_s
+
+
+@dataclass(frozen=True)
+class CoupledCrossing:
+    """One delay at which ``multiplicity`` root pairs +-i omega cross the imaginary axis."""
+
+    delay_s: float
+    omega_rad_s: float
+    root_tendency: int
+    multiplicity: int
+    unstable_before: int
+    unstable_after: int
+
+    @property
+    def freq_hz(self) -> float:
+        """omega / (2 pi), Hz."""
+        return self.omega_rad_s / (2.0 * math.pi)
+
+
+@dataclass(frozen=True)
+class CoupledStability:
+    """The exact stability of a coupled model for ``0 < tau <= tau_max_s`` (module doc).
+
+    Attributes
+    ----------
+    delay_free_unstable : int
+        Roots in Re s > 0 of the delay-free model (D applied at once).
+    unstable_at_zero_delay : int
+        Roots in Re s > 0 for small tau > 0: the delay-free count plus the axis roots that the delay moves right.
+    zero_root : bool
+        det(K - D) = 0: s = 0 is a root at every delay, and no delay makes the model asymptotically stable.
+    branches : tuple of CrossingBranch
+        Every crossing frequency with its first delay, in ascending frequency.
+    crossings : tuple of CoupledCrossing
+        Every crossing for 0 <= tau <= tau_max_s in ascending delay; tau = 0 rows only for delay-free roots on the
+        imaginary axis.
+    """
+
+    model: CoupledModel
+    tau_max_s: float
+    delay_free_unstable: int
+    unstable_at_zero_delay: int
+    zero_root: bool
+    branches: tuple[CrossingBranch, ...]
+    crossings: tuple[CoupledCrossing, ...]
+
+    def unstable_count(self, delay_s: float) -> int:
+        """Roots in Re s > 0 at ``delay_s`` (0 < delay_s <= tau_max_s, not at a crossing)."""
+        count = self.unstable_at_zero_delay
+        for c in self.crossings:
+            if 0.0 < c.delay_s < delay_s:
+                count = c.unstable_after
+        return count
+
+    def stable_intervals(self) -> list[tuple[float, float]]:
+        """The delay intervals (s) within (0, tau_max_s] where no root lies in Re s >= 0."""
+        if self.zero_root:
+            return []
+        edges = [0.0] + [c.delay_s for c in self.crossings if c.delay_s > 0.0] + [self.tau_max_s]
+        counts = [self.unstable_at_zero_delay] + [c.unstable_after for c in self.crossings if c.delay_s > 0.0]
+        out: list[tuple[float, float]] = []
+        for a, b, count in zip(edges[:-1], edges[1:], counts):
+            if count == 0 and b > a:
+                if out and out[-1][1] == a:
+                    out[-1] = (out[-1][0], b)
+                else:
+                    out.append((a, b))
+        return out
+
+    @property
+    def destabilizing(self) -> tuple[CrossingBranch, ...]:
+        """The branches with a root that crosses into the right half-plane."""
+        return tuple(b for b in self.branches if any(t > 0 for t in b.tendencies))
+
+    @property
+    def delay_independent(self) -> bool:
+        """Stable at every delay: stable for small tau and no crossing ever moves a root right."""
+        return not self.zero_root and self.unstable_at_zero_delay == 0 and not self.destabilizing
+
+    @property
+    def delay_margin_s(self) -> float | None:
+        """0 if unstable at small delays, the smallest destabilizing delay (even beyond tau_max_s), or None if no
+        delay destabilizes the model."""
+        if self.zero_root or self.unstable_at_zero_delay > 0:
+            return 0.0
+        if not self.destabilizing:
+            return None
+        return min(b.first_delay_s for b in self.destabilizing)
+
+    @property
+    def onset_freq_hz(self) -> float | None:
+        """The frequency of the pair that crosses at the delay margin, Hz (None with no margin or a margin of 0)."""
+        margin = self.delay_margin_s
+        if not margin:
+            return None
+        first = min(self.destabilizing, key=lambda b: b.first_delay_s)
+        return first.omega_rad_s / (2.0 * math.pi)
+
+
+def _scaled(model: CoupledModel):
+    w = model.frequency_scale_rad_s()
+    return (
+        w,
+        model.mass_kg,
+        model.damping_N_s_per_m / w,
+        model.stiffness_N_per_m / w**2,
+        model.delayed_stiffness_N_per_m / w**2,
+    )
+
+
+def kronecker_frequencies(model: CoupledModel) -> np.ndarray:
+    """Candidate crossing frequencies omega > 0 (rad/s): the imaginary eigenvalues of the Kronecker problem
+    ``A(s) (x) A(-s) - D (x) D`` (module doc, step 1), unrefined, in ascending order."""
+    n = model.dof
+    if n > MAX_EXACT_DOF:
+        raise InputError(
+            f"a model of {n} degrees of freedom is past the exact method's {MAX_EXACT_DOF} (its eigenproblem is "
+            f"{4 * n * n} square, and its cost grows like n^6)",
+            parameter="model",
+        )
+    w, m, c, k, d = _scaled(model)
+    kron = np.kron
+    p3 = kron(c, m) - kron(m, c)
+    p2 = kron(k, m) - kron(c, c) + kron(m, k)
+    p1 = kron(c, k) - kron(k, c)
+    p0 = kron(k, k) - kron(d, d)
+    inv = np.linalg.inv(m)
+    lead = kron(inv, inv)  # (M (x) M)^-1
+    size = n * n
+    companion = np.zeros((4 * size, 4 * size))
+    companion[: 3 * size, size:] = np.eye(3 * size)
+    for j, p in enumerate((p0, p1, p2, p3)):
+        companion[3 * size :, j * size : (j + 1) * size] = -lead @ p
+    eig = scipy.linalg.eigvals(companion, overwrite_a=True, check_finite=False)
+    eig = eig[np.isfinite(eig)]
+    near = (np.abs(eig.real) <= _AXIS * np.maximum(np.abs(eig), 1e-6) + 1e-3 * _AXIS) & (eig.imag > 1e-9)
+    return np.sort(w * eig.imag[near])
+
+
+def _newton(model: CoupledModel, omega: float, tau: float, v: np.ndarray, iterations: int = 40):
+    """(omega, tau, v) refined on T(i omega, tau) v = 0, c^H v = 1 (module doc, step 3), or None if it fails."""
+    n = model.dof
+    c = v / np.vdot(v, v)
+
+    def real(L):  # a complex-linear map as a real one on (Re, Im)
+        return np.block([[L.real, -L.imag], [L.imag, L.real]])
+
+    for _ in range(iterations):
+        s = 1j * omega
+        t = model.characteristic_matrix(s, tau)
+        r = np.concatenate([t @ v, [np.vdot(c, v) - 1.0]])
+        jac = np.zeros((2 * n + 2, 2 * n + 2))
+        jac[: 2 * n + 2, : 2 * n] = real(np.vstack([t, c.conj()[None, :]]))
+        d_omega = np.concatenate([1j * (model.derivative_s(s, tau) @ v), [0.0]])
+        d_tau = np.concatenate([model.derivative_tau(s, tau) @ v, [0.0]])
+        jac[:, 2 * n] = np.concatenate([d_omega.real, d_omega.imag])
+        jac[:, 2 * n + 1] = np.concatenate([d_tau.real, d_tau.imag])
+        rr = np.concatenate([r.real, r.imag])
+        step = np.linalg.lstsq(jac, -rr, rcond=None)[0]
+        v = v + step[:n] + 1j * step[n : 2 * n]
+        omega += step[2 * n]
+        tau += step[2 * n + 1]
+        if abs(step[2 * n]) <= 4e-16 * abs(omega) and abs(step[2 * n + 1]) <= 4e-16 * max(abs(tau), 1e-300):
+            break
+    if not (math.isfinite(omega) and math.isfinite(tau) and omega > 0):
+        return None
+    return omega, tau
+
+
+def _term_scale(model: CoupledModel, s: complex, tau: float) -> float:
+    """The size of T(s, tau)'s terms, |s|^2 ||M|| + |s| ||C|| + ||K|| + |exp(-s tau)| ||D||: what its smallest
+    singular value is measured against."""
+    a = abs(s)
+    return float(
+        a * a * np.linalg.norm(model.mass_kg, 2)
+        + a * np.linalg.norm(model.damping_N_s_per_m, 2)
+        + np.linalg.norm(model.stiffness_N_per_m, 2)
+        + abs(np.exp(-s * tau)) * np.linalg.norm(model.delayed_stiffness_N_per_m, 2)
+    )
+
+
+def _null_space(model: CoupledModel, s: complex, tau: float):
+    """The left and right null vectors of T(s, tau) (columns), and its smallest singular value relative to the size
+    of its terms (:func:`_term_scale`)."""
+    u, sv, vh = np.linalg.svd(model.characteristic_matrix(s, tau))
+    scale = _term_scale(model, s, tau)
+    m = max(int(np.sum(sv <= _NULL * scale)), 1)
+    return u[:, -m:], vh[-m:].conj().T, float(sv[-1] / scale)
+
+
+def _tendencies(model: CoupledModel, s: complex, tau: float, left, right) -> tuple[int, ...]:
+    """sgn Re(ds/dtau) of the roots at s whose null vectors are ``left`` and ``right`` (module doc, step 4)."""
+    ts = left.conj().T @ model.derivative_s(s, tau) @ right
+    tt = left.conj().T @ model.derivative_tau(s, tau) @ right
+    try:
+        rates = np.linalg.eigvals(-np.linalg.solve(ts, tt))
+    except np.linalg.LinAlgError:
+        return (0,) * right.shape[1]  # a defective (non-semisimple) crossing: the first-order rate is undefined
+    scale = np.linalg.norm(tt, 2) / max(np.linalg.norm(ts, 2), 1e-300)
+    return tuple(
+        int(np.sign(r.real)) if abs(r.real) > 1e-10 * scale else 0 for r in sorted(rates, key=lambda r: -r.real)
+    )
+
+
+def crossing_branches(model: CoupledModel) -> list[CrossingBranch]:
+    """Every crossing frequency of ``model`` with its first delay (>= 0), multiplicity and tendencies."""
+    branches: list[CrossingBranch] = []
+    for omega0 in kronecker_frequencies(model):
+        s = 1j * omega0
+        a = model.characteristic_matrix(s, 0.0) + model.delayed_stiffness_N_per_m  # A(i omega)
+        z, vecs = scipy.linalg.eig(a, model.delayed_stiffness_N_per_m)
+        for zk, vk in zip(z, vecs.T):
+            if not (np.isfinite(zk) and abs(abs(zk) - 1.0) < _UNIT):
+                continue
+            tau0 = (-np.angle(zk)) % (2.0 * math.pi) / omega0
+            refined = _newton(model, omega0, tau0, vk.astype(complex))
+            if refined is None:
+                continue
+            omega, tau = refined
+            period = 2.0 * math.pi / omega
+            tau = tau % period
+            if tau > period * (1.0 - 1e-12):
+                tau = 0.0
+            left, right, residual = _null_space(model, 1j * omega, tau)
+            if residual > 1e-9:
+                continue
+            same = [
+                b
+                for b in branches
+                if abs(b.omega_rad_s - omega) <= 1e-9 * omega
+                and min(abs(b.first_delay_s - tau), period - abs(b.first_delay_s - tau)) <= 1e-9 * period
+            ]
+            if same:
+                continue
+            tendencies = _tendencies(model, 1j * omega, tau, left, right)
+            branches.append(CrossingBranch(float(omega), float(tau), right.shape[1], tendencies))
+    return sorted(branches, key=lambda b: (b.omega_rad_s, b.first_delay_s))
+
+
+def delay_free_roots(model: CoupledModel) -> np.ndarray:
+    """The 2n roots of the delay-free model ``det(s^2 M + s C + K - D) = 0`` (1/s)."""
+    a0, a1 = model.first_order()
+    return scipy.linalg.eigvals(a0 + a1)
+
+
+def analyse_coupled(model: CoupledModel, tau_max_s: float) -> CoupledStability:
+    """The exact stability of ``model`` for 0 < tau <= ``tau_max_s`` (s): crossings, counts and margin."""
+    tau_max_s = float(tau_max_s)
+    if not (math.isfinite(tau_max_s) and tau_max_s > 0.0):
+        raise InputError(f"tau_max_s must be a finite number > 0, got {tau_max_s!r}", parameter="tau_max_s")
+    roots = delay_free_roots(model)
+    scale = model.frequency_scale_rad_s()
+    on_axis = np.abs(roots.real) <= 1e-9 * np.maximum(np.abs(roots), scale)
+    zero_root = bool(np.any(on_axis & (np.abs(roots) <= 1e-9 * scale)))
+    before = int(np.sum((roots.real > 0) & ~on_axis))
+    branches = crossing_branches(model)
+    rows: list[tuple[float, CrossingBranch]] = []
+    for b in branches:
+        if b.first_delay_s == 0.0:  # a delay-free root on the axis: where the delay moves it, at tau = 0
+            rows.append((0.0, b))
+            k0 = 1
+        else:
+            k0 = 0
+        count = (
+            int(math.floor((tau_max_s - b.first_delay_s) / b.period_s)) + 1 - k0 if tau_max_s >= b.first_delay_s else 0
+        )
+        if len(rows) + max(count, 0) > MAX_CROSSINGS:
+            raise InputError(
+                f"tau_max_s = {tau_max_s:g} s holds more than {MAX_CROSSINGS} crossings: give a smaller tau_max_s",
+                parameter="tau_max_s",
+            )
+        rows += [(b.first_delay_s + (k0 + k) * b.period_s, b) for k in range(max(count, 0))]
+    rows.sort(key=lambda r: (r[0], r[1].omega_rad_s))
+    crossings = []
+    count = before
+    for delay, b in rows:
+        after = (
+            count
+            + 2 * sum(1 for t in b.tendencies if t > 0)
+            - (2 * sum(1 for t in b.tendencies if t < 0) if delay > 0 else 0)
+        )
+        tendency = b.tendencies[0] if len(set(b.tendencies)) == 1 else 0
+        crossings.append(CoupledCrossing(delay, b.omega_rad_s, tendency, b.multiplicity, count, after))
+        count = after
+    at_zero = before + sum(2 * sum(1 for t in b.tendencies if t > 0) for d, b in rows if d == 0.0)
+    return CoupledStability(model, tau_max_s, before, at_zero, zero_root, tuple(branches), tuple(crossings))

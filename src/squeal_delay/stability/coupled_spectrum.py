@@ -1,0 +1,180 @@
+"""Characteristic roots of a coupled model at one delay, by an independent route: spectral collocation of the
+n-DOF delay equation, then Newton's method on the characteristic matrix.
+
+This module knows nothing of the exact method (:mod:`squeal_delay.stability.coupled`); it is the second method
+that checks it, and the generalization of :mod:`squeal_delay.stability.spectrum` to n degrees of freedom.
+
+The model as a first-order system ``y' = A0 y(t) + A1 y(t - tau)``, y = (x, x') in R^2n
+(:meth:`squeal_delay.model.coupled.CoupledModel.first_order`), is collocated at the N + 1 Chebyshev points of
+[-tau, 0] (Breda, Maset and Vermiglio's method): a 2n (N + 1) square matrix whose rightmost eigenvalues converge
+spectrally to the rightmost roots. Each is refined by Newton's method on the bordered system
+``T(s, tau) v = 0, c^H v = 1`` (least-squares steps, which converge at a semisimple multiple root too), and
+eigenvalues that refine to one root are counted as its multiplicity.
+
+Choice of N. A root with Re s >= sigma and null vector v has ``s^2 v = -M^-1 (s C + K - exp(-s tau) D) v``, so
+``|s|^2 <= a |s| + b + c exp(-tau sigma)`` with a, b, c the 2-norms of M^-1 C, M^-1 K and M^-1 D: |s| is at most
+``R = (a + sqrt(a^2 + 4 (b + c exp(-tau sigma)))) / 2``. N grows like tau R.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from squeal_delay.errors import InputError
+from squeal_delay.model.coupled import CoupledModel
+from squeal_delay.stability.spectrum import chebyshev_differentiation
+
+__all__ = [
+    "MAX_COUPLED_COLLOCATION",
+    "CoupledRoot",
+    "collocation_order",
+    "coupled_collocation_matrix",
+    "coupled_rightmost_roots",
+    "coupled_unstable_count",
+    "root_radius",
+]
+
+#: The largest collocation matrix side, 2n (N + 1) (a dense eigenproblem of this size takes seconds).
+MAX_COUPLED_COLLOCATION = 3000
+
+
+@dataclass(frozen=True)
+class CoupledRoot:
+    """A characteristic root s (1/s), its multiplicity and its residual: the smallest singular value of T(s, tau)
+    relative to the size of its terms."""
+
+    value: complex
+    multiplicity: int
+    residual: float
+
+    @property
+    def freq_hz(self) -> float:
+        """|Im s| / (2 pi), Hz."""
+        return abs(self.value.imag) / (2.0 * math.pi)
+
+
+def root_radius(model: CoupledModel, delay_s: float, sigma_1_s: float = 0.0) -> float:
+    """R(sigma): every root with Re s >= sigma has |s| <= R (1/s); module doc."""
+    inv = np.linalg.inv(model.mass_kg)
+    a = np.linalg.norm(inv @ model.damping_N_s_per_m, 2)
+    b = np.linalg.norm(inv @ model.stiffness_N_per_m, 2)
+    c = np.linalg.norm(inv @ model.delayed_stiffness_N_per_m, 2) * math.exp(-delay_s * sigma_1_s)
+    return float((a + math.sqrt(a * a + 4.0 * (b + c))) / 2.0)
+
+
+def collocation_order(model: CoupledModel, delay_s: float, radius_1_s: float) -> int:
+    """N resolving exp(s theta), |s| <= radius, on [-tau, 0]."""
+    order = int(math.ceil(1.2 * delay_s * radius_1_s + 24))
+    if 2 * model.dof * (order + 1) > MAX_COUPLED_COLLOCATION:
+        raise InputError(
+            f"delay_s = {delay_s:g} s is too long for the dense collocation of this {model.dof}-DOF model (it needs "
+            f"{2 * model.dof * (order + 1)} unknowns, at most {MAX_COUPLED_COLLOCATION}): use a shorter delay",
+            parameter="delay_s",
+        )
+    return order
+
+
+def coupled_collocation_matrix(model: CoupledModel, delay_s: float, order: int) -> np.ndarray:
+    """The 2n (N + 1) square collocation of the model's infinitesimal generator (module doc)."""
+    if not delay_s > 0.0:
+        raise InputError(f"delay_s must be > 0 for the collocation, got {delay_s!r}", parameter="delay_s")
+    a0, a1 = model.first_order()
+    q = a0.shape[0]
+    _, diff = chebyshev_differentiation(order)
+    out = np.kron(diff * (2.0 / delay_s), np.eye(q))
+    out[:q, :] = 0.0
+    out[:q, :q] = a0
+    out[:q, -q:] = a1
+    return out
+
+
+def _residual(model: CoupledModel, s: complex, delay_s: float) -> float:
+    from squeal_delay.stability.coupled import _term_scale
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = model.characteristic_matrix(s, delay_s)
+        if not np.all(np.isfinite(t)):
+            return math.inf
+        return float(np.linalg.svd(t, compute_uv=False)[-1] / _term_scale(model, s, delay_s))
+
+
+def _refine(model: CoupledModel, s0: complex, delay_s: float, iterations: int = 40) -> complex:
+    """A root near s0, by Newton's method on the bordered system (least-squares steps)."""
+    s = complex(s0)
+    _, _, vh = np.linalg.svd(model.characteristic_matrix(s, delay_s))
+    v = vh[-1].conj()
+    c = v / np.vdot(v, v)
+    n = model.dof
+    for _ in range(iterations):
+        t = model.characteristic_matrix(s, delay_s)
+        jac = np.zeros((n + 1, n + 1), dtype=complex)
+        jac[:n, :n] = t
+        jac[:n, n] = model.derivative_s(s, delay_s) @ v
+        jac[n, :n] = c.conj()
+        r = np.concatenate([t @ v, [np.vdot(c, v) - 1.0]])
+        step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+        v = v + step[:n]
+        s += step[n]
+        if not (math.isfinite(s.real) and math.isfinite(s.imag)):
+            return s
+        if abs(step[n]) <= 4e-16 * max(abs(s), 1.0):
+            break
+    return s
+
+
+def _collocated(model: CoupledModel, delay_s: float, order: int) -> np.ndarray:
+    eig = scipy.linalg.eigvals(coupled_collocation_matrix(model, delay_s, order), overwrite_a=True, check_finite=False)
+    eig = eig[np.isfinite(eig)]
+    return eig[np.argsort(-eig.real, kind="stable")]
+
+
+def coupled_unstable_count(model: CoupledModel, delay_s: float) -> int:
+    """Roots in Re s > 0 at ``delay_s`` (s), counted with multiplicity from the collocation eigenvalues.
+
+    N covers every root in Re s >= 0 (module doc) and is raised by half until the count holds.
+    """
+    radius = root_radius(model, delay_s)
+    order = collocation_order(model, delay_s, radius)
+    tol = 1e-9 * radius
+    counts = []
+    for k in range(4):
+        eig = _collocated(model, delay_s, int(order * 1.5**k))
+        counts.append(int(np.sum(eig.real > tol)))
+        if len(counts) >= 2 and counts[-1] == counts[-2]:
+            return counts[-1]
+    return counts[-1]
+
+
+def coupled_rightmost_roots(model: CoupledModel, delay_s: float, count: int = 6) -> list[CoupledRoot]:
+    """The ``count`` rightmost roots with Im s >= 0 at ``delay_s`` (s), rightmost first, each refined, with its
+    multiplicity and residual (module doc)."""
+    if delay_s == 0.0:
+        from squeal_delay.stability.coupled import delay_free_roots
+
+        eig = delay_free_roots(model)
+        eig = eig[np.argsort(-eig.real, kind="stable")]
+    else:
+        # twice the radius of the roots in Re s >= 0: the rightmost ones left of the axis are resolved too
+        eig = _collocated(model, delay_s, collocation_order(model, delay_s, 2.0 * root_radius(model, delay_s)))
+    found: list[list] = []  # [root, multiplicity]
+    for e in eig:
+        if e.imag < -1e-9 * max(abs(e), 1.0):
+            continue
+        s = _refine(model, e, delay_s) if delay_s > 0 else complex(e)
+        if not (math.isfinite(s.real) and math.isfinite(s.imag)) or abs(s - e) > 1e-3 * max(abs(e), 1.0) + 1e-6:
+            continue
+        if abs(s.imag) <= 1e-12 * max(abs(s), 1.0):
+            s = complex(s.real, 0.0)
+        same = next((f for f in found if abs(f[0] - s) <= 1e-7 * max(abs(s), 1.0)), None)
+        if same is not None:
+            same[1] += 1
+            continue
+        if len(found) >= count and s.real < min(f[0].real for f in found):
+            break
+        found.append([s, 1])
+    found.sort(key=lambda f: (-f[0].real, -f[0].imag))
+    return [CoupledRoot(s, m, _residual(model, s, delay_s)) for s, m in found[:count]]

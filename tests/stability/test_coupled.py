@@ -1,0 +1,183 @@
+"""Exact stability of coupled models (n degrees of freedom) against independent checks: the one-mode direct method
+(the paper's Table 1), spectral collocation of the n-DOF delay equation, and closed forms."""
+
+import math
+
+import numpy as np
+import pytest
+
+from squeal_delay.errors import InputError
+from squeal_delay.model.coupled import CoupledModel
+from squeal_delay.model.mode import PAPER_MODE, ModeParameters
+from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
+from squeal_delay.stability.coupled_spectrum import coupled_rightmost_roots, coupled_unstable_count
+from squeal_delay.stability.direct import analyse
+
+
+@pytest.mark.parametrize(
+    "mode",
+    [
+        PAPER_MODE,
+        ModeParameters(1500.0, 0.005, -3e7),
+        ModeParameters(800.0, 0.05, 2e7),
+        ModeParameters(2500.0, 0.001, 1e8),
+    ],
+    ids=["paper", "negative_coupling", "heavily_damped", "light_damping"],
+)
+def test_one_mode_gives_the_direct_methods_crossings_exactly(mode):
+    """n = 1 is Eq. (1): the same crossings (delay, frequency to 1e-12), tendencies and counts as the direct
+    method, whose paper example is Table 1."""
+    one = analyse(mode, 0.01)
+    coupled = analyse_coupled(CoupledModel.from_mode(mode), 0.01)
+    assert len(coupled.crossings) == len(one.crossings)
+    for a, b in zip(one.crossings, coupled.crossings):
+        assert b.delay_s == pytest.approx(a.delay_s, rel=1e-12)
+        assert b.omega_rad_s == pytest.approx(a.omega_rad_s, rel=1e-12)
+        assert (b.root_tendency, b.unstable_before, b.unstable_after) == (
+            a.root_tendency,
+            a.unstable_before,
+            a.unstable_after,
+        )
+        assert b.multiplicity == 1
+    assert len(coupled.stable_intervals()) == len(one.stable_intervals())
+    for (a0, a1), (b0, b1) in zip(one.stable_intervals(), coupled.stable_intervals()):
+        assert b0 == pytest.approx(a0, rel=1e-12, abs=0) and b1 == pytest.approx(a1, rel=1e-12)
+
+
+def test_table_1_by_the_coupled_route():
+    """The paper's Table 1 (Sec. 3.1): the first crossing at tau = 0.2914 ms and 1734.8 Hz destabilizes."""
+    result = analyse_coupled(CoupledModel.from_mode(PAPER_MODE), 0.01)
+    assert result.delay_margin_s == pytest.approx(0.29136e-3, rel=1e-4)
+    assert result.onset_freq_hz == pytest.approx(1734.78, rel=1e-5)
+    first = result.crossings[0]
+    assert (first.root_tendency, first.unstable_before, first.unstable_after) == (1, 0, 2)
+
+
+def _random_model(n: int, rank_one: bool, seed: int) -> CoupledModel:
+    """Modes between 0.5 and 3 kHz, 1 % damping, a mass matrix off the identity, and a friction matrix of rank 1
+    (one contact) or full, large enough to destabilize."""
+    rng = np.random.default_rng(seed)
+    wn = 2 * np.pi * rng.uniform(500, 3000, n)
+    q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    a = rng.standard_normal((n, n))
+    mass = np.eye(n) + 0.1 * a @ a.T / n
+    stiffness = q @ np.diag(wn**2) @ q.T
+    damping = q @ np.diag(0.02 * wn) @ q.T
+    scale = np.mean(wn**2)
+    if rank_one:
+        delayed = 0.3 * scale * np.outer(rng.standard_normal(n), rng.standard_normal(n))
+    else:
+        delayed = 0.2 * scale * rng.standard_normal((n, n)) / math.sqrt(n)
+    return CoupledModel(mass, damping, stiffness, delayed)
+
+
+@pytest.mark.parametrize(
+    "n, rank_one, seed",
+    [
+        (2, True, 0),
+        (3, False, 1),
+        pytest.param(4, True, 2, marks=pytest.mark.slow),
+        pytest.param(5, False, 3, marks=pytest.mark.slow),
+        pytest.param(6, True, 4, marks=pytest.mark.slow),
+    ],
+)
+def test_counts_of_the_crossing_table_equal_the_collocation_counts(n, rank_one, seed):
+    """Between consecutive crossings the table's count of unstable roots is the collocation's, with multiplicity."""
+    model = _random_model(n, rank_one, seed)
+    result = analyse_coupled(model, 0.0015)
+    assert result.crossings, "a check with no crossing would check nothing"
+    edges = [0.0] + [c.delay_s for c in result.crossings if c.delay_s > 0] + [result.tau_max_s]
+    middles = [(a + b) / 2 for a, b in zip(edges[:-1], edges[1:]) if b - a > 1e-9]
+    for delay in middles[:: max(len(middles) // 4, 1)]:
+        assert result.unstable_count(delay) == coupled_unstable_count(model, delay), delay
+
+
+def test_every_crossing_is_a_root_on_the_axis_where_the_collocation_finds_one():
+    """At each crossing's delay the rightmost collocated root pair lies on the axis at the crossing's frequency."""
+    model = _random_model(3, True, 5)
+    result = analyse_coupled(model, 0.002)
+    for c in result.crossings[:4]:
+        roots = coupled_rightmost_roots(model, c.delay_s, count=12)
+        nearest = min(roots, key=lambda r: abs(r.value - 1j * c.omega_rad_s))
+        assert abs(nearest.value - 1j * c.omega_rad_s) <= 1e-8 * c.omega_rad_s
+        assert nearest.residual < 1e-12
+
+
+def test_a_disc_doublet_crosses_twice_at_once():
+    """Two identical modes (a symmetric disc's doublet) under one friction matrix each: every crossing has
+    multiplicity 2 and moves four roots; the collocation counts them too."""
+    mode = PAPER_MODE
+    wn = mode.natural_frequency_rad_s
+    model = CoupledModel(
+        np.eye(2),
+        2 * mode.damping_rate_1_s * np.eye(2),
+        wn**2 * np.eye(2),
+        mode.coupling_per_s2 * np.eye(2),
+    )
+    result = analyse_coupled(model, 0.001)
+    single = analyse(mode, 0.001)
+    assert len(result.crossings) == len(single.crossings)
+    for a, b in zip(single.crossings, result.crossings):
+        assert b.multiplicity == 2 and b.delay_s == pytest.approx(a.delay_s, rel=1e-10)
+        assert b.unstable_after == 2 * a.unstable_after
+    assert coupled_unstable_count(model, 0.0005) == 4 == result.unstable_count(0.0005)
+    doubled = [r for r in coupled_rightmost_roots(model, 0.0005, count=2)]
+    assert doubled[0].multiplicity == 2
+
+
+def test_mode_coupling_flutter_sets_in_where_the_closed_form_says():
+    """Hoffmann's minimal model without delay (beta = 0): two modes of one mass, a friction coupling that is not
+    symmetric. Undamped, the eigenvalues of M^-1 K(mu) turn complex (flutter) where the discriminant of its
+    2 x 2 characteristic polynomial vanishes; the delay-free count jumps from 0 to 2 there."""
+    k11, k22, k12 = 1.0e7, 1.3e7, 2.0e6
+    structure = np.array([[k11, k12], [k12, k22]])
+    friction = np.array([[0.0, 0.0], [1.0e7, 0.0]])  # the normal motion drives the tangential one
+    # K(mu) = structure - mu friction: trace^2 - 4 det = 0 at mu*: (k11 - k22)^2 + 4 k12 (k12 - mu k) = 0
+    critical = ((k11 - k22) ** 2 + 4 * k12**2) / (4 * k12 * 1.0e7)
+
+    def count(mu):
+        model = CoupledModel.from_friction(np.eye(2), np.zeros((2, 2)), structure, friction, mu, delayed_fraction=0.0)
+        roots = delay_free_roots(model)
+        return int(np.sum(roots.real > 1e-6 * np.abs(roots)))
+
+    assert count(critical * 0.999) == 0 and count(critical * 1.001) == 2
+    flutter = CoupledModel.from_friction(
+        np.eye(2), 1.0 * np.eye(2), structure, friction, critical * 1.2, delayed_fraction=0.0
+    )
+    result = analyse_coupled(flutter, 0.01)
+    assert result.delay_free_unstable == 2 and result.delay_margin_s == 0.0
+
+
+def test_a_delay_that_cannot_outweigh_the_damping_never_destabilizes():
+    """|D| under the damping's least gain on the axis: no crossing at all, stable at every delay (collocation
+    agrees at a few delays)."""
+    model = CoupledModel(np.eye(2), 200.0 * np.eye(2), np.diag([4e7, 9e7]), 1e5 * np.array([[0.5, 0.2], [0.1, 0.4]]))
+    result = analyse_coupled(model, 0.01)
+    assert result.delay_independent and result.delay_margin_s is None and not result.crossings
+    assert [coupled_unstable_count(model, d) for d in (1e-4, 1e-3, 5e-3)] == [0, 0, 0]
+
+
+def test_an_undamped_model_places_its_axis_roots_by_their_tendency_at_zero_delay():
+    """C = 0: the delay-free roots lie on the axis; the table starts with tau = 0 rows, and its count for small
+    tau > 0 is the collocation's."""
+    model = CoupledModel(np.eye(2), np.zeros((2, 2)), np.diag([4e7, 9e7]), 1e6 * np.array([[1.0, 0.3], [0.2, -0.5]]))
+    result = analyse_coupled(model, 0.002)
+    zero_rows = [c for c in result.crossings if c.delay_s == 0.0]
+    assert len(zero_rows) == 2 and all(c.root_tendency != 0 for c in zero_rows)
+    assert result.unstable_at_zero_delay == coupled_unstable_count(model, 1e-6)
+
+
+@pytest.mark.parametrize(
+    "matrices, key",
+    [
+        ((np.eye(2), np.zeros((3, 3)), np.eye(2), np.eye(2)), "damping_N_s_per_m"),
+        ((np.zeros((2, 2)), np.zeros((2, 2)), np.eye(2), np.eye(2)), "mass_kg"),
+        ((np.eye(2), np.zeros((2, 2)), [[1.0, math.nan], [0.0, 1.0]], np.eye(2)), "stiffness_N_per_m"),
+        ((np.eye(2), np.zeros((2, 2)), np.eye(2), [["a", "b"], ["c", "d"]]), "delayed_stiffness_N_per_m"),
+        ((np.ones((2, 3)), np.zeros((2, 2)), np.eye(2), np.eye(2)), "mass_kg"),
+    ],
+)
+def test_a_bad_model_is_refused_naming_its_matrix(matrices, key):
+    with pytest.raises(InputError) as err:
+        CoupledModel(*matrices)
+    assert err.value.parameter == key and key in str(err.value)
