@@ -8,6 +8,7 @@ import argparse
 import re
 
 from squeal_delay import __version__
+from squeal_delay.cli.coupled import run_coupled_roots, run_coupled_stability
 from squeal_delay.cli.options import (
     add_contact_options,
     add_mode_options,
@@ -92,6 +93,47 @@ def build_parser() -> argparse.ArgumentParser:
         help="number of roots, conjugates counted separately (1..200, default 6)",
     )
     p.set_defaults(handler=run_roots)
+
+    p = sub.add_parser(
+        "coupled-stability",
+        help="exact crossings over the delay of a model of n degrees of freedom (coupled modes)",
+        description="Every delay 0 <= tau <= T at which roots of M x'' + C x' + K x = D x(t - tau) cross the "
+        "imaginary axis, with their tendency, multiplicity and the unstable-root count on each side; the delay "
+        "margin and its onset frequency. MODEL is a YAML or JSON file of the matrices (docs/coupled.md).",
+    )
+    p.add_argument("model", metavar="MODEL", help="the model file (YAML or JSON: mass_kg, damping_N_s_per_m, ...)")
+    p.add_argument(
+        "--tau-max-s", required=True, type=bounded_type("positive", "s"), metavar="T", help="largest delay, s (> 0)"
+    )
+    p.add_argument(
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
+        help="output format (default: table; csv and json carry full double precision)",
+    )
+    p.set_defaults(handler=run_coupled_stability)
+
+    p = sub.add_parser(
+        "coupled-roots",
+        help="rightmost characteristic roots of a coupled model at one delay (collocation + Newton)",
+        description="The N rightmost roots with Im s >= 0 of det(s^2 M + s C + K - D exp(-s tau)) = 0, from a "
+        "Chebyshev collocation of the n-DOF delay equation, each refined by Newton's method and repeated by its "
+        "multiplicity, with its residual.",
+    )
+    p.add_argument("model", metavar="MODEL", help="the model file (YAML or JSON)")
+    p.add_argument(
+        "--delay-s", required=True, type=bounded_type("nonnegative", "s"), metavar="TAU", help="delay tau, s (>= 0)"
+    )
+    p.add_argument(
+        "--count", type=count_type, default=6, metavar="N", help="number of roots with Im s >= 0 (1..200, default 6)"
+    )
+    p.add_argument(
+        "--format",
+        choices=("table", "csv", "json"),
+        default="table",
+        help="output format (default: table; csv and json carry full double precision)",
+    )
+    p.set_defaults(handler=run_coupled_roots)
 
     p = sub.add_parser(
         "simulate",

@@ -62,7 +62,7 @@ def _matrix(name: str, value, size: int | None) -> np.ndarray:
     bad = ~np.isfinite(a)
     if bad.any():
         i, j = np.argwhere(bad)[0]
-        raise InputError(f"{name}: entry ({i + 1}, {j + 1}) is {a[i, j]!r}, not a finite number", parameter=name)
+        raise InputError(f"{name}: entry ({i + 1}, {j + 1}) is {float(a[i, j])!r}, not a finite number", parameter=name)
     a.setflags(write=False)
     return a
 

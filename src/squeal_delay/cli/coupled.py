@@ -1,0 +1,145 @@
+"""``coupled-stability`` and ``coupled-roots``: a brake's reduced model of n degrees of freedom, its exact crossings
+over the delay and its rightmost roots at one delay."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from squeal_delay.errors import ConfigError, InputError, UsageError
+from squeal_delay.io import csv_text, json_text
+
+#: The columns of a crossing table (coupled-stability --format csv).
+CROSSING_COLUMNS = (
+    "delay_s",
+    "omega_rad_s",
+    "freq_hz",
+    "root_tendency",
+    "multiplicity",
+    "unstable_before",
+    "unstable_after",
+)
+
+#: The columns of a root list (coupled-roots --format csv).
+COUPLED_ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
+
+
+def read_model(text: str):
+    """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key)."""
+    from squeal_delay.model.files import model_from_mapping
+    from squeal_delay.pipeline.configfile import read_config_file
+
+    if not text.strip():
+        raise UsageError("MODEL", "is empty: give a model file (YAML or JSON)")
+    path = Path(text)
+    try:
+        data = read_config_file(path)
+    except ConfigError as err:
+        raise UsageError("MODEL", str(err).replace("config file", "model file").replace("config key", "key")) from None
+    try:
+        return model_from_mapping(data, path.parent, str(path))
+    except InputError as err:
+        raise UsageError("MODEL", str(err)) from None
+
+
+def crossing_rows(result) -> list[dict]:
+    return [
+        {
+            "delay_s": c.delay_s,
+            "omega_rad_s": c.omega_rad_s,
+            "freq_hz": c.freq_hz,
+            "root_tendency": c.root_tendency,
+            "multiplicity": c.multiplicity,
+            "unstable_before": c.unstable_before,
+            "unstable_after": c.unstable_after,
+        }
+        for c in result.crossings
+    ]
+
+
+def coupled_summary(result) -> dict:
+    """The JSON of coupled-stability: the keys the issue names, crossings in ascending delay."""
+    return {
+        "dof": result.model.dof,
+        "unstable_at_zero_delay": result.unstable_at_zero_delay,
+        "delay_independent": result.delay_independent,
+        "delay_margin_s": result.delay_margin_s,
+        "onset_freq_hz": result.onset_freq_hz,
+        "zero_root": result.zero_root,
+        "tau_max_s": result.tau_max_s,
+        "stable_intervals_s": [list(i) for i in result.stable_intervals()],
+        "crossings": crossing_rows(result),
+    }
+
+
+def run_coupled_stability(args) -> str:
+    from squeal_delay.stability.coupled import analyse_coupled
+    from squeal_delay.stability.tables import text_table
+
+    model = read_model(args.model)
+    try:
+        result = analyse_coupled(model, args.tau_max_s)
+    except InputError as err:
+        option = "--tau-max-s" if err.parameter == "tau_max_s" else "MODEL"
+        raise UsageError(option, str(err)) from None
+    rows = crossing_rows(result)
+    if args.format == "csv":
+        return csv_text(CROSSING_COLUMNS, rows)
+    if args.format == "json":
+        return json_text(coupled_summary(result))
+    lines = [
+        f"Model: {args.model}, {model.dof} degree{'s' if model.dof > 1 else ''} of freedom "
+        f"({', '.join(model.dof_names)})",
+        f"Unstable roots without delay: {result.delay_free_unstable}; for small tau > 0: "
+        f"{result.unstable_at_zero_delay}",
+    ]
+    margin = result.delay_margin_s
+    if result.zero_root:
+        lines.append("s = 0 is a root at every delay (det(K - D) = 0): no delay makes the model asymptotically stable")
+    elif margin is None:
+        lines.append("Delay margin: none (no delay destabilizes the model: stable at every delay)")
+    elif margin == 0.0:
+        lines.append("Delay margin: 0 s (unstable at small delays)")
+    else:
+        lines.append(f"Delay margin: {margin:.10g} s, the onset at {result.onset_freq_hz:.8g} Hz")
+    lines.append("")
+    if rows:
+        formats = {
+            "delay_s": lambda v: f"{v:.9g}",
+            "omega_rad_s": lambda v: f"{v:.10g}",
+            "freq_hz": lambda v: f"{v:.8g}",
+            "root_tendency": lambda v: f"{v:+d}",
+            "multiplicity": str,
+            "unstable_before": str,
+            "unstable_after": str,
+        }
+        lines.append(text_table(CROSSING_COLUMNS, rows, formats).rstrip("\n"))
+    else:
+        lines.append(f"No crossing for 0 < tau <= {args.tau_max_s:g} s.")
+    intervals = result.stable_intervals()
+    lines += ["", "Stable for tau in: " + (", ".join(f"({a:.9g}, {b:.9g}) s" for a, b in intervals) or "no interval")]
+    return "\n".join(lines) + "\n"
+
+
+def run_coupled_roots(args) -> str:
+    from squeal_delay.stability.coupled_spectrum import coupled_rightmost_roots
+    from squeal_delay.stability.tables import text_table
+
+    model = read_model(args.model)
+    try:
+        roots = coupled_rightmost_roots(model, args.delay_s, args.count)
+    except InputError as err:
+        raise UsageError("--delay-s", str(err)) from None
+    rows = []
+    for r in roots:
+        for _ in range(r.multiplicity):
+            rows.append({"real": r.value.real, "imag": r.value.imag, "freq_hz": r.freq_hz, "residual": r.residual})
+    rows = rows[: args.count]
+    if args.format == "csv":
+        return csv_text(COUPLED_ROOT_COLUMNS, rows)
+    if args.format == "json":
+        return json_text(rows)
+    formats = {k: (lambda v: f"{v:.12g}") for k in ("real", "imag", "freq_hz")} | {"residual": lambda v: f"{v:.2g}"}
+    head = f"Rightmost roots (Im s >= 0, repeated by multiplicity) at tau = {args.delay_s:g} s of {args.model}:"
+    unstable = sum(1 for r in rows if r["real"] > 0)
+    tail = f"{unstable} of these lie in Re s > 0" if rows else "no root found"
+    return head + "\n" + text_table(COUPLED_ROOT_COLUMNS, rows, formats) + tail + "\n"

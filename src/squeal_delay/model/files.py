@@ -1,0 +1,165 @@
+"""Coupled models from the files people have: a mapping (read from YAML or JSON) of the model's matrices, each
+inline or a path to a matrix file.
+
+Keys (SI units in the names, as :data:`squeal_delay.model.coupled.MATRIX_KEYS`):
+
+- ``mass_kg``, ``damping_N_s_per_m``, ``stiffness_N_per_m``: M, C, K;
+- ``delayed_stiffness_N_per_m``: D; or, in its place,
+- ``friction: {coupling_N_per_m, coefficient, delayed_fraction}``: K_f, mu and beta, so that
+  K = K_0 - (1 - beta) mu K_f and D = beta mu K_f (:meth:`CoupledModel.from_friction`);
+- ``dof_names`` (optional): a name per degree of freedom.
+
+A model in modal coordinates uses the same keys with M = I. A matrix is a list of rows (a number for one degree
+of freedom), or the path of a file, relative to the model file's folder: Matrix Market ``.mtx``
+(``scipy.io.mmread``, dense or sparse, symmetric storage expanded), NumPy ``.npy``, or ``.npz`` with the array's
+name after a ``#`` (``matrices.npz#K``; the file's only array without one).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from squeal_delay.errors import InputError
+from squeal_delay.io import input_file_problem
+from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel
+
+__all__ = ["FRICTION_KEYS", "MATRIX_FILE_ENDINGS", "model_from_mapping", "read_matrix"]
+
+#: The keys of ``friction``, with what each is.
+FRICTION_KEYS = {
+    "coupling_N_per_m": "K_f, the friction force per unit friction coefficient and displacement, N/m",
+    "coefficient": "mu, the friction coefficient (>= 0)",
+    "delayed_fraction": "beta in [0, 1], the part of the friction that acts a delay late (default 1)",
+}
+
+#: The matrix files read, by ending.
+MATRIX_FILE_ENDINGS = (".mtx", ".npy", ".npz")
+
+#: The largest matrix file read (a dense 2000 x 2000 Matrix Market file is about 100 MB).
+MAX_MATRIX_BYTES = 256 * 2**20
+
+
+def _fail(where: str, key: str, problem: str):
+    raise InputError(f"{where}: {key}: {problem}", parameter=key)
+
+
+def read_matrix(value, key: str, folder: Path, where: str) -> np.ndarray:
+    """The matrix ``value`` of ``key``: inline rows, a number, or a file path (module doc), as a float array."""
+    if isinstance(value, bool) or value is None:
+        _fail(where, key, f"must be a matrix (a list of rows) or a file name, got {value!r}")
+    if isinstance(value, (int, float)):
+        return np.array([[float(value)]])
+    if isinstance(value, str):
+        return _matrix_file(value, key, folder, where)
+    if isinstance(value, list):
+        rows = value if value and isinstance(value[0], list) else None
+        if rows is None or any(not isinstance(r, list) for r in rows):
+            _fail(where, key, "must be a list of rows, each a list of numbers (e.g. [[1.0, 0.0], [0.0, 1.0]])")
+        lengths = {len(r) for r in rows}
+        if len(lengths) != 1:
+            _fail(where, key, f"its rows differ in length ({sorted(lengths)})")
+        for i, row in enumerate(rows):
+            for j, x in enumerate(row):
+                if isinstance(x, bool) or not isinstance(x, (int, float)):
+                    _fail(where, key, f"entry ({i + 1}, {j + 1}) is {x!r}, not a number")
+        return np.array(rows, dtype=float)
+    _fail(where, key, f"must be a matrix (a list of rows) or a file name, got {type(value).__name__}")
+
+
+def _matrix_file(text: str, key: str, folder: Path, where: str) -> np.ndarray:
+    name, _, member = text.partition("#")
+    path = Path(name) if Path(name).is_absolute() else folder / name
+    if path.suffix.lower() not in MATRIX_FILE_ENDINGS:
+        _fail(where, key, f"{text!r}: a matrix file ends in {', '.join(MATRIX_FILE_ENDINGS)}")
+    problem = input_file_problem(path)
+    if problem is not None:
+        _fail(where, key, f"{path}: {problem}")
+    if path.stat().st_size > MAX_MATRIX_BYTES:
+        _fail(where, key, f"{path}: more than the {MAX_MATRIX_BYTES >> 20} MB read for a matrix")
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".mtx":
+            import scipy.io
+
+            data = scipy.io.mmread(path)
+            data = data.toarray() if hasattr(data, "toarray") else np.asarray(data)
+        elif suffix == ".npy":
+            data = np.load(path, allow_pickle=False)
+        else:
+            with np.load(path, allow_pickle=False) as archive:
+                names = list(archive.files)
+                if not member:
+                    if len(names) != 1:
+                        _fail(where, key, f"{path} holds {', '.join(names)}: name one, as {name}#{names[0]}")
+                    member = names[0]
+                if member not in names:
+                    _fail(where, key, f"{path} has no array {member!r}; it holds {', '.join(names)}")
+                data = archive[member]
+    except InputError:
+        raise
+    except Exception as err:  # each reader raises its own kinds for a damaged file
+        _fail(
+            where, key, f"{path}: not a readable {suffix[1:]} matrix file ({err.__class__.__name__}: {str(err)[:160]})"
+        )
+    if np.iscomplexobj(data):
+        _fail(where, key, f"{path}: holds complex values; the model's matrices are real")
+    if data.dtype.kind not in "fiu":
+        _fail(where, key, f"{path}: holds {data.dtype} values, not numbers")
+    return np.asarray(data, dtype=float)
+
+
+def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
+    """The coupled model a model file's mapping ``data`` describes (module doc); ``folder`` is where its matrix files
+    are looked for, ``where`` names the file in messages."""
+    folder = Path(folder)
+    if not isinstance(data, Mapping):
+        raise InputError(f"{where}: a model file holds a mapping of the model's keys", parameter="model")
+    allowed = {"mass_kg", "damping_N_s_per_m", "stiffness_N_per_m", "delayed_stiffness_N_per_m", "friction"}
+    allowed.add("dof_names")
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise InputError(
+            f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; a model has {', '.join(sorted(allowed))}",
+            parameter=str(unknown[0]),
+        )
+    for key in ("mass_kg", "damping_N_s_per_m", "stiffness_N_per_m"):
+        if key not in data:
+            _fail(where, key, f"is missing: {MATRIX_KEYS[key]}")
+    delayed, friction = data.get("delayed_stiffness_N_per_m"), data.get("friction")
+    if (delayed is None) == (friction is None):
+        _fail(
+            where,
+            "delayed_stiffness_N_per_m",
+            "give either delayed_stiffness_N_per_m (D) or friction: {coupling_N_per_m, coefficient, delayed_fraction}",
+        )
+    names = data.get("dof_names") or ()
+    if not isinstance(names, (list, tuple)) or not all(isinstance(x, (str, int)) for x in names):
+        _fail(where, "dof_names", "must be a list of names, one per degree of freedom")
+    m, c, k = (
+        read_matrix(data[key], key, folder, where) for key in ("mass_kg", "damping_N_s_per_m", "stiffness_N_per_m")
+    )
+    try:
+        if delayed is not None:
+            return CoupledModel(m, c, k, read_matrix(delayed, "delayed_stiffness_N_per_m", folder, where), tuple(names))
+        if not isinstance(friction, Mapping):
+            _fail(where, "friction", "must be a mapping of coupling_N_per_m, coefficient and delayed_fraction")
+        unknown = sorted(set(friction) - set(FRICTION_KEYS))
+        if unknown:
+            _fail(where, f"friction.{unknown[0]}", f"unknown key; friction has {', '.join(FRICTION_KEYS)}")
+        for key in ("coupling_N_per_m", "coefficient"):
+            if key not in friction:
+                _fail(where, f"friction.{key}", f"is missing: {FRICTION_KEYS[key]}")
+        for key in ("coefficient", "delayed_fraction"):
+            if key in friction and (isinstance(friction[key], bool) or not isinstance(friction[key], (int, float))):
+                _fail(where, f"friction.{key}", f"must be a number, got {friction[key]!r}")
+        kf = read_matrix(friction["coupling_N_per_m"], "friction.coupling_N_per_m", folder, where)
+        return CoupledModel.from_friction(
+            m, c, k, kf, friction["coefficient"], friction.get("delayed_fraction", 1.0), tuple(names)
+        )
+    except InputError as err:
+        if str(err).startswith(where):
+            raise
+        raise InputError(f"{where}: {err}", parameter=err.parameter) from None

@@ -1,0 +1,125 @@
+"""coupled-stability and coupled-roots through the real command line: model files as people write them."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.io
+
+from squeal_delay.model.mode import PAPER_MODE
+from squeal_delay.stability.direct import analyse
+
+BIN = Path(sys.executable).parent / "squeal-delay"
+
+HOFFMANN = {
+    "dof_names": ["tangential", "normal"],
+    "mass_kg": [[1.0, 0.0], [0.0, 1.0]],
+    "damping_N_s_per_m": [[20.0, 0.0], [0.0, 20.0]],
+    "stiffness_N_per_m": [[1.0e7, 2.0e6], [2.0e6, 1.3e7]],
+    "friction": {"coupling_N_per_m": [[0.0, 1.0e7], [0.0, 0.0]], "coefficient": 0.3, "delayed_fraction": 1.0},
+}
+
+
+def run(*args, cwd):
+    return subprocess.run([str(BIN), *args], cwd=cwd, capture_output=True, text=True, timeout=60)
+
+
+def test_the_paper_mode_as_a_model_file_gives_table_1(tmp_path):
+    wn = PAPER_MODE.natural_frequency_rad_s
+    model = {
+        "mass_kg": [[1.0]],
+        "damping_N_s_per_m": [[2 * PAPER_MODE.damping_rate_1_s]],
+        "stiffness_N_per_m": [[wn * wn]],
+        "delayed_stiffness_N_per_m": [[PAPER_MODE.coupling_per_s2]],
+    }
+    (tmp_path / "paper.json").write_text(json.dumps(model))
+    proc = run("coupled-stability", "paper.json", "--tau-max-s", "0.005", "--format", "json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    table = analyse(PAPER_MODE, 0.005)
+    assert out["dof"] == 1 and out["delay_independent"] is False and out["unstable_at_zero_delay"] == 0
+    assert [c["delay_s"] for c in out["crossings"]] == pytest.approx([c.delay_s for c in table.crossings], rel=1e-12)
+    assert [c["unstable_after"] for c in out["crossings"]] == [c.unstable_after for c in table.crossings]
+    assert out["delay_margin_s"] == pytest.approx(table.crossings[0].delay_s, rel=1e-12)
+
+
+def test_matrix_market_and_npz_files_give_the_inline_table(tmp_path):
+    """The same matrices inline, as Matrix Market files written by scipy.io.mmwrite (the stiffness as a symmetric
+    sparse file), and as one .npz: the same crossings, digit for digit."""
+    import yaml
+
+    (tmp_path / "inline.yaml").write_text(yaml.safe_dump(HOFFMANN))
+    from scipy.sparse import coo_matrix
+
+    scipy.io.mmwrite(tmp_path / "M.mtx", np.array(HOFFMANN["mass_kg"]))
+    scipy.io.mmwrite(tmp_path / "C.mtx", np.array(HOFFMANN["damping_N_s_per_m"]))
+    scipy.io.mmwrite(tmp_path / "K.mtx", coo_matrix(np.array(HOFFMANN["stiffness_N_per_m"])), symmetry="symmetric")
+    np.savez(tmp_path / "friction.npz", Kf=np.array(HOFFMANN["friction"]["coupling_N_per_m"]))
+    files = {
+        "mass_kg": "M.mtx",
+        "damping_N_s_per_m": "C.mtx",
+        "stiffness_N_per_m": "K.mtx",
+        "friction": {"coupling_N_per_m": "friction.npz#Kf", "coefficient": 0.3},
+    }
+    (tmp_path / "model").mkdir()
+    for name in ("M.mtx", "C.mtx", "K.mtx", "friction.npz"):
+        (tmp_path / name).rename(tmp_path / "model" / name)
+    (tmp_path / "model" / "files.yaml").write_text(yaml.safe_dump(files))
+    a = run("coupled-stability", "inline.yaml", "--tau-max-s", "0.003", "--format", "csv", cwd=tmp_path)
+    b = run("coupled-stability", "model/files.yaml", "--tau-max-s", "0.003", "--format", "csv", cwd=tmp_path)
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    assert a.stdout == b.stdout and a.stdout.count("\n") >= 4
+
+
+def test_coupled_roots_lists_the_rightmost_roots_with_their_residuals(tmp_path):
+    import yaml
+
+    (tmp_path / "h.yaml").write_text(yaml.safe_dump(HOFFMANN))
+    proc = run("coupled-roots", "h.yaml", "--delay-s", "0.001", "--count", "4", "--format", "json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    roots = json.loads(proc.stdout)
+    assert len(roots) == 4 and all(r["imag"] >= 0 and r["residual"] < 1e-12 for r in roots)
+    assert [r["real"] for r in roots] == sorted((r["real"] for r in roots), reverse=True)
+    table = json.loads(
+        run("coupled-stability", "h.yaml", "--tau-max-s", "0.001", "--format", "json", cwd=tmp_path).stdout
+    )
+    unstable_pairs = sum(1 for r in roots if r["real"] > 0)
+    assert 2 * unstable_pairs == table["crossings"][-1]["unstable_after"]
+
+
+@pytest.mark.parametrize(
+    "content, named",
+    [
+        ({**HOFFMANN, "mass_kg": [[1.0, 0.0]]}, "mass_kg: must be a square matrix"),
+        ({**HOFFMANN, "mass_kg": [[0.0, 0.0], [0.0, 0.0]]}, "mass_kg: the mass matrix is singular"),
+        ({**HOFFMANN, "damping_N_s_per_m": [[1.0, 0.0, 0.0]] * 3}, "damping_N_s_per_m: is 3 x 3, but the mass"),
+        ({**HOFFMANN, "stiffness_N_per_m": [[1.0, "a"], [0.0, 1.0]]}, "stiffness_N_per_m: entry (1, 2) is 'a'"),
+        ({k: v for k, v in HOFFMANN.items() if k != "damping_N_s_per_m"}, "damping_N_s_per_m: is missing"),
+        ({**HOFFMANN, "stiffness_N_per_m": "missing.mtx"}, "stiffness_N_per_m: "),
+        ({**HOFFMANN, "friction": {"coefficient": 0.3}}, "friction.coupling_N_per_m: is missing"),
+        ({**HOFFMANN, "weight": 3}, "unknown key(s) 'weight'"),
+        ({**HOFFMANN, "delayed_stiffness_N_per_m": [[1.0, 0.0], [0.0, 1.0]]}, "give either delayed_stiffness"),
+    ],
+)
+def test_a_bad_model_exits_2_naming_the_file_and_the_key(tmp_path, content, named):
+    import yaml
+
+    (tmp_path / "bad.yaml").write_text(yaml.safe_dump(content))
+    proc = run("coupled-stability", "bad.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "bad.yaml" in proc.stderr and named in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_model_file_that_is_not_a_model_exits_2(tmp_path):
+    (tmp_path / "nan.yaml").write_text(
+        "mass_kg: [[.nan]]\ndamping_N_s_per_m: 0\nstiffness_N_per_m: 1\ndelayed_stiffness_N_per_m: 1\n"
+    )
+    (tmp_path / "list.yaml").write_text("- 1\n- 2\n")
+    for name, named in (("nan.yaml", "mass_kg: entry (1, 1) is nan"), ("list.yaml", "holds a mapping")):
+        proc = run("coupled-stability", name, "--tau-max-s", "0.001", cwd=tmp_path)
+        assert proc.returncode == 2 and named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    proc = run("coupled-stability", "nowhere.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
+    assert proc.returncode == 2 and "nowhere.yaml: no such file" in proc.stderr
