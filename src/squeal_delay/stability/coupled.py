@@ -47,8 +47,9 @@ __all__ = [
 ]
 
 #: The most degrees of freedom the exact method takes: its companion matrix is 4 n^2 square, so its cost grows
-#: like n^6 (n = 12 is a 576 x 576 Kronecker problem, a 2304 square eigenproblem).
-MAX_EXACT_DOF = 12
+#: like n^6 (measured on the project's 2-core VM: n = 10 in 0.06 s, n = 20 in 1.7 s; n = 24, a 2304-square
+#: eigenproblem, in about 5 s).
+MAX_EXACT_DOF = 24
 
 #: The most crossings a table may hold (as for one mode).
 MAX_CROSSINGS = 200_000
