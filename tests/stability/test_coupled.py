@@ -181,3 +181,14 @@ def test_a_bad_model_is_refused_naming_its_matrix(matrices, key):
     with pytest.raises(InputError) as err:
         CoupledModel(*matrices)
     assert err.value.parameter == key and key in str(err.value)
+
+
+def test_an_undamped_model_without_delayed_friction_is_not_called_stable():
+    """C = 0 and D = 0: the roots +-i omega_k lie on the axis at every delay; the model is marginal, not stable
+    at every delay (it was called delay-independently stable)."""
+    model = CoupledModel(np.eye(2), np.zeros((2, 2)), np.diag([4e7, 9e7]), np.zeros((2, 2)))
+    result = analyse_coupled(model, 0.001)
+    assert result.axis_roots_stay and not result.delay_independent
+    assert result.stable_intervals() == [] and result.delay_margin_s is None
+    roots = coupled_rightmost_roots(model, 0.0005, count=2)
+    assert max(abs(r.value.real) for r in roots) < 1e-6 * max(abs(r.value) for r in roots)

@@ -65,6 +65,7 @@ def coupled_summary(result) -> dict:
         "delay_margin_s": result.delay_margin_s,
         "onset_freq_hz": result.onset_freq_hz,
         "zero_root": result.zero_root,
+        "axis_roots_stay": result.axis_roots_stay,
         "tau_max_s": result.tau_max_s,
         "stable_intervals_s": [list(i) for i in result.stable_intervals()],
         "crossings": crossing_rows(result),
@@ -95,6 +96,11 @@ def run_coupled_stability(args) -> str:
     margin = result.delay_margin_s
     if result.zero_root:
         lines.append("s = 0 is a root at every delay (det(K - D) = 0): no delay makes the model asymptotically stable")
+    elif result.axis_roots_stay:
+        lines.append(
+            "Roots on the imaginary axis without delay that the delay does not move off it (to first order): "
+            "the model is at best marginally stable, and no interval is claimed stable"
+        )
     elif margin is None:
         lines.append("Delay margin: none (no delay destabilizes the model: stable at every delay)")
     elif margin == 0.0:

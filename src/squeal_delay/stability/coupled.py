@@ -106,6 +106,9 @@ class CoupledStability:
         Roots in Re s > 0 for small tau > 0: the delay-free count plus the axis roots that the delay moves right.
     zero_root : bool
         det(K - D) = 0: s = 0 is a root at every delay, and no delay makes the model asymptotically stable.
+    axis_roots_stay : bool
+        A delay-free root on the imaginary axis (s != 0) that the delay does not move off it to first order (with
+        D = 0 an undamped model keeps its roots there at every delay): no interval is claimed stable.
     branches : tuple of CrossingBranch
         Every crossing frequency with its first delay, in ascending frequency.
     crossings : tuple of CoupledCrossing
@@ -118,6 +121,7 @@ class CoupledStability:
     delay_free_unstable: int
     unstable_at_zero_delay: int
     zero_root: bool
+    axis_roots_stay: bool
     branches: tuple[CrossingBranch, ...]
     crossings: tuple[CoupledCrossing, ...]
 
@@ -131,7 +135,7 @@ class CoupledStability:
 
     def stable_intervals(self) -> list[tuple[float, float]]:
         """The delay intervals (s) within (0, tau_max_s] where no root lies in Re s >= 0."""
-        if self.zero_root:
+        if self.zero_root or self.axis_roots_stay:
             return []
         edges = [0.0] + [c.delay_s for c in self.crossings if c.delay_s > 0.0] + [self.tau_max_s]
         counts = [self.unstable_at_zero_delay] + [c.unstable_after for c in self.crossings if c.delay_s > 0.0]
@@ -152,7 +156,8 @@ class CoupledStability:
     @property
     def delay_independent(self) -> bool:
         """Stable at every delay: stable for small tau and no crossing ever moves a root right."""
-        return not self.zero_root and self.unstable_at_zero_delay == 0 and not self.destabilizing
+        marginal = self.zero_root or self.axis_roots_stay
+        return not marginal and self.unstable_at_zero_delay == 0 and not self.destabilizing
 
     @property
     def delay_margin_s(self) -> float | None:
@@ -160,7 +165,7 @@ class CoupledStability:
         delay destabilizes the model."""
         if self.zero_root or self.unstable_at_zero_delay > 0:
             return 0.0
-        if not self.destabilizing:
+        if self.axis_roots_stay or not self.destabilizing:
             return None
         return min(b.first_delay_s for b in self.destabilizing)
 
@@ -360,4 +365,10 @@ def analyse_coupled(model: CoupledModel, tau_max_s: float) -> CoupledStability:
         crossings.append(CoupledCrossing(delay, b.omega_rad_s, tendency, b.multiplicity, count, after))
         count = after
     at_zero = before + sum(2 * sum(1 for t in b.tendencies if t > 0) for d, b in rows if d == 0.0)
-    return CoupledStability(model, tau_max_s, before, at_zero, zero_root, tuple(branches), tuple(crossings))
+    moved = [b for b in branches if b.first_delay_s == 0.0 and all(t != 0 for t in b.tendencies)]
+    stay = False
+    for r in roots[on_axis & (roots.imag > 1e-9 * scale)]:
+        near = sum(b.multiplicity for b in moved if abs(b.omega_rad_s - r.imag) <= 1e-7 * r.imag)
+        same = int(np.sum(on_axis & (np.abs(roots - r) <= 1e-7 * abs(r))))
+        stay = stay or near < same
+    return CoupledStability(model, tau_max_s, before, at_zero, zero_root, stay, tuple(branches), tuple(crossings))
