@@ -123,3 +123,71 @@ def test_a_model_file_that_is_not_a_model_exits_2(tmp_path):
         assert proc.returncode == 2 and named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
     proc = run("coupled-stability", "nowhere.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
     assert proc.returncode == 2 and "nowhere.yaml: no such file" in proc.stderr
+
+
+def test_abaqus_matrix_files_give_the_inline_table_and_name_the_dofs(tmp_path):
+    """Stiffness and mass as Abaqus ``*MATRIX OUTPUT, FORMAT=MATRIX INPUT`` writes them (``row node, row dof, column
+    node, column dof, value``, the lower triangle, node 7 with dofs 1 and 2), the damping in ``FORMAT=COORDINATE``
+    (``row, column, value``), the friction coupling as a one-sided, unsymmetric matrix that must not be mirrored:
+    the same crossings as inline, and the dofs named n7.u1, n7.u2."""
+    import yaml
+
+    (tmp_path / "inline.yaml").write_text(yaml.safe_dump(HOFFMANN))
+    folder = tmp_path / "abaqus"
+    folder.mkdir()
+    (folder / "job_STIF2.mtx").write_text(
+        "** stiffness, lower triangle\n7,1, 7,1,  1.00000000000000e+07\n7,2, 7,1,  2.00000000000000e+06\n"
+        "7,2, 7,2,  1.30000000000000e+07\n"
+    )
+    (folder / "job_MASS2.mtx").write_text("7,1, 7,1,  1.0\n7,2, 7,2,  1.0\n")
+    (folder / "job_DMPV2.mtx").write_text("1,1, 20.0\n2,2, 20.0\n")
+    (folder / "friction.mtx").write_text("7,1, 7,2,  1.0e+07\n")  # upper only: tangential driven by normal
+    files = {
+        "mass_kg": "job_MASS2.mtx",
+        "damping_N_s_per_m": "job_DMPV2.mtx",
+        "stiffness_N_per_m": "job_STIF2.mtx",
+        "friction": {"coupling_N_per_m": "friction.mtx", "coefficient": 0.3},
+    }
+    (folder / "model.yaml").write_text(yaml.safe_dump(files))
+    a = run("coupled-stability", "inline.yaml", "--tau-max-s", "0.003", "--format", "csv", cwd=tmp_path)
+    b = run("coupled-stability", "abaqus/model.yaml", "--tau-max-s", "0.003", "--format", "csv", cwd=tmp_path)
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    assert a.stdout == b.stdout
+    table = run("coupled-stability", "abaqus/model.yaml", "--tau-max-s", "0.003", cwd=tmp_path).stdout
+    assert "2 degrees of freedom (n7.u1, n7.u2)" in table
+
+
+def test_a_damaged_abaqus_file_is_named_by_its_line(tmp_path):
+    import yaml
+
+    (tmp_path / "K.mtx").write_text("7,1, 7,1, 1.0e7\n7,2, 7,1\n")
+    model = {**HOFFMANN, "stiffness_N_per_m": "K.mtx"}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(model))
+    proc = run("coupled-stability", "m.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
+    assert proc.returncode == 2 and "K.mtx, line 2: 4 fields" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_an_abaqus_friction_matrix_on_a_few_dofs_is_placed_among_the_models(tmp_path):
+    """A contact's friction matrix written for its own nodes only (7.1 and 7.2 of a model of nodes 7 and 9) goes
+    into the rows and columns of those labels; a label the model does not have is an error naming it."""
+    import yaml
+
+    stiffness = "7,1, 7,1, 1.0e7\n7,2, 7,2, 1.3e7\n9,1, 9,1, 2.0e7\n7,2, 7,1, 2.0e6\n"
+    (tmp_path / "K.mtx").write_text(stiffness)
+    (tmp_path / "M.mtx").write_text("7,1, 7,1, 1.0\n7,2, 7,2, 1.0\n9,1, 9,1, 1.0\n")
+    (tmp_path / "Kf.mtx").write_text("7,1, 7,2, 1.0e7\n")
+    model = {
+        "mass_kg": "M.mtx",
+        "damping_N_s_per_m": [[20.0, 0, 0], [0, 20.0, 0], [0, 0, 20.0]],
+        "stiffness_N_per_m": "K.mtx",
+        "friction": {"coupling_N_per_m": "Kf.mtx", "coefficient": 0.3},
+    }
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(model))
+    from squeal_delay.cli.coupled import read_model
+
+    built = read_model(str(tmp_path / "m.yaml"))
+    assert built.dof_names == ("n7.u1", "n7.u2", "n9.u1")
+    np.testing.assert_array_equal(built.delayed_stiffness_N_per_m, [[0, 0.3e7, 0], [0, 0, 0], [0, 0, 0]])
+    (tmp_path / "Kf.mtx").write_text("7,1, 8,2, 1.0e7\n")
+    proc = run("coupled-stability", "m.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
+    assert proc.returncode == 2 and "degree(s) of freedom n8.u2 that" in proc.stderr, proc.stderr

@@ -10,14 +10,28 @@ Keys (SI units in the names, as :data:`squeal_delay.model.coupled.MATRIX_KEYS`):
 - ``dof_names`` (optional): a name per degree of freedom.
 
 A model in modal coordinates uses the same keys with M = I. A matrix is a list of rows (a number for one degree
-of freedom), or the path of a file, relative to the model file's folder: Matrix Market ``.mtx``
-(``scipy.io.mmread``, dense or sparse, symmetric storage expanded), NumPy ``.npy``, or ``.npz`` with the array's
-name after a ``#`` (``matrices.npz#K``; the file's only array without one).
+of freedom), or the path of a file, relative to the model file's folder:
+
+- Matrix Market ``.mtx`` (``scipy.io.mmread``, dense or sparse, symmetric storage expanded);
+- the ``.mtx`` files of Abaqus ``*MATRIX GENERATE`` with ``*MATRIX OUTPUT`` (told from Matrix Market by their
+  missing ``%%MatrixMarket`` banner): ``FORMAT=MATRIX INPUT`` lines ``row node, row dof, column node, column dof,
+  value``, whose (node, dof) labels name the degrees of freedom (``n12.u3``, in ascending node and dof), or
+  ``FORMAT=COORDINATE`` lines ``row, column, value``. Abaqus writes a symmetric matrix as one triangle: a mass,
+  damping or stiffness matrix with entries on one side of the diagonal only is mirrored, one with entries on both
+  sides is read as written; a friction or delayed matrix is always read as written (friction matrices are not
+  symmetric, and one of a single contact may well have entries on one side only);
+- NumPy ``.npy``, or ``.npz`` with the array's name after a ``#`` (``matrices.npz#K``; the file's only array
+  without one).
+
+Labelled files name the degrees of freedom unless ``dof_names`` does; every labelled matrix of a model must carry
+the same labels.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +40,7 @@ from squeal_delay.errors import InputError
 from squeal_delay.io import input_file_problem
 from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel
 
-__all__ = ["FRICTION_KEYS", "MATRIX_FILE_ENDINGS", "model_from_mapping", "read_matrix"]
+__all__ = ["FRICTION_KEYS", "MATRIX_FILE_ENDINGS", "MatrixData", "model_from_mapping", "read_abaqus_mtx", "read_matrix"]
 
 #: The keys of ``friction``, with what each is.
 FRICTION_KEYS = {
@@ -42,16 +56,29 @@ MATRIX_FILE_ENDINGS = (".mtx", ".npy", ".npz")
 MAX_MATRIX_BYTES = 256 * 2**20
 
 
+#: The most degrees of freedom a matrix file may have: it is read dense. A finite-element model is reduced first
+#: (modal or Craig-Bampton reduction) to the few or few dozen modes this analysis is for.
+MAX_FILE_DOF = 2000
+
+
+@dataclass(frozen=True)
+class MatrixData:
+    """A matrix read for a model: its values and, where the file names them, a label per degree of freedom."""
+
+    values: np.ndarray
+    labels: tuple[str, ...] | None = None
+
+
 def _fail(where: str, key: str, problem: str):
     raise InputError(f"{where}: {key}: {problem}", parameter=key)
 
 
-def read_matrix(value, key: str, folder: Path, where: str) -> np.ndarray:
-    """The matrix ``value`` of ``key``: inline rows, a number, or a file path (module doc), as a float array."""
+def read_matrix(value, key: str, folder: Path, where: str) -> MatrixData:
+    """The matrix ``value`` of ``key``: inline rows, a number, or a file path (module doc)."""
     if isinstance(value, bool) or value is None:
         _fail(where, key, f"must be a matrix (a list of rows) or a file name, got {value!r}")
     if isinstance(value, (int, float)):
-        return np.array([[float(value)]])
+        return MatrixData(np.array([[float(value)]]))
     if isinstance(value, str):
         return _matrix_file(value, key, folder, where)
     if isinstance(value, list):
@@ -65,11 +92,11 @@ def read_matrix(value, key: str, folder: Path, where: str) -> np.ndarray:
             for j, x in enumerate(row):
                 if isinstance(x, bool) or not isinstance(x, (int, float)):
                     _fail(where, key, f"entry ({i + 1}, {j + 1}) is {x!r}, not a number")
-        return np.array(rows, dtype=float)
+        return MatrixData(np.array(rows, dtype=float))
     _fail(where, key, f"must be a matrix (a list of rows) or a file name, got {type(value).__name__}")
 
 
-def _matrix_file(text: str, key: str, folder: Path, where: str) -> np.ndarray:
+def _matrix_file(text: str, key: str, folder: Path, where: str) -> MatrixData:
     name, _, member = text.partition("#")
     path = Path(name) if Path(name).is_absolute() else folder / name
     if path.suffix.lower() not in MATRIX_FILE_ENDINGS:
@@ -81,6 +108,8 @@ def _matrix_file(text: str, key: str, folder: Path, where: str) -> np.ndarray:
         _fail(where, key, f"{path}: more than the {MAX_MATRIX_BYTES >> 20} MB read for a matrix")
     suffix = path.suffix.lower()
     try:
+        if suffix == ".mtx" and not _is_matrix_market(path):
+            return read_abaqus_mtx(path, key, where)
         if suffix == ".mtx":
             import scipy.io
 
@@ -108,7 +137,77 @@ def _matrix_file(text: str, key: str, folder: Path, where: str) -> np.ndarray:
         _fail(where, key, f"{path}: holds complex values; the model's matrices are real")
     if data.dtype.kind not in "fiu":
         _fail(where, key, f"{path}: holds {data.dtype} values, not numbers")
-    return np.asarray(data, dtype=float)
+    if data.ndim == 2 and max(data.shape) > MAX_FILE_DOF:
+        _fail(where, key, f"{path}: {data.shape[0]} x {data.shape[1]}, past the {MAX_FILE_DOF} degrees of freedom read")
+    return MatrixData(np.asarray(data, dtype=float))
+
+
+def _is_matrix_market(path: Path) -> bool:
+    with open(path, "rb") as handle:
+        return handle.read(14).lower() == b"%%matrixmarket"
+
+
+_FIELD = re.compile(r"\s*,\s*")
+
+
+#: The keys whose matrices are symmetric by nature: Abaqus writes them as one triangle.
+SYMMETRIC_KEYS = ("mass_kg", "damping_N_s_per_m", "stiffness_N_per_m")
+
+
+def read_abaqus_mtx(path, key: str = "matrix", where: str | None = None) -> MatrixData:
+    """A matrix written by Abaqus ``*MATRIX OUTPUT`` (module doc), dense, with (node, dof) labels where the file
+    has them; one triangle is mirrored for the keys of :data:`SYMMETRIC_KEYS` only."""
+    path = Path(path)
+    where = where or str(path)
+    entries: dict = {}
+    kind = None
+    with open(path, encoding="utf-8", errors="replace") as handle:
+        for number, line in enumerate(handle, start=1):
+            text = line.strip()
+            if not text or text.startswith("*"):  # comments (**) and keyword lines
+                continue
+            fields = [f for f in _FIELD.split(text.rstrip(",")) if f]
+            if len(fields) not in (3, 5) or (kind is not None and len(fields) != kind):
+                _fail(
+                    where,
+                    key,
+                    f"{path}, line {number}: {len(fields)} fields; an Abaqus matrix line is 'row node, row dof, column "
+                    "node, column dof, value' (FORMAT=MATRIX INPUT) or 'row, column, value' (FORMAT=COORDINATE), "
+                    "the same on every line",
+                )
+            kind = len(fields)
+            try:
+                ints = tuple(int(f) for f in fields[:-1])
+                value = float(fields[-1].replace("D", "E").replace("d", "e"))
+            except ValueError:
+                _fail(where, key, f"{path}, line {number}: {text[:80]!r} is not whole numbers and a value")
+            if kind == 3 and min(ints) < 1:
+                _fail(where, key, f"{path}, line {number}: row and column numbers start at 1")
+            row, col = (ints[:2], ints[2:]) if kind == 5 else ((ints[0],), (ints[1],))
+            if (row, col) in entries:
+                _fail(where, key, f"{path}, line {number}: entry {row} {col} given twice")
+            entries[(row, col)] = value
+    if not entries:
+        _fail(where, key, f"{path}: no matrix entries (is it an Abaqus .mtx file?)")
+    if kind == 5:
+        labels = sorted({r for r, _ in entries} | {c for _, c in entries})
+        index = {label: k for k, label in enumerate(labels)}
+        names = tuple(f"n{node}.u{dof}" for node, dof in labels)
+    else:
+        size = max(max(r[0], c[0]) for r, c in entries)
+        index = {(k + 1,): k for k in range(size)}
+        names = None
+    size = len(index)
+    if size > MAX_FILE_DOF:
+        _fail(where, key, f"{path}: {size} degrees of freedom, past the {MAX_FILE_DOF} read")
+    out = np.zeros((size, size))
+    for (r, c), v in entries.items():
+        out[index[r], index[c]] = v
+    lower = all(index[r] >= index[c] for r, c in entries)
+    upper = all(index[r] <= index[c] for r, c in entries)
+    if (lower or upper) and key in SYMMETRIC_KEYS:  # one triangle of a symmetric matrix
+        out = out + out.T - np.diag(np.diag(out))
+    return MatrixData(out, names)
 
 
 def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
@@ -138,12 +237,10 @@ def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
     names = data.get("dof_names") or ()
     if not isinstance(names, (list, tuple)) or not all(isinstance(x, (str, int)) for x in names):
         _fail(where, "dof_names", "must be a list of names, one per degree of freedom")
-    m, c, k = (
-        read_matrix(data[key], key, folder, where) for key in ("mass_kg", "damping_N_s_per_m", "stiffness_N_per_m")
-    )
-    try:
-        if delayed is not None:
-            return CoupledModel(m, c, k, read_matrix(delayed, "delayed_stiffness_N_per_m", folder, where), tuple(names))
+    read = {key: read_matrix(data[key], key, folder, where) for key in SYMMETRIC_KEYS}
+    if delayed is not None:
+        read["delayed_stiffness_N_per_m"] = read_matrix(delayed, "delayed_stiffness_N_per_m", folder, where)
+    else:
         if not isinstance(friction, Mapping):
             _fail(where, "friction", "must be a mapping of coupling_N_per_m, coefficient and delayed_fraction")
         unknown = sorted(set(friction) - set(FRICTION_KEYS))
@@ -155,7 +252,33 @@ def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
         for key in ("coefficient", "delayed_fraction"):
             if key in friction and (isinstance(friction[key], bool) or not isinstance(friction[key], (int, float))):
                 _fail(where, f"friction.{key}", f"must be a number, got {friction[key]!r}")
-        kf = read_matrix(friction["coupling_N_per_m"], "friction.coupling_N_per_m", folder, where)
+        key = "friction.coupling_N_per_m"
+        read[key] = read_matrix(friction["coupling_N_per_m"], key, folder, where)
+    labelled = {k: m.labels for k, m in read.items() if m.labels is not None}
+    if labelled:  # the largest set of labels is the model's; a matrix on fewer of them is placed among them
+        reference_key = max(labelled, key=lambda k: len(labelled[k]))
+        reference = labelled[reference_key]
+        place = {label: i for i, label in enumerate(reference)}
+        for key, labels in labelled.items():
+            missing = [x for x in labels if x not in place]
+            if missing:
+                _fail(
+                    where,
+                    key,
+                    f"its file has degree(s) of freedom {', '.join(missing[:5])} that {reference_key} has not",
+                )
+            if labels != reference:
+                full = np.zeros((len(reference), len(reference)))
+                at = [place[x] for x in labels]
+                full[np.ix_(at, at)] = read[key].values
+                read[key] = MatrixData(full, reference)
+        if not names:
+            names = reference
+    m, c, k = (read[key].values for key in SYMMETRIC_KEYS)
+    try:
+        if delayed is not None:
+            return CoupledModel(m, c, k, read["delayed_stiffness_N_per_m"].values, tuple(names))
+        kf = read["friction.coupling_N_per_m"].values
         return CoupledModel.from_friction(
             m, c, k, kf, friction["coefficient"], friction.get("delayed_fraction", 1.0), tuple(names)
         )
