@@ -192,3 +192,42 @@ def test_an_undamped_model_without_delayed_friction_is_not_called_stable():
     assert result.stable_intervals() == [] and result.delay_margin_s is None
     roots = coupled_rightmost_roots(model, 0.0005, count=2)
     assert max(abs(r.value.real) for r in roots) < 1e-6 * max(abs(r.value) for r in roots)
+
+
+def _quasi_polynomial(model: CoupledModel, delay_s: float):
+    """det T(s, tau) as a quasi-polynomial in sigma = s / w, sum_k p_k(sigma) exp(-k sigma w tau), for qpmr: its
+    coefficients from numpy's determinant on roots of unity by a 2-D DFT (degree <= 2n in sigma, <= n in z)."""
+    n, w = model.dof, model.frequency_scale_rad_s()
+    m, c = model.mass_kg, model.damping_N_s_per_m / w
+    k, d = model.stiffness_N_per_m / w**2, model.delayed_stiffness_N_per_m / w**2
+    sigmas = np.exp(2j * np.pi * np.arange(2 * n + 1) / (2 * n + 1))
+    zs = np.exp(2j * np.pi * np.arange(n + 1) / (n + 1))
+    values = np.array([[np.linalg.det(s * s * m + s * c + k - z * d) for z in zs] for s in sigmas])
+    coefficients = (np.fft.fft2(values) / values.size).real  # [power of sigma, power of z]
+    return coefficients.T, np.arange(n + 1) * delay_s * w, w
+
+
+@pytest.mark.filterwarnings("ignore::numpy.exceptions.ComplexWarning")
+@pytest.mark.parametrize("n, rank_one, seed", [(1, True, 6), (2, True, 0), (3, False, 1), (3, True, 5)])
+def test_qpmr_finds_the_rightmost_roots_and_no_other(n, rank_one, seed):
+    """QPmR (Vyhlidal and Zitek's quasi-polynomial root finder, the qpmr package) on det T: each of the six
+    rightmost roots of the collocation to 1e-10, and no root of its own to their right."""
+    import qpmr
+
+    model = CoupledModel.from_mode(PAPER_MODE) if n == 1 else _random_model(n, rank_one, seed)
+    delay = 0.0008
+    ours = coupled_rightmost_roots(model, delay, count=6)
+    coefs, delays, w = _quasi_polynomial(model, delay)
+    left = min(r.value.real for r in ours)
+    region = (
+        1.5 * left / w - 0.05,
+        max(r.value.real for r in ours) / w + 0.2,
+        -0.01,
+        1.3 * max(abs(r.value.imag) for r in ours) / w + 0.2,
+    )
+    found, _ = qpmr.qpmr(coefs, delays, region=region, e=1e-10)
+    found = found * w
+    for r in ours:
+        assert np.min(np.abs(found - r.value)) <= 1e-10 * abs(r.value)
+    beyond = [f for f in found if f.real > left + 1e-9 * abs(f) and f.imag >= -1e-9 * abs(f)]
+    assert len(beyond) <= sum(r.multiplicity for r in ours if r.value.real > left + 1e-9 * abs(r.value))
