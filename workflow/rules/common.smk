@@ -131,7 +131,8 @@ remove_damaged_outputs()
 
 def refuse_unwritable_folders(root="results"):
     """A folder of results/ that cannot be written (read-only, immutable, a full quota) stops the run before any
-    job, named with the reason: a job there failed with a traceback, and Snakemake's clean-up with another."""
+    job, named with the reason: a job there failed with a traceback, and Snakemake's clean-up with another.
+    """
     if not workflow.is_main_process:
         return
     for folder, reason in unwritable_folders(root):
