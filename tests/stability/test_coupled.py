@@ -231,3 +231,23 @@ def test_qpmr_finds_the_rightmost_roots_and_no_other(n, rank_one, seed):
         assert np.min(np.abs(found - r.value)) <= 1e-10 * abs(r.value)
     beyond = [f for f in found if f.real > left + 1e-9 * abs(f) and f.imag >= -1e-9 * abs(f)]
     assert len(beyond) <= sum(r.multiplicity for r in ours if r.value.real > left + 1e-9 * abs(r.value))
+
+
+def test_the_onset_mode_is_the_mode_that_the_delayed_friction_drives():
+    """Two uncoupled modes, the delayed friction on the first only (the paper's mode): the margin is the paper's
+    (Table 1's first crossing), and the onset mode is all the first degree of freedom."""
+    from squeal_delay.stability.coupled import onset_mode
+
+    wn = PAPER_MODE.natural_frequency_rad_s
+    n = PAPER_MODE.damping_rate_1_s
+    model = CoupledModel(
+        np.eye(2),
+        np.diag([2 * n, 2 * n]),
+        np.diag([wn**2, (1.7 * wn) ** 2]),
+        np.diag([PAPER_MODE.coupling_per_s2, 0.0]),
+    )
+    result = analyse_coupled(model, 0.002)
+    assert result.delay_margin_s == pytest.approx(analyse(PAPER_MODE, 0.002).crossings[0].delay_s, rel=1e-12)
+    shape, share = onset_mode(result)
+    assert share == pytest.approx([1.0, 0.0], abs=1e-12) and abs(shape[0]) == pytest.approx(1.0, rel=1e-12)
+    assert shape[0].imag == 0.0 and shape[0].real > 0

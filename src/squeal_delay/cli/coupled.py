@@ -57,8 +57,20 @@ def crossing_rows(result) -> list[dict]:
 
 
 def coupled_summary(result) -> dict:
-    """The JSON of coupled-stability: the keys the issue names, crossings in ascending delay."""
+    """The JSON of coupled-stability: the keys the issue names, crossings in ascending delay, and the onset mode's
+    shape (real and imaginary parts per degree of freedom) and participation."""
+    from squeal_delay.stability.coupled import onset_mode
+
+    onset = onset_mode(result)
+    mode = None
+    if onset is not None:
+        shape, share = onset
+        mode = {
+            name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
+            for name, v, p in zip(result.model.dof_names, shape, share)
+        }
     return {
+        "onset_mode": mode,
         "dof": result.model.dof,
         "unstable_at_zero_delay": result.unstable_at_zero_delay,
         "delay_independent": result.delay_independent,
@@ -106,7 +118,12 @@ def run_coupled_stability(args) -> str:
     elif margin == 0.0:
         lines.append("Delay margin: 0 s (unstable at small delays)")
     else:
+        from squeal_delay.stability.coupled import onset_mode
+
         lines.append(f"Delay margin: {margin:.10g} s, the onset at {result.onset_freq_hz:.8g} Hz")
+        _, share = onset_mode(result)
+        parts = ", ".join(f"{n} {100 * p:.1f}%" for n, p in zip(model.dof_names, share))
+        lines.append(f"The onset mode's participation (share of its kinetic energy): {parts}")
     lines.append("")
     if rows:
         formats = {

@@ -44,6 +44,7 @@ __all__ = [
     "analyse_coupled",
     "crossing_branches",
     "delay_free_roots",
+    "onset_mode",
 ]
 
 #: The most degrees of freedom the exact method takes: its companion matrix is 4 n^2 square, so its cost grows
@@ -177,6 +178,28 @@ class CoupledStability:
             return None
         first = min(self.destabilizing, key=lambda b: b.first_delay_s)
         return first.omega_rad_s / (2.0 * math.pi)
+
+
+def onset_mode(result: CoupledStability) -> tuple[np.ndarray, np.ndarray] | None:
+    """The unstable mode at the delay margin: its shape (the right null vector of T(i omega, tau), scaled to unit
+    length with its largest entry real and positive) and each degree of freedom's participation, the share of
+    the mode's kinetic energy (v_i conj((M v)_i), real parts, summing to 1). None without a margin > 0.
+
+    A multiple crossing (a doublet) has a plane of such shapes; the one returned is the first singular vector.
+    """
+    margin = result.delay_margin_s
+    if not margin:
+        return None
+    first = min(result.destabilizing, key=lambda b: b.first_delay_s)
+    _, right, _ = _null_space(result.model, 1j * first.omega_rad_s, first.first_delay_s)
+    v = right[:, 0]
+    v = v / np.linalg.norm(v)
+    big = int(np.argmax(np.abs(v)))
+    v = v * (abs(v[big]) / v[big])
+    energy = (v * np.conj(result.model.mass_kg @ v)).real
+    total = float(np.sum(energy))
+    share = energy / total if total > 0 else np.abs(v) ** 2
+    return v, share
 
 
 def _scaled(model: CoupledModel):
