@@ -251,3 +251,39 @@ def test_the_onset_mode_is_the_mode_that_the_delayed_friction_drives():
     shape, share = onset_mode(result)
     assert share == pytest.approx([1.0, 0.0], abs=1e-12) and abs(shape[0]) == pytest.approx(1.0, rel=1e-12)
     assert shape[0].imag == 0.0 and shape[0].real > 0
+
+
+def _hoffmann(damping: float, delayed_fraction: float):
+    from squeal_delay.stability.coupled_charts import FrictionModel
+
+    structure = np.array([[1.0e7, 2.0e6], [2.0e6, 1.3e7]])
+    friction = np.array([[0.0, 0.0], [1.0e7, 0.0]])
+    return FrictionModel(np.eye(2), damping * np.eye(2), structure, friction, delayed_fraction)
+
+
+def test_the_cea_flutter_boundary_is_the_closed_form_one():
+    """Undamped Hoffmann model: mu* = ((k11 - k22)^2 + 4 k12^2) / (4 k12 k) to 1e-10; past it the two modes have
+    merged (equal frequencies, real parts of opposite sign)."""
+    from squeal_delay.stability.coupled_charts import cea_roots, flutter_coefficient
+
+    model = _hoffmann(0.0, 1.0)
+    critical = ((1.0e7 - 1.3e7) ** 2 + 4 * 2.0e6**2) / (4 * 2.0e6 * 1.0e7)
+    assert flutter_coefficient(model, 0.0, 1.0) == pytest.approx(critical, rel=1e-10)
+    below, above = cea_roots(model, [0.9 * critical, 1.1 * critical], count=2)
+    assert np.all(np.abs(below.real) < 1e-6 * np.abs(below)) and abs(below[0].imag - below[1].imag) > 1.0
+    assert above[0].real > 0 and above[1].real < 0 and above[0].imag == pytest.approx(above[1].imag, rel=1e-9)
+
+
+def test_the_friction_chart_counts_are_the_collocations():
+    """Damped Hoffmann model, fully delayed friction: the chart's count in sample cells equals the collocation's;
+    with no delayed part (beta = 0) the count does not change along tau."""
+    from squeal_delay.stability.coupled_charts import friction_chart
+
+    model = _hoffmann(20.0, 1.0)
+    chart = friction_chart(model, 0.0, 0.6, 13, 0.002, 9)
+    assert chart.counts.shape == (13, 9) and chart.curve_points and chart.flutter_coefficient is not None
+    for i, j in ((2, 3), (6, 1), (6, 7), (10, 4), (12, 8)):
+        mu, tau = float(chart.coefficients[i]), float(chart.delays_s[j])
+        assert chart.counts[i, j] == coupled_unstable_count(model.at(mu), tau), (mu, tau)
+    instant = friction_chart(_hoffmann(20.0, 0.0), 0.0, 0.6, 13, 0.002, 9)
+    assert np.all(instant.counts == instant.counts[:, :1]) and not instant.curve_points
