@@ -191,3 +191,35 @@ def test_an_abaqus_friction_matrix_on_a_few_dofs_is_placed_among_the_models(tmp_
     (tmp_path / "Kf.mtx").write_text("7,1, 8,2, 1.0e7\n")
     proc = run("coupled-stability", "m.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
     assert proc.returncode == 2 and "degree(s) of freedom n8.u2 that" in proc.stderr, proc.stderr
+
+
+def test_coupled_chart_writes_the_chart_whose_cells_the_collocation_confirms(tmp_path):
+    import pandas as pd
+    import yaml
+
+    from squeal_delay.cli.coupled import read_model
+    from squeal_delay.stability.coupled_spectrum import coupled_unstable_count
+
+    (tmp_path / "h.yaml").write_text(yaml.safe_dump(HOFFMANN))
+    args = ["--friction-from", "0", "--friction-to", "0.6", "--tau-max-s", "0.002"]
+    proc = run(
+        "coupled-chart", "h.yaml", *args, "--friction-points", "7", "--delay-points", "5", "--out", "c", cwd=tmp_path
+    )
+    assert proc.returncode == 0, proc.stderr
+    for name in ("counts.parquet", "curves.csv", "chart.json", "chart.png", "chart.svg"):
+        assert (tmp_path / "c" / name).is_file()
+    counts = pd.read_parquet(tmp_path / "c" / "counts.parquet")
+    assert len(counts) == 35 and set(counts.columns) == {"friction_coefficient", "delay_s", "unstable_roots"}
+    parts = read_model(str(tmp_path / "h.yaml"), friction_only=True)
+    for row in counts.iloc[[3, 17, 33]].itertuples():
+        model = parts.at(row.friction_coefficient)
+        assert row.unstable_roots == coupled_unstable_count(model, row.delay_s)
+    summary = json.loads((tmp_path / "c" / "chart.json").read_text())
+    assert 0.2 < summary["flutter_coefficient"] < 0.4
+    (tmp_path / "d.yaml").write_text(
+        yaml.safe_dump(
+            {**{k: v for k, v in HOFFMANN.items() if k != "friction"}, "delayed_stiffness_N_per_m": [[0, 1e6], [0, 0]]}
+        )
+    )
+    proc = run("coupled-chart", "d.yaml", *args, "--out", "d", cwd=tmp_path)
+    assert proc.returncode == 2 and "needs the model's friction" in proc.stderr and not (tmp_path / "d").exists()

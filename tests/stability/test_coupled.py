@@ -254,7 +254,7 @@ def test_the_onset_mode_is_the_mode_that_the_delayed_friction_drives():
 
 
 def _hoffmann(damping: float, delayed_fraction: float):
-    from squeal_delay.stability.coupled_charts import FrictionModel
+    from squeal_delay.model.coupled import FrictionModel
 
     structure = np.array([[1.0e7, 2.0e6], [2.0e6, 1.3e7]])
     friction = np.array([[0.0, 0.0], [1.0e7, 0.0]])

@@ -23,8 +23,9 @@ CROSSING_COLUMNS = (
 COUPLED_ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
 
 
-def read_model(text: str):
-    """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key)."""
+def read_model(text: str, friction_only: bool = False):
+    """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key); with
+    ``friction_only`` its parts without the friction coefficient (the file must give ``friction``)."""
     from squeal_delay.model.files import model_from_mapping
     from squeal_delay.pipeline.configfile import read_config_file
 
@@ -36,7 +37,7 @@ def read_model(text: str):
     except ConfigError as err:
         raise UsageError("MODEL", str(err).replace("config file", "model file").replace("config key", "key")) from None
     try:
-        return model_from_mapping(data, path.parent, str(path))
+        return model_from_mapping(data, path.parent, str(path), friction_only=friction_only)
     except InputError as err:
         raise UsageError("MODEL", str(err)) from None
 
@@ -166,3 +167,59 @@ def run_coupled_roots(args) -> str:
     unstable = sum(1 for r in rows if r["real"] > 0)
     tail = f"{unstable} of these lie in Re s > 0" if rows else "no root found"
     return head + "\n" + text_table(COUPLED_ROOT_COLUMNS, rows, formats) + tail + "\n"
+
+
+def run_coupled_chart(args) -> str:
+    """coupled-chart: the exact (mu, tau) chart of a model with friction, as files under --out (and its figure)."""
+    import numpy as np
+
+    from squeal_delay.io import write_columns, write_csv, write_json
+    from squeal_delay.plotting.coupled import plot_friction_chart
+    from squeal_delay.plotting.style import save_figure
+    from squeal_delay.stability.coupled_charts import friction_chart
+
+    model = read_model(args.model, friction_only=True)
+    if not args.friction_to > args.friction_from:
+        raise UsageError(
+            "--friction-to", f"must be > --friction-from ({args.friction_from:g}), got {args.friction_to:g}"
+        )
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError("--out", f"{args.out!r} is a file, not a folder")
+    try:
+        chart = friction_chart(
+            model, args.friction_from, args.friction_to, args.friction_points, args.tau_max_s, args.delay_points
+        )
+    except InputError as err:
+        raise UsageError("--tau-max-s" if err.parameter == "tau_max_s" else "MODEL", str(err)) from None
+    mu, tau = np.meshgrid(chart.coefficients, chart.delays_s, indexing="ij")
+    paths = {name: out / name for name in ("counts.parquet", "curves.csv", "chart.json", "chart.png", "chart.svg")}
+    write_columns(
+        paths["counts.parquet"],
+        {"friction_coefficient": mu.ravel(), "delay_s": tau.ravel(), "unstable_roots": chart.counts.ravel()},
+    )
+    columns = ("friction_coefficient", "delay_s", "omega_rad_s", "freq_hz", "root_tendency")
+    rows = [
+        {"friction_coefficient": m, "delay_s": d, "omega_rad_s": w, "freq_hz": w / (2 * np.pi), "root_tendency": t}
+        for m, d, w, t in chart.curve_points
+    ]
+    write_csv(paths["curves.csv"], columns, rows)
+    summary = {
+        "model": str(args.model),
+        "dof": len(model.dof_names),
+        "delayed_fraction": model.delayed_fraction,
+        "friction_from": args.friction_from,
+        "friction_to": args.friction_to,
+        "friction_points": args.friction_points,
+        "tau_max_s": args.tau_max_s,
+        "delay_points": args.delay_points,
+        "flutter_coefficient": chart.flutter_coefficient,
+    }
+    write_json(paths["chart.json"], summary)
+    save_figure(
+        plot_friction_chart(paths["counts.parquet"], paths["curves.csv"], paths["chart.json"]),
+        paths["chart.png"],
+        paths["chart.svg"],
+    )
+    flutter = "none in the range" if chart.flutter_coefficient is None else f"{chart.flutter_coefficient:.10g}"
+    return "".join(f"wrote {p}\n" for p in paths.values()) + f"flutter without delay at mu* = {flutter}\n"

@@ -8,7 +8,7 @@ import argparse
 import re
 
 from squeal_delay import __version__
-from squeal_delay.cli.coupled import run_coupled_roots, run_coupled_stability
+from squeal_delay.cli.coupled import run_coupled_chart, run_coupled_roots, run_coupled_stability
 from squeal_delay.cli.options import (
     add_contact_options,
     add_mode_options,
@@ -134,6 +134,49 @@ def build_parser() -> argparse.ArgumentParser:
         help="output format (default: table; csv and json carry full double precision)",
     )
     p.set_defaults(handler=run_coupled_roots)
+
+    p = sub.add_parser(
+        "coupled-chart",
+        help="the exact stability chart of a coupled model over (friction coefficient, delay)",
+        description="The unstable-root count of a model given with friction (K_f, mu, beta) on a grid of friction "
+        "coefficients and delays, by the exact method at each mu, with the crossing curves tau_l(mu) and the "
+        "flutter boundary of the delay-free model: counts.parquet, curves.csv, chart.json and the figure "
+        "chart.png/.svg under --out.",
+    )
+    p.add_argument("model", metavar="MODEL", help="the model file, with friction: {coupling_N_per_m, ...}")
+    p.add_argument(
+        "--friction-from",
+        required=True,
+        type=bounded_type("nonnegative", "dimensionless"),
+        metavar="MU",
+        help="first friction coefficient (>= 0)",
+    )
+    p.add_argument(
+        "--friction-to",
+        required=True,
+        type=bounded_type("positive", "dimensionless"),
+        metavar="MU",
+        help="last friction coefficient (> --friction-from)",
+    )
+    p.add_argument(
+        "--tau-max-s", required=True, type=bounded_type("positive", "s"), metavar="T", help="largest delay, s (> 0)"
+    )
+    p.add_argument(
+        "--friction-points",
+        type=whole_type(2, 2000),
+        default=200,
+        metavar="N",
+        help="friction coefficients on the grid (2..2000, default 200)",
+    )
+    p.add_argument(
+        "--delay-points",
+        type=whole_type(2, 2000),
+        default=200,
+        metavar="N",
+        help="delays on the grid (2..2000, default 200)",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="folder for the chart's files")
+    p.set_defaults(handler=run_coupled_chart)
 
     p = sub.add_parser(
         "simulate",

@@ -29,7 +29,7 @@ import numpy as np
 from squeal_delay.errors import InputError
 from squeal_delay.model.mode import ModeParameters
 
-__all__ = ["MATRIX_KEYS", "CoupledModel"]
+__all__ = ["MATRIX_KEYS", "CoupledModel", "FrictionModel"]
 
 #: The model's matrices, by their names in a model file, with what each is.
 MATRIX_KEYS = {
@@ -202,3 +202,27 @@ class CoupledModel:
         stiff = np.linalg.norm(a0[n:, :n], 2) + np.linalg.norm(a1[n:, :n], 2)
         scale = max(math.sqrt(stiff), np.linalg.norm(a0[n:, n:], 2))
         return float(scale) if scale > 0 else 1.0
+
+
+@dataclass(frozen=True)
+class FrictionModel:
+    """The pieces of :meth:`CoupledModel.from_friction` without its mu: M, C, K_0, K_f (SI units) and beta."""
+
+    mass_kg: np.ndarray
+    damping_N_s_per_m: np.ndarray
+    stiffness_N_per_m: np.ndarray
+    coupling_N_per_m: np.ndarray
+    delayed_fraction: float = 1.0
+    dof_names: tuple[str, ...] = ()
+
+    def at(self, coefficient: float) -> CoupledModel:
+        """The model at friction coefficient ``coefficient``."""
+        return CoupledModel.from_friction(
+            self.mass_kg,
+            self.damping_N_s_per_m,
+            self.stiffness_N_per_m,
+            self.coupling_N_per_m,
+            coefficient,
+            self.delayed_fraction,
+            self.dof_names,
+        )

@@ -38,7 +38,7 @@ import numpy as np
 
 from squeal_delay.errors import InputError
 from squeal_delay.io import input_file_problem
-from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel
+from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel, FrictionModel
 
 __all__ = ["FRICTION_KEYS", "MATRIX_FILE_ENDINGS", "MatrixData", "model_from_mapping", "read_abaqus_mtx", "read_matrix"]
 
@@ -210,9 +210,10 @@ def read_abaqus_mtx(path, key: str = "matrix", where: str | None = None) -> Matr
     return MatrixData(out, names)
 
 
-def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
+def model_from_mapping(data: Mapping, folder, where: str, friction_only: bool = False):
     """The coupled model a model file's mapping ``data`` describes (module doc); ``folder`` is where its matrix files
-    are looked for, ``where`` names the file in messages."""
+    are looked for, ``where`` names the file in messages. With ``friction_only``, the model's parts without its
+    friction coefficient (:class:`FrictionModel`, for a chart over it); the file must give ``friction``."""
     folder = Path(folder)
     if not isinstance(data, Mapping):
         raise InputError(f"{where}: a model file holds a mapping of the model's keys", parameter="model")
@@ -277,11 +278,21 @@ def model_from_mapping(data: Mapping, folder, where: str) -> CoupledModel:
     m, c, k = (read[key].values for key in SYMMETRIC_KEYS)
     try:
         if delayed is not None:
+            if friction_only:
+                _fail(
+                    where,
+                    "friction",
+                    "a chart over the friction coefficient needs the model's friction as friction: "
+                    "{coupling_N_per_m, coefficient, delayed_fraction}, not delayed_stiffness_N_per_m",
+                )
             return CoupledModel(m, c, k, read["delayed_stiffness_N_per_m"].values, tuple(names))
         kf = read["friction.coupling_N_per_m"].values
-        return CoupledModel.from_friction(
+        model = CoupledModel.from_friction(
             m, c, k, kf, friction["coefficient"], friction.get("delayed_fraction", 1.0), tuple(names)
         )
+        if friction_only:
+            return FrictionModel(m, c, k, kf, float(friction.get("delayed_fraction", 1.0)), model.dof_names)
+        return model
     except InputError as err:
         if str(err).startswith(where):
             raise

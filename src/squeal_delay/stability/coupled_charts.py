@@ -1,12 +1,12 @@
 """What a brake engineer looks at for a coupled model with friction: the complex eigenvalue analysis (CEA) over the
 friction coefficient, its flutter boundary, and the exact stability chart over (mu, tau).
 
-The model is :meth:`squeal_delay.model.coupled.CoupledModel.from_friction`: ``K = K_0 - (1 - beta) mu K_f`` and
-``D = beta mu K_f``. Without delay its stiffness is ``K_0 - mu K_f`` whatever beta is, so the classic CEA picture
-(the roots' real parts and frequencies against mu, two modes merging into a flutter pair) and its flutter boundary
-mu* are those of tau = 0. For tau > 0 the exact method (:mod:`squeal_delay.stability.coupled`) gives, at each mu,
-every crossing delay: the crossing curves tau_l(mu), destabilizing or stabilizing, and the unstable-root count in
-every cell of the (mu, tau) plane.
+The model is :class:`squeal_delay.model.coupled.FrictionModel`, :meth:`CoupledModel.from_friction` at each mu:
+``K = K_0 - (1 - beta) mu K_f`` and ``D = beta mu K_f``. Without delay its stiffness is ``K_0 - mu K_f`` whatever
+beta is, so the classic CEA picture (the roots' real parts and frequencies against mu, two modes merging into a
+flutter pair) and its flutter boundary mu* are those of tau = 0. For tau > 0 the exact method
+(:mod:`squeal_delay.stability.coupled`) gives, at each mu, every crossing delay: the crossing curves tau_l(mu),
+destabilizing or stabilizing, and the unstable-root count in every cell of the (mu, tau) plane.
 """
 
 from __future__ import annotations
@@ -17,32 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeal_delay.errors import InputError
-from squeal_delay.model.coupled import CoupledModel
+from squeal_delay.model.coupled import FrictionModel
 from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
 
-__all__ = ["FrictionChart", "FrictionModel", "cea_roots", "flutter_coefficient", "friction_chart"]
-
-
-@dataclass(frozen=True)
-class FrictionModel:
-    """The pieces of :meth:`CoupledModel.from_friction` without its mu: M, C, K_0, K_f (SI units) and beta."""
-
-    mass_kg: np.ndarray
-    damping_N_s_per_m: np.ndarray
-    stiffness_N_per_m: np.ndarray
-    coupling_N_per_m: np.ndarray
-    delayed_fraction: float = 1.0
-
-    def at(self, coefficient: float) -> CoupledModel:
-        """The model at friction coefficient ``coefficient``."""
-        return CoupledModel.from_friction(
-            self.mass_kg,
-            self.damping_N_s_per_m,
-            self.stiffness_N_per_m,
-            self.coupling_N_per_m,
-            coefficient,
-            self.delayed_fraction,
-        )
+__all__ = ["FrictionChart", "cea_roots", "flutter_coefficient", "friction_chart"]
 
 
 @dataclass(frozen=True)
