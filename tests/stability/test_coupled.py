@@ -287,3 +287,34 @@ def test_the_friction_chart_counts_are_the_collocations():
         assert chart.counts[i, j] == coupled_unstable_count(model.at(mu), tau), (mu, tau)
     instant = friction_chart(_hoffmann(20.0, 0.0), 0.0, 0.6, 13, 0.002, 9)
     assert np.all(instant.counts == instant.counts[:, :1]) and not instant.curve_points
+
+
+@pytest.mark.parametrize(
+    "model",
+    [
+        _random_model(2, True, 0),
+        _random_model(3, False, 1),
+        _random_model(5, False, 3),
+        CoupledModel(
+            np.eye(2),
+            2 * PAPER_MODE.damping_rate_1_s * np.eye(2),
+            PAPER_MODE.natural_frequency_rad_s**2 * np.eye(2),
+            PAPER_MODE.coupling_per_s2 * np.eye(2),
+        ),
+    ],
+    ids=["n2", "n3", "n5_close_pair", "doublet"],
+)
+def test_the_sweep_route_finds_the_exact_routes_branches(model):
+    """The second route (unit-circle eigenvalues over a frequency grid, for models past the exact method's size)
+    gives the same branches: frequencies, first delays, multiplicities and tendencies. The n = 5 model has two
+    crossings 2.5 rad/s apart, inside one interval of the uniform grid (a count of eigenvalues inside the circle
+    missed them; each eigenvalue is tracked now)."""
+    from squeal_delay.stability.coupled import crossing_branches
+
+    exact = crossing_branches(model, "exact")
+    sweep = crossing_branches(model, "sweep")
+    assert len(sweep) == len(exact) and exact
+    for a, b in zip(exact, sweep):
+        assert b.omega_rad_s == pytest.approx(a.omega_rad_s, rel=1e-12)
+        assert b.first_delay_s == pytest.approx(a.first_delay_s, rel=1e-10, abs=1e-15)
+        assert (b.multiplicity, b.tendencies) == (a.multiplicity, a.tendencies)

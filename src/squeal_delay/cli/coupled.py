@@ -91,9 +91,11 @@ def run_coupled_stability(args) -> str:
 
     model = read_model(args.model)
     try:
-        result = analyse_coupled(model, args.tau_max_s)
+        result = analyse_coupled(model, args.tau_max_s, args.route)
     except InputError as err:
-        option = "--tau-max-s" if err.parameter == "tau_max_s" else "MODEL"
+        option = {"tau_max_s": "--tau-max-s", "model": "--route" if args.route == "exact" else "MODEL"}.get(
+            err.parameter, "MODEL"
+        )
         raise UsageError(option, str(err)) from None
     rows = crossing_rows(result)
     if args.format == "csv":

@@ -111,6 +111,14 @@ def build_parser() -> argparse.ArgumentParser:
         default="table",
         help="output format (default: table; csv and json carry full double precision)",
     )
+    p.add_argument(
+        "--route",
+        choices=("auto", "exact", "sweep"),
+        default="auto",
+        help="how the crossing frequencies are found: exact (the Kronecker eigenproblem, up to 24 degrees of "
+        "freedom), sweep (the unit-circle eigenvalues over a frequency grid, up to 100), or auto (exact up to 16, "
+        "where it stops paying; default)",
+    )
     p.set_defaults(handler=run_coupled_stability)
 
     p = sub.add_parser(

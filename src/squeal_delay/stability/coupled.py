@@ -36,7 +36,9 @@ from squeal_delay.errors import InputError
 from squeal_delay.model.coupled import CoupledModel
 
 __all__ = [
+    "EXACT_ROUTE_DOF",
     "MAX_EXACT_DOF",
+    "MAX_SWEEP_DOF",
     "MAX_CROSSINGS",
     "CoupledCrossing",
     "CoupledStability",
@@ -45,6 +47,7 @@ __all__ = [
     "crossing_branches",
     "delay_free_roots",
     "onset_mode",
+    "sweep_frequencies",
 ]
 
 #: The most degrees of freedom the exact method takes: its companion matrix is 4 n^2 square, so its cost grows
@@ -220,7 +223,8 @@ def kronecker_frequencies(model: CoupledModel) -> np.ndarray:
     if n > MAX_EXACT_DOF:
         raise InputError(
             f"a model of {n} degrees of freedom is past the exact method's {MAX_EXACT_DOF} (its eigenproblem is "
-            f"{4 * n * n} square, and its cost grows like n^6)",
+            f"{4 * n * n} square, and its cost grows like n^6): use the sweep route, which takes up to "
+            f"{MAX_SWEEP_DOF}",
             parameter="model",
         )
     w, m, c, k, d = _scaled(model)
@@ -307,10 +311,112 @@ def _tendencies(model: CoupledModel, s: complex, tau: float, left, right) -> tup
     )
 
 
-def crossing_branches(model: CoupledModel) -> list[CrossingBranch]:
-    """Every crossing frequency of ``model`` with its first delay (>= 0), multiplicity and tendencies."""
+def sweep_frequencies(model: CoupledModel, points: int = 4000) -> np.ndarray:
+    """Candidate crossing frequencies omega > 0 (rad/s) by the second route, for models past the exact method's
+    size: the eigenvalues z of the pencil (A(i omega), D) over a grid of omega, bracketing each omega at which the
+    number of them inside the unit circle changes, bisected to 1e-12 relative.
+
+    The grid runs to the bound R on any crossing frequency (|A(i omega) v| = |D v| at a crossing: the root radius of
+    :mod:`squeal_delay.stability.coupled_spectrum` at sigma = 0), with ``points`` evenly spaced values and 40 more
+    within +-10 half-power bandwidths of each mode of (M, C, K) (a lightly damped mode's z moves fast across its
+    resonance). Two crossings closer than the grid spacing that cancel (a pair touching the circle) are missed;
+    every crossing the exact method finds in the tests is found.
+    """
+    n = model.dof
+    if n > MAX_SWEEP_DOF:
+        raise InputError(
+            f"a model of {n} degrees of freedom is past the {MAX_SWEEP_DOF} this analysis takes: reduce it to the "
+            "modes that matter (a modal or Craig-Bampton reduction)",
+            parameter="model",
+        )
+    inv = np.linalg.inv(model.mass_kg)
+    a = np.linalg.norm(inv @ model.damping_N_s_per_m, 2)
+    b = np.linalg.norm(inv @ model.stiffness_N_per_m, 2)
+    c = np.linalg.norm(inv @ model.delayed_stiffness_N_per_m, 2)
+    radius = (a + math.sqrt(a * a + 4.0 * (b + c))) / 2.0
+    a0 = np.zeros((2 * n, 2 * n))
+    a0[:n, n:] = np.eye(n)
+    a0[n:, :n] = -inv @ model.stiffness_N_per_m
+    a0[n:, n:] = -inv @ model.damping_N_s_per_m
+    modes = scipy.linalg.eigvals(a0)
+    grid = [np.linspace(radius / points, radius, points)]
+    for lam in modes[modes.imag > 0]:
+        width = max(abs(lam.real), 1e-6 * abs(lam))
+        grid.append(lam.imag + width * np.linspace(-10.0, 10.0, 40))
+    omegas = np.unique(np.concatenate(grid))
+    omegas = omegas[(omegas > 0) & (omegas <= radius)]
+    d = model.delayed_stiffness_N_per_m
+
+    def moduli(omega: float) -> np.ndarray:
+        z = scipy.linalg.eigvals(model.characteristic_matrix(1j * omega, 0.0) + d, d)
+        return np.where(np.isfinite(z), z, 1e300)
+
+    def matched(z0: np.ndarray, z1: np.ndarray) -> np.ndarray:
+        """z1 reordered to follow z0 (each eigenvalue to its nearest successor)."""
+        from scipy.optimize import linear_sum_assignment
+
+        cost = np.abs(np.minimum(np.abs(z0[:, None]), 1e6) - np.minimum(np.abs(z1[None, :]), 1e6))
+        cost += np.abs(np.angle(z0[:, None]) - np.angle(z1[None, :]))
+        _, order = linear_sum_assignment(cost)
+        return z1[order]
+
+    def crossings_in(lo: float, hi: float, z_lo: np.ndarray, z_hi: np.ndarray, depth: int) -> list[float]:
+        """The omegas in (lo, hi) at which a tracked eigenvalue's |z| passes 1; an interval where one may dip
+        across and back is halved (up to ``depth`` times)."""
+        z_hi = matched(z_lo, z_hi)
+        f_lo, f_hi = np.abs(z_lo) - 1.0, np.abs(z_hi) - 1.0
+        near = np.minimum(np.abs(f_lo), np.abs(f_hi)) < 2.0 * np.abs(f_hi - f_lo)
+        if depth > 0 and np.any(near & (np.sign(f_lo) == np.sign(f_hi))):
+            mid = 0.5 * (lo + hi)
+            z_mid = matched(z_lo, moduli(mid))
+            return crossings_in(lo, mid, z_lo, z_mid, depth - 1) + crossings_in(mid, hi, z_mid, z_hi, depth - 1)
+        out = []
+        for k in np.flatnonzero(np.sign(f_lo) != np.sign(f_hi)):
+            a, b, fa = lo, hi, f_lo[k]
+            za = z_lo
+            while b - a > 1e-12 * b:
+                mid = 0.5 * (a + b)
+                zm = matched(za, moduli(mid))
+                if np.sign(abs(zm[k]) - 1.0) == np.sign(fa):
+                    a, za = mid, zm
+                else:
+                    b = mid
+            out.append(0.5 * (a + b))
+        return out
+
+    found: list[float] = []
+    z_prev = moduli(float(omegas[0]))
+    for lo, hi in zip(omegas[:-1], omegas[1:]):
+        z_next = moduli(float(hi))
+        found += crossings_in(float(lo), float(hi), z_prev, z_next, 6)
+        z_prev = matched(z_prev, z_next)
+    return np.array(sorted(found))
+
+
+#: Up to this many degrees of freedom ``crossing_branches`` takes the exact (Kronecker) route, above it the sweep:
+#: where the exact route's n^6 stops paying (benchmarks/bench_coupled.py: at n = 16 the exact table takes 0.9 s, the
+#: sweep about 1 s; at n = 20, 1.5 s against 1.3 s).
+EXACT_ROUTE_DOF = 16
+
+#: The most degrees of freedom the sweep takes (n = 50 in about 7 s; its cost grows like n^4: n^3 an eigenproblem,
+#: n modes to resolve).
+MAX_SWEEP_DOF = 100
+
+
+def crossing_branches(model: CoupledModel, route: str = "auto") -> list[CrossingBranch]:
+    """Every crossing frequency of ``model`` with its first delay (>= 0), multiplicity and tendencies.
+
+    ``route`` is ``"exact"`` (the Kronecker problem, step 1 of the module doc), ``"sweep"``
+    (:func:`sweep_frequencies`) or ``"auto"``: exact up to :data:`EXACT_ROUTE_DOF` degrees of freedom, else sweep.
+    """
+    if route not in ("auto", "exact", "sweep"):
+        raise InputError(f"route must be auto, exact or sweep, got {route!r}", parameter="route")
+    if route == "exact" or (route == "auto" and model.dof <= EXACT_ROUTE_DOF):
+        candidates = kronecker_frequencies(model)
+    else:
+        candidates = sweep_frequencies(model)
     branches: list[CrossingBranch] = []
-    for omega0 in kronecker_frequencies(model):
+    for omega0 in candidates:
         s = 1j * omega0
         a = model.characteristic_matrix(s, 0.0) + model.delayed_stiffness_N_per_m  # A(i omega)
         z, vecs = scipy.linalg.eig(a, model.delayed_stiffness_N_per_m)
@@ -348,8 +454,9 @@ def delay_free_roots(model: CoupledModel) -> np.ndarray:
     return scipy.linalg.eigvals(a0 + a1)
 
 
-def analyse_coupled(model: CoupledModel, tau_max_s: float) -> CoupledStability:
-    """The exact stability of ``model`` for 0 < tau <= ``tau_max_s`` (s): crossings, counts and margin."""
+def analyse_coupled(model: CoupledModel, tau_max_s: float, route: str = "auto") -> CoupledStability:
+    """The exact stability of ``model`` for 0 < tau <= ``tau_max_s`` (s): crossings, counts and margin; ``route``
+    as :func:`crossing_branches`."""
     tau_max_s = float(tau_max_s)
     if not (math.isfinite(tau_max_s) and tau_max_s > 0.0):
         raise InputError(f"tau_max_s must be a finite number > 0, got {tau_max_s!r}", parameter="tau_max_s")
@@ -358,7 +465,7 @@ def analyse_coupled(model: CoupledModel, tau_max_s: float) -> CoupledStability:
     on_axis = np.abs(roots.real) <= 1e-9 * np.maximum(np.abs(roots), scale)
     zero_root = bool(np.any(on_axis & (np.abs(roots) <= 1e-9 * scale)))
     before = int(np.sum((roots.real > 0) & ~on_axis))
-    branches = crossing_branches(model)
+    branches = crossing_branches(model, route)
     rows: list[tuple[float, CrossingBranch]] = []
     for b in branches:
         if b.first_delay_s == 0.0:  # a delay-free root on the axis: where the delay moves it, at tau = 0
