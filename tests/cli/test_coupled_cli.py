@@ -223,3 +223,19 @@ def test_coupled_chart_writes_the_chart_whose_cells_the_collocation_confirms(tmp
     )
     proc = run("coupled-chart", "d.yaml", *args, "--out", "d", cwd=tmp_path)
     assert proc.returncode == 2 and "needs the model's friction" in proc.stderr and not (tmp_path / "d").exists()
+
+
+def test_both_routes_give_one_table_through_the_command_line(tmp_path):
+    import yaml
+
+    (tmp_path / "h.yaml").write_text(yaml.safe_dump(HOFFMANN))
+    tables = [
+        run("coupled-stability", "h.yaml", "--tau-max-s", "0.003", "--route", route, "--format", "json", cwd=tmp_path)
+        for route in ("exact", "sweep")
+    ]
+    assert all(t.returncode == 0 for t in tables), tables[0].stderr + tables[1].stderr
+    exact, sweep = (json.loads(t.stdout) for t in tables)
+    assert [c["unstable_after"] for c in exact["crossings"]] == [c["unstable_after"] for c in sweep["crossings"]]
+    assert [c["delay_s"] for c in sweep["crossings"]] == pytest.approx(
+        [c["delay_s"] for c in exact["crossings"]], rel=1e-10
+    )
