@@ -394,11 +394,11 @@ def sweep_frequencies(model: CoupledModel, points: int = 4000) -> np.ndarray:
 
 
 #: Up to this many degrees of freedom ``crossing_branches`` takes the exact (Kronecker) route, above it the sweep:
-#: where the exact route's n^6 stops paying (benchmarks/bench_coupled.py: at n = 16 the exact table takes 0.9 s, the
-#: sweep about 1 s; at n = 20, 1.5 s against 1.3 s).
+#: where the exact route's n^6 stops paying (benchmarks/bench_coupled.py: at n = 16 the exact table takes 1.0 s and
+#: the sweep 1.1 s; at n = 20, 1.65 s against 1.44 s; at n = 24, 4.8 s against 1.9 s).
 EXACT_ROUTE_DOF = 16
 
-#: The most degrees of freedom the sweep takes (n = 50 in about 7 s; its cost grows like n^4: n^3 an eigenproblem,
+#: The most degrees of freedom the sweep takes (n = 50 in 6.9 s; its cost grows like n^4: n^3 an eigenproblem,
 #: n modes to resolve).
 MAX_SWEEP_DOF = 100
 
