@@ -318,3 +318,17 @@ def test_the_sweep_route_finds_the_exact_routes_branches(model):
         assert b.omega_rad_s == pytest.approx(a.omega_rad_s, rel=1e-12)
         assert b.first_delay_s == pytest.approx(a.first_delay_s, rel=1e-10, abs=1e-15)
         assert (b.multiplicity, b.tendencies) == (a.multiplicity, a.tendencies)
+
+
+def test_without_delayed_stiffness_only_the_2n_roots_are_listed():
+    """D = 0 leaves the 2n roots of s^2 M + s C + K (closed form for diagonal matrices: -zeta omega +- i omega
+    sqrt(1 - zeta^2)); the collocation's other eigenvalues are no roots and must not be listed (they were, with
+    residuals near 1 and a made-up multiplicity)."""
+    w = 2 * math.pi * np.array([1500.0, 2400.0])
+    zeta = np.array([0.01, 0.02])
+    model = CoupledModel(np.eye(2), np.diag(2 * zeta * w), np.diag(w**2), np.zeros((2, 2)))
+    roots = coupled_rightmost_roots(model, 5e-4, 6)
+    truth = sorted(-zeta * w + 1j * w * np.sqrt(1 - zeta**2), key=lambda s: -s.real)
+    assert [r.multiplicity for r in roots] == [1, 1]
+    for r, s in zip(roots, truth):
+        assert abs(r.value - s) <= 1e-12 * abs(s) and r.residual < 1e-14

@@ -30,6 +30,7 @@ from squeal_delay.stability.spectrum import chebyshev_differentiation
 
 __all__ = [
     "MAX_COUPLED_COLLOCATION",
+    "ROOT_RESIDUAL",
     "CoupledRoot",
     "collocation_order",
     "coupled_collocation_matrix",
@@ -37,6 +38,10 @@ __all__ = [
     "coupled_unstable_count",
     "root_radius",
 ]
+
+#: The largest residual (smallest singular value of T(s, tau) relative to its terms) of a root reported: a
+#: converged root has about 1e-16.
+ROOT_RESIDUAL = 1e-9
 
 #: The largest collocation matrix side, 2n (N + 1) (a dense eigenproblem of this size takes seconds).
 MAX_COUPLED_COLLOCATION = 3000
@@ -151,7 +156,11 @@ def coupled_unstable_count(model: CoupledModel, delay_s: float) -> int:
 
 def coupled_rightmost_roots(model: CoupledModel, delay_s: float, count: int = 6) -> list[CoupledRoot]:
     """The ``count`` rightmost roots with Im s >= 0 at ``delay_s`` (s), rightmost first, each refined, with its
-    multiplicity and residual (module doc)."""
+    multiplicity and residual (module doc).
+
+    Fewer are returned where fewer are found: a collocation eigenvalue that does not refine to a root (residual
+    above :data:`ROOT_RESIDUAL`) ends the list, so that every root listed is a root and no root lies between two
+    listed ones. A model with D = 0 has only its 2n roots."""
     if delay_s == 0.0:
         from squeal_delay.stability.coupled import delay_free_roots
 
@@ -169,6 +178,10 @@ def coupled_rightmost_roots(model: CoupledModel, delay_s: float, count: int = 6)
             continue
         if abs(s.imag) <= 1e-12 * max(abs(s), 1.0):
             s = complex(s.real, 0.0)
+        if _residual(model, s, delay_s) > ROOT_RESIDUAL:
+            # not a root (a spurious eigenvalue of the collocation, as when D = 0 leaves only 2n roots), or one
+            # Newton cannot settle: the list ends here, since beyond it the order "rightmost first" is not vouched for
+            break
         same = next((f for f in found if abs(f[0] - s) <= 1e-7 * max(abs(s), 1.0)), None)
         if same is not None:
             same[1] += 1
