@@ -118,9 +118,15 @@ def test_a_model_file_that_is_not_a_model_exits_2(tmp_path):
         "mass_kg: [[.nan]]\ndamping_N_s_per_m: 0\nstiffness_N_per_m: 1\ndelayed_stiffness_N_per_m: 1\n"
     )
     (tmp_path / "list.yaml").write_text("- 1\n- 2\n")
-    for name, named in (("nan.yaml", "mass_kg: entry (1, 1) is nan"), ("list.yaml", "holds a mapping")):
+    (tmp_path / "twice.yaml").write_text("mass_kg: 1\ndamping_N_s_per_m: 0\nstiffness_N_per_m: 1\nmass_kg: 2\n")
+    for name, named in (
+        ("nan.yaml", "mass_kg: entry (1, 1) is nan"),
+        ("list.yaml", "a model file holds a mapping of keys"),
+        ("twice.yaml", "key 'mass_kg' is given twice, on lines 1 and 4"),
+    ):
         proc = run("coupled-stability", name, "--tau-max-s", "0.001", cwd=tmp_path)
         assert proc.returncode == 2 and named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+        assert "config" not in proc.stderr  # a model file is not a config file
     proc = run("coupled-stability", "nowhere.yaml", "--tau-max-s", "0.001", cwd=tmp_path)
     assert proc.returncode == 2 and "nowhere.yaml: no such file" in proc.stderr
 

@@ -332,3 +332,40 @@ def test_without_delayed_stiffness_only_the_2n_roots_are_listed():
     assert [r.multiplicity for r in roots] == [1, 1]
     for r, s in zip(roots, truth):
         assert abs(r.value - s) <= 1e-12 * abs(s) and r.residual < 1e-14
+
+
+def test_the_flutter_pair_is_the_coalesced_mode_of_the_closed_form():
+    """Undamped Hoffmann model at mu*: the two modes merge at omega^2 = (k11 + k22) / 2 into one mode whose shape
+    solves the first row, (k11 - omega^2) v1 + k12 v2 = 0 (friction enters the second row only): v = (k12,
+    (k22 - k11) / 2) up to scale, shares 0.64 and 0.36."""
+    from squeal_delay.stability.coupled_charts import flutter_coefficient, flutter_mode
+
+    model = _hoffmann(0.0, 1.0)
+    root, shape, share = flutter_mode(model, flutter_coefficient(model, 0.0, 1.0))
+    assert root.imag == pytest.approx(math.sqrt((1.0e7 + 1.3e7) / 2), rel=1e-6)
+    v = np.array([2.0e6, (1.3e7 - 1.0e7) / 2])
+    v = v / np.linalg.norm(v)
+    assert abs(abs(np.vdot(v, shape)) - 1.0) < 1e-5  # the same direction
+    assert share == pytest.approx([0.64, 0.36], abs=1e-5)
+
+
+def test_the_delayed_cea_picture_lists_roots_of_the_delay_equation():
+    """At tau > 0 the CEA table's roots are roots of det T(s, tau) (residual of the independent one-mode check for
+    n = 1: s^2 + 2 n s + omega^2 - k e^(-s tau)), and at tau = 0 the delay-free ones, rank 1 the rightmost."""
+    from squeal_delay.model.coupled import FrictionModel
+    from squeal_delay.stability.coupled_charts import cea_table
+
+    w, n = 2 * math.pi * 1500.0, 0.005 * 2 * math.pi * 1500.0
+    model = FrictionModel(np.eye(1), np.array([[2 * n]]), np.array([[w * w]]), np.array([[1.0e8]]))
+    table = cea_table(model, [0.1, 0.3], (0.0, 2.9e-4), count=2)
+    for mu, tau, rank, re, im in zip(
+        *(table[k] for k in ("friction_coefficient", "delay_s", "rank", "real_1_s", "imag_rad_s"))
+    ):
+        if not np.isfinite(re):
+            assert tau == 0.0 and rank == 2  # one root with Im s >= 0 without delay
+            continue
+        s = complex(re, im)
+        value = s * s + 2 * n * s + w * w - mu * 1.0e8 * np.exp(-s * tau)
+        assert abs(value) <= 1e-9 * (abs(s) ** 2 + w * w)
+    zero = table["delay_s"] == 0
+    assert table["real_1_s"][zero & (table["rank"] == 1)] == pytest.approx([-n, -n], rel=1e-12)

@@ -5,19 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from squeal_delay.errors import ConfigError, InputError, UsageError
+from squeal_delay.errors import InputError, UsageError
 from squeal_delay.io import csv_text, json_text
-
-#: The columns of a crossing table (coupled-stability --format csv).
-CROSSING_COLUMNS = (
-    "delay_s",
-    "omega_rad_s",
-    "freq_hz",
-    "root_tendency",
-    "multiplicity",
-    "unstable_before",
-    "unstable_after",
-)
 
 #: The columns of a root list (coupled-roots --format csv).
 COUPLED_ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
@@ -26,67 +15,27 @@ COUPLED_ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
 def read_model(text: str, friction_only: bool = False):
     """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key); with
     ``friction_only`` its parts without the friction coefficient (the file must give ``friction``)."""
-    from squeal_delay.model.files import model_from_mapping
-    from squeal_delay.pipeline.configfile import read_config_file
+    from squeal_delay.model.files import read_model_file
 
     if not text.strip():
         raise UsageError("MODEL", "is empty: give a model file (YAML or JSON)")
-    path = Path(text)
     try:
-        data = read_config_file(path)
-    except ConfigError as err:
-        raise UsageError("MODEL", str(err).replace("config file", "model file").replace("config key", "key")) from None
-    try:
-        return model_from_mapping(data, path.parent, str(path), friction_only=friction_only)
+        read = read_model_file(text)
     except InputError as err:
         raise UsageError("MODEL", str(err)) from None
-
-
-def crossing_rows(result) -> list[dict]:
-    return [
-        {
-            "delay_s": c.delay_s,
-            "omega_rad_s": c.omega_rad_s,
-            "freq_hz": c.freq_hz,
-            "root_tendency": c.root_tendency,
-            "multiplicity": c.multiplicity,
-            "unstable_before": c.unstable_before,
-            "unstable_after": c.unstable_after,
-        }
-        for c in result.crossings
-    ]
-
-
-def coupled_summary(result) -> dict:
-    """The JSON of coupled-stability: the keys the issue names, crossings in ascending delay, and the onset mode's
-    shape (real and imaginary parts per degree of freedom) and participation."""
-    from squeal_delay.stability.coupled import onset_mode
-
-    onset = onset_mode(result)
-    mode = None
-    if onset is not None:
-        shape, share = onset
-        mode = {
-            name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
-            for name, v, p in zip(result.model.dof_names, shape, share)
-        }
-    return {
-        "onset_mode": mode,
-        "dof": result.model.dof,
-        "unstable_at_zero_delay": result.unstable_at_zero_delay,
-        "delay_independent": result.delay_independent,
-        "delay_margin_s": result.delay_margin_s,
-        "onset_freq_hz": result.onset_freq_hz,
-        "zero_root": result.zero_root,
-        "axis_roots_stay": result.axis_roots_stay,
-        "tau_max_s": result.tau_max_s,
-        "stable_intervals_s": [list(i) for i in result.stable_intervals()],
-        "crossings": crossing_rows(result),
-    }
+    if not friction_only:
+        return read.model
+    if read.friction is None:
+        raise UsageError(
+            "MODEL",
+            f"{text}: key 'friction': a chart over the friction coefficient needs the model's friction as friction: "
+            "{coupling_N_per_m, coefficient, delayed_fraction}, not delayed_stiffness_N_per_m",
+        )
+    return read.friction
 
 
 def run_coupled_stability(args) -> str:
-    from squeal_delay.stability.coupled import analyse_coupled
+    from squeal_delay.stability.coupled import CROSSING_COLUMNS, analyse_coupled, crossing_rows, stability_summary
     from squeal_delay.stability.tables import text_table
 
     model = read_model(args.model)
@@ -101,7 +50,7 @@ def run_coupled_stability(args) -> str:
     if args.format == "csv":
         return csv_text(CROSSING_COLUMNS, rows)
     if args.format == "json":
-        return json_text(coupled_summary(result))
+        return json_text(stability_summary(result))
     lines = [
         f"Model: {args.model}, {model.dof} degree{'s' if model.dof > 1 else ''} of freedom "
         f"({', '.join(model.dof_names)})",
@@ -173,12 +122,9 @@ def run_coupled_roots(args) -> str:
 
 def run_coupled_chart(args) -> str:
     """coupled-chart: the exact (mu, tau) chart of a model with friction, as files under --out (and its figure)."""
-    import numpy as np
-
-    from squeal_delay.io import write_columns, write_csv, write_json
     from squeal_delay.plotting.coupled import plot_friction_chart
     from squeal_delay.plotting.style import save_figure
-    from squeal_delay.stability.coupled_charts import friction_chart
+    from squeal_delay.stability.coupled_charts import friction_chart, write_friction_chart
 
     model = read_model(args.model, friction_only=True)
     if not args.friction_to > args.friction_from:
@@ -194,18 +140,7 @@ def run_coupled_chart(args) -> str:
         )
     except InputError as err:
         raise UsageError("--tau-max-s" if err.parameter == "tau_max_s" else "MODEL", str(err)) from None
-    mu, tau = np.meshgrid(chart.coefficients, chart.delays_s, indexing="ij")
     paths = {name: out / name for name in ("counts.parquet", "curves.csv", "chart.json", "chart.png", "chart.svg")}
-    write_columns(
-        paths["counts.parquet"],
-        {"friction_coefficient": mu.ravel(), "delay_s": tau.ravel(), "unstable_roots": chart.counts.ravel()},
-    )
-    columns = ("friction_coefficient", "delay_s", "omega_rad_s", "freq_hz", "root_tendency")
-    rows = [
-        {"friction_coefficient": m, "delay_s": d, "omega_rad_s": w, "freq_hz": w / (2 * np.pi), "root_tendency": t}
-        for m, d, w, t in chart.curve_points
-    ]
-    write_csv(paths["curves.csv"], columns, rows)
     summary = {
         "model": str(args.model),
         "dof": len(model.dof_names),
@@ -215,9 +150,8 @@ def run_coupled_chart(args) -> str:
         "friction_points": args.friction_points,
         "tau_max_s": args.tau_max_s,
         "delay_points": args.delay_points,
-        "flutter_coefficient": chart.flutter_coefficient,
     }
-    write_json(paths["chart.json"], summary)
+    write_friction_chart(chart, paths["counts.parquet"], paths["curves.csv"], paths["chart.json"], summary)
     save_figure(
         plot_friction_chart(paths["counts.parquet"], paths["curves.csv"], paths["chart.json"]),
         paths["chart.png"],

@@ -40,7 +40,16 @@ from squeal_delay.errors import InputError
 from squeal_delay.io import input_file_problem
 from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel, FrictionModel
 
-__all__ = ["FRICTION_KEYS", "MATRIX_FILE_ENDINGS", "MatrixData", "model_from_mapping", "read_abaqus_mtx", "read_matrix"]
+__all__ = [
+    "FRICTION_KEYS",
+    "MATRIX_FILE_ENDINGS",
+    "MatrixData",
+    "ModelFile",
+    "model_from_mapping",
+    "read_abaqus_mtx",
+    "read_matrix",
+    "read_model_file",
+]
 
 #: The keys of ``friction``, with what each is.
 FRICTION_KEYS = {
@@ -297,3 +306,55 @@ def model_from_mapping(data: Mapping, folder, where: str, friction_only: bool = 
         if str(err).startswith(where):
             raise
         raise InputError(f"{where}: {err}", parameter=err.parameter) from None
+
+
+@dataclass(frozen=True, eq=False)
+class ModelFile:
+    """A model file read: its ``path``, the ``model`` at its own friction coefficient, and for a file that gives
+    ``friction``, its ``friction`` parts (:class:`FrictionModel`) and ``coefficient``; both None for one that gives
+    ``delayed_stiffness_N_per_m``."""
+
+    path: str
+    model: CoupledModel
+    friction: FrictionModel | None
+    coefficient: float | None
+
+    @property
+    def digest(self) -> str:
+        """A hash of the model's values (matrices, friction parts, names): it changes when any matrix file does."""
+        import hashlib
+
+        h = hashlib.sha256()
+        parts = [self.model.mass_kg, self.model.damping_N_s_per_m, self.model.stiffness_N_per_m]
+        parts.append(self.model.delayed_stiffness_N_per_m)
+        if self.friction is not None:
+            parts += [self.friction.stiffness_N_per_m, self.friction.coupling_N_per_m]
+            parts.append(np.array([self.friction.delayed_fraction, self.coefficient]))
+        for a in parts:
+            h.update(np.ascontiguousarray(a, dtype=float).tobytes())
+        h.update("\0".join(self.model.dof_names).encode())
+        return h.hexdigest()[:16]
+
+
+def read_model_file(path) -> ModelFile:
+    """Read the YAML or JSON model file at ``path`` (module doc), strictly as a config file is read (a key given
+    twice, a zero-padded number, a file that is not a regular UTF-8 file are refused).
+
+    Raises
+    ------
+    squeal_delay.errors.InputError
+        Naming the file and the key (``parameter`` is the key, or ``"model"`` for the file as a whole).
+    """
+    from squeal_delay.errors import ConfigError
+    from squeal_delay.pipeline.configfile import read_config_file
+
+    path = Path(path)
+    try:
+        data = read_config_file(path, kind="model")
+    except ConfigError as err:
+        raise InputError(str(err), parameter="model") from None
+    model = model_from_mapping(data, path.parent, str(path))
+    if "friction" not in data:
+        return ModelFile(str(path), model, None, None)
+    friction = model_from_mapping(data, path.parent, str(path), friction_only=True)
+    return ModelFile(str(path), model, friction, float(data["friction"]["coefficient"]))

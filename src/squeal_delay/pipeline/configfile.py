@@ -27,7 +27,7 @@ _LEADING_ZERO = re.compile(r"^[-+]?0[0-9_]+$")  # 01500, 0700, -007 (YAML 1.1 oc
 _SEXAGESIMAL = re.compile(r"^[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?$")
 
 
-def _walk(node, path: tuple, problems: list, seen_nodes: set) -> None:
+def _walk(node, path: tuple, problems: list, seen_nodes: set, noun: str = "config key") -> None:
     if id(node) in seen_nodes:  # an alias: its node is walked once (a "billion laughs" file is 10 nodes, not 9^10)
         return
     seen_nodes.add(id(node))
@@ -39,30 +39,30 @@ def _walk(node, path: tuple, problems: list, seen_nodes: set) -> None:
             dotted = ".".join((*path, str(name)))
             if name in seen:
                 problems.append(
-                    f"config key '{dotted}' is given twice, on lines {seen[name]} and {line}: YAML would keep the "
+                    f"{noun} '{dotted}' is given twice, on lines {seen[name]} and {line}: YAML would keep the "
                     "second and drop the first without a word; give it once"
                 )
             else:
                 seen[name] = line
-            _walk(value, (*path, str(name)), problems, seen_nodes)
+            _walk(value, (*path, str(name)), problems, seen_nodes, noun)
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
-            _walk(item, (*path[:-1], f"{path[-1] if path else ''}[{index}]"), problems, seen_nodes)
+            _walk(item, (*path[:-1], f"{path[-1] if path else ''}[{index}]"), problems, seen_nodes, noun)
     elif isinstance(node, yaml.ScalarNode) and node.style is None and _SEXAGESIMAL.match(node.value):
         problems.append(
-            f"config key '{'.'.join(path)}' = {node.value} (line {node.start_mark.line + 1}) is a base-60 number "
+            f"{noun} '{'.'.join(path)}' = {node.value} (line {node.start_mark.line + 1}) is a base-60 number "
             f"to YAML 1.1 ({node.value} would be read as {yaml.safe_load(node.value)!r}); write the number itself"
         )
     elif isinstance(node, yaml.ScalarNode) and node.style is None and _LEADING_ZERO.match(node.value):
         dotted = ".".join(path)
         problems.append(
-            f"config key '{dotted}' = {node.value} (line {node.start_mark.line + 1}) has a leading zero, which YAML "
+            f"{noun} '{dotted}' = {node.value} (line {node.start_mark.line + 1}) has a leading zero, which YAML "
             f"may read as an octal number (01500 is 832); write it without the zero "
             f"({node.value.lstrip('+-').lstrip('0') or '0'})"
         )
 
 
-def check_config_text(text: str, name: str) -> dict:
+def check_config_text(text: str, name: str, kind: str = "config") -> dict:
     """The mapping a config file's ``text`` holds, refusing duplicate keys and zero-padded numbers.
 
     Parameters
@@ -71,6 +71,9 @@ def check_config_text(text: str, name: str) -> dict:
         The file's content.
     name : str
         The file's name, for the messages.
+    kind : str
+        What the file is, for the messages: ``"config"`` (a config file of config keys) or ``"model"`` (a model
+        file of keys, :mod:`squeal_delay.model.files`).
 
     Returns
     -------
@@ -88,19 +91,20 @@ def check_config_text(text: str, name: str) -> dict:
         raise ConfigError("", f"{name}: not valid YAML ({err})".replace("\n", " ")) from None
     if node is None:
         return {}
+    key = "config key" if kind == "config" else "key"
     problems: list = []
-    _walk(node, (), problems, set())
+    _walk(node, (), problems, set(), key)
     if problems:
         raise ConfigError("", f"{name}: " + "; ".join(problems[:5]))
     data = yaml.safe_load(text)
     if not isinstance(data, dict):
         held = "null" if data is None else f"{type(data).__name__} {data!r:.40}"
-        raise ConfigError("", f"{name}: a config file holds a mapping of config keys; this one holds {held}")
+        raise ConfigError("", f"{name}: a {kind} file holds a mapping of {key}s; this one holds {held}")
     return data
 
 
-def read_config_file(path) -> dict:
-    """The config keys of the file at ``path``, read strictly (see :func:`check_config_text`)."""
+def read_config_file(path, kind: str = "config") -> dict:
+    """The config keys of the file at ``path``, read strictly (see :func:`check_config_text`; ``kind`` as there)."""
     path = Path(path)
     try:
         info = path.stat()
@@ -112,10 +116,10 @@ def read_config_file(path) -> dict:
         raise ConfigError("", f"{path}: not a regular file (a folder, a device or a pipe); give a YAML file")
     if info.st_size > MAX_CONFIG_BYTES:
         raise ConfigError(
-            "", f"{path}: {info.st_size} bytes, more than a config file holds (at most {MAX_CONFIG_BYTES})"
+            "", f"{path}: {info.st_size} bytes, more than a {kind} file holds (at most {MAX_CONFIG_BYTES})"
         )
     try:
         text = path.read_bytes().decode("utf-8")
     except UnicodeDecodeError as err:
         raise ConfigError("", f"{path}: not UTF-8 text (byte {err.start})") from None
-    return check_config_text(text, str(path))
+    return check_config_text(text, str(path), kind)

@@ -36,6 +36,7 @@ from squeal_delay.errors import InputError
 from squeal_delay.model.coupled import CoupledModel
 
 __all__ = [
+    "CROSSING_COLUMNS",
     "EXACT_ROUTE_DOF",
     "MAX_EXACT_DOF",
     "MAX_SWEEP_DOF",
@@ -45,8 +46,10 @@ __all__ = [
     "CrossingBranch",
     "analyse_coupled",
     "crossing_branches",
+    "crossing_rows",
     "delay_free_roots",
     "onset_mode",
+    "stability_summary",
     "sweep_frequencies",
 ]
 
@@ -502,3 +505,48 @@ def analyse_coupled(model: CoupledModel, tau_max_s: float, route: str = "auto") 
         same = int(np.sum(on_axis & (np.abs(roots - r) <= 1e-7 * abs(r))))
         stay = stay or near < same
     return CoupledStability(model, tau_max_s, before, at_zero, zero_root, stay, tuple(branches), tuple(crossings))
+
+
+#: The columns of a crossing table (``coupled-stability --format csv``, ``results/coupled/<model>/crossings.csv``).
+CROSSING_COLUMNS = (
+    "delay_s",
+    "omega_rad_s",
+    "freq_hz",
+    "root_tendency",
+    "multiplicity",
+    "unstable_before",
+    "unstable_after",
+)
+
+
+def crossing_rows(result: CoupledStability) -> list[dict]:
+    """The crossings of ``result`` as rows of :data:`CROSSING_COLUMNS`, in ascending delay."""
+    return [{name: getattr(c, name) for name in CROSSING_COLUMNS} for c in result.crossings]
+
+
+def stability_summary(result: CoupledStability) -> dict:
+    """What ``coupled-stability --format json`` prints: the stability's facts (``dof``, ``unstable_at_zero_delay``,
+    ``delay_independent``, ``delay_margin_s``, ``onset_freq_hz``, ``stable_intervals_s``, ...), the crossings in
+    ascending delay, and the onset mode (:func:`onset_mode`) as real and imaginary parts and participation per
+    degree of freedom (None without a margin > 0)."""
+    onset = onset_mode(result)
+    mode = None
+    if onset is not None:
+        shape, share = onset
+        mode = {
+            name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
+            for name, v, p in zip(result.model.dof_names, shape, share)
+        }
+    return {
+        "onset_mode": mode,
+        "dof": result.model.dof,
+        "unstable_at_zero_delay": result.unstable_at_zero_delay,
+        "delay_independent": result.delay_independent,
+        "delay_margin_s": result.delay_margin_s,
+        "onset_freq_hz": result.onset_freq_hz,
+        "zero_root": result.zero_root,
+        "axis_roots_stay": result.axis_roots_stay,
+        "tau_max_s": result.tau_max_s,
+        "stable_intervals_s": [list(i) for i in result.stable_intervals()],
+        "crossings": crossing_rows(result),
+    }

@@ -15,12 +15,25 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from squeal_delay.errors import InputError
 from squeal_delay.model.coupled import FrictionModel
 from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
 
-__all__ = ["FrictionChart", "cea_roots", "flutter_coefficient", "friction_chart"]
+__all__ = [
+    "CEA_COLUMNS",
+    "FrictionChart",
+    "cea_roots",
+    "cea_table",
+    "flutter_coefficient",
+    "flutter_mode",
+    "friction_chart",
+    "write_friction_chart",
+]
+
+#: The columns of a CEA table (:func:`cea_table`): per friction coefficient and delay, the roots by rank.
+CEA_COLUMNS = ("friction_coefficient", "delay_s", "rank", "real_1_s", "imag_rad_s", "freq_hz")
 
 
 @dataclass(frozen=True)
@@ -38,7 +51,7 @@ class FrictionChart:
 def cea_roots(model: FrictionModel, coefficients, count: int = 4) -> np.ndarray:
     """The ``count`` rightmost delay-free roots with Im s >= 0 at each friction coefficient (1/s), rightmost
     first: the CEA picture (module doc). Shape (len(coefficients), count); NaN where fewer roots exist."""
-    out = np.full((len(coefficients), count), np.nan, dtype=complex)
+    out = np.full((len(coefficients), count), complex(np.nan, np.nan))
     for i, mu in enumerate(coefficients):
         roots = delay_free_roots(model.at(float(mu)))
         roots = roots[roots.imag >= -1e-9 * np.maximum(np.abs(roots), 1.0)]
@@ -90,3 +103,85 @@ def friction_chart(
         counts[i] = level[at]
         points += [(float(mu), c.delay_s, c.omega_rad_s, c.root_tendency) for c in result.crossings if c.delay_s > 0]
     return FrictionChart(coefficients, delays, counts, tuple(points), flutter_coefficient(model, mu_from, mu_to))
+
+
+def cea_table(model: FrictionModel, coefficients, delays_s=(0.0,), count: int = 4, progress=None) -> dict:
+    """The CEA picture, extended by the delay: the ``count`` rightmost roots with Im s >= 0 at each friction
+    coefficient, at tau = 0 (:func:`cea_roots`) and at each of ``delays_s`` (s; the roots of the delay equation,
+    :func:`squeal_delay.stability.coupled_spectrum.coupled_rightmost_roots`, repeated by multiplicity).
+
+    Returns the columns of :data:`CEA_COLUMNS` (real part in 1/s, imaginary part in rad/s), rank 1 the rightmost;
+    a missing root is NaN. ``progress``, if given, is called with the number of (mu, tau) points done.
+    """
+    from squeal_delay.stability.coupled_spectrum import coupled_rightmost_roots
+
+    coefficients = np.asarray(coefficients, dtype=float)
+    rows: dict[str, list] = {name: [] for name in CEA_COLUMNS}
+
+    def add(mu, tau, roots):
+        for rank in range(count):
+            s = roots[rank] if rank < len(roots) else complex(np.nan, np.nan)
+            for name, value in zip(
+                CEA_COLUMNS, (mu, tau, rank + 1, s.real, s.imag, s.imag / (2 * np.pi))
+            ):
+                rows[name].append(value)
+
+    done = 0
+    for tau in delays_s:
+        tau = float(tau)
+        if tau == 0.0:
+            table = cea_roots(model, coefficients, count)
+            for mu, roots in zip(coefficients, table):
+                add(float(mu), 0.0, list(roots))
+            done += len(coefficients)
+            if progress:
+                progress(done)
+            continue
+        for mu in coefficients:
+            found = coupled_rightmost_roots(model.at(float(mu)), tau, count)
+            add(float(mu), tau, [r.value for r in found for _ in range(r.multiplicity)])
+            done += 1
+            if progress:
+                progress(done)
+    out = {name: np.asarray(values, dtype=float) for name, values in rows.items()}
+    out["rank"] = out["rank"].astype(int)
+    return out
+
+
+def flutter_mode(model: FrictionModel, coefficient: float) -> tuple[complex, np.ndarray, np.ndarray]:
+    """The rightmost delay-free root at ``coefficient`` (1/s; at the flutter boundary, the pair where two modes
+    merge), its shape (the displacement part of its eigenvector, unit length, largest entry real and positive) and
+    each degree of freedom's participation (the share of the mode's kinetic energy, as
+    :func:`squeal_delay.stability.coupled.onset_mode`). In modal coordinates the two degrees of freedom with the
+    largest shares are the modes that merge."""
+    a0, a1 = model.at(float(coefficient)).first_order()
+    values, vectors = scipy.linalg.eig(a0 + a1)
+    upper = values.imag >= -1e-9 * np.maximum(np.abs(values), 1.0)
+    k = int(np.flatnonzero(upper)[np.argmax(values[upper].real)])
+    n = len(model.mass_kg)
+    v = vectors[:n, k]
+    v = v / np.linalg.norm(v)
+    big = int(np.argmax(np.abs(v)))
+    v = v * (abs(v[big]) / v[big])
+    energy = (v * np.conj(model.mass_kg @ v)).real
+    total = float(np.sum(energy))
+    return complex(values[k]), v, (energy / total if total > 0 else np.abs(v) ** 2)
+
+
+def write_friction_chart(chart: FrictionChart, counts_parquet, curves_csv, chart_json, summary: dict) -> None:
+    """Write ``chart``: the counts over (mu, tau) as Parquet (``friction_coefficient``, ``delay_s``,
+    ``unstable_roots``), the crossing curves as CSV, and ``summary`` with the flutter boundary as JSON."""
+    from squeal_delay.io import write_columns, write_csv, write_json
+
+    mu, tau = np.meshgrid(chart.coefficients, chart.delays_s, indexing="ij")
+    write_columns(
+        counts_parquet,
+        {"friction_coefficient": mu.ravel(), "delay_s": tau.ravel(), "unstable_roots": chart.counts.ravel()},
+    )
+    columns = ("friction_coefficient", "delay_s", "omega_rad_s", "freq_hz", "root_tendency")
+    rows = [
+        {"friction_coefficient": m, "delay_s": d, "omega_rad_s": w, "freq_hz": w / (2 * np.pi), "root_tendency": t}
+        for m, d, w, t in chart.curve_points
+    ]
+    write_csv(curves_csv, columns, rows)
+    write_json(chart_json, summary | {"flutter_coefficient": chart.flutter_coefficient})
