@@ -32,3 +32,4 @@ dependencies:
   - pip:  # not on conda-forge under their PyPI names
       - soundfile==0.14.0
       - pyuff==2.5.8
+      - pyyeti==1.4.7

@@ -245,3 +245,21 @@ def test_both_routes_give_one_table_through_the_command_line(tmp_path):
     assert [c["delay_s"] for c in sweep["crossings"]] == pytest.approx(
         [c["delay_s"] for c in exact["crossings"]], rel=1e-10
     )
+
+
+def test_numbers_yaml_leaves_as_text_are_taken_as_numbers(tmp_path):
+    """YAML 1.1 reads 1e7 and 3e-1 (no decimal point) as text, as an engineer writes them; the model is the same as
+    with 1.0e+7 and 0.3."""
+    written = (
+        "mass_kg: [[1, 0], [0, 1]]\ndamping_N_s_per_m: [[20, 0], [0, 20]]\n"
+        "stiffness_N_per_m: [[1e7, 2e6], [2e6, 1.3e7]]\n"
+        "friction: {coupling_N_per_m: [[0, 1e7], [0, 0]], coefficient: 3e-1, delayed_fraction: 1}\n"
+    )
+    (tmp_path / "text.yaml").write_text(written)
+    (tmp_path / "numbers.json").write_text(json.dumps(HOFFMANN))
+    tables = [
+        run("coupled-stability", name, "--tau-max-s", "0.002", "--format", "csv", cwd=tmp_path)
+        for name in ("text.yaml", "numbers.json")
+    ]
+    assert tables[0].returncode == 0, tables[0].stderr
+    assert tables[0].stdout == tables[1].stdout and tables[0].stdout.count("\n") > 2

@@ -58,8 +58,11 @@ FRICTION_KEYS = {
     "delayed_fraction": "beta in [0, 1], the part of the friction that acts a delay late (default 1)",
 }
 
+#: The Nastran files whose DMIG entries are read: punch and bulk data (text), OUTPUT2 (binary).
+DMIG_FILE_ENDINGS = (".pch", ".bdf", ".dat", ".blk", ".op2")
+
 #: The matrix files read, by ending.
-MATRIX_FILE_ENDINGS = (".mtx", ".npy", ".npz")
+MATRIX_FILE_ENDINGS = (".mtx", ".npy", ".npz", ".op4", *DMIG_FILE_ENDINGS)
 
 #: The largest matrix file read (a dense 2000 x 2000 Matrix Market file is about 100 MB).
 MAX_MATRIX_BYTES = 256 * 2**20
@@ -82,8 +85,24 @@ def _fail(where: str, key: str, problem: str):
     raise InputError(f"{where}: {key}: {problem}", parameter=key)
 
 
+# a number as YAML 1.1 leaves it text: 1e6, 3.0e+7 (no decimal point, or a sign in the exponent)
+_NUMBER_TEXT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+def _numbers_as_written(value):
+    """``value`` with every text that is a number written as YAML 1.1 reads it as text (``1e6``) made that number,
+    recursively through lists: the schema-checked config takes them as numbers too."""
+    if isinstance(value, str) and _NUMBER_TEXT.match(value.strip()):
+        return float(value)
+    if isinstance(value, list):
+        return [_numbers_as_written(v) for v in value]
+    return value
+
+
 def read_matrix(value, key: str, folder: Path, where: str) -> MatrixData:
-    """The matrix ``value`` of ``key``: inline rows, a number, or a file path (module doc)."""
+    """The matrix ``value`` of ``key``: inline rows, a number, or a file path (module doc). A number YAML leaves as
+    text (``1e6``) is taken as the number."""
+    value = _numbers_as_written(value)
     if isinstance(value, bool) or value is None:
         _fail(where, key, f"must be a matrix (a list of rows) or a file name, got {value!r}")
     if isinstance(value, (int, float)):
@@ -117,9 +136,13 @@ def _matrix_file(text: str, key: str, folder: Path, where: str) -> MatrixData:
         _fail(where, key, f"{path}: more than the {MAX_MATRIX_BYTES >> 20} MB read for a matrix")
     suffix = path.suffix.lower()
     try:
-        if suffix == ".mtx" and not _is_matrix_market(path):
+        if suffix in DMIG_FILE_ENDINGS:
+            return read_dmig(path, member, key, where)
+        if suffix == ".op4":
+            data = _read_op4(path, member, key, where)
+        elif suffix == ".mtx" and not _is_matrix_market(path):
             return read_abaqus_mtx(path, key, where)
-        if suffix == ".mtx":
+        elif suffix == ".mtx":
             import scipy.io
 
             data = scipy.io.mmread(path)
@@ -149,6 +172,55 @@ def _matrix_file(text: str, key: str, folder: Path, where: str) -> MatrixData:
     if data.ndim == 2 and max(data.shape) > MAX_FILE_DOF:
         _fail(where, key, f"{path}: {data.shape[0]} x {data.shape[1]}, past the {MAX_FILE_DOF} degrees of freedom read")
     return MatrixData(np.asarray(data, dtype=float))
+
+
+def _pick(names, member: str, path: Path, key: str, where: str, what: str, plural: str) -> str:
+    """The entry ``member`` names among ``names`` (case-insensitive, as Nastran's names are), or the only one."""
+    if not names:
+        _fail(where, key, f"{path}: holds no {what}")
+    if not member:
+        if len(names) != 1:
+            _fail(where, key, f"{path} holds the {plural} {', '.join(names)}: name one, as {path.name}#{names[0]}")
+        return names[0]
+    found = [n for n in names if n.lower() == member.lower()]
+    if not found:
+        _fail(where, key, f"{path} has no {what} {member!r}; it holds {', '.join(names)}")
+    return found[0]
+
+
+def _read_op4(path: Path, member: str, key: str, where: str) -> np.ndarray:
+    """A matrix of a Nastran OUTPUT4 file (text or binary), by name after ``#`` or the file's only one (pyyeti)."""
+    from pyyeti.nastran import op4
+
+    matrices = op4.read(str(path), into="dct", justmatrix=True)
+    return np.asarray(matrices[_pick(list(matrices), member, path, key, where, "matrix", "matrices")])
+
+
+def read_dmig(path, member: str = "", key: str = "matrix", where: str | None = None) -> MatrixData:
+    """A square matrix of Nastran DMIG entries in a punch or bulk-data file, or an OUTPUT2 file (pyyeti's
+    ``rddmig``), by name after ``#`` or the file's only one, with its (grid, component) labels ``n{grid}.u{c}``
+    (a scalar point's component is 0). A symmetric entry (form 6), written as one triangle, is mirrored."""
+    from pyyeti.nastran import bulk
+
+    path = Path(path)
+    where = where or str(path)
+    if path.suffix.lower() != ".op2":
+        with open(path, "rb") as handle:  # pyyeti fails on a file without DMIG with an error of its own
+            if not any(line.lstrip().upper().startswith(b"DMIG") for line in handle):
+                _fail(where, key, f"{path}: holds no DMIG entry (a line starting with DMIG)")
+    entries = bulk.rddmig(str(path), square=True) or {}
+    frame = entries[_pick(list(entries), member, path, key, where, "DMIG entry", "DMIG entries")]
+    rows, cols = list(frame.index), list(frame.columns)
+    if not rows:
+        _fail(where, key, f"{path}: its DMIG entry has a header but no values")
+    if not all(isinstance(r, tuple) and len(r) == 2 for r in rows) or rows != cols:
+        _fail(where, key, f"{path}: that DMIG entry is not square on (grid, component) pairs (form 1 or 6)")
+    values = frame.to_numpy(dtype=float if not np.iscomplexobj(frame.to_numpy()) else complex)
+    if np.iscomplexobj(values):
+        _fail(where, key, f"{path}: holds complex values; the model's matrices are real")
+    if len(rows) > MAX_FILE_DOF:
+        _fail(where, key, f"{path}: {len(rows)} degrees of freedom, past the {MAX_FILE_DOF} read")
+    return MatrixData(values, tuple(f"n{int(g)}.u{int(c)}" for g, c in rows))
 
 
 def _is_matrix_market(path: Path) -> bool:
@@ -259,6 +331,7 @@ def model_from_mapping(data: Mapping, folder, where: str, friction_only: bool = 
         for key in ("coupling_N_per_m", "coefficient"):
             if key not in friction:
                 _fail(where, f"friction.{key}", f"is missing: {FRICTION_KEYS[key]}")
+        friction = {k: (_numbers_as_written(v) if k != "coupling_N_per_m" else v) for k, v in friction.items()}
         for key in ("coefficient", "delayed_fraction"):
             if key in friction and (isinstance(friction[key], bool) or not isinstance(friction[key], (int, float))):
                 _fail(where, f"friction.{key}", f"must be a number, got {friction[key]!r}")
