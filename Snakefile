@@ -29,6 +29,7 @@ include: "workflow/rules/timefreq.smk"
 include: "workflow/rules/maps.smk"
 include: "workflow/rules/orbits.smk"
 include: "workflow/rules/campaign.smk"
+include: "workflow/rules/coupled.smk"
 include: "workflow/rules/scorecard.smk"
 include: "workflow/rules/report.smk"
 
@@ -62,6 +63,7 @@ rule all:
         rules.map_frequency.output,
         rules.orbits.input,
         rules.campaign.input,
+        rules.coupled.input,
         rules.scorecard.output,
         all_records(),
         "results/report/report.html",

@@ -161,5 +161,16 @@ campaign:
   mem_mb_per_job: 2000
   runtime_min_per_job: 10
 
+# Coupled modes (beyond the paper): each model of the models sheet (a brake's reduced model of n degrees of
+# freedom with friction, config/coupled/*.yaml) gets its exact crossing table, its CEA picture over the friction
+# coefficient at tau = 0 and at the sheet's delays, its exact (mu, tau) chart and its onset mode shape.
+coupled:
+  sheet: config/coupled/models.tsv
+  chart_friction_points: 120
+  chart_delay_points: 300
+  cea_friction_points: 241
+  cea_delay_friction_points: 41
+  cea_roots: 4
+
 report:
   title: "squeal-delay: reproduction of Chen et al. (2008)"

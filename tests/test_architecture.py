@@ -97,7 +97,7 @@ def test_the_package_has_no_import_loop():
 
 #: The modules every subpackage may import (they import no subpackage but ``model``, through the package's
 #: ``__init__``), and what each subpackage may import besides itself (docs/architecture.md, "The package").
-BASE = {"squeal_delay", "errors", "io", "progress", "sheets", "schemas", "_lazy"}
+BASE = {"squeal_delay", "errors", "io", "progress", "sheets", "schemas", "_lazy", "yamlfile"}
 SCIENCE = {"model", "stability", "signals", "simulation", "orbits", "campaign"}
 ALLOWED = {
     "model": set(),

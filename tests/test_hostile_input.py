@@ -598,6 +598,21 @@ def workdir(tmp_path_factory):
     (d / "modes_propensity.tsv").write_text(mode_header + "propensity.csv\t1500\t0.005\t3e7\n")
     (d / "modes_zeros.tsv").write_text(mode_header + "m" + "0" * 20 + "\t1500\t0.005\t3e7\n")
     (d / "octal.yaml").write_text("mode:\n  natural_frequency_hz: 0700\n")
+    models = "model\tfile\ttau_max_s\tfriction_from\tfriction_to\tcea_delays_s\n"
+    ok = "config/coupled/hoffmann_2dof.yaml"
+    (d / "models_missing.tsv").write_text(models + "m1\tnowhere.yaml\t0.001\t0\t0.5\t\n")
+    (d / "models_no_friction.tsv").write_text(models + "m1\tdelayed.yaml\t0.001\t0\t0.5\t\n")
+    (d / "delayed.yaml").write_text(
+        "mass_kg: 1\ndamping_N_s_per_m: 1\nstiffness_N_per_m: 1e6\ndelayed_stiffness_N_per_m: 1e5\n"
+    )
+    (d / "models_range.tsv").write_text(models + f"m1\t{ok}\t0.001\t0.5\t0.5\t\n")
+    (d / "models_delays.tsv").write_text(models + f"m1\t{ok}\t0.001\t0\t0.5\t1e-4, 5e\n")
+    (d / "models_clash.tsv").write_text(models + f"models.csv\t{ok}\t0.001\t0\t0.5\t\n")
+    (d / "singular.yaml").write_text(
+        "mass_kg: [[1, 2], [2, 4]]\ndamping_N_s_per_m: [[0, 0], [0, 0]]\nstiffness_N_per_m: [[1, 0], [0, 1]]\n"
+        "friction: {coupling_N_per_m: [[0, 1], [0, 0]], coefficient: 0.3}\n"
+    )
+    (d / "models_singular.tsv").write_text(models + "m1\tsingular.yaml\t0.001\t0\t0.5\t\n")
     header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
     return d
@@ -662,6 +677,15 @@ CONFIG_CASES = [
     (["--config", "campaign={sheet: rec_long.tsv}"], "repeated 100 times"),
     (["--config", "mode_sheet=modes_propensity.tsv"], "'propensity.csv' ends in .csv"),
     (["--config", "mode_sheet=modes_zeros.tsv"], "'0' repeated 20 times"),
+    # coupled models: the models sheet and every model file it names
+    (["--config", "coupled={sheet: nowhere.tsv}"], "coupled.sheet: nowhere.tsv"),
+    (["--config", "coupled={sheet: models_missing.tsv}"], "column 'file': nowhere.yaml: no such file"),
+    (["--config", "coupled={sheet: models_no_friction.tsv}"], "the pipeline sweeps the friction coefficient"),
+    (["--config", "coupled={sheet: models_range.tsv}"], "column 'friction_to': 0.5 must be > friction_from"),
+    (["--config", "coupled={sheet: models_delays.tsv}"], "column 'cea_delays_s': '5e' is not a number"),
+    (["--config", "coupled={sheet: models_clash.tsv}"], "ends in .csv"),
+    (["--config", "coupled={sheet: models_singular.tsv}"], "singular.yaml: mass_kg: the mass matrix is singular"),
+    (["--config", "coupled={chart_delay_points: 1}"], "coupled.chart_delay_points"),
 ]
 
 

@@ -15,6 +15,7 @@ __all__ = [
     "InputError",
     "ConfigError",
     "ModeSheetError",
+    "ModelSheetError",
     "RecordingSheetError",
     "SignalError",
     "UsageError",
@@ -53,6 +54,10 @@ class ConfigError(InputError):
 
 class ModeSheetError(InputError):
     """A mode sheet that cannot be used; the message names the file, the row and the column."""
+
+
+class ModelSheetError(InputError):
+    """A models sheet (coupled models) that cannot be used; the message names the file, the row and the column."""
 
 
 class RecordingSheetError(InputError):

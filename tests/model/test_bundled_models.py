@@ -7,10 +7,10 @@ import pytest
 
 from squeal_delay.model.files import model_from_mapping
 from squeal_delay.model.mode import PAPER_MODE
-from squeal_delay.pipeline.configfile import read_config_file
 from squeal_delay.stability.coupled import analyse_coupled
 from squeal_delay.stability.coupled_spectrum import coupled_unstable_count
 from squeal_delay.stability.direct import analyse
+from squeal_delay.yamlfile import read_config_file
 
 FOLDER = Path(__file__).resolve().parents[2] / "config" / "coupled"
 

@@ -466,3 +466,53 @@ def test_the_workflow_catalog_finds_its_usage_files():
     (minimum,) = re.findall(r'^min_version\("([0-9.]+)"\)$', (ROOT / "Snakefile").read_text(), flags=re.M)
     pinned = re.search(r"^snakemake==(\S+)$", (ROOT / "envs" / "requirements.txt").read_text(), flags=re.M)[1]
     assert Version(minimum) <= Version(pinned)
+
+
+# --- coupled models ----------------------------------------------------------------------------------------------
+
+
+def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it(workdir):
+    """A model of the user's own, its matrices written by scipy.io.mmwrite, through a models sheet: the pipeline's
+    crossing table is the one `squeal-delay coupled-stability` prints, and its row in the summary table carries
+    the same delay margin."""
+    import scipy.io
+
+    folder = workdir / "mine"
+    folder.mkdir()
+    w = 2 * np.pi * np.array([1700.0, 2900.0])
+    scipy.io.mmwrite(folder / "M.mtx", np.eye(2))
+    scipy.io.mmwrite(folder / "C.mtx", np.diag(2 * 0.004 * w))
+    scipy.io.mmwrite(folder / "K.mtx", np.array([[w[0] ** 2, 3.0e7], [3.0e7, w[1] ** 2]]))
+    scipy.io.mmwrite(folder / "Kf.mtx", np.array([[0.0, 2.0e8], [5.0e7, 0.0]]))
+    (folder / "pad.yaml").write_text(
+        "dof_names: [disc, pad]\nmass_kg: M.mtx\ndamping_N_s_per_m: C.mtx\nstiffness_N_per_m: K.mtx\n"
+        "friction: {coupling_N_per_m: Kf.mtx, coefficient: 0.35, delayed_fraction: 0.7}\n"
+    )
+    (workdir / "mine.tsv").write_text(
+        "model\tfile\ttau_max_s\tfriction_from\tfriction_to\tcea_delays_s\tlabel\n"
+        "pad\tmine/pad.yaml\t0.0012\t0\t0.7\t2e-4\ta disc mode and a pad mode\n"
+    )
+    proc = snakemake(workdir, "coupled", "--config", "coupled={sheet: mine.tsv, chart_friction_points: 12}")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    cli = subprocess.run(
+        [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-stability", "mine/pad.yaml", "--tau-max-s", "0.0012"]
+        + ["--format", "csv"],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+    )
+    assert cli.returncode == 0, cli.stderr
+    assert (workdir / "results/coupled/pad/crossings.csv").read_text() == cli.stdout and cli.stdout.count("\n") > 3
+    summary = json.loads((workdir / "results/coupled/pad/stability.json").read_text())
+    row = (workdir / "results/coupled/models.csv").read_text().splitlines()
+    assert row[1].startswith("pad,a disc mode and a pad mode,2,0.35,0.7,")
+    assert repr(summary["delay_margin_s"]) in row[1]
+    for figure in ("cea", "chart", "onset_mode"):
+        assert (workdir / f"results/coupled/pad/{figure}.png").stat().st_size > 10_000
+    assert not list((workdir / "results/coupled").glob("paper_mode"))  # only the sheet's models
+
+
+def test_a_coupled_figure_is_a_target_of_its_own(workdir):
+    proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/cea.png")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert planned_rules(proc.stdout + proc.stderr) == {"coupled_cea_data", "coupled_cea"}

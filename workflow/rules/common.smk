@@ -17,14 +17,16 @@ try:
     from squeal_delay.errors import (
         ConfigError,
         InputError,
+        ModelSheetError,
         ModeSheetError,
         RecordingSheetError,
         SignalError,
     )
     from squeal_delay.pipeline.captions import read_captions
-    from squeal_delay.pipeline.configfile import read_config_file
+    from squeal_delay.yamlfile import read_config_file
     from squeal_delay.pipeline.integrity import damaged_files, unwritable_folders
     from squeal_delay.io import companion_json, input_file_problem
+    from squeal_delay.model.sheet import read_model_sheet
     from squeal_delay.pipeline.layout import RESULTS
     from squeal_delay.stability.modesheet import (
         MAX_PIPELINE_MODES,
@@ -68,6 +70,11 @@ if len(MODE_SHEET) > MAX_PIPELINE_MODES:
         f"{MAX_PIPELINE_MODES} the pipeline analyses (three jobs and a report section each); rank the sheet "
         "with `squeal-delay propensity` and give the pipeline its leading modes"
     )
+
+try:  # the coupled models, every model file read and checked before any job
+    COUPLED_MODELS = {m.name: m for m in read_model_sheet(SPECS.coupled.sheet)}
+except ModelSheetError as err:
+    raise WorkflowError(f"Invalid configuration: coupled.sheet: {err}") from None
 
 
 def library_digest():
@@ -191,6 +198,12 @@ def specs(*names, **extra):
 
 SWEEPS = list(SPECS.sweeps)
 MODES = list(MODE_SHEET.names)
+MODELS = list(COUPLED_MODELS)
+
+
+def model_file(wildcards):
+    """The sheet and the model file of the model ``wildcards.model`` (its matrix files are in its params' digest)."""
+    return [SPECS.coupled.sheet, COUPLED_MODELS[wildcards.model].file.path]
 
 
 def linear_runs(names):
@@ -221,6 +234,7 @@ def all_records():
     values = {
         "parameter": SWEEPS,
         "mode": MODES,
+        "model": MODELS,
         "recording": list(RECORDINGS),
         "branch": ORBIT_BRANCHES,
     }
@@ -262,6 +276,7 @@ REPORT_SECTIONS = {
     "CAMPAIGN": "7. A test campaign (Sec. 5, many recordings)",
     "MAPS": "8. Propensity maps (beyond the paper)",
     "ORBITS": "9. Limit cycles as periodic orbits (beyond the paper)",
+    "COUPLED": "10. Coupled modes (beyond the paper)",
 }
 REPORT_ITEMS = {
     "fig_unstable_count": "STABILITY",
@@ -295,6 +310,10 @@ REPORT_ITEMS = {
     "fig_map_orbits": "ORBITS",
     "orbit_band_edges": "ORBITS",
     "scorecard": "SCORECARD",
+    "coupled_table": "COUPLED",
+    "coupled_cea": "COUPLED",
+    "coupled_chart": "COUPLED",
+    "coupled_onset": "COUPLED",
 }
 
 
@@ -308,7 +327,7 @@ except ValueError as err:
 
 def reported(path, name):
     """``path`` marked for Snakemake's report, with the caption workflow/report/<name>.rst and its section."""
-    subcategory = "{mode}" if "{mode}" in path else None
+    subcategory = next((w for w in ("{mode}", "{model}") if w in path), None)
     return report(
         path,
         caption=f"../report/{name}.rst",

@@ -1,7 +1,7 @@
 # Parameterized notebooks (papermill) and the one-page HTML report.
 
 # The notebooks that go beyond the paper, after its sections in the report.
-REPORT_EXTENSIONS = ["modes", "campaign", "maps", "orbits"]
+REPORT_EXTENSIONS = ["modes", "campaign", "maps", "orbits", "coupled"]
 
 
 rule notebook_scorecard:
@@ -181,6 +181,41 @@ use rule notebook_scorecard as notebook_orbits with:
         RESULTS.log("notebook_orbits"),
     params:
         parameters=notebook_parameters,
+
+
+use rule notebook_scorecard as notebook_coupled with:
+    input:
+        notebook="notebooks/coupled.ipynb",
+        models_csv=RESULTS.coupled("models.csv"),
+        stability=expand(RESULTS.coupled("{model}/stability.json"), model=MODELS),
+        cea=expand(RESULTS.coupled("{model}/cea.json"), model=MODELS),
+        figures=expand(
+            RESULTS.coupled("{model}/{figure}.svg"),
+            model=MODELS,
+            figure=["cea", "chart", "onset_mode"],
+        ),
+    output:
+        RESULTS.notebook("coupled"),
+    log:
+        RESULTS.log("notebook_coupled"),
+    params:
+        parameters=lambda wildcards, input: {
+            "models_csv": input.models_csv,
+            "sheet_path": SPECS.coupled.sheet,
+            "stability_json": dict(zip(MODELS, input.stability)),
+            "cea_json": dict(zip(MODELS, input.cea)),
+            "figures": {
+                m: {
+                    f: RESULTS.coupled(f"{m}/{f}.svg")
+                    for f in ["cea", "chart", "onset_mode"]
+                }
+                for m in MODELS
+            },
+            "captions": {
+                name: CAPTIONS[name]
+                for name in ["coupled_cea", "coupled_chart", "coupled_onset"]
+            },
+        },
 
 
 rule report:

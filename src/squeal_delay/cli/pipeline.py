@@ -18,8 +18,8 @@ def pipeline_specs(args, option: str = "--configfile"):
     then each --configfile, key by key. Returns the specs and the files read."""
     import copy
 
-    from squeal_delay.pipeline.configfile import read_config_file
     from squeal_delay.pipeline.specs import _merge, build_specs, default_specs
+    from squeal_delay.yamlfile import read_config_file
 
     files = (["config/config.yaml"] if Path("config/config.yaml").is_file() else []) + list(args.configfile or [])
     merged = copy.deepcopy(default_specs().config)

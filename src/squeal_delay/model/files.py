@@ -29,6 +29,7 @@ the same labels.
 
 from __future__ import annotations
 
+import hashlib
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -36,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
-from squeal_delay.errors import InputError
+from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.io import input_file_problem
 from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel, FrictionModel
+from squeal_delay.yamlfile import read_config_file
 
 __all__ = [
     "FRICTION_KEYS",
@@ -395,8 +397,6 @@ class ModelFile:
     @property
     def digest(self) -> str:
         """A hash of the model's values (matrices, friction parts, names): it changes when any matrix file does."""
-        import hashlib
-
         h = hashlib.sha256()
         parts = [self.model.mass_kg, self.model.damping_N_s_per_m, self.model.stiffness_N_per_m]
         parts.append(self.model.delayed_stiffness_N_per_m)
@@ -418,9 +418,6 @@ def read_model_file(path) -> ModelFile:
     squeal_delay.errors.InputError
         Naming the file and the key (``parameter`` is the key, or ``"model"`` for the file as a whole).
     """
-    from squeal_delay.errors import ConfigError
-    from squeal_delay.pipeline.configfile import read_config_file
-
     path = Path(path)
     try:
         data = read_config_file(path, kind="model")

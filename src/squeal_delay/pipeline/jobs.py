@@ -40,6 +40,8 @@ def plain(value):
         return value.as_posix()
     if isinstance(value, enum.Enum):
         return plain(value.value)
+    if hasattr(value, "tolist") and getattr(value, "ndim", 0) > 0:  # an array, as nested lists
+        return value.tolist()
     if hasattr(value, "item") and not isinstance(value, (str, bytes)):
         return value.item()
     return value

@@ -94,6 +94,10 @@ class ResultsLayout:
         """The bundled stand-in campaign's recordings and sheet: ``results/campaign/<file>``."""
         return self.path("campaign", file)
 
+    def coupled(self, file: str) -> str:
+        """The coupled models' results (``<model>/...`` for one model of the sheet): ``results/coupled/<file>``."""
+        return self.path("coupled", file)
+
     def notebook(self, name: str) -> str:
         """The executed notebook ``name``: ``results/notebooks/<name>.ipynb``."""
         return self.path("notebooks", f"{name}.ipynb")

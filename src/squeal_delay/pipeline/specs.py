@@ -17,7 +17,7 @@ import numpy as np
 
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
-from squeal_delay.pipeline.configfile import read_config_file
+from squeal_delay.yamlfile import read_config_file
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
     pass
@@ -42,6 +42,8 @@ __all__ = [
     "TimeFreqSpec",
     "MapJobsSpec",
     "ModeSheetSpec",
+    "CampaignSpec",
+    "CoupledSpec",
     "PipelineSpecs",
     "build_specs",
     "load_specs",
@@ -311,6 +313,18 @@ class CampaignSpec:
 
 
 @dataclass(frozen=True)
+class CoupledSpec:
+    """The coupled models' analysis: the models sheet and the resolution of each model's pictures."""
+
+    sheet: str
+    chart_friction_points: int
+    chart_delay_points: int
+    cea_friction_points: int
+    cea_delay_friction_points: int
+    cea_roots: int
+
+
+@dataclass(frozen=True)
 class PipelineSpecs:
     """Everything the pipeline is configured to do, typed; ``config`` is the validated configuration."""
 
@@ -326,6 +340,7 @@ class PipelineSpecs:
     orbits: OrbitsSpec
     mode_sheet: ModeSheetSpec
     campaign: CampaignSpec
+    coupled: CoupledSpec
     paper_table1: str
     paper_rekasius_pairs: str
     report_title: str
@@ -473,6 +488,7 @@ def build_specs(config: dict) -> PipelineSpecs:
         orbits=OrbitsSpec(**c["orbits"], delay_s=ct["delay_s"], contact=contact),
         mode_sheet=mode_sheet,
         campaign=CampaignSpec(**c["campaign"]),
+        coupled=CoupledSpec(**c["coupled"]),
         paper_table1=c["paper"]["table1"],
         paper_rekasius_pairs=c["paper"]["rekasius_pairs"],
         report_title=c["report"]["title"],

@@ -1,5 +1,6 @@
-"""Figures of coupled models (beyond the paper): the exact stability chart over the friction coefficient and the
-delay, with its crossing curves and the flutter boundary, drawn from the files ``coupled-chart`` writes."""
+"""Figures of coupled models (beyond the paper), drawn from the files the rules and ``coupled-chart`` write: the
+exact stability chart over the friction coefficient and the delay, with its crossing curves and the flutter
+boundary; the CEA picture extended by the delay; the unstable modes' shapes."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, plain
 
-__all__ = ["plot_friction_chart"]
+__all__ = ["plot_cea", "plot_friction_chart", "plot_onset_mode"]
 
 
 def plot_friction_chart(counts_parquet, curves_csv, chart_json):
@@ -46,9 +47,104 @@ def plot_friction_chart(counts_parquet, curves_csv, chart_json):
         flutter = summary.get("flutter_coefficient")
         if flutter is not None:
             ax.axvline(flutter, color="k", lw=0.8, ls="--", label=f"flutter without delay, mu* = {flutter:.4g}")
+        own = summary.get("friction_coefficient")
+        if own is not None:
+            ax.axvline(own, color="0.4", lw=0.8, ls=":", label=f"the model's mu = {own:.4g}")
         ax.set_xlabel("friction coefficient mu")
         ax.set_ylabel("delay tau (ms)")
         ax.set_title(plain(f"{summary.get('model', 'model')}: exact stability over (mu, tau)"))
-        ax.legend(loc="upper right", fontsize=7, markerscale=6)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7, markerscale=6, frameon=False)
+        fig.tight_layout()
+    return fig
+
+
+def plot_cea(table_parquet, summary_json):
+    """The CEA picture extended by the delay: the real parts (top) and frequencies (bottom) of the rightmost roots
+    against the friction coefficient, at tau = 0 (black) and at each delay of the summary (a colour each), with
+    the flutter boundary mu* (dashed) and the model's own mu (dotted). The axes span the modes' window, up to 1.6
+    times the highest delay-free frequency."""
+    import numpy as np
+
+    table = read_columns(table_parquet)
+    summary = json.loads(Path(summary_json).read_text())
+    with plt.rc_context(STYLE):
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True)
+        for k, tau in enumerate(summary["delays_s"]):
+            at = table["delay_s"] == tau
+            mu, re, f = table["friction_coefficient"][at], table["real_1_s"][at], table["freq_hz"][at]
+            color = "k" if tau == 0 else f"C{k - 1}"
+            label = "tau = 0 (CEA)" if tau == 0 else f"tau = {tau * 1e3:.4g} ms"
+            size = 1.5 if tau == 0 else 3.0
+            top.plot(mu, re, ".", color=color, ms=size, label=label)
+            bottom.plot(mu, f, ".", color=color, ms=size)
+        top.axhline(0.0, color="0.5", lw=0.6)
+        flutter, own = summary.get("flutter_coefficient"), summary.get("friction_coefficient")
+        for ax in (top, bottom):
+            if flutter is not None:
+                ax.axvline(flutter, color="k", lw=0.8, ls="--", label=f"flutter without delay, mu* = {flutter:.5g}")
+            if own is not None:
+                ax.axvline(own, color="0.4", lw=0.8, ls=":", label=f"the model's mu = {own:.4g}")
+        note = "" if flutter is not None else " (no flutter without delay in the range)"
+        top.set_title(plain(f"{summary['model']}: rightmost roots against mu{note}"))
+        top.set_ylabel("Re s (1/s)")
+        bottom.set_ylabel("Im s / 2 pi (Hz)")
+        bottom.set_xlabel("friction coefficient mu")
+        # the window of the modes: up to 1.6 times the highest delay-free frequency (the delay's own chain of roots,
+        # far left and up, lies outside it)
+        zero = table["delay_s"] == 0
+        f_top = 1.6 * float(np.nanmax(table["freq_hz"][zero]))
+        inside = (table["freq_hz"] <= f_top) & np.isfinite(table["real_1_s"])
+        re = table["real_1_s"][inside]
+        pad = 0.08 * max(float(np.ptp(re)), 1e-9 * f_top)
+        top.set_ylim(float(np.min(re)) - pad, max(float(np.max(re)), 0.0) + pad)
+        bottom.set_ylim(0.0, f_top)
+        top.legend(loc="best", fontsize=7, markerscale=4)
+        fig.tight_layout()
+    return fig
+
+
+def plot_onset_mode(stability_json, cea_json):
+    """The unstable modes' shapes: each degree of freedom's participation (bars) and phase (diamonds, right axis)
+    in the mode that crosses at the delay margin and in the delay-free flutter pair at mu*, where each exists."""
+    import numpy as np
+
+    stability = json.loads(Path(stability_json).read_text())
+    cea = json.loads(Path(cea_json).read_text())
+    modes = []
+    if stability.get("onset_mode"):
+        margin, f = stability["delay_margin_s"], stability["onset_freq_hz"]
+        modes.append((f"onset at tau = {margin * 1e3:.5g} ms, {f:.6g} Hz", stability["onset_mode"]))
+    if cea.get("flutter_mode"):
+        mu, f = cea["flutter_coefficient"], abs(cea["flutter_root"]["freq_hz"])
+        modes.append((f"flutter at mu* = {mu:.5g}, tau = 0, {f:.6g} Hz", cea["flutter_mode"]))
+    names = list(cea["dof_names"])
+    x = np.arange(len(names))
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.0, 4.0))
+        phase_ax = ax.twinx()
+        width = 0.8 / max(len(modes), 1)
+        for k, (label, mode) in enumerate(modes):
+            at = x - 0.4 + width * (k + 0.5)
+            share = [mode[n]["participation"] for n in names]
+            phase = [np.degrees(np.angle(complex(mode[n]["real"], mode[n]["imag"]))) for n in names]
+            ax.bar(at, share, width, color=f"C{k}", label=label)
+            phase_ax.plot(at, phase, "D", color=f"C{k}", mec="k", ms=4)
+        if not modes:
+            ax.text(
+                0.5,
+                0.5,
+                "no unstable mode: no delay margin > 0, no flutter in the range",
+                ha="center",
+                transform=ax.transAxes,
+            )
+        ax.set_xticks(x, [plain(n) for n in names])
+        ax.set_ylabel("participation (share of kinetic energy)")
+        ax.set_ylim(0, 1.05)
+        phase_ax.set_ylabel("phase (deg, diamonds)")
+        phase_ax.set_ylim(-180, 180)
+        phase_ax.set_yticks([-180, -90, 0, 90, 180])
+        ax.set_title(plain(f"{cea['model']}: the unstable modes' shapes"))
+        if modes:
+            ax.legend(loc="upper right", fontsize=7)
         fig.tight_layout()
     return fig

@@ -341,6 +341,23 @@ properties:
       threads_per_job: {type: integer, minimum: 1, maximum: 64, default: 1, description: "threads per recording job, 1..64"}
       mem_mb_per_job: {type: integer, minimum: 100, maximum: 1000000, default: 2000, description: "memory per recording job in MB"}
       runtime_min_per_job: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "runtime per recording job in minutes"}
+  coupled:
+    type: object
+    description: coupled modes (beyond the paper) - every model of a models sheet, n degrees of freedom with friction and delay
+    additionalProperties: false
+    default: {}
+    properties:
+      sheet:
+        type: string
+        minLength: 1
+        maxLength: 4096
+        default: config/coupled/models.tsv
+        description: the models sheet, tab-separated (see src/squeal_delay/schemas/models.schema.yaml)
+      chart_friction_points: {type: integer, minimum: 2, maximum: 2000, default: 120, description: "friction coefficients across a model's (mu, tau) chart, 2..2000"}
+      chart_delay_points: {type: integer, minimum: 2, maximum: 2000, default: 300, description: "delays across a model's (mu, tau) chart, 2..2000"}
+      cea_friction_points: {type: integer, minimum: 2, maximum: 2000, default: 241, description: "friction coefficients of the delay-free CEA picture, 2..2000"}
+      cea_delay_friction_points: {type: integer, minimum: 2, maximum: 500, default: 41, description: "friction coefficients of each delayed CEA picture (a collocation per point), 2..500"}
+      cea_roots: {type: integer, minimum: 1, maximum: 20, default: 4, description: "rightmost roots with Im s >= 0 shown per friction coefficient, 1..20"}
   report:
     type: object
     additionalProperties: false

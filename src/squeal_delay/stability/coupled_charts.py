@@ -18,6 +18,7 @@ import numpy as np
 import scipy.linalg
 
 from squeal_delay.errors import InputError
+from squeal_delay.io import write_columns, write_csv, write_json
 from squeal_delay.model.coupled import FrictionModel
 from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
 
@@ -121,9 +122,7 @@ def cea_table(model: FrictionModel, coefficients, delays_s=(0.0,), count: int = 
     def add(mu, tau, roots):
         for rank in range(count):
             s = roots[rank] if rank < len(roots) else complex(np.nan, np.nan)
-            for name, value in zip(
-                CEA_COLUMNS, (mu, tau, rank + 1, s.real, s.imag, s.imag / (2 * np.pi))
-            ):
+            for name, value in zip(CEA_COLUMNS, (mu, tau, rank + 1, s.real, s.imag, s.imag / (2 * np.pi))):
                 rows[name].append(value)
 
     done = 0
@@ -171,8 +170,6 @@ def flutter_mode(model: FrictionModel, coefficient: float) -> tuple[complex, np.
 def write_friction_chart(chart: FrictionChart, counts_parquet, curves_csv, chart_json, summary: dict) -> None:
     """Write ``chart``: the counts over (mu, tau) as Parquet (``friction_coefficient``, ``delay_s``,
     ``unstable_roots``), the crossing curves as CSV, and ``summary`` with the flutter boundary as JSON."""
-    from squeal_delay.io import write_columns, write_csv, write_json
-
     mu, tau = np.meshgrid(chart.coefficients, chart.delays_s, indexing="ij")
     write_columns(
         counts_parquet,

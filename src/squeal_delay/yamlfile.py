@@ -1,4 +1,5 @@
-"""Config files read strictly: what YAML would silently get wrong is refused, naming the key and the line.
+"""YAML files read strictly (config files, model files): what YAML would silently get wrong is refused, naming the
+key and the line.
 
 YAML (the 1.1 rules PyYAML and Snakemake follow) keeps the last of two equal keys of a mapping without a word, and
 reads a zero-padded number as octal (``01500`` is 832, ``0800`` is 800). :func:`read_config_file` refuses both,

@@ -6,7 +6,7 @@ import pytest
 import yaml
 
 from squeal_delay.errors import ConfigError
-from squeal_delay.pipeline.configfile import check_config_text, read_config_file
+from squeal_delay.yamlfile import check_config_text, read_config_file
 
 
 def test_a_key_given_twice_is_refused_with_both_lines():

@@ -1,0 +1,9 @@
+"""Rule coupled_chart: the exact (mu, tau) chart of one coupled model."""
+
+from squeal_delay.pipeline.jobs import job
+from squeal_delay.plotting.coupled import plot_friction_chart
+from squeal_delay.plotting.style import save_figure
+
+with job(snakemake):
+    i = snakemake.input
+    save_figure(plot_friction_chart(i.counts, i.curves, i.summary), *snakemake.output)
