@@ -490,9 +490,15 @@ def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it
     )
     (workdir / "mine.tsv").write_text(
         "model\tfile\ttau_max_s\tfriction_from\tfriction_to\tcea_delays_s\tlabel\n"
-        "pad\tmine/pad.yaml\t0.0012\t0\t0.7\t2e-4\ta disc mode and a pad mode\n"
+        "pad\tmine/pad.yaml\t0.0012\t0\t0.7\t2e-4\ta disc mode and a pad mode <script>alert(1)</script>\n"
     )
-    proc = snakemake(workdir, "coupled", "--config", "coupled={sheet: mine.tsv, chart_friction_points: 12}")
+    proc = snakemake(
+        workdir,
+        "coupled",
+        "results/notebooks/coupled.ipynb",
+        "--config",
+        "coupled={sheet: mine.tsv, chart_friction_points: 12}",
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     cli = subprocess.run(
         [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-stability", "mine/pad.yaml", "--tau-max-s", "0.0012"]
@@ -505,11 +511,13 @@ def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it
     assert (workdir / "results/coupled/pad/crossings.csv").read_text() == cli.stdout and cli.stdout.count("\n") > 3
     summary = json.loads((workdir / "results/coupled/pad/stability.json").read_text())
     row = (workdir / "results/coupled/models.csv").read_text().splitlines()
-    assert row[1].startswith("pad,a disc mode and a pad mode,2,0.35,0.7,")
+    assert row[1].startswith("pad,a disc mode and a pad mode <script>alert(1)</script>,2,0.35,0.7,")
     assert repr(summary["delay_margin_s"]) in row[1]
     for figure in ("cea", "chart", "onset_mode"):
         assert (workdir / f"results/coupled/pad/{figure}.png").stat().st_size > 10_000
     assert not list((workdir / "results/coupled").glob("paper_mode"))  # only the sheet's models
+    notebook = (workdir / "results/notebooks/coupled.ipynb").read_text()
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in notebook and "<script>alert" not in notebook
 
 
 def test_a_coupled_figure_is_a_target_of_its_own(workdir):
