@@ -21,6 +21,7 @@ Commun. 29 (2002) 197-205).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -182,26 +183,52 @@ class CoupledModel:
         s = complex(s)
         return s * np.exp(-s * delay_s) * self.delayed_stiffness_N_per_m
 
+    @functools.cached_property
+    def _per_mass(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M^-1 C, M^-1 K and M^-1 D, once per model (the model is frozen)."""
+        inv = np.linalg.inv(self.mass_kg)
+        return inv @ self.damping_N_s_per_m, inv @ self.stiffness_N_per_m, inv @ self.delayed_stiffness_N_per_m
+
     def first_order(self) -> tuple[np.ndarray, np.ndarray]:
         """A0, A1 of ``y' = A0 y + A1 y(t - tau)`` with y = (x, x'): the 2n-state form."""
         n = self.dof
-        inv = np.linalg.inv(self.mass_kg)
+        c, k, d = self._per_mass
         a0 = np.zeros((2 * n, 2 * n))
         a0[:n, n:] = np.eye(n)
-        a0[n:, :n] = -inv @ self.stiffness_N_per_m
-        a0[n:, n:] = -inv @ self.damping_N_s_per_m
+        a0[n:, :n] = -k
+        a0[n:, n:] = -c
         a1 = np.zeros((2 * n, 2 * n))
-        a1[n:, :n] = inv @ self.delayed_stiffness_N_per_m
+        a1[n:, :n] = d
         return a0, a1
 
     def frequency_scale_rad_s(self) -> float:
         """A frequency of the model's own size, 1/s: sqrt(||M^-1 K|| + ||M^-1 D||), or ||M^-1 C|| if larger (the
         scale the exact method writes s in, so that a kHz model's s^4 does not overflow its balance)."""
-        a0, a1 = self.first_order()
-        n = self.dof
-        stiff = np.linalg.norm(a0[n:, :n], 2) + np.linalg.norm(a1[n:, :n], 2)
-        scale = max(math.sqrt(stiff), np.linalg.norm(a0[n:, n:], 2))
+        c, k, d = self._per_mass
+        scale = max(math.sqrt(np.linalg.norm(k, 2) + np.linalg.norm(d, 2)), np.linalg.norm(c, 2))
         return float(scale) if scale > 0 else 1.0
+
+    def root_radius_rad_s(self, delay_s: float = 0.0, sigma_1_s: float = 0.0) -> float:
+        """R(sigma), 1/s: every characteristic root with Re s >= sigma at ``delay_s`` (s) has |s| <= R.
+
+        A root with null vector v has ``s^2 v = -M^-1 (s C + K - exp(-s tau) D) v``, so
+        ``|s|^2 <= a |s| + b + c exp(-tau sigma)`` with a, b, c the 2-norms of M^-1 C, M^-1 K and M^-1 D:
+        ``R = (a + sqrt(a^2 + 4 (b + c exp(-tau sigma)))) / 2``. With sigma = 0 it bounds every crossing frequency.
+        """
+        a, b, c = (float(np.linalg.norm(x, 2)) for x in self._per_mass)
+        c *= math.exp(-delay_s * sigma_1_s)
+        return (a + math.sqrt(a * a + 4.0 * (b + c))) / 2.0
+
+    def term_scale(self, s: complex, delay_s: float) -> float:
+        """The size of T(s, tau)'s terms, |s|^2 ||M|| + |s| ||C|| + ||K|| + |exp(-s tau)| ||D|| (2-norms): what its
+        smallest singular value is measured against (a root's residual)."""
+        a = abs(s)
+        return float(
+            a * a * np.linalg.norm(self.mass_kg, 2)
+            + a * np.linalg.norm(self.damping_N_s_per_m, 2)
+            + np.linalg.norm(self.stiffness_N_per_m, 2)
+            + abs(np.exp(-s * delay_s)) * np.linalg.norm(self.delayed_stiffness_N_per_m, 2)
+        )
 
 
 @dataclass(frozen=True)

@@ -279,23 +279,11 @@ def _newton(model: CoupledModel, omega: float, tau: float, v: np.ndarray, iterat
     return omega, tau
 
 
-def _term_scale(model: CoupledModel, s: complex, tau: float) -> float:
-    """The size of T(s, tau)'s terms, |s|^2 ||M|| + |s| ||C|| + ||K|| + |exp(-s tau)| ||D||: what its smallest
-    singular value is measured against."""
-    a = abs(s)
-    return float(
-        a * a * np.linalg.norm(model.mass_kg, 2)
-        + a * np.linalg.norm(model.damping_N_s_per_m, 2)
-        + np.linalg.norm(model.stiffness_N_per_m, 2)
-        + abs(np.exp(-s * tau)) * np.linalg.norm(model.delayed_stiffness_N_per_m, 2)
-    )
-
-
 def _null_space(model: CoupledModel, s: complex, tau: float):
     """The left and right null vectors of T(s, tau) (columns), and its smallest singular value relative to the size
-    of its terms (:func:`_term_scale`)."""
+    of its terms (:meth:`CoupledModel.term_scale`)."""
     u, sv, vh = np.linalg.svd(model.characteristic_matrix(s, tau))
-    scale = _term_scale(model, s, tau)
+    scale = model.term_scale(s, tau)
     m = max(int(np.sum(sv <= _NULL * scale)), 1)
     return u[:, -m:], vh[-m:].conj().T, float(sv[-1] / scale)
 
@@ -332,16 +320,8 @@ def sweep_frequencies(model: CoupledModel, points: int = 4000) -> np.ndarray:
             "modes that matter (a modal or Craig-Bampton reduction)",
             parameter="model",
         )
-    inv = np.linalg.inv(model.mass_kg)
-    a = np.linalg.norm(inv @ model.damping_N_s_per_m, 2)
-    b = np.linalg.norm(inv @ model.stiffness_N_per_m, 2)
-    c = np.linalg.norm(inv @ model.delayed_stiffness_N_per_m, 2)
-    radius = (a + math.sqrt(a * a + 4.0 * (b + c))) / 2.0
-    a0 = np.zeros((2 * n, 2 * n))
-    a0[:n, n:] = np.eye(n)
-    a0[n:, :n] = -inv @ model.stiffness_N_per_m
-    a0[n:, n:] = -inv @ model.damping_N_s_per_m
-    modes = scipy.linalg.eigvals(a0)
+    radius = model.root_radius_rad_s()  # bounds every crossing frequency
+    modes = scipy.linalg.eigvals(model.first_order()[0])  # the modes without D
     grid = [np.linspace(radius / points, radius, points)]
     for lam in modes[modes.imag > 0]:
         width = max(abs(lam.real), 1e-6 * abs(lam))

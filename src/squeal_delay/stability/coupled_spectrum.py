@@ -63,12 +63,8 @@ class CoupledRoot:
 
 
 def root_radius(model: CoupledModel, delay_s: float, sigma_1_s: float = 0.0) -> float:
-    """R(sigma): every root with Re s >= sigma has |s| <= R (1/s); module doc."""
-    inv = np.linalg.inv(model.mass_kg)
-    a = np.linalg.norm(inv @ model.damping_N_s_per_m, 2)
-    b = np.linalg.norm(inv @ model.stiffness_N_per_m, 2)
-    c = np.linalg.norm(inv @ model.delayed_stiffness_N_per_m, 2) * math.exp(-delay_s * sigma_1_s)
-    return float((a + math.sqrt(a * a + 4.0 * (b + c))) / 2.0)
+    """R(sigma): every root with Re s >= sigma has |s| <= R (1/s); :meth:`CoupledModel.root_radius_rad_s`."""
+    return model.root_radius_rad_s(delay_s, sigma_1_s)
 
 
 def collocation_order(model: CoupledModel, delay_s: float, radius_1_s: float) -> int:
@@ -98,13 +94,11 @@ def coupled_collocation_matrix(model: CoupledModel, delay_s: float, order: int) 
 
 
 def _residual(model: CoupledModel, s: complex, delay_s: float) -> float:
-    from squeal_delay.stability.coupled import _term_scale
-
     with np.errstate(over="ignore", invalid="ignore"):
         t = model.characteristic_matrix(s, delay_s)
         if not np.all(np.isfinite(t)):
             return math.inf
-        return float(np.linalg.svd(t, compute_uv=False)[-1] / _term_scale(model, s, delay_s))
+        return float(np.linalg.svd(t, compute_uv=False)[-1] / model.term_scale(s, delay_s))
 
 
 def _refine(model: CoupledModel, s0: complex, delay_s: float, iterations: int = 40) -> complex:
