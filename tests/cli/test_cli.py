@@ -3,6 +3,7 @@
 import csv
 import io
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -717,13 +718,24 @@ def test_check_config_accepts_what_the_pipeline_accepts_and_names_the_key_it_ref
     """The same file through check-config and through the pipeline's merge: a valid override is valid, a value
     past the schema's maximum is refused naming its key, and a later file overrides an earlier one."""
     monkeypatch.chdir(tmp_path)  # no config/config.yaml here: the schema's defaults, then the files
+    shutil.copytree(ROOT / "config" / "coupled", tmp_path / "config" / "coupled")  # the sheets the defaults name
+    shutil.copy(ROOT / "config" / "modes.tsv", tmp_path / "config" / "modes.tsv")
     (tmp_path / "ok.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\n")
     (tmp_path / "big.yaml").write_text("mode:\n  natural_frequency_hz: 2.0e+9\n")
     assert main(["check-config", "ok.yaml"]) == 0
-    assert capsys.readouterr().out == "valid: ok.yaml (merged over the schema's defaults)\n"
+    assert (
+        capsys.readouterr().out
+        == "valid: ok.yaml (merged over the schema's defaults), with its mode and models sheets\n"
+    )
     with pytest.raises(SystemExit) as stop:
         main(["check-config", "ok.yaml", "big.yaml"])
     assert stop.value.code == 2
     err = capsys.readouterr().err
     assert "argument FILE: config key 'mode.natural_frequency_hz' = 2000000000.0" in err and "maximum" in err
     assert main(["check-config", "big.yaml", "ok.yaml"]) == 0  # the later file wins, as with snakemake
+    capsys.readouterr()
+    (tmp_path / "config" / "coupled" / "disc_4dof.yaml").write_text("mass_kg: [[1, 0], [0, 0]]\n")
+    with pytest.raises(SystemExit) as stop:  # a model file the models sheet names, checked as the workflow does
+        main(["check-config", "ok.yaml"])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "config key 'coupled.sheet'" in err and "disc_4dof.yaml" in err, err

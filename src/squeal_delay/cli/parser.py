@@ -447,7 +447,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Read and check YAML config files as the pipeline does (merged key by key over "
         "config/config.yaml of the current folder, if there is one, and the schema's defaults): a key given twice, "
         "a number with a leading zero, a file that is not a regular UTF-8 file holding a mapping, and every value "
-        "against the schema. Snakemake reads --configfile itself before the workflow's checks run, and some of "
+        "against the schema; then the mode sheet and the models sheet the config names, with every model file, as "
+        "the workflow reads them when it starts. Snakemake reads --configfile itself before the workflow's checks run, and some of "
         "these (a FIFO, /dev/zero, a file holding 42) it reports only with a traceback or waits on for ever: "
         "run this first, as `make report CONFIG=...` does.",
     )

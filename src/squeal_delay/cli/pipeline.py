@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 
 from squeal_delay.cli.options import ProgressBar, steps_bar
-from squeal_delay.errors import ConfigError, UsageError
+from squeal_delay.errors import ConfigError, InputError, UsageError
 from squeal_delay.pipeline.layout import ResultsLayout
 
 
@@ -35,11 +35,23 @@ def pipeline_specs(args, option: str = "--configfile"):
 def run_check_config(args) -> str:
     """check-config: the config files read and checked as the pipeline reads them (a mistake is an error naming
     the file or key, exit 2)."""
+    from squeal_delay.model.sheet import read_model_sheet
+    from squeal_delay.stability.modesheet import read_mode_sheet
+
     try:
-        _, files = pipeline_specs(args, "FILE")
+        specs, files = pipeline_specs(args, "FILE")
     except ConfigError as err:
         raise UsageError("FILE", str(err)) from None
-    return f"valid: {' + '.join(files)} (merged over the schema's defaults)\n"
+    # the sheets the config names, as the workflow reads them when it starts (every model file of the models sheet)
+    for key, read, path in (
+        ("mode_sheet", read_mode_sheet, specs.mode_sheet.path),
+        ("coupled.sheet", read_model_sheet, specs.coupled.sheet),
+    ):
+        try:
+            read(path)
+        except InputError as err:
+            raise UsageError("FILE", f"config key '{key}': {err}") from None
+    return f"valid: {' + '.join(files)} (merged over the schema's defaults), with its mode and models sheets\n"
 
 
 def results_dir(option: str, path: str) -> Path:
