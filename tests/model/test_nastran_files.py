@@ -6,6 +6,7 @@ OUTPUT2 by the same run), by pyyeti's own writers (``wtdmig``, ``op4.write``), a
 bulk-data layout of the Nastran Quick Reference Guide.
 """
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -18,7 +19,7 @@ import pytest
 from squeal_delay.errors import InputError
 from squeal_delay.model.files import read_dmig, read_model_file
 
-NASTRAN = Path(__import__("pyyeti").__file__).parent / "tests" / "nastran_dmig_data"
+NASTRAN = Path(importlib.util.find_spec("pyyeti").origin).parent / "tests" / "nastran_dmig_data"
 BIN = Path(sys.executable).parent / "squeal-delay"
 
 
@@ -60,6 +61,28 @@ def test_the_quick_reference_guides_small_field_layout_with_its_short_exponents(
     m = read_dmig(tmp_path / "k.bdf")
     assert m.labels == ("n101.u1", "n101.u3")
     assert np.array_equal(m.values, [[1.0e7, 2.0e6], [2.0e6, 1.3e7]])
+
+
+@pytest.fixture(autouse=True)
+def numpy_print_options():
+    """pyyeti's writers used below import its modules, which set numpy's print options for the whole process;
+    they are put back after each test (the library does so itself, a test below checks)."""
+    saved = np.get_printoptions()
+    yield
+    np.set_printoptions(**saved)
+
+
+def test_reading_nastran_files_leaves_numpys_print_options_alone():
+    """pyyeti sets np.set_printoptions(legacy="1.13") when its modules load: numpy then prints 12 digits and pandas'
+    CSV writer writes them so (a table of the pipeline lost its last digits after a Nastran model was read)."""
+    code = (
+        "import numpy as np, pandas as pd; from squeal_delay.model.files import read_dmig; "
+        f"read_dmig({str(NASTRAN / 'matrix_factory.pch')!r}, 'ident'); "
+        "print(pd.DataFrame({'x': [0.3387379202452914]}).to_csv(index=False).split()[1])"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "0.3387379202452914"
 
 
 @pytest.fixture

@@ -448,9 +448,9 @@ def build_parser() -> argparse.ArgumentParser:
         "config/config.yaml of the current folder, if there is one, and the schema's defaults): a key given twice, "
         "a number with a leading zero, a file that is not a regular UTF-8 file holding a mapping, and every value "
         "against the schema; then the mode sheet and the models sheet the config names, with every model file, as "
-        "the workflow reads them when it starts. Snakemake reads --configfile itself before the workflow's checks run, and some of "
-        "these (a FIFO, /dev/zero, a file holding 42) it reports only with a traceback or waits on for ever: "
-        "run this first, as `make report CONFIG=...` does.",
+        "the workflow reads them when it starts. Snakemake reads --configfile itself before the workflow's checks "
+        "run, and some of these (a FIFO, /dev/zero, a file holding 42) it reports only with a traceback or waits "
+        "on for ever: run this first, as `make report CONFIG=...` does.",
     )
     p.add_argument("configfile", nargs="+", metavar="FILE", help="the config files, in the order snakemake gets them")
     p.set_defaults(handler=run_check_config)

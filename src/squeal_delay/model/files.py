@@ -29,6 +29,7 @@ the same labels.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import re
 from collections.abc import Mapping
@@ -190,11 +191,24 @@ def _pick(names, member: str, path: Path, key: str, where: str, what: str, plura
     return found[0]
 
 
+@contextlib.contextmanager
+def _numpy_print_options_kept():
+    """pyyeti's modules set ``np.set_printoptions(legacy="1.13")`` when imported (for their doctests): numpy then
+    prints a float64 to 12 digits, and pandas' CSV writer, which goes through it, writes them so. Whatever pyyeti
+    does inside this block, numpy's print options are put back as they were."""
+    saved = np.get_printoptions()
+    try:
+        yield
+    finally:
+        np.set_printoptions(**saved)
+
+
 def _read_op4(path: Path, member: str, key: str, where: str) -> np.ndarray:
     """A matrix of a Nastran OUTPUT4 file (text or binary), by name after ``#`` or the file's only one (pyyeti)."""
-    from pyyeti.nastran import op4
+    with _numpy_print_options_kept():
+        from pyyeti.nastran import op4
 
-    matrices = op4.read(str(path), into="dct", justmatrix=True)
+        matrices = op4.read(str(path), into="dct", justmatrix=True)
     return np.asarray(matrices[_pick(list(matrices), member, path, key, where, "matrix", "matrices")])
 
 
@@ -202,15 +216,16 @@ def read_dmig(path, member: str = "", key: str = "matrix", where: str | None = N
     """A square matrix of Nastran DMIG entries in a punch or bulk-data file, or an OUTPUT2 file (pyyeti's
     ``rddmig``), by name after ``#`` or the file's only one, with its (grid, component) labels ``n{grid}.u{c}``
     (a scalar point's component is 0). A symmetric entry (form 6), written as one triangle, is mirrored."""
-    from pyyeti.nastran import bulk
-
     path = Path(path)
     where = where or str(path)
     if path.suffix.lower() != ".op2":
         with open(path, "rb") as handle:  # pyyeti fails on a file without DMIG with an error of its own
             if not any(line.lstrip().upper().startswith(b"DMIG") for line in handle):
                 _fail(where, key, f"{path}: holds no DMIG entry (a line starting with DMIG)")
-    entries = bulk.rddmig(str(path), square=True) or {}
+    with _numpy_print_options_kept():
+        from pyyeti.nastran import bulk
+
+        entries = bulk.rddmig(str(path), square=True) or {}
     frame = entries[_pick(list(entries), member, path, key, where, "DMIG entry", "DMIG entries")]
     rows, cols = list(frame.index), list(frame.columns)
     if not rows:
