@@ -1,8 +1,12 @@
-"""``tf-metrics``: the squeal events and time-frequency metrics of a recording (Sec. 5)."""
+"""``tf-metrics`` and ``noise``: the squeal events and time-frequency metrics of a recording (Sec. 5), and its brake
+applications judged as SAE J2521 counts squeal."""
 
 from __future__ import annotations
 
+import math
 import sys
+
+import numpy as np
 
 from squeal_delay.errors import InputError, SignalError, UsageError
 from squeal_delay.io import csv_text, json_text
@@ -57,4 +61,116 @@ def run_tf_metrics(args) -> str:
     lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in table]
     if notes:
         lines += [""] + notes
+    return "\n".join(lines) + "\n"
+
+
+def _band(text: str | None, rig: str) -> tuple[float, float]:
+    from squeal_delay.signals.noise import SQUEAL_BANDS_HZ
+
+    if text is None:
+        return SQUEAL_BANDS_HZ[rig]
+    parts = text.split(",")
+    try:
+        lo, hi = (float(p) for p in parts)
+    except ValueError:
+        raise UsageError("--band-hz", f"must be two frequencies LO,HI in Hz, got {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise UsageError("--band-hz", f"must be 0 < LO < HI (Hz), got {text!r}")
+    return lo, hi
+
+
+def run_noise(args) -> str:
+    """noise: the applications of a recording judged as SAE J2521 counts squeal, and the occurrence."""
+    from squeal_delay.signals.levels import Calibration
+    from squeal_delay.signals.measured import read_signal
+    from squeal_delay.signals.noise import APPLICATION_COLUMNS, NoiseCriteria, noise_test, occurrence_percent
+
+    if (args.trigger_channel is None) != (args.trigger_above is None):
+        missing = "--trigger-above" if args.trigger_above is None else "--trigger-channel"
+        raise UsageError(missing, "--trigger-channel and --trigger-above go together: give both or neither")
+    try:
+        criteria = NoiseCriteria(args.threshold_dBA, _band(args.band_hz, args.rig))
+    except InputError as err:
+        raise UsageError("--threshold-dBA" if err.parameter == "threshold_dBA" else "--band-hz", str(err)) from None
+    calibration = Calibration("sound_pressure", "V", args.sensitivity_V_per_Pa) if args.sensitivity_V_per_Pa else None
+    try:
+        sig = read_signal(args.file, args.sampling_rate_hz, args.channel, time_unit=args.time_unit)
+    except SignalError as err:
+        raise UsageError(err.option or "RECORDING", str(err)) from None
+    trigger = None
+    if args.trigger_channel is not None:  # a trigger may well be constant (no brake applied): only finite
+        from squeal_delay.signals.readers import read_recording
+
+        try:
+            trigger = read_recording(sig.path, args.sampling_rate_hz, args.trigger_channel, args.time_unit)
+        except SignalError as err:
+            raise UsageError("--trigger-channel", str(err)) from None
+        bad = ~np.isfinite(trigger.values)
+        if bad.any():
+            raise UsageError(
+                "--trigger-channel",
+                f"{sig.path} ({trigger.channel}): {int(bad.sum())} value(s) are NaN or infinite (the first at sample "
+                f"{int(np.argmax(bad))})",
+            )
+    if trigger is not None:
+        rate = trigger.sampling_rate_hz or args.sampling_rate_hz or sig.sampling_rate_hz
+        if len(trigger.values) != len(sig.values) or rate != sig.sampling_rate_hz:
+            raise UsageError(
+                "--trigger-channel",
+                f"{args.trigger_channel!r} has {len(trigger.values)} samples at {rate:g} Hz and the microphone "
+                f"{len(sig.values)} at {sig.sampling_rate_hz:g} Hz: they must share one clock",
+            )
+    pressure = calibration.to_si(sig.values) if calibration else sig.values
+    if sig.duration_s > 20:
+        print(f"judging {sig.duration_s:.0f} s of sound ...", file=sys.stderr, flush=True)
+    applications = noise_test(
+        pressure,
+        sig.sampling_rate_hz,
+        criteria,
+        trigger=None if trigger is None else trigger.values,
+        trigger_above=args.trigger_above,
+        min_length_s=args.min_length_s,
+        hold_off_s=args.hold_off_s,
+    )
+    occurrence = occurrence_percent(applications)
+    rows = [a.row() for a in applications]
+    if args.format == "json":
+        return json_text(
+            {
+                "recording": str(sig.path),
+                "channel": sig.channel,
+                "threshold_dBA": criteria.threshold_dBA,
+                "band_hz": list(criteria.band_hz),
+                "applications": rows,
+                "occurrence_percent": occurrence,
+            }
+        )
+    if args.format == "csv":
+        return csv_text(APPLICATION_COLUMNS, rows)
+    where = f"{sig.path}" + (f" ({sig.channel})" if sig.channel else "")
+    lo, hi = criteria.band_hz
+    lines = [
+        f"{where}: {sig.duration_s:.4g} s at {sig.sampling_rate_hz:g} Hz, {len(applications)} application(s); "
+        f"squeal: LAFmax >= {criteria.threshold_dBA:g} dB(A) with its dominant tone in {lo:g}-{hi:g} Hz"
+    ]
+    heads = ["#", "start_s", "end_s", "class", "LAFmax dB(A)", "at s", "tone Hz", "TNR dB"]
+    table = [
+        [
+            str(a.index),
+            f"{a.start_s:.3f}",
+            f"{a.end_s:.3f}",
+            a.klass,
+            f"{a.peak_level_dBA:.1f}",
+            f"{a.peak_time_s:.3f}",
+            "-" if a.freq_hz is None else f"{a.freq_hz:.1f}",
+            "-" if a.tonality_dB is None else f"{a.tonality_dB:.1f}",
+        ]
+        for a in applications
+    ]
+    widths = [max(len(h), *(len(r[i]) for r in table)) if table else len(h) for i, h in enumerate(heads)]
+    lines.append("  ".join(h.rjust(w) for h, w in zip(heads, widths)))
+    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in table]
+    lines.append(
+        "occurrence: " + ("no application" if occurrence is None else f"{occurrence:.1f}% of the applications squeal")
+    )
     return "\n".join(lines) + "\n"

@@ -1,0 +1,219 @@
+"""Squeal as brake test labs count it (SAE J2521): brake applications in a record, each judged by its A-weighted
+Fast level and its dominant tone, and the occurrence over a test.
+
+- **Applications** (:func:`application_spans`): where a trigger channel (brake pressure, speed) stays above a
+  level, spans closer than a hold-off merged and spans shorter than a minimum dropped; without a trigger the
+  whole record is one application.
+- **Judgement** (:func:`judge_application`): the application's LAFmax (:mod:`squeal_delay.signals.levels`) and
+  the time it is reached; around that time (:attr:`NoiseCriteria.window_s`) the spectrum's tones
+  (:mod:`squeal_delay.signals.tonality`), the dominant tone being the prominent one of the largest A-weighted
+  power. The classes:
+
+  ======================= =================================================================================
+  ``squeal``              LAFmax >= the threshold, the dominant tone inside the squeal band
+  ``low_frequency``       LAFmax >= the threshold, the dominant tone below the band (moan, groan)
+  ``high_frequency``      LAFmax >= the threshold, the dominant tone above the band
+  ``broadband``           LAFmax >= the threshold, no prominent tone (wire brush, speech, impacts, wind)
+  ``quiet``               LAFmax below the threshold
+  ======================= =================================================================================
+
+  The defaults are SAE J2521's: 70 dB(A), and a band of 1.25-16 kHz for a full suspension corner or axle
+  (2-16 kHz for a brake tested without one: ``rig="no_corner"``).
+- **Occurrence** (:func:`occurrence_percent`): the percentage of applications that squeal.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeal_delay.errors import InputError
+from squeal_delay.signals.levels import P_REF_PA, a_weighting_db, fast_level
+from squeal_delay.signals.tonality import tones
+
+__all__ = [
+    "APPLICATION_COLUMNS",
+    "CLASSES",
+    "SQUEAL_BANDS_HZ",
+    "Application",
+    "NoiseCriteria",
+    "application_spans",
+    "judge_application",
+    "noise_test",
+    "occurrence_percent",
+]
+
+#: SAE J2521's squeal bands, Hz, by rig: with a full suspension corner or axle, and without one.
+SQUEAL_BANDS_HZ = {"corner": (1250.0, 16000.0), "no_corner": (2000.0, 16000.0)}
+
+#: The classes of an application (module doc).
+CLASSES = ("squeal", "low_frequency", "high_frequency", "broadband", "quiet")
+
+#: The columns of an application's row (``squeal-delay noise --format csv``).
+APPLICATION_COLUMNS = (
+    "application",
+    "start_s",
+    "end_s",
+    "class",
+    "squeal",
+    "peak_level_dBA",
+    "peak_time_s",
+    "freq_hz",
+    "tonality_dB",
+    "tone_level_dBA",
+)
+
+
+@dataclass(frozen=True)
+class NoiseCriteria:
+    """What makes an application squeal (module doc): the threshold of LAFmax (dB(A)), the squeal band (Hz), and
+    the window around the level's peak (s) whose spectrum gives the dominant tone."""
+
+    threshold_dBA: float = 70.0
+    band_hz: tuple[float, float] = SQUEAL_BANDS_HZ["corner"]
+    window_s: float = 0.5
+
+    def __post_init__(self):
+        if not (math.isfinite(self.threshold_dBA) and -50.0 <= self.threshold_dBA <= 200.0):
+            raise InputError(
+                f"the threshold must be a level -50 .. 200 dB(A), got {self.threshold_dBA!r}", parameter="threshold_dBA"
+            )
+        lo, hi = self.band_hz
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+            raise InputError(f"the squeal band must be 0 < low < high Hz, got {lo!r} .. {hi!r}", parameter="band_hz")
+        if not (math.isfinite(self.window_s) and 0.05 <= self.window_s <= 10.0):
+            raise InputError(f"the window must be 0.05 .. 10 s, got {self.window_s!r}", parameter="window_s")
+
+
+@dataclass(frozen=True)
+class Application:
+    """One brake application judged (module doc): its span (s), class, LAFmax (dB(A)) and when it is reached,
+    and the dominant tone's frequency (Hz), tone-to-noise ratio (dB) and A-weighted level (dB(A)); the tone's
+    fields are None where no prominent tone is found."""
+
+    index: int
+    start_s: float
+    end_s: float
+    klass: str
+    peak_level_dBA: float
+    peak_time_s: float
+    freq_hz: float | None
+    tonality_dB: float | None
+    tone_level_dBA: float | None
+
+    @property
+    def squeal(self) -> bool:
+        return self.klass == "squeal"
+
+    def row(self) -> dict:
+        return {
+            "application": self.index,
+            "start_s": self.start_s,
+            "end_s": self.end_s,
+            "class": self.klass,
+            "squeal": self.squeal,
+            "peak_level_dBA": self.peak_level_dBA,
+            "peak_time_s": self.peak_time_s,
+            "freq_hz": self.freq_hz,
+            "tonality_dB": self.tonality_dB,
+            "tone_level_dBA": self.tone_level_dBA,
+        }
+
+
+def application_spans(
+    trigger, rate_hz: float, above: float, min_length_s: float = 0.5, hold_off_s: float = 0.5
+) -> list[tuple[int, int]]:
+    """The applications of a record, as sample spans [start, end): where ``trigger`` exceeds ``above``, spans
+    separated by less than ``hold_off_s`` merged, then spans shorter than ``min_length_s`` dropped."""
+    on = np.asarray(trigger, dtype=float) > above
+    if not np.any(on):
+        return []
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(np.int8), [0]])))
+    spans = [[int(a), int(b)] for a, b in zip(edges[::2], edges[1::2])]
+    gap = hold_off_s * rate_hz
+    merged = [spans[0]]
+    for a, b in spans[1:]:
+        if a - merged[-1][1] < gap:
+            merged[-1][1] = b
+        else:
+            merged.append([a, b])
+    return [(a, b) for a, b in merged if (b - a) >= min_length_s * rate_hz]
+
+
+def judge_application(
+    pressure_pa, rate_hz: float, criteria: NoiseCriteria, index: int = 1, offset_s: float = 0.0
+) -> Application:
+    """One application's class, level and dominant tone (module doc); ``pressure_pa`` is its sound pressure in
+    Pa, ``offset_s`` the time of its first sample in the record."""
+    x = np.asarray(pressure_pa, dtype=float)
+    level = fast_level(x, rate_hz)
+    peak = level.max_dB
+    half = int(criteria.window_s * rate_hz / 2)
+    centre = int(round(level.max_time_s * rate_hz))
+    start = max(min(centre - half, len(x) - 2 * half), 0)
+    window = x[start : start + 2 * half]
+    best = None
+    for tone in tones(window, rate_hz):
+        if not tone.prominent:
+            continue
+        weighted = tone.power * 10.0 ** (float(a_weighting_db(tone.freq_hz)) / 10.0)
+        if best is None or weighted > best[1]:
+            best = (tone, weighted)
+    duration = len(x) / rate_hz
+    if peak < criteria.threshold_dBA:
+        klass = "quiet"
+    elif best is None:
+        klass = "broadband"
+    else:
+        lo, hi = criteria.band_hz
+        f = best[0].freq_hz
+        klass = "squeal" if lo <= f <= hi else ("low_frequency" if f < lo else "high_frequency")
+    tone, weighted = best if best is not None else (None, None)
+    return Application(
+        index,
+        offset_s,
+        offset_s + duration,
+        klass,
+        peak,
+        offset_s + level.max_time_s,
+        None if tone is None else tone.freq_hz,
+        None if tone is None else tone.tnr_dB,
+        None if tone is None else 10.0 * math.log10(weighted / P_REF_PA**2),
+    )
+
+
+def occurrence_percent(applications) -> float | None:
+    """The percentage of ``applications`` that squeal (None for none)."""
+    applications = list(applications)
+    if not applications:
+        return None
+    return 100.0 * sum(a.squeal for a in applications) / len(applications)
+
+
+def noise_test(
+    pressure_pa,
+    rate_hz: float,
+    criteria: NoiseCriteria = NoiseCriteria(),
+    trigger=None,
+    trigger_above: float | None = None,
+    min_length_s: float = 0.5,
+    hold_off_s: float = 0.5,
+) -> list[Application]:
+    """Every application of a record judged: the spans of ``trigger`` above ``trigger_above``
+    (:func:`application_spans`), or the whole record without a trigger."""
+    x = np.asarray(pressure_pa, dtype=float)
+    if trigger is None:
+        spans = [(0, len(x))]
+    else:
+        if len(trigger) != len(x):
+            raise InputError(
+                f"the trigger has {len(trigger)} samples and the sound {len(x)}: they must share one clock",
+                parameter="trigger",
+            )
+        spans = application_spans(trigger, rate_hz, trigger_above, min_length_s, hold_off_s)
+    return [
+        judge_application(x[a:b], rate_hz, criteria, index=i, offset_s=a / rate_hz)
+        for i, (a, b) in enumerate(spans, start=1)
+    ]

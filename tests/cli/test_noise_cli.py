@@ -1,0 +1,98 @@
+"""squeal-delay noise through the real command line, on files written by the tools rigs use (npTDMS, soundfile)."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from squeal_delay.signals.levels import a_weighting_db
+
+BIN = Path(sys.executable).parent / "squeal-delay"
+RATE = 51200
+
+
+def run(*args, cwd):
+    return subprocess.run([str(BIN), "noise", *args], cwd=cwd, capture_output=True, text=True, timeout=120)
+
+
+@pytest.fixture(scope="module")
+def rig(tmp_path_factory):
+    """A dynamometer record in TDMS, as a LabVIEW rig writes it through npTDMS: a microphone in V (50 mV/Pa) and
+    brake pressure in bar, four applications (a 3.1 kHz squeal, broadband noise, a 900 Hz moan, a quiet 12.5 kHz
+    tone); and the microphone alone as a float WAV in Pa."""
+    import soundfile
+    from nptdms import ChannelObject, TdmsWriter
+
+    folder = tmp_path_factory.mktemp("rig")
+    rng = np.random.default_rng(2)
+    n = 20 * RATE
+    t = np.arange(n) / RATE
+    p = rng.standard_normal(n) * 0.002
+    pressure = np.zeros(n)
+    for start, length, f, rms in ((1, 3, 3100, 0.2), (6, 3, None, 0.3), (11, 3, 900, 0.2), (15, 3, 12500, 0.1)):
+        a, b = start * RATE, (start + length) * RATE
+        pressure[a:b] = 12.0
+        tt = t[a:b] - start
+        p[a:b] += rms * math.sqrt(2) * np.sin(2 * np.pi * f * tt) if f else rms * rng.standard_normal(b - a)
+    with TdmsWriter(folder / "dyno.tdms") as writer:
+        writer.write_segment(
+            [
+                ChannelObject("rig", "mic", 0.05 * p, properties={"wf_increment": 1 / RATE, "unit_string": "V"}),
+                ChannelObject("rig", "pressure", pressure, properties={"wf_increment": 1 / RATE, "unit_string": "bar"}),
+                ChannelObject("short", "pressure", pressure[:1000], properties={"wf_increment": 1 / RATE}),
+            ]
+        )
+    soundfile.write(folder / "squeal.wav", p[RATE : 4 * RATE].astype(np.float32), RATE, subtype="FLOAT")
+    return folder
+
+
+def test_a_tdms_record_gives_its_applications_and_occurrence(rig):
+    proc = run(
+        "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
+        "--trigger-above", "5", "--format", "json", cwd=rig,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    apps = out["applications"]
+    assert [a["class"] for a in apps] == ["squeal", "broadband", "low_frequency", "quiet"]
+    assert [round(a["start_s"], 2) for a in apps] == [1.0, 6.0, 11.0, 15.0]
+    assert [a["squeal"] for a in apps] == [True, False, False, False]
+    # 0.2 Pa rms is 80.0 dB; the A-weighting (tested against IEC 61672-1's table) adds 1.2 dB at 3.1 kHz
+    assert apps[0]["peak_level_dBA"] == pytest.approx(20 * math.log10(0.2 / 20e-6) + a_weighting_db(3100.0), abs=0.1)
+    assert apps[0]["freq_hz"] == pytest.approx(3100.0, rel=1e-3) and apps[1]["freq_hz"] is None
+    assert out["occurrence_percent"] == 25.0
+    table = run(
+        "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
+        "--trigger-above", "5", cwd=rig,
+    )  # fmt: skip
+    assert table.returncode == 0 and "occurrence: 25.0% of the applications squeal" in table.stdout
+
+
+def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
+    proc = run("squeal.wav", "--format", "csv", cwd=rig)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("application,start_s,end_s,class,squeal,peak_level_dBA")
+    assert len(lines) == 2 and ",squeal,true," in lines[1]
+
+
+@pytest.mark.parametrize(
+    "args, option, named",
+    [
+        (["--trigger-channel", "rig/pressure"], "--trigger-above", "go together"),
+        (["--band-hz", "abc"], "--band-hz", "two frequencies"),
+        (["--band-hz", "5000,1000"], "--band-hz", "0 < LO < HI"),
+        (["--trigger-channel", "rig/nothing", "--trigger-above", "1"], "--trigger-channel", "nothing"),
+        (["--trigger-channel", "short/pressure", "--trigger-above", "1"], "--trigger-channel", "share one clock"),
+        (["--threshold-dBA", "nan"], "--threshold-dBA", "finite"),
+        (["--sensitivity-V-per-Pa", "0"], "--sensitivity-V-per-Pa", "> 0"),
+    ],
+)
+def test_a_bad_option_exits_2_naming_it(rig, args, option, named):
+    proc = run("dyno.tdms", "--channel", "rig/mic", *args, cwd=rig)
+    assert proc.returncode == 2, proc.stderr
+    assert named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
