@@ -72,6 +72,15 @@ def test_a_tdms_record_gives_its_applications_and_occurrence(rig):
     assert table.returncode == 0 and "occurrence: 25.0% of the applications squeal" in table.stdout
 
 
+def test_a_record_too_short_to_judge_a_tone_exits_2(rig):
+    import soundfile
+
+    tone = 0.1 * np.sin(2 * np.pi * 3000 * np.arange(200) / 48000)
+    soundfile.write(rig / "tiny.wav", tone.astype(np.float32), 48000, subtype="FLOAT")
+    proc = run("tiny.wav", cwd=rig)
+    assert proc.returncode == 2 and "shorter than the 0.5 s" in proc.stderr, proc.stderr
+
+
 def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
     proc = run("squeal.wav", "--format", "csv", cwd=rig)
     assert proc.returncode == 0, proc.stderr
@@ -90,6 +99,11 @@ def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
         (["--trigger-channel", "short/pressure", "--trigger-above", "1"], "--trigger-channel", "share one clock"),
         (["--threshold-dBA", "nan"], "--threshold-dBA", "finite"),
         (["--sensitivity-V-per-Pa", "0"], "--sensitivity-V-per-Pa", "> 0"),
+        (
+            ["--trigger-channel", "rig/pressure", "--trigger-above", "1", "--min-length-s", "0.1"],
+            "--min-length-s",
+            "at least the 0.5 s",
+        ),
     ],
 )
 def test_a_bad_option_exits_2_naming_it(rig, args, option, named):

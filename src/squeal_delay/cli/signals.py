@@ -123,15 +123,18 @@ def run_noise(args) -> str:
     pressure = calibration.to_si(sig.values) if calibration else sig.values
     if sig.duration_s > 20:
         print(f"judging {sig.duration_s:.0f} s of sound ...", file=sys.stderr, flush=True)
-    applications = noise_test(
-        pressure,
-        sig.sampling_rate_hz,
-        criteria,
-        trigger=None if trigger is None else trigger.values,
-        trigger_above=args.trigger_above,
-        min_length_s=args.min_length_s,
-        hold_off_s=args.hold_off_s,
-    )
+    try:
+        applications = noise_test(
+            pressure,
+            sig.sampling_rate_hz,
+            criteria,
+            trigger=None if trigger is None else trigger.values,
+            trigger_above=args.trigger_above,
+            min_length_s=args.min_length_s,
+            hold_off_s=args.hold_off_s,
+        )
+    except InputError as err:
+        raise UsageError("--min-length-s" if err.parameter == "min_length_s" else "RECORDING", str(err)) from None
     occurrence = occurrence_percent(applications)
     rows = [a.row() for a in applications]
     if args.format == "json":

@@ -204,6 +204,18 @@ def noise_test(
     """Every application of a record judged: the spans of ``trigger`` above ``trigger_above``
     (:func:`application_spans`), or the whole record without a trigger."""
     x = np.asarray(pressure_pa, dtype=float)
+    if len(x) < criteria.window_s * rate_hz:
+        raise InputError(
+            f"the record lasts {len(x) / rate_hz:.4g} s, shorter than the {criteria.window_s:g} s whose spectrum "
+            "judges a tone (at 4 Hz resolution)",
+            parameter="duration",
+        )
+    if trigger is not None and min_length_s < criteria.window_s:
+        raise InputError(
+            f"the minimum length of an application must be at least the {criteria.window_s:g} s whose spectrum "
+            f"judges a tone, got {min_length_s:g} s",
+            parameter="min_length_s",
+        )
     if trigger is None:
         spans = [(0, len(x))]
     else:
