@@ -44,8 +44,14 @@ def rig(tmp_path_factory):
                 ChannelObject("rig", "mic", 0.05 * p, properties={"wf_increment": 1 / RATE, "unit_string": "V"}),
                 ChannelObject("rig", "pressure", pressure, properties={"wf_increment": 1 / RATE, "unit_string": "bar"}),
                 ChannelObject("short", "pressure", pressure[:1000], properties={"wf_increment": 1 / RATE}),
+                ChannelObject("pa", "mic", p, properties={"wf_increment": 1 / RATE, "unit_string": "Pa"}),
             ]
         )
+    from asammdf import MDF, Signal
+
+    with MDF(version="4.10") as mdf:  # an ASAM MDF4 logger's file, the microphone in Pa as its channel says
+        mdf.append([Signal(p[: 5 * RATE], np.arange(5 * RATE) / RATE, name="mic", unit="Pa")])
+        mdf.save(folder / "dyno.mf4", overwrite=True)
     soundfile.write(folder / "squeal.wav", p[RATE : 4 * RATE].astype(np.float32), RATE, subtype="FLOAT")
     return folder
 
@@ -72,6 +78,27 @@ def test_a_tdms_record_gives_its_applications_and_occurrence(rig):
     assert table.returncode == 0 and "occurrence: 25.0% of the applications squeal" in table.stdout
 
 
+def test_a_channel_whose_file_names_its_unit_is_read_in_it(rig):
+    """TDMS unit_string and MDF4 channel units: Pa is used as it is; V needs the sensitivity; bar is no sound."""
+    levels = []
+    for args in (
+        ["dyno.tdms", "--channel", "pa/mic"],
+        ["dyno.mf4", "--channel", "mic"],
+        ["dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05"],
+    ):
+        proc = run(*args, "--format", "json", cwd=rig)
+        assert proc.returncode == 0, proc.stderr
+        levels.append(json.loads(proc.stdout)["applications"][0]["peak_level_dBA"])
+    assert levels[0] == pytest.approx(levels[2], abs=1e-9) and levels[1] == pytest.approx(levels[2], abs=1e-6)
+    for args, named in (
+        (["--channel", "rig/mic"], "unit V: give the microphone's sensitivity"),
+        (["--channel", "pa/mic", "--sensitivity-V-per-Pa", "0.05"], "takes no sensitivity"),
+        (["--channel", "rig/pressure"], "unit 'bar'"),
+    ):
+        proc = run("dyno.tdms", *args, cwd=rig)
+        assert proc.returncode == 2 and named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
 def test_a_record_too_short_to_judge_a_tone_exits_2(rig):
     import soundfile
 
@@ -96,7 +123,11 @@ def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
         (["--band-hz", "abc"], "--band-hz", "two frequencies"),
         (["--band-hz", "5000,1000"], "--band-hz", "0 < LO < HI"),
         (["--trigger-channel", "rig/nothing", "--trigger-above", "1"], "--trigger-channel", "nothing"),
-        (["--trigger-channel", "short/pressure", "--trigger-above", "1"], "--trigger-channel", "share one clock"),
+        (
+            ["--trigger-channel", "short/pressure", "--trigger-above", "1"],
+            "--trigger-channel",
+            "share one clock",
+        ),
         (["--threshold-dBA", "nan"], "--threshold-dBA", "finite"),
         (["--sensitivity-V-per-Pa", "0"], "--sensitivity-V-per-Pa", "> 0"),
         (
@@ -107,6 +138,6 @@ def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
     ],
 )
 def test_a_bad_option_exits_2_naming_it(rig, args, option, named):
-    proc = run("dyno.tdms", "--channel", "rig/mic", *args, cwd=rig)
+    proc = run("dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", *args, cwd=rig)  # last wins
     assert proc.returncode == 2, proc.stderr
     assert named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr

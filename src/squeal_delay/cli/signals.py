@@ -81,7 +81,7 @@ def _band(text: str | None, rig: str) -> tuple[float, float]:
 
 def run_noise(args) -> str:
     """noise: the applications of a recording judged as SAE J2521 counts squeal, and the occurrence."""
-    from squeal_delay.signals.levels import Calibration
+    from squeal_delay.signals.levels import sound_pressure_pa
     from squeal_delay.signals.measured import read_signal
     from squeal_delay.signals.noise import APPLICATION_COLUMNS, NoiseCriteria, noise_test, occurrence_percent
 
@@ -92,7 +92,6 @@ def run_noise(args) -> str:
         criteria = NoiseCriteria(args.threshold_dBA, _band(args.band_hz, args.rig))
     except InputError as err:
         raise UsageError("--threshold-dBA" if err.parameter == "threshold_dBA" else "--band-hz", str(err)) from None
-    calibration = Calibration("sound_pressure", "V", args.sensitivity_V_per_Pa) if args.sensitivity_V_per_Pa else None
     try:
         sig = read_signal(args.file, args.sampling_rate_hz, args.channel, time_unit=args.time_unit)
     except SignalError as err:
@@ -120,7 +119,13 @@ def run_noise(args) -> str:
                 f"{args.trigger_channel!r} has {len(trigger.values)} samples at {rate:g} Hz and the microphone "
                 f"{len(sig.values)} at {sig.sampling_rate_hz:g} Hz: they must share one clock",
             )
-    pressure = calibration.to_si(sig.values) if calibration else sig.values
+    try:
+        pressure = sound_pressure_pa(sig.values, sig.unit, args.sensitivity_V_per_Pa)
+    except InputError as err:
+        raise UsageError(
+            "--sensitivity-V-per-Pa" if sig.unit in (None, "V", "mV", "Pa", "mPa", "kPa") else "--channel",
+            f"{sig.path} ({sig.channel}): {err}",
+        ) from None
     if sig.duration_s > 20:
         print(f"judging {sig.duration_s:.0f} s of sound ...", file=sys.stderr, flush=True)
     try:

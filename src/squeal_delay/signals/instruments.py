@@ -163,20 +163,28 @@ def _read_tdms(path: Path, rate, channel, time_unit, time_column) -> Recording:
                     f"({from_file:.6g} Hz): leave it out",
                     "--sampling-rate-hz",
                 )
-            return Recording(values, from_file, f"{group}/{name}")
+            return Recording(values, from_file, f"{group}/{name}", _tdms_unit(ch))
         clock = [c for g, n, c in found if g == group and _is_time_name(n) and c is not ch and _numeric(c.dtype)]
         if clock:
             t = np.asarray(clock[0][:], dtype=float) * TIME_UNITS[time_unit or time_unit_of(clock[0].name) or "s"]
             if len(t) != len(values):
                 _error(path, f"the time channel {clock[0].name!r} has {len(t)} samples, channel {name!r} {len(values)}")
-            return Recording(values, _uniform_rate(path, t, clock[0].name, 0.0, rate), f"{group}/{name}")
+            return Recording(
+                values, _uniform_rate(path, t, clock[0].name, 0.0, rate), f"{group}/{name}", _tdms_unit(ch)
+            )
         if rate is None:
             _error(
                 path,
                 f"channel {name!r} has no wf_increment and its group no time channel: give the sampling rate",
                 "--sampling-rate-hz",
             )
-        return Recording(values, rate, f"{group}/{name}")
+        return Recording(values, rate, f"{group}/{name}", _tdms_unit(ch))
+
+
+def _tdms_unit(channel) -> str | None:
+    """The unit a TDMS channel names (``unit_string``, as LabVIEW and npTDMS write it), or None."""
+    unit = channel.properties.get("unit_string")
+    return str(unit).strip() or None if unit is not None else None
 
 
 def _open_quietly(opener, *args):
@@ -237,11 +245,12 @@ def _read_mdf(path: Path, rate, channel, time_unit, time_column) -> Recording:
             _error(path, f"channel {name!r} holds {sig.samples.dtype} values, not numbers", "--channel")
         values = np.asarray(sig.samples, dtype=float)
         t = np.asarray(sig.timestamps, dtype=float)
+        unit = str(sig.unit or "").strip() or None
     finally:
         handle.close()
     if len(t) != len(values):
         _error(path, f"channel {name!r} has {len(values)} samples and {len(t)} time stamps")
-    return Recording(values, _uniform_rate(path, t, f"time master of {name}", 0.0, rate), name)
+    return Recording(values, _uniform_rate(path, t, f"time master of {name}", 0.0, rate), name, unit)
 
 
 _UFF_FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: "cross spectrum", 4: "FRF"}

@@ -41,6 +41,7 @@ __all__ = [
     "a_weighting_response",
     "fast_level",
     "fast_mean_square",
+    "sound_pressure_pa",
 ]
 
 #: The reference sound pressure, Pa.
@@ -63,6 +64,43 @@ TAPER_FROM = 0.9
 
 #: The quantities a channel may hold, with their SI unit.
 QUANTITIES = {"sound_pressure": "Pa", "acceleration": "m/s^2"}
+
+
+#: The units a microphone's channel may be in, as files name them, with their factor to Pa or to V.
+PRESSURE_UNITS = {"Pa": 1.0, "mPa": 1e-3, "kPa": 1e3}
+VOLTAGE_UNITS = {"V": 1.0, "mV": 1e-3}
+
+
+def sound_pressure_pa(values, unit: str | None, sensitivity_V_per_Pa: float | None = None) -> np.ndarray:
+    """A microphone's channel in Pa: its numbers in ``unit``, the unit its file names (TDMS ``unit_string``, MDF4
+    channel units; None where the file names none), with the microphone's sensitivity for a channel in volts.
+
+    A channel in Pa (mPa, kPa) is used as its file says, and refuses a sensitivity; one in V (mV) needs it; one of no
+    named unit is in V with a sensitivity and in Pa without. Any other unit is refused, naming it.
+    """
+    values = np.asarray(values, dtype=float)
+    if unit in PRESSURE_UNITS:
+        if sensitivity_V_per_Pa is not None:
+            raise InputError(
+                f"the file names the channel's unit {unit}: it is sound pressure already, and takes no sensitivity",
+                parameter="sensitivity",
+            )
+        return values * PRESSURE_UNITS[unit]
+    if unit in VOLTAGE_UNITS and sensitivity_V_per_Pa is None:
+        raise InputError(
+            f"the file names the channel's unit {unit}: give the microphone's sensitivity in V/Pa",
+            parameter="sensitivity",
+        )
+    if unit in VOLTAGE_UNITS or (unit is None and sensitivity_V_per_Pa is not None):
+        volts = values * VOLTAGE_UNITS.get(unit or "V", 1.0)
+        return Calibration("sound_pressure", "V", sensitivity_V_per_Pa).to_si(volts)
+    if unit is None:
+        return values
+    raise InputError(
+        f"the file names the channel's unit {unit!r}: a microphone's channel is in "
+        f"{', '.join([*PRESSURE_UNITS, *VOLTAGE_UNITS])}",
+        parameter="unit",
+    )
 
 
 def _analogue(freq_hz) -> np.ndarray:

@@ -38,12 +38,14 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Signal:
-    """Samples ``values`` at ``sampling_rate_hz`` (uniform), from ``channel`` of ``path``."""
+    """Samples ``values`` at ``sampling_rate_hz`` (uniform), from ``channel`` of ``path``, in the ``unit`` the file
+    names for the channel (None where it names none)."""
 
     values: np.ndarray
     sampling_rate_hz: float
     path: str
     channel: str = ""
+    unit: str | None = None
 
     @property
     def t_s(self) -> np.ndarray:
@@ -94,7 +96,7 @@ def read_signal(
     duration = len(values) / rate
     if duration < min_duration_s:
         _fail(where, f"{duration:.6g} s long, shorter than one analysis window ({min_duration_s:g} s)")
-    return Signal(values.astype(float, copy=False), float(rate), str(path), rec.channel)
+    return Signal(values.astype(float, copy=False), float(rate), str(path), rec.channel, rec.unit)
 
 
 @dataclass(frozen=True)

@@ -53,11 +53,13 @@ _UNIT_ALIASES["ns"] = "ns"
 
 @dataclass(frozen=True)
 class Recording:
-    """One channel of a file: samples, the rate it gives (None if it gives none), and the channel's name."""
+    """One channel of a file: samples, the rate it gives (None if it gives none), the channel's name, and the unit
+    the file names for it (TDMS ``unit_string``, MDF4 channel units; None where the format has none)."""
 
     values: np.ndarray
     sampling_rate_hz: float | None
     channel: str
+    unit: str | None = None
 
 
 def _error(path, problem: str, option: str | None = None):
