@@ -45,6 +45,8 @@ def rig(tmp_path_factory):
                 ChannelObject("rig", "pressure", pressure, properties={"wf_increment": 1 / RATE, "unit_string": "bar"}),
                 ChannelObject("short", "pressure", pressure[:1000], properties={"wf_increment": 1 / RATE}),
                 ChannelObject("pa", "mic", p, properties={"wf_increment": 1 / RATE, "unit_string": "Pa"}),
+                ChannelObject("rig", "speed_kph", 100.0 - 4.0 * t, properties={"wf_increment": 1 / RATE}),
+                ChannelObject("rig", "temp_C", np.full(n, 150.0), properties={"wf_increment": 1 / RATE}),
             ]
         )
     from asammdf import MDF, Signal
@@ -106,6 +108,26 @@ def test_a_record_too_short_to_judge_a_tone_exits_2(rig):
     soundfile.write(rig / "tiny.wav", tone.astype(np.float32), 48000, subtype="FLOAT")
     proc = run("tiny.wav", cwd=rig)
     assert proc.returncode == 2 and "shorter than the 0.5 s" in proc.stderr, proc.stderr
+
+
+def test_each_application_carries_its_conditions(rig):
+    """Speed falling 4 km/h a second from 100 and a steady 150 C: at an application's start (s) the speed is
+    100 - 4 s, its mean over the application 100 - 4 (s + length / 2)."""
+    proc = run(
+        "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
+        "--trigger-above", "5", "--condition-channel", "rig/speed_kph", "--condition-channel", "rig/temp_C",
+        "--format", "json", cwd=rig,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    for app, start in zip(json.loads(proc.stdout)["applications"], (1, 6, 11, 15)):
+        assert app["rig_speed_kph_at_start"] == pytest.approx(100 - 4 * start, abs=1e-9)
+        assert app["rig_speed_kph_mean"] == pytest.approx(100 - 4 * (start + 1.5), abs=1e-4)
+        assert app["rig_temp_C_at_start"] == app["rig_temp_C_mean"] == 150.0
+    csv = run(
+        "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
+        "--trigger-above", "5", "--condition-channel", "rig/speed_kph", "--format", "csv", cwd=rig,
+    )  # fmt: skip
+    assert csv.stdout.splitlines()[0].endswith(",tone_level_dBA,rig_speed_kph_at_start,rig_speed_kph_mean")
 
 
 def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):

@@ -359,6 +359,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="an application is where the trigger channel exceeds X (its unit); needed with --trigger-channel",
     )
     p.add_argument(
+        "--condition-channel",
+        action="append",
+        metavar="NAME",
+        help="a channel of the test's conditions (brake pressure, speed, temperature), read at each application's "
+        "start and averaged over it (columns NAME_at_start and NAME_mean); repeat it for each",
+    )
+    p.add_argument(
         "--min-length-s",
         type=bounded_type("nonnegative", "s"),
         default=0.5,

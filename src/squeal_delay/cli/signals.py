@@ -79,6 +79,32 @@ def _band(text: str | None, rig: str) -> tuple[float, float]:
     return lo, hi
 
 
+def _companion(args, sig, channel: str, option: str) -> np.ndarray:
+    """Another channel of the recording on the microphone's clock (a trigger or a condition): any finite values,
+    constant ones too (no brake applied)."""
+    from squeal_delay.signals.readers import read_recording
+
+    try:
+        rec = read_recording(sig.path, args.sampling_rate_hz, channel, args.time_unit)
+    except SignalError as err:
+        raise UsageError(option, str(err)) from None
+    bad = ~np.isfinite(rec.values)
+    if bad.any():
+        raise UsageError(
+            option,
+            f"{sig.path} ({rec.channel}): {int(bad.sum())} value(s) are NaN or infinite (the first at sample "
+            f"{int(np.argmax(bad))})",
+        )
+    rate = rec.sampling_rate_hz or args.sampling_rate_hz or sig.sampling_rate_hz
+    if len(rec.values) != len(sig.values) or rate != sig.sampling_rate_hz:
+        raise UsageError(
+            option,
+            f"{channel!r} has {len(rec.values)} samples at {rate:g} Hz and the microphone {len(sig.values)} at "
+            f"{sig.sampling_rate_hz:g} Hz: they must share one clock",
+        )
+    return rec.values
+
+
 def run_noise(args) -> str:
     """noise: the applications of a recording judged as SAE J2521 counts squeal, and the occurrence."""
     from squeal_delay.signals.levels import sound_pressure_pa
@@ -97,28 +123,9 @@ def run_noise(args) -> str:
     except SignalError as err:
         raise UsageError(err.option or "RECORDING", str(err)) from None
     trigger = None
-    if args.trigger_channel is not None:  # a trigger may well be constant (no brake applied): only finite
-        from squeal_delay.signals.readers import read_recording
-
-        try:
-            trigger = read_recording(sig.path, args.sampling_rate_hz, args.trigger_channel, args.time_unit)
-        except SignalError as err:
-            raise UsageError("--trigger-channel", str(err)) from None
-        bad = ~np.isfinite(trigger.values)
-        if bad.any():
-            raise UsageError(
-                "--trigger-channel",
-                f"{sig.path} ({trigger.channel}): {int(bad.sum())} value(s) are NaN or infinite (the first at sample "
-                f"{int(np.argmax(bad))})",
-            )
-    if trigger is not None:
-        rate = trigger.sampling_rate_hz or args.sampling_rate_hz or sig.sampling_rate_hz
-        if len(trigger.values) != len(sig.values) or rate != sig.sampling_rate_hz:
-            raise UsageError(
-                "--trigger-channel",
-                f"{args.trigger_channel!r} has {len(trigger.values)} samples at {rate:g} Hz and the microphone "
-                f"{len(sig.values)} at {sig.sampling_rate_hz:g} Hz: they must share one clock",
-            )
+    if args.trigger_channel is not None:
+        trigger = _companion(args, sig, args.trigger_channel, "--trigger-channel")
+    conditions = {name: _companion(args, sig, name, "--condition-channel") for name in args.condition_channel or []}
     try:
         pressure = sound_pressure_pa(sig.values, sig.unit, args.sensitivity_V_per_Pa)
     except InputError as err:
@@ -133,10 +140,11 @@ def run_noise(args) -> str:
             pressure,
             sig.sampling_rate_hz,
             criteria,
-            trigger=None if trigger is None else trigger.values,
+            trigger=trigger,
             trigger_above=args.trigger_above,
             min_length_s=args.min_length_s,
             hold_off_s=args.hold_off_s,
+            conditions={name.replace("/", "_"): v for name, v in conditions.items()},
         )
     except InputError as err:
         raise UsageError("--min-length-s" if err.parameter == "min_length_s" else "RECORDING", str(err)) from None
@@ -154,7 +162,7 @@ def run_noise(args) -> str:
             }
         )
     if args.format == "csv":
-        return csv_text(APPLICATION_COLUMNS, rows)
+        return csv_text(list(rows[0]) if rows else APPLICATION_COLUMNS, rows)
     where = f"{sig.path}" + (f" ({sig.channel})" if sig.channel else "")
     lo, hi = criteria.band_hz
     lines = [

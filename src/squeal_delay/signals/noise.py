@@ -24,6 +24,7 @@ Fast level and its dominant tone, and the occurrence over a test.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -91,7 +92,8 @@ class NoiseCriteria:
 class Application:
     """One brake application judged (module doc): its span (s), class, LAFmax (dB(A)) and when it is reached,
     and the dominant tone's frequency (Hz), tone-to-noise ratio (dB) and A-weighted level (dB(A)); the tone's
-    fields are None where no prominent tone is found."""
+    fields are None where no prominent tone is found; and the conditions (name, value at the start, mean over the
+    application) of the record's condition channels (pressure, speed, temperature)."""
 
     index: int
     start_s: float
@@ -102,6 +104,7 @@ class Application:
     freq_hz: float | None
     tonality_dB: float | None
     tone_level_dBA: float | None
+    conditions: tuple[tuple[str, float, float], ...] = ()
 
     @property
     def squeal(self) -> bool:
@@ -119,6 +122,10 @@ class Application:
             "freq_hz": self.freq_hz,
             "tonality_dB": self.tonality_dB,
             "tone_level_dBA": self.tone_level_dBA,
+        } | {
+            f"{name}_{what}": value
+            for name, start, mean in self.conditions
+            for what, value in (("at_start", start), ("mean", mean))
         }
 
 
@@ -200,9 +207,11 @@ def noise_test(
     trigger_above: float | None = None,
     min_length_s: float = 0.5,
     hold_off_s: float = 0.5,
+    conditions: dict | None = None,
 ) -> list[Application]:
     """Every application of a record judged: the spans of ``trigger`` above ``trigger_above``
-    (:func:`application_spans`), or the whole record without a trigger."""
+    (:func:`application_spans`), or the whole record without a trigger; ``conditions`` maps a name to a channel of
+    the record's clock (pressure, speed, temperature), read at each application's start and averaged over it."""
     x = np.asarray(pressure_pa, dtype=float)
     if len(x) < criteria.window_s * rate_hz:
         raise InputError(
@@ -225,7 +234,17 @@ def noise_test(
                 parameter="trigger",
             )
         spans = application_spans(trigger, rate_hz, trigger_above, min_length_s, hold_off_s)
-    return [
-        judge_application(x[a:b], rate_hz, criteria, index=i, offset_s=a / rate_hz)
-        for i, (a, b) in enumerate(spans, start=1)
-    ]
+    conditions = {name: np.asarray(v, dtype=float) for name, v in (conditions or {}).items()}
+    for name, values in conditions.items():
+        if len(values) != len(x):
+            raise InputError(
+                f"the condition channel {name!r} has {len(values)} samples and the sound {len(x)}: they must share "
+                "one clock",
+                parameter="conditions",
+            )
+    out = []
+    for i, (a, b) in enumerate(spans, start=1):
+        judged = judge_application(x[a:b], rate_hz, criteria, index=i, offset_s=a / rate_hz)
+        read = tuple((name, float(v[a]), float(np.mean(v[a:b]))) for name, v in conditions.items())
+        out.append(dataclasses.replace(judged, conditions=read))
+    return out
