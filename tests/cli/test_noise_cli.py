@@ -73,6 +73,9 @@ def test_a_tdms_record_gives_its_applications_and_occurrence(rig):
     assert apps[0]["peak_level_dBA"] == pytest.approx(20 * math.log10(0.2 / 20e-6) + a_weighting_db(3100.0), abs=0.1)
     assert apps[0]["freq_hz"] == pytest.approx(3100.0, rel=1e-3) and apps[1]["freq_hz"] is None
     assert out["occurrence_percent"] == 25.0
+    # a squeal keeps the paper's six time-frequency metrics (Sec. 5); a steady tone is bounded at its pitch
+    assert apps[0]["metrics"]["f_bounded_hz"] == pytest.approx(3100.0, rel=1e-3)
+    assert all("metrics" not in a for a in apps[1:])
     table = run(
         "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
         "--trigger-above", "5", cwd=rig,

@@ -150,7 +150,14 @@ def run_noise(args) -> str:
         raise UsageError("--min-length-s" if err.parameter == "min_length_s" else "RECORDING", str(err)) from None
     occurrence = occurrence_percent(applications)
     rows = [a.row() for a in applications]
-    if args.format == "json":
+    if args.format == "json":  # each squeal keeps the paper's six time-frequency metrics (Sec. 5, tf-metrics)
+        from squeal_delay.signals.events import tf_metrics
+
+        rate = sig.sampling_rate_hz
+        for a, row in zip(applications, rows):
+            if a.squeal:
+                part = pressure[int(round(a.start_s * rate)) : int(round(a.end_s * rate))]
+                row["metrics"] = tf_metrics(part, rate).as_dict()
         return json_text(
             {
                 "recording": str(sig.path),
