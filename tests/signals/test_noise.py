@@ -132,3 +132,23 @@ def test_criteria_out_of_range_are_refused_by_name():
     ):
         with pytest.raises(InputError, match=named):
             NoiseCriteria(**kwargs)
+
+
+def test_the_occurrence_table_counts_by_band_and_by_condition():
+    """The record's three squeals at 3.1, 14 and 1.3 kHz fall in the 3.15, 12.5 and 1.25 kHz one-third-octave
+    bands; with the brake at 100 C for the first 16 s and at 300 C after, the squeals at 1 s (100 C) and at 17 and
+    21 s (300 C) make 1 of 4 and 2 of 5."""
+    from squeal_delay.signals.noise import occurrence_table
+
+    p, trigger = record()
+    temperature = np.where(np.arange(len(p)) < 16 * RATE, 100.0, 300.0)
+    found = noise_test(p, RATE, trigger=trigger, trigger_above=10.0, conditions={"temperature_C": temperature})
+    rows = occurrence_table(found, (1250.0, 16000.0), {"temperature_C": [0.0, 200.0, 400.0]})
+    overall = rows[0]
+    assert (overall["scope"], overall["applications"], overall["squeals"]) == ("overall", 9, 3)
+    bands = {round(math.sqrt(r["low"] * r["high"])): r["squeals"] for r in rows if r["scope"] == "third_octave_hz"}
+    assert len(bands) == 12 and sum(bands.values()) == 3
+    assert bands[3162] == bands[12589] == bands[1259] == 1  # the base-10 centres of 3.15, 12.5 and 1.25 kHz
+    by_temperature = [(r["applications"], r["squeals"]) for r in rows if r["scope"] == "temperature_C"]
+    assert by_temperature == [(4, 1), (5, 2)]
+    assert [r["occurrence_percent"] for r in rows if r["scope"] == "temperature_C"] == [25.0, 40.0]

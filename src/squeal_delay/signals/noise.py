@@ -19,7 +19,8 @@ Fast level and its dominant tone, and the occurrence over a test.
 
   The defaults are SAE J2521's: 70 dB(A), and a band of 1.25-16 kHz for a full suspension corner or axle
   (2-16 kHz for a brake tested without one: ``rig="no_corner"``).
-- **Occurrence** (:func:`occurrence_percent`): the percentage of applications that squeal.
+- **Occurrence** (:func:`occurrence_percent`): the percentage of applications that squeal; by one-third-octave
+  band and by bins of the test's conditions (:func:`occurrence_table`).
 """
 
 from __future__ import annotations
@@ -41,9 +42,12 @@ __all__ = [
     "Application",
     "NoiseCriteria",
     "application_spans",
+    "OCCURRENCE_COLUMNS",
     "judge_application",
     "noise_test",
     "occurrence_percent",
+    "occurrence_table",
+    "third_octave_bands",
 ]
 
 #: SAE J2521's squeal bands, Hz, by rig: with a full suspension corner or axle, and without one.
@@ -248,3 +252,65 @@ def noise_test(
         read = tuple((name, float(v[a]), float(np.mean(v[a:b]))) for name, v in conditions.items())
         out.append(dataclasses.replace(judged, conditions=read))
     return out
+
+
+#: The columns of an occurrence table (:func:`occurrence_table`).
+OCCURRENCE_COLUMNS = ("scope", "low", "high", "applications", "squeals", "occurrence_percent")
+
+
+def third_octave_bands(low_hz: float, high_hz: float) -> list[tuple[float, float, float]]:
+    """The one-third-octave bands (IEC 61260-1, base 10) whose centres lie in [low_hz, high_hz]: (lower edge, centre,
+    upper edge) in Hz, the centres 1000 * 10^(k/10) and the edges a twentieth of a decade either side."""
+    k = np.arange(math.floor(10 * math.log10(low_hz / 1000.0)) - 1, math.ceil(10 * math.log10(high_hz / 1000.0)) + 2)
+    centres = 1000.0 * 10.0 ** (k / 10.0)
+    keep = (centres >= low_hz * 10**-0.05) & (centres <= high_hz * 10**0.05)
+    return [(float(c * 10**-0.05), float(c), float(c * 10**0.05)) for c in centres[keep]]
+
+
+def occurrence_table(applications, band_hz: tuple[float, float], condition_bins: dict | None = None) -> list[dict]:
+    """Occurrence as a noise matrix summarizes it: overall; per one-third-octave band of the squeal band (the
+    squeals whose dominant tone lies in the band, as a percentage of all applications); and per bin of each
+    condition (``condition_bins`` maps a condition's name to its bin edges; the applications whose mean condition
+    lies in a bin, and the percentage of them that squeal). Rows of :data:`OCCURRENCE_COLUMNS`."""
+    applications = list(applications)
+    total = len(applications)
+    squeals = [a for a in applications if a.squeal]
+    rows = [
+        {
+            "scope": "overall",
+            "low": "",
+            "high": "",
+            "applications": total,
+            "squeals": len(squeals),
+            "occurrence_percent": occurrence_percent(applications),
+        }
+    ]
+    for lo, _, hi in third_octave_bands(*band_hz):
+        inside = [a for a in squeals if lo <= a.freq_hz < hi]
+        rows.append(
+            {
+                "scope": "third_octave_hz",
+                "low": lo,
+                "high": hi,
+                "applications": total,
+                "squeals": len(inside),
+                "occurrence_percent": 100.0 * len(inside) / total if total else None,
+            }
+        )
+    for name, edges in (condition_bins or {}).items():
+        means = {a.index: dict((n, m) for n, _, m in a.conditions).get(name) for a in applications}
+        if any(v is None for v in means.values()):
+            raise InputError(f"no condition {name!r} in the applications", parameter="condition_bins")
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            inside = [a for a in applications if lo <= means[a.index] < hi]
+            rows.append(
+                {
+                    "scope": name,
+                    "low": float(lo),
+                    "high": float(hi),
+                    "applications": len(inside),
+                    "squeals": sum(a.squeal for a in inside),
+                    "occurrence_percent": occurrence_percent(inside),
+                }
+            )
+    return rows
