@@ -104,6 +104,15 @@ def test_a_channel_whose_file_names_its_unit_is_read_in_it(rig):
         assert proc.returncode == 2 and named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
 
 
+def test_the_noise_matrix_is_drawn_where_asked(rig):
+    proc = run("squeal.wav", "--figure", "matrix.png", cwd=rig)
+    assert proc.returncode == 0, proc.stderr
+    assert (rig / "matrix.png").stat().st_size > 10_000 and (rig / "matrix.svg").stat().st_size > 10_000
+    assert "3.15k" in (rig / "matrix.svg").read_text()  # the bands by their nominal names
+    bad = run("squeal.wav", "--figure", "matrix.pdf", cwd=rig)
+    assert bad.returncode == 2 and "--figure" in bad.stderr and not (rig / "matrix.pdf").exists()
+
+
 def test_a_record_too_short_to_judge_a_tone_exits_2(rig):
     import soundfile
 

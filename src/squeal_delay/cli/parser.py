@@ -400,6 +400,12 @@ def build_parser() -> argparse.ArgumentParser:
         default="table",
         help="output format (default: table; csv: one row per application; json: the applications and the occurrence)",
     )
+    p.add_argument(
+        "--figure",
+        metavar="FILE.png",
+        help="also draw the noise matrix (each application's tone against its LAFmax) and the occurrence by "
+        "one-third-octave band into FILE.png, and FILE.svg beside it",
+    )
     p.set_defaults(handler=run_noise)
 
     p = sub.add_parser(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -109,8 +110,16 @@ def run_noise(args) -> str:
     """noise: the applications of a recording judged as SAE J2521 counts squeal, and the occurrence."""
     from squeal_delay.signals.levels import sound_pressure_pa
     from squeal_delay.signals.measured import read_signal
-    from squeal_delay.signals.noise import APPLICATION_COLUMNS, NoiseCriteria, noise_test, occurrence_percent
+    from squeal_delay.signals.noise import (
+        APPLICATION_COLUMNS,
+        NoiseCriteria,
+        noise_test,
+        occurrence_percent,
+        occurrence_table,
+    )
 
+    if args.figure is not None and Path(args.figure).suffix.lower() != ".png":
+        raise UsageError("--figure", f"must name a .png file (its .svg is written beside it), got {args.figure!r}")
     if (args.trigger_channel is None) != (args.trigger_above is None):
         missing = "--trigger-above" if args.trigger_above is None else "--trigger-channel"
         raise UsageError(missing, "--trigger-channel and --trigger-above go together: give both or neither")
@@ -150,6 +159,18 @@ def run_noise(args) -> str:
         raise UsageError("--min-length-s" if err.parameter == "min_length_s" else "RECORDING", str(err)) from None
     occurrence = occurrence_percent(applications)
     rows = [a.row() for a in applications]
+    table_by_band = occurrence_table(applications, criteria.band_hz)
+    if args.figure:
+        from squeal_delay.plotting.noise import plot_noise_matrix
+        from squeal_delay.plotting.style import save_figure
+
+        figure = Path(args.figure)
+        title = f"noise matrix of {sig.path}" + (f" ({sig.channel})" if sig.channel else "")
+        save_figure(
+            plot_noise_matrix(rows, table_by_band, criteria.threshold_dBA, criteria.band_hz, title),
+            figure,
+            figure.with_suffix(".svg"),
+        )
     if args.format == "json":  # each squeal keeps the paper's six time-frequency metrics (Sec. 5, tf-metrics)
         from squeal_delay.signals.events import tf_metrics
 
@@ -166,6 +187,7 @@ def run_noise(args) -> str:
                 "band_hz": list(criteria.band_hz),
                 "applications": rows,
                 "occurrence_percent": occurrence,
+                "occurrence_by_third_octave": [r for r in table_by_band if r["scope"] == "third_octave_hz"],
             }
         )
     if args.format == "csv":
