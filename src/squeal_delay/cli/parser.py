@@ -9,6 +9,7 @@ import re
 
 from squeal_delay import __version__
 from squeal_delay.cli.coupled import run_coupled_chart, run_coupled_roots, run_coupled_stability
+from squeal_delay.cli.noise import add_noise_command
 from squeal_delay.cli.options import (
     add_contact_options,
     add_mode_options,
@@ -20,7 +21,7 @@ from squeal_delay.cli.options import (
     whole_type,
 )
 from squeal_delay.cli.pipeline import run_check_config, run_pipeline_step
-from squeal_delay.cli.signals import run_noise, run_tf_metrics
+from squeal_delay.cli.signals import run_tf_metrics
 from squeal_delay.cli.simulation import run_orbit, run_orbit_branch, run_simulate
 from squeal_delay.cli.stability import run_propensity, run_roots, run_stability
 from squeal_delay.pipeline.config import schema_default
@@ -314,99 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(handler=run_tf_metrics)
 
-    p = sub.add_parser(
-        "noise",
-        help="squeal as brake test labs count it (SAE J2521): applications, dB(A), tonality, occurrence",
-        description="Judge the brake applications of a recording as a dynamometer squeal test does (SAE J2521): "
-        "each application's A-weighted Fast level LAFmax (IEC 61672-1, dB re 20 uPa) and its dominant tone, the "
-        "prominent tone (ECMA-418-1 tone-to-noise ratio; its formulas also above the standard's 11.2 kHz) of the "
-        "largest A-weighted level in the window around the level's peak. An application squeals when LAFmax reaches "
-        "the threshold and the dominant tone lies in the squeal band; loud tonal noise below the band is "
-        "low_frequency (moan), loud noise without a prominent tone broadband, the rest quiet. Applications are "
-        "where the trigger channel exceeds its level (spans closer than the hold-off merged, shorter than the "
-        "minimum length dropped); without a trigger the whole record is one application. The channel is sound "
-        "pressure in Pa, or in V with --sensitivity-V-per-Pa.",
-    )
-    p.add_argument(
-        "file",
-        metavar="RECORDING",
-        help="the recording: .csv, .tsv, .txt, .parquet, .wav, .flac, .tdms, .mf4, .mdf, .uff, .unv or .npy",
-    )
-    p.add_argument(
-        "--channel", "--column", dest="channel", metavar="NAME", help="the microphone's channel (as tf-metrics)"
-    )
-    p.add_argument(
-        "--sampling-rate-hz",
-        type=bounded_type("positive", "Hz"),
-        metavar="FS",
-        help="sampling rate, Hz (> 0); needed for .npy and for a table without a time column",
-    )
-    p.add_argument("--time-unit", choices=("s", "ms", "us", "ns"), help="unit of a table's time column")
-    p.add_argument(
-        "--sensitivity-V-per-Pa",
-        dest="sensitivity_V_per_Pa",
-        type=bounded_type("positive", "V/Pa"),
-        metavar="S",
-        help="the microphone's sensitivity, V/Pa (> 0), for a channel in V; without it the channel is in Pa",
-    )
-    p.add_argument(
-        "--trigger-channel", metavar="NAME", help="the channel that marks the applications (brake pressure, speed)"
-    )
-    p.add_argument(
-        "--trigger-above",
-        type=number_type,
-        metavar="X",
-        help="an application is where the trigger channel exceeds X (its unit); needed with --trigger-channel",
-    )
-    p.add_argument(
-        "--condition-channel",
-        action="append",
-        metavar="NAME",
-        help="a channel of the test's conditions (brake pressure, speed, temperature), read at each application's "
-        "start and averaged over it (columns NAME_at_start and NAME_mean); repeat it for each",
-    )
-    p.add_argument(
-        "--min-length-s",
-        type=bounded_type("nonnegative", "s"),
-        default=0.5,
-        metavar="T",
-        help="applications shorter than T are dropped, s (default 0.5)",
-    )
-    p.add_argument(
-        "--hold-off-s",
-        type=bounded_type("nonnegative", "s"),
-        default=0.5,
-        metavar="T",
-        help="trigger spans closer than T are one application, s (default 0.5)",
-    )
-    p.add_argument(
-        "--rig",
-        choices=("corner", "no_corner"),
-        default="corner",
-        help="corner: a full suspension corner or axle, squeal band 1.25-16 kHz (default); no_corner: 2-16 kHz",
-    )
-    p.add_argument("--band-hz", metavar="LO,HI", help="the squeal band, Hz, in place of the rig's (e.g. 1000,18000)")
-    p.add_argument(
-        "--threshold-dBA",
-        dest="threshold_dBA",
-        type=number_type,
-        default=70.0,
-        metavar="L",
-        help="an application squeals from LAFmax >= L, dB(A) re 20 uPa (default 70, SAE J2521's)",
-    )
-    p.add_argument(
-        "--format",
-        choices=("table", "csv", "json"),
-        default="table",
-        help="output format (default: table; csv: one row per application; json: the applications and the occurrence)",
-    )
-    p.add_argument(
-        "--figure",
-        metavar="FILE.png",
-        help="also draw the noise matrix (each application's tone against its LAFmax) and the occurrence by "
-        "one-third-octave band into FILE.png, and FILE.svg beside it",
-    )
-    p.set_defaults(handler=run_noise)
+    add_noise_command(sub)
 
     p = sub.add_parser(
         "propensity",
