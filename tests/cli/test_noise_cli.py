@@ -175,3 +175,41 @@ def test_a_bad_option_exits_2_naming_it(rig, args, option, named):
     proc = run("dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", *args, cwd=rig)  # last wins
     assert proc.returncode == 2, proc.stderr
     assert named in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_a_record_longer_than_memory_reads_is_streamed_under_a_2_gb_limit(tmp_path):
+    """A 4-minute stereo WAV at 51.2 kHz (1.2e7 frames, past the 1e7 samples any reader loads at once), the
+    microphone in channel 1 and brake pressure in channel 2, written by soundfile a block at a time: judged under a
+    2 GB address-space limit, its 16 applications found and its squeals measured."""
+    import resource
+
+    import soundfile
+
+    rate, seconds = 51200, 240
+    path = tmp_path / "long.wav"
+    with soundfile.SoundFile(path, "w", rate, 2, subtype="FLOAT") as handle:
+        rng = np.random.default_rng(0)
+        for second in range(seconds):
+            t = second + np.arange(rate) / rate
+            applied = (second % 15) in range(2, 7)  # 5 s of brake every 15 s
+            p = 0.002 * rng.standard_normal(rate)
+            if applied and second % 30 < 15:  # every other application squeals at 2.5 kHz, 0.2 Pa rms
+                p += 0.2 * math.sqrt(2) * np.sin(2 * np.pi * 2500.0 * t)
+            handle.write(np.column_stack([p, np.full(rate, 8.0 if applied else 0.0)]).astype(np.float32))
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+
+    proc = subprocess.run(
+        [str(BIN), "noise", str(path), "--channel", "1", "--trigger-channel", "2", "--trigger-above", "4",
+         "--format", "json"],
+        capture_output=True, text=True, timeout=600, preexec_fn=limit,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    out = json.loads(proc.stdout)
+    apps = out["applications"]
+    assert len(apps) == 16 and [round(a["start_s"]) for a in apps[:3]] == [2, 17, 32]
+    assert [a["squeal"] for a in apps] == [i % 2 == 0 for i in range(16)]
+    level = 20 * math.log10(0.2 / 20e-6) + float(a_weighting_db(2500.0))
+    assert all(a["peak_level_dBA"] == pytest.approx(level, abs=0.1) for a in apps if a["squeal"])
+    assert out["occurrence_percent"] == 50.0

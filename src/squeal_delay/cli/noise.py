@@ -125,36 +125,27 @@ def _band(text: str | None, rig: str) -> tuple[float, float]:
     return lo, hi
 
 
-def _companion(args, sig, channel: str, option: str) -> np.ndarray:
-    """Another channel of the recording on the microphone's clock (a trigger or a condition): any finite values,
-    constant ones too (no brake applied)."""
-    from squeal_delay.signals.readers import read_recording
+def _companion(args, sound, channel: str, option: str):
+    """Another channel of the recording on the microphone's clock (a trigger or a condition), as a stream: any
+    finite values, constant ones too (no brake applied)."""
+    from squeal_delay.signals.streams import open_stream
 
     try:
-        rec = read_recording(sig.path, args.sampling_rate_hz, channel, args.time_unit)
+        stream = open_stream(sound.path, channel, args.sampling_rate_hz, args.time_unit, constant_ok=True)
     except SignalError as err:
         raise UsageError(option, str(err)) from None
-    bad = ~np.isfinite(rec.values)
-    if bad.any():
+    if stream.length != sound.length or stream.rate_hz != sound.rate_hz:
         raise UsageError(
             option,
-            f"{sig.path} ({rec.channel}): {int(bad.sum())} value(s) are NaN or infinite (the first at sample "
-            f"{int(np.argmax(bad))})",
+            f"{channel!r} has {stream.length} samples at {stream.rate_hz:g} Hz and the microphone {sound.length} at "
+            f"{sound.rate_hz:g} Hz: they must share one clock",
         )
-    rate = rec.sampling_rate_hz or args.sampling_rate_hz or sig.sampling_rate_hz
-    if len(rec.values) != len(sig.values) or rate != sig.sampling_rate_hz:
-        raise UsageError(
-            option,
-            f"{channel!r} has {len(rec.values)} samples at {rate:g} Hz and the microphone {len(sig.values)} at "
-            f"{sig.sampling_rate_hz:g} Hz: they must share one clock",
-        )
-    return rec.values
+    return stream
 
 
 def run_noise(args) -> str:
     """noise: the applications of a recording judged as SAE J2521 counts squeal, and the occurrence."""
     from squeal_delay.signals.levels import sound_pressure_pa
-    from squeal_delay.signals.measured import read_signal
     from squeal_delay.signals.noise import (
         APPLICATION_COLUMNS,
         NoiseCriteria,
@@ -162,6 +153,7 @@ def run_noise(args) -> str:
         occurrence_percent,
         occurrence_table,
     )
+    from squeal_delay.signals.streams import open_stream
 
     if args.figure is not None and Path(args.figure).suffix.lower() != ".png":
         raise UsageError("--figure", f"must name a .png file (its .svg is written beside it), got {args.figure!r}")
@@ -172,36 +164,43 @@ def run_noise(args) -> str:
         criteria = NoiseCriteria(args.threshold_dBA, _band(args.band_hz, args.rig))
     except InputError as err:
         raise UsageError("--threshold-dBA" if err.parameter == "threshold_dBA" else "--band-hz", str(err)) from None
-    try:
-        sig = read_signal(args.file, args.sampling_rate_hz, args.channel, time_unit=args.time_unit)
+    try:  # a sound file is read a block at a time (a record of hours in bounded memory), other formats whole
+        sound = open_stream(args.file, args.channel, args.sampling_rate_hz, args.time_unit)
     except SignalError as err:
         raise UsageError(err.option or "RECORDING", str(err)) from None
     trigger = None
     if args.trigger_channel is not None:
-        trigger = _companion(args, sig, args.trigger_channel, "--trigger-channel")
-    conditions = {name: _companion(args, sig, name, "--condition-channel") for name in args.condition_channel or []}
-    try:
-        pressure = sound_pressure_pa(sig.values, sig.unit, args.sensitivity_V_per_Pa)
+        trigger = _companion(args, sound, args.trigger_channel, "--trigger-channel")
+    conditions = {name: _companion(args, sound, name, "--condition-channel") for name in args.condition_channel or []}
+    try:  # the calibration is checked before any block is read
+        sound_pressure_pa(np.zeros(1), sound.unit, args.sensitivity_V_per_Pa)
     except InputError as err:
         raise UsageError(
-            "--sensitivity-V-per-Pa" if sig.unit in (None, "V", "mV", "Pa", "mPa", "kPa") else "--channel",
-            f"{sig.path} ({sig.channel}): {err}",
+            "--sensitivity-V-per-Pa" if sound.unit in (None, "V", "mV", "Pa", "mPa", "kPa") else "--channel",
+            f"{sound.path} ({sound.channel}): {err}",
         ) from None
-    if sig.duration_s > 20:
-        print(f"judging {sig.duration_s:.0f} s of sound ...", file=sys.stderr, flush=True)
+
+    def to_pa(values):
+        return sound_pressure_pa(values, sound.unit, args.sensitivity_V_per_Pa)
+
+    if sound.duration_s > 20:
+        print(f"judging {sound.duration_s:.0f} s of sound ...", file=sys.stderr, flush=True)
     try:
         applications = noise_test(
-            pressure,
-            sig.sampling_rate_hz,
+            sound,
+            sound.rate_hz,
             criteria,
             trigger=trigger,
             trigger_above=args.trigger_above,
             min_length_s=args.min_length_s,
             hold_off_s=args.hold_off_s,
             conditions={name.replace("/", "_"): v for name, v in conditions.items()},
+            to_pa=to_pa,
         )
     except InputError as err:
         raise UsageError("--min-length-s" if err.parameter == "min_length_s" else "RECORDING", str(err)) from None
+    except SignalError as err:  # a damaged block, met while reading
+        raise UsageError("RECORDING", str(err)) from None
     occurrence = occurrence_percent(applications)
     rows = [a.row() for a in applications]
     table_by_band = occurrence_table(applications, criteria.band_hz)
@@ -210,7 +209,7 @@ def run_noise(args) -> str:
         from squeal_delay.plotting.style import save_figure
 
         figure = Path(args.figure)
-        title = f"noise matrix of {sig.path}" + (f" ({sig.channel})" if sig.channel else "")
+        title = f"noise matrix of {sound.path}" + (f" ({sound.channel})" if sound.channel else "")
         save_figure(
             plot_noise_matrix(rows, table_by_band, criteria.threshold_dBA, criteria.band_hz, title),
             figure,
@@ -219,15 +218,15 @@ def run_noise(args) -> str:
     if args.format == "json":  # each squeal keeps the paper's six time-frequency metrics (Sec. 5, tf-metrics)
         from squeal_delay.signals.events import tf_metrics
 
-        rate = sig.sampling_rate_hz
+        rate = sound.rate_hz
         for a, row in zip(applications, rows):
             if a.squeal:
-                part = pressure[int(round(a.start_s * rate)) : int(round(a.end_s * rate))]
+                part = to_pa(sound.read(int(round(a.start_s * rate)), int(round(a.end_s * rate))))
                 row["metrics"] = tf_metrics(part, rate).as_dict()
         return json_text(
             {
-                "recording": str(sig.path),
-                "channel": sig.channel,
+                "recording": str(sound.path),
+                "channel": sound.channel,
                 "threshold_dBA": criteria.threshold_dBA,
                 "band_hz": list(criteria.band_hz),
                 "applications": rows,
@@ -237,10 +236,10 @@ def run_noise(args) -> str:
         )
     if args.format == "csv":
         return csv_text(list(rows[0]) if rows else APPLICATION_COLUMNS, rows)
-    where = f"{sig.path}" + (f" ({sig.channel})" if sig.channel else "")
+    where = f"{sound.path}" + (f" ({sound.channel})" if sound.channel else "")
     lo, hi = criteria.band_hz
     lines = [
-        f"{where}: {sig.duration_s:.4g} s at {sig.sampling_rate_hz:g} Hz, {len(applications)} application(s); "
+        f"{where}: {sound.duration_s:.4g} s at {sound.rate_hz:g} Hz, {len(applications)} application(s); "
         f"squeal: LAFmax >= {criteria.threshold_dBA:g} dB(A) with its dominant tone in {lo:g}-{hi:g} Hz"
     ]
     heads = ["#", "start_s", "end_s", "class", "LAFmax dB(A)", "at s", "tone Hz", "TNR dB"]

@@ -32,7 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeal_delay.errors import InputError
-from squeal_delay.signals.levels import P_REF_PA, a_weighting_db, fast_level
+from squeal_delay.signals.levels import P_REF_PA, FastLevelMeter, a_weighting_db
+from squeal_delay.signals.streams import ChannelStream
 from squeal_delay.signals.tonality import tones
 
 __all__ = [
@@ -44,6 +45,7 @@ __all__ = [
     "application_spans",
     "OCCURRENCE_COLUMNS",
     "judge_application",
+    "judge_span",
     "noise_test",
     "occurrence_percent",
     "occurrence_table",
@@ -136,13 +138,27 @@ class Application:
 def application_spans(
     trigger, rate_hz: float, above: float, min_length_s: float = 0.5, hold_off_s: float = 0.5
 ) -> list[tuple[int, int]]:
-    """The applications of a record, as sample spans [start, end): where ``trigger`` exceeds ``above``, spans
-    separated by less than ``hold_off_s`` merged, then spans shorter than ``min_length_s`` dropped."""
-    on = np.asarray(trigger, dtype=float) > above
-    if not np.any(on):
+    """The applications of a record, as sample spans [start, end): where ``trigger`` (an array, or a
+    :class:`ChannelStream` read a block at a time) exceeds ``above``, spans separated by less than ``hold_off_s``
+    merged, then spans shorter than ``min_length_s`` dropped."""
+    blocks = trigger.blocks() if isinstance(trigger, ChannelStream) else [np.asarray(trigger, dtype=float)]
+    spans: list[list[int]] = []
+    offset, was_on = 0, False
+    for block in blocks:
+        on = block > above
+        change = np.flatnonzero(np.diff(np.concatenate([[was_on], on]).astype(np.int8)))
+        for i in change:
+            if on[i]:  # rises at sample offset + i
+                spans.append([offset + int(i), -1])
+            else:
+                spans[-1][1] = offset + int(i)
+        if len(on):
+            was_on = bool(on[-1])
+        offset += len(block)
+    if spans and spans[-1][1] < 0:
+        spans[-1][1] = offset
+    if not spans:
         return []
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(np.int8), [0]])))
-    spans = [[int(a), int(b)] for a, b in zip(edges[::2], edges[1::2])]
     gap = hold_off_s * rate_hz
     merged = [spans[0]]
     for a, b in spans[1:]:
@@ -158,13 +174,27 @@ def judge_application(
 ) -> Application:
     """One application's class, level and dominant tone (module doc); ``pressure_pa`` is its sound pressure in
     Pa, ``offset_s`` the time of its first sample in the record."""
-    x = np.asarray(pressure_pa, dtype=float)
-    level = fast_level(x, rate_hz)
+    x = ChannelStream.of_array(pressure_pa, rate_hz)
+    return judge_span(x, 0, x.length, criteria, index, offset_s=offset_s)
+
+
+def judge_span(
+    stream: ChannelStream, start: int, stop: int, criteria: NoiseCriteria, index: int = 1, to_pa=None, offset_s=None
+) -> Application:
+    """The application of samples ``start`` to ``stop`` of ``stream`` judged (module doc), read a block at a time:
+    its LAFmax, then the spectrum of the window around it. ``to_pa`` turns the stream's numbers into Pa (None:
+    they are)."""
+    rate_hz = stream.rate_hz
+    convert = to_pa or (lambda v: v)
+    meter = FastLevelMeter(rate_hz)
+    for block in stream.blocks(start, stop):
+        meter.push(convert(block))
+    level = meter.finish()
     peak = level.max_dB
     half = int(criteria.window_s * rate_hz / 2)
-    centre = int(round(level.max_time_s * rate_hz))
-    start = max(min(centre - half, len(x) - 2 * half), 0)
-    window = x[start : start + 2 * half]
+    centre = start + int(round(level.max_time_s * rate_hz))
+    begin = max(min(centre - half, stop - 2 * half), start)
+    window = convert(stream.read(begin, min(begin + 2 * half, stop)))
     best = None
     for tone in tones(window, rate_hz):
         if not tone.prominent:
@@ -172,7 +202,6 @@ def judge_application(
         weighted = tone.power * 10.0 ** (float(a_weighting_db(tone.freq_hz)) / 10.0)
         if best is None or weighted > best[1]:
             best = (tone, weighted)
-    duration = len(x) / rate_hz
     if peak < criteria.threshold_dBA:
         klass = "quiet"
     elif best is None:
@@ -182,13 +211,14 @@ def judge_application(
         f = best[0].freq_hz
         klass = "squeal" if lo <= f <= hi else ("low_frequency" if f < lo else "high_frequency")
     tone, weighted = best if best is not None else (None, None)
+    t0 = start / rate_hz if offset_s is None else offset_s
     return Application(
         index,
-        offset_s,
-        offset_s + duration,
+        t0,
+        t0 + (stop - start) / rate_hz,
         klass,
         peak,
-        offset_s + level.max_time_s,
+        t0 + level.max_time_s,
         None if tone is None else tone.freq_hz,
         None if tone is None else tone.tnr_dB,
         None if tone is None else 10.0 * math.log10(weighted / P_REF_PA**2),
@@ -212,14 +242,18 @@ def noise_test(
     min_length_s: float = 0.5,
     hold_off_s: float = 0.5,
     conditions: dict | None = None,
+    to_pa=None,
 ) -> list[Application]:
     """Every application of a record judged: the spans of ``trigger`` above ``trigger_above``
     (:func:`application_spans`), or the whole record without a trigger; ``conditions`` maps a name to a channel of
-    the record's clock (pressure, speed, temperature), read at each application's start and averaged over it."""
-    x = np.asarray(pressure_pa, dtype=float)
-    if len(x) < criteria.window_s * rate_hz:
+    the record's clock (pressure, speed, temperature), read at each application's start and averaged over it.
+
+    The sound, the trigger and the conditions are arrays, or :class:`ChannelStream` read a block at a time (a long
+    record in bounded memory); ``to_pa`` turns the sound's numbers into Pa (None: they are)."""
+    sound = pressure_pa if isinstance(pressure_pa, ChannelStream) else ChannelStream.of_array(pressure_pa, rate_hz)
+    if sound.length < criteria.window_s * rate_hz:
         raise InputError(
-            f"the record lasts {len(x) / rate_hz:.4g} s, shorter than the {criteria.window_s:g} s whose spectrum "
+            f"the record lasts {sound.length / rate_hz:.4g} s, shorter than the {criteria.window_s:g} s whose spectrum "
             "judges a tone (at 4 Hz resolution)",
             parameter="duration",
         )
@@ -229,28 +263,31 @@ def noise_test(
             f"judges a tone, got {min_length_s:g} s",
             parameter="min_length_s",
         )
+    channels = {
+        name: v if isinstance(v, ChannelStream) else ChannelStream.of_array(v, rate_hz, name)
+        for name, v in {"trigger": trigger, **(conditions or {})}.items()
+        if v is not None
+    }
+    for name, channel in channels.items():
+        if channel.length != sound.length:
+            raise InputError(
+                f"the {name if name == 'trigger' else f'condition channel {name!r}'} has {channel.length} samples and "
+                f"the sound {sound.length}: they must share one clock",
+                parameter="trigger" if name == "trigger" else "conditions",
+            )
     if trigger is None:
-        spans = [(0, len(x))]
+        spans = [(0, sound.length)]
     else:
-        if len(trigger) != len(x):
-            raise InputError(
-                f"the trigger has {len(trigger)} samples and the sound {len(x)}: they must share one clock",
-                parameter="trigger",
-            )
-        spans = application_spans(trigger, rate_hz, trigger_above, min_length_s, hold_off_s)
-    conditions = {name: np.asarray(v, dtype=float) for name, v in (conditions or {}).items()}
-    for name, values in conditions.items():
-        if len(values) != len(x):
-            raise InputError(
-                f"the condition channel {name!r} has {len(values)} samples and the sound {len(x)}: they must share "
-                "one clock",
-                parameter="conditions",
-            )
+        spans = application_spans(channels["trigger"], rate_hz, trigger_above, min_length_s, hold_off_s)
     out = []
     for i, (a, b) in enumerate(spans, start=1):
-        judged = judge_application(x[a:b], rate_hz, criteria, index=i, offset_s=a / rate_hz)
-        read = tuple((name, float(v[a]), float(np.mean(v[a:b]))) for name, v in conditions.items())
-        out.append(dataclasses.replace(judged, conditions=read))
+        judged = judge_span(sound, a, b, criteria, index=i, to_pa=to_pa)
+        read = []
+        for name in conditions or {}:
+            channel = channels[name]
+            total = sum(float(np.sum(block)) for block in channel.blocks(a, b))
+            read.append((name, float(channel.read(a, a + 1)[0]), total / (b - a)))
+        out.append(dataclasses.replace(judged, conditions=tuple(read)))
     return out
 
 

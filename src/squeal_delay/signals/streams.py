@@ -1,0 +1,149 @@
+"""A channel read in pieces: long dynamometer records (minutes to hours at 51.2 kHz) analysed in bounded memory.
+
+:func:`open_stream` opens one channel of a recording as a :class:`ChannelStream`, whose :meth:`ChannelStream.read`
+gives any span of samples and :meth:`ChannelStream.blocks` the record block by block. Sound files (WAV, FLAC) are
+read from the file a span at a time (libsndfile seeks), so their length is not bounded by the memory of one read;
+the other formats are read whole by :func:`squeal_delay.signals.measured.read_signal` (at most
+:data:`squeal_delay.signals.samples.MAX_SIGNAL_SAMPLES` samples) and served from memory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from squeal_delay.errors import SignalError
+from squeal_delay.io import input_file_problem
+from squeal_delay.signals.instruments import _channel_number, _wav_data_end
+from squeal_delay.signals.measured import read_signal
+from squeal_delay.signals.readers import read_recording
+
+__all__ = ["BLOCK_SAMPLES", "MAX_STREAM_SAMPLES", "ChannelStream", "open_stream"]
+
+#: The samples of one block (2^18: 5.1 s at 51.2 kHz, 2 MB).
+BLOCK_SAMPLES = 1 << 18
+
+#: The longest record streamed: 1e10 samples (54 hours at 51.2 kHz).
+MAX_STREAM_SAMPLES = 10_000_000_000
+
+
+@dataclass(frozen=True)
+class ChannelStream:
+    """One channel of a recording, read a span at a time: its ``path``, ``channel`` name, ``rate_hz``, ``length``
+    in samples and the ``unit`` its file names (None if none)."""
+
+    path: str
+    channel: str
+    rate_hz: float
+    length: int
+    unit: str | None
+    _reader: Callable[[int, int], np.ndarray]
+
+    @classmethod
+    def of_array(cls, values, rate_hz: float, name: str = "array", unit: str | None = None) -> ChannelStream:
+        """A stream over samples already in memory."""
+        values = np.asarray(values, dtype=float)
+        return cls(name, name, float(rate_hz), len(values), unit, lambda a, b: values[a:b])
+
+    @property
+    def duration_s(self) -> float:
+        return self.length / self.rate_hz
+
+    def read(self, start: int, stop: int) -> np.ndarray:
+        """Samples ``start`` to ``stop`` (clipped to the record), checked finite."""
+        start, stop = max(int(start), 0), min(int(stop), self.length)
+        if stop <= start:
+            return np.zeros(0)
+        values = np.asarray(self._reader(start, stop), dtype=float)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            raise SignalError(
+                f"{self.path} ({self.channel}): sample {start + int(np.argmax(bad))} is NaN or infinite", None
+            )
+        return values
+
+    def blocks(self, start: int = 0, stop: int | None = None, size: int = BLOCK_SAMPLES) -> Iterator[np.ndarray]:
+        """Samples ``start`` to ``stop`` (the end by default), ``size`` at a time."""
+        stop = self.length if stop is None else min(stop, self.length)
+        for a in range(max(start, 0), stop, size):
+            yield self.read(a, min(a + size, stop))
+
+
+def _sound_stream(path: Path, channel, rate) -> ChannelStream:
+    import soundfile as sf
+
+    try:
+        info = sf.info(str(path))
+    except Exception as err:  # libsndfile's own message says what it could not read
+        raise SignalError(
+            f"{path}: not a readable {path.suffix[1:].upper()} file ({str(err).split(':', 1)[-1].strip()[:160]})"
+        ) from None
+    if info.frames <= 0:
+        raise SignalError(f"{path}: the sound file holds no samples")
+    if info.frames > MAX_STREAM_SAMPLES:
+        raise SignalError(f"{path}: {info.frames:.4g} frames, more than the {MAX_STREAM_SAMPLES:.3g} streamed")
+    if path.suffix.lower() == ".wav":
+        declared = _wav_data_end(path)
+        if declared is not None and declared[0] > declared[1]:
+            raise SignalError(
+                f"{path}: the WAV file is truncated: its data chunk ends at byte {declared[0]}, the file at "
+                f"{declared[1]}"
+            )
+    if rate is not None and abs(rate - info.samplerate) > 1e-9 * info.samplerate:
+        raise SignalError(
+            f"{path}: the sampling rate given, {rate:g} Hz, disagrees with the file's {info.samplerate} Hz: leave it "
+            "out",
+            "--sampling-rate-hz",
+        )
+    index = _channel_number(path, channel, info.channels)
+
+    def read(a: int, b: int) -> np.ndarray:
+        try:
+            with sf.SoundFile(str(path)) as handle:
+                handle.seek(a)
+                data = handle.read(b - a, dtype="float64", always_2d=True)
+        except Exception as err:
+            problem = str(err).split(":", 1)[-1].strip()[:160]
+            raise SignalError(f"{path}: the sound data cannot be decoded ({problem}): the file is damaged") from None
+        if len(data) < b - a:
+            raise SignalError(
+                f"{path}: the file is truncated: it declares {info.frames} frames and holds {a + len(data)}"
+            )
+        return data[:, index]
+
+    return ChannelStream(
+        str(path), f"channel {index + 1} of {info.channels}", float(info.samplerate), int(info.frames), None, read
+    )
+
+
+def open_stream(path, channel=None, sampling_rate_hz=None, time_unit=None, constant_ok: bool = False) -> ChannelStream:
+    """One channel of the recording at ``path`` as a stream (module doc); errors as
+    :func:`squeal_delay.signals.measured.read_signal`'s. ``constant_ok`` takes a channel that never changes (a
+    trigger or a condition channel: no brake applied, a steady temperature), which a sound may not be."""
+    if str(path).strip() == "":
+        raise SignalError("the signal path is empty: give a signal file")
+    path = Path(path)
+    problem = input_file_problem(path)
+    if problem is not None:
+        raise SignalError(f"{path}: {problem}")
+    if path.suffix.lower() in (".wav", ".flac"):
+        return _sound_stream(path, channel, sampling_rate_hz)
+    if constant_ok:
+        rec = read_recording(path, sampling_rate_hz, channel, time_unit)
+        rate = rec.sampling_rate_hz or sampling_rate_hz
+        if rate is None:
+            raise SignalError(f"{path}: channel {rec.channel!r} gives no sampling rate: give it", "--sampling-rate-hz")
+        values = np.asarray(rec.values, dtype=float)
+        return ChannelStream(str(path), rec.channel, float(rate), len(values), rec.unit, lambda a, b: values[a:b])
+    sig = read_signal(path, sampling_rate_hz, channel, time_unit=time_unit)
+    return ChannelStream(
+        str(path),
+        sig.channel,
+        sig.sampling_rate_hz,
+        len(sig.values),
+        sig.unit,
+        lambda a, b: sig.values[a:b],
+    )

@@ -1,0 +1,33 @@
+"""A channel read in pieces: any span of a sound file equals the same samples read whole by soundfile."""
+
+import numpy as np
+import pytest
+import soundfile
+
+from squeal_delay.errors import SignalError
+from squeal_delay.signals.streams import ChannelStream, open_stream
+
+
+def test_spans_and_blocks_of_a_flac_are_its_samples(tmp_path):
+    rate = 44100
+    x = np.random.default_rng(1).integers(-30000, 30000, size=(300_001, 2)).astype(np.int16)
+    soundfile.write(tmp_path / "r.flac", x, rate)
+    whole, _ = soundfile.read(tmp_path / "r.flac", dtype="float64")
+    stream = open_stream(tmp_path / "r.flac", "2")
+    assert (stream.rate_hz, stream.length, stream.channel) == (rate, 300_001, "channel 2 of 2")
+    assert np.array_equal(stream.read(12345, 54321), whole[12345:54321, 1])
+    assert np.array_equal(np.concatenate(list(stream.blocks(size=77_777))), whole[:, 1])
+    assert len(stream.read(299_990, 400_000)) == 11  # clipped to the record
+
+
+def test_a_truncated_wav_and_a_nan_are_named(tmp_path):
+    x = np.sin(np.arange(100_000) / 10.0).astype(np.float32)
+    soundfile.write(tmp_path / "w.wav", x, 48000, subtype="FLOAT")
+    data = (tmp_path / "w.wav").read_bytes()
+    (tmp_path / "cut.wav").write_bytes(data[: len(data) // 2])
+    with pytest.raises(SignalError, match="truncated"):
+        open_stream(tmp_path / "cut.wav")
+    values = np.ones(10)
+    values[7] = np.nan
+    with pytest.raises(SignalError, match="sample 7 is NaN"):
+        ChannelStream.of_array(values, 100.0).read(0, 10)
