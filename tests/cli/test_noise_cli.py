@@ -213,3 +213,42 @@ def test_a_record_longer_than_memory_reads_is_streamed_under_a_2_gb_limit(tmp_pa
     level = 20 * math.log10(0.2 / 20e-6) + float(a_weighting_db(2500.0))
     assert all(a["peak_level_dBA"] == pytest.approx(level, abs=0.1) for a in apps if a["squeal"])
     assert out["occurrence_percent"] == 50.0
+
+
+def test_a_long_tdms_record_is_streamed_under_a_2_gb_limit(tmp_path):
+    """A 4-minute TDMS record as a rig writes it, a segment a second (npTDMS): the microphone in Pa and the brake
+    pressure, past the whole-file readers' 1e7 samples, judged under a 2 GB address-space limit."""
+    import resource
+
+    from nptdms import ChannelObject, TdmsWriter
+
+    rate, seconds = 51200, 240
+    rng = np.random.default_rng(0)
+    with TdmsWriter(tmp_path / "long.tdms") as writer:
+        for second in range(seconds):
+            t = second + np.arange(rate) / rate
+            applied = (second % 20) in range(5, 10)
+            p = 0.002 * rng.standard_normal(rate)
+            if applied and second % 40 < 20:
+                p += 0.2 * math.sqrt(2) * np.sin(2 * np.pi * 4000.0 * t)
+            props = {"wf_increment": 1 / rate}
+            writer.write_segment(
+                [
+                    ChannelObject("rig", "mic", p.astype(np.float32), properties=props | {"unit_string": "Pa"}),
+                    ChannelObject("rig", "pressure", np.full(rate, 9.0 if applied else 0.0), properties=props),
+                ]
+            )
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+
+    proc = subprocess.run(
+        [str(BIN), "noise", "long.tdms", "--channel", "rig/mic", "--trigger-channel", "rig/pressure",
+         "--trigger-above", "4", "--format", "json"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=600, preexec_fn=limit,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    apps = json.loads(proc.stdout)["applications"]
+    assert len(apps) == 12 and [a["squeal"] for a in apps] == [i % 2 == 0 for i in range(12)]
+    level = 20 * math.log10(0.2 / 20e-6) + float(a_weighting_db(4000.0))
+    assert all(a["peak_level_dBA"] == pytest.approx(level, abs=0.1) for a in apps if a["squeal"])

@@ -31,3 +31,26 @@ def test_a_truncated_wav_and_a_nan_are_named(tmp_path):
     values[7] = np.nan
     with pytest.raises(SignalError, match="sample 7 is NaN"):
         ChannelStream.of_array(values, 100.0).read(0, 10)
+
+
+def test_a_tdms_waveform_past_the_whole_file_limit_is_read_in_spans(tmp_path, monkeypatch):
+    """A LabVIEW-style waveform (wf_increment) written by npTDMS in several segments, longer than the whole-file
+    readers take (the limit lowered here to keep the file small): its spans are its samples, its unit as written."""
+    from nptdms import ChannelObject, TdmsWriter
+
+    import squeal_delay.signals.streams as streams
+
+    monkeypatch.setattr(streams, "MAX_SIGNAL_SAMPLES", 50_000)
+    parts = [np.random.default_rng(k).standard_normal(30_000) for k in range(4)]
+    with TdmsWriter(tmp_path / "long.tdms") as writer:
+        for part in parts:
+            writer.write_segment(
+                [ChannelObject("rig", "mic", part, properties={"wf_increment": 1 / 51200, "unit_string": "Pa"})]
+            )
+    whole = np.concatenate(parts)
+    stream = open_stream(tmp_path / "long.tdms", "rig/mic")
+    assert (stream.length, stream.rate_hz, stream.unit, stream.channel) == (120_000, 51200.0, "Pa", "rig/mic")
+    assert np.array_equal(stream.read(29_000, 61_000), whole[29_000:61_000])  # across segments
+    assert np.array_equal(np.concatenate(list(stream.blocks(size=17_000))), whole)
+    with pytest.raises(SignalError, match="disagrees"):
+        open_stream(tmp_path / "long.tdms", "rig/mic", sampling_rate_hz=48000.0)

@@ -2,9 +2,11 @@
 
 :func:`open_stream` opens one channel of a recording as a :class:`ChannelStream`, whose :meth:`ChannelStream.read`
 gives any span of samples and :meth:`ChannelStream.blocks` the record block by block. Sound files (WAV, FLAC) are
-read from the file a span at a time (libsndfile seeks), so their length is not bounded by the memory of one read;
-the other formats are read whole by :func:`squeal_delay.signals.measured.read_signal` (at most
-:data:`squeal_delay.signals.samples.MAX_SIGNAL_SAMPLES` samples) and served from memory.
+read from the file a span at a time (libsndfile seeks), and so is a TDMS waveform channel (with ``wf_increment``)
+named by the user and longer than the whole-file readers take (npTDMS reads a slice of a channel); their length is
+not bounded by the memory of one read. The other formats and channels are read whole by
+:func:`squeal_delay.signals.measured.read_signal` (at most :data:`squeal_delay.signals.samples.MAX_SIGNAL_SAMPLES`
+samples) and served from memory.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from squeal_delay.io import input_file_problem
 from squeal_delay.signals.instruments import _channel_number, _wav_data_end
 from squeal_delay.signals.measured import read_signal
 from squeal_delay.signals.readers import read_recording
+from squeal_delay.signals.samples import MAX_SIGNAL_SAMPLES
 
 __all__ = ["BLOCK_SAMPLES", "MAX_STREAM_SAMPLES", "ChannelStream", "open_stream"]
 
@@ -119,6 +122,57 @@ def _sound_stream(path: Path, channel, rate) -> ChannelStream:
     )
 
 
+def _tdms_stream(path: Path, channel, rate) -> ChannelStream | None:
+    """A TDMS channel with a ``wf_increment`` (as LabVIEW writes a waveform) past the whole-file readers' size,
+    read a span at a time; None for a smaller file or a channel without one (read whole, with every check of
+    :func:`squeal_delay.signals.readers.read_recording`)."""
+    import math
+
+    from nptdms import TdmsFile
+
+    try:
+        with TdmsFile.open(str(path)) as handle:
+            found = [(g.name, c.name, c) for g in handle.groups() for c in g.channels()]
+            chosen = [(g, n, c) for g, n, c in found if channel is not None and (f"{g}/{n}" == channel or n == channel)]
+            if len(chosen) != 1:
+                return None  # no channel, several of the name, or the default one: the whole-file reader decides
+            group, name, ch = chosen[0]
+            length, increment = len(ch), ch.properties.get("wf_increment")
+            unit = ch.properties.get("unit_string")
+    except Exception:
+        return None  # a damaged file: the whole-file reader names the problem
+    if length <= MAX_SIGNAL_SAMPLES or increment is None:
+        return None
+    increment = float(increment)
+    if not (math.isfinite(increment) and increment > 0):
+        return None
+    from_file = 1.0 / increment
+    if rate is not None and abs(rate - from_file) > 1e-6 * from_file:
+        raise SignalError(
+            f"{path}: the sampling rate given, {rate:g} Hz, disagrees with channel {name!r}'s wf_increment "
+            f"({from_file:.6g} Hz): leave it out",
+            "--sampling-rate-hz",
+        )
+    if length > MAX_STREAM_SAMPLES:
+        raise SignalError(f"{path}: {length:.4g} samples, more than the {MAX_STREAM_SAMPLES:.3g} streamed")
+
+    def read(a: int, b: int) -> np.ndarray:
+        try:
+            with TdmsFile.open(str(path)) as handle:
+                data = np.asarray(handle[group][name][a:b], dtype=float)
+        except Exception as err:
+            raise SignalError(
+                f"{path}: channel {name!r} cannot be read ({err.__class__.__name__}: {str(err)[:160]})"
+            ) from None
+        if len(data) < b - a:
+            raise SignalError(f"{path}: channel {name!r} ends at sample {a + len(data)}, short of {length}")
+        return data
+
+    return ChannelStream(
+        str(path), f"{group}/{name}", from_file, int(length), (str(unit).strip() or None) if unit else None, read
+    )
+
+
 def open_stream(path, channel=None, sampling_rate_hz=None, time_unit=None, constant_ok: bool = False) -> ChannelStream:
     """One channel of the recording at ``path`` as a stream (module doc); errors as
     :func:`squeal_delay.signals.measured.read_signal`'s. ``constant_ok`` takes a channel that never changes (a
@@ -131,6 +185,10 @@ def open_stream(path, channel=None, sampling_rate_hz=None, time_unit=None, const
         raise SignalError(f"{path}: {problem}")
     if path.suffix.lower() in (".wav", ".flac"):
         return _sound_stream(path, channel, sampling_rate_hz)
+    if path.suffix.lower() == ".tdms":
+        stream = _tdms_stream(path, channel, sampling_rate_hz)
+        if stream is not None:
+            return stream
     if constant_ok:
         rec = read_recording(path, sampling_rate_hz, channel, time_unit)
         rate = rec.sampling_rate_hz or sampling_rate_hz
