@@ -41,6 +41,8 @@ def test_a_tdms_waveform_past_the_whole_file_limit_is_read_in_spans(tmp_path, mo
     import squeal_delay.signals.streams as streams
 
     monkeypatch.setattr(streams, "MAX_SIGNAL_SAMPLES", 50_000)
+    for whole in ("read_signal", "read_recording"):  # the span reader, not the whole-file one, must serve it
+        monkeypatch.setattr(streams, whole, lambda *a, **k: pytest.fail("read whole"))
     parts = [np.random.default_rng(k).standard_normal(30_000) for k in range(4)]
     with TdmsWriter(tmp_path / "long.tdms") as writer:
         for part in parts:
@@ -54,3 +56,26 @@ def test_a_tdms_waveform_past_the_whole_file_limit_is_read_in_spans(tmp_path, mo
     assert np.array_equal(np.concatenate(list(stream.blocks(size=17_000))), whole)
     with pytest.raises(SignalError, match="disagrees"):
         open_stream(tmp_path / "long.tdms", "rig/mic", sampling_rate_hz=48000.0)
+
+
+def test_an_mdf4_channel_past_the_whole_file_limit_is_read_in_spans(tmp_path, monkeypatch):
+    """An ASAM MDF4 logger's file (asammdf), longer than the whole-file readers take (the limit lowered here): its
+    spans are its samples, its rate its time master's, its unit as written."""
+    from asammdf import MDF, Signal
+
+    import squeal_delay.signals.streams as streams
+
+    monkeypatch.setattr(streams, "MAX_SIGNAL_SAMPLES", 50_000)
+    for whole in ("read_signal", "read_recording"):  # the span reader, not the whole-file one, must serve it
+        monkeypatch.setattr(streams, whole, lambda *a, **k: pytest.fail("read whole"))
+    x = np.random.default_rng(4).standard_normal(120_000)
+    t = np.arange(len(x)) / 51200.0
+    with MDF(version="4.10") as mdf:
+        mdf.append([Signal(x, t, name="mic", unit="Pa"), Signal(np.zeros(len(x)), t, name="pressure_bar", unit="bar")])
+        mdf.save(tmp_path / "long.mf4", overwrite=True)
+    stream = open_stream(tmp_path / "long.mf4", "mic")
+    assert (stream.length, stream.unit) == (120_000, "Pa") and stream.rate_hz == pytest.approx(51200.0, rel=1e-9)
+    assert np.array_equal(stream.read(31_000, 97_000), x[31_000:97_000])
+    assert np.array_equal(np.concatenate(list(stream.blocks(size=23_456))), x)
+    trigger = open_stream(tmp_path / "long.mf4", "pressure_bar", constant_ok=True)
+    assert trigger.length == 120_000 and not np.any(trigger.read(0, 1000))

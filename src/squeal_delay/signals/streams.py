@@ -2,11 +2,11 @@
 
 :func:`open_stream` opens one channel of a recording as a :class:`ChannelStream`, whose :meth:`ChannelStream.read`
 gives any span of samples and :meth:`ChannelStream.blocks` the record block by block. Sound files (WAV, FLAC) are
-read from the file a span at a time (libsndfile seeks), and so is a TDMS waveform channel (with ``wf_increment``)
-named by the user and longer than the whole-file readers take (npTDMS reads a slice of a channel); their length is
-not bounded by the memory of one read. The other formats and channels are read whole by
-:func:`squeal_delay.signals.measured.read_signal` (at most :data:`squeal_delay.signals.samples.MAX_SIGNAL_SAMPLES`
-samples) and served from memory.
+read from the file a span at a time (libsndfile seeks), and so are a TDMS waveform channel (with ``wf_increment``)
+and an MDF4 channel named by the user and longer than the whole-file readers take (npTDMS reads a slice of a
+channel, asammdf a record range); their length is not bounded by the memory of one read. The other formats and
+channels are read whole by :func:`squeal_delay.signals.measured.read_signal` (at most
+:data:`squeal_delay.signals.samples.MAX_SIGNAL_SAMPLES` samples) and served from memory.
 """
 
 from __future__ import annotations
@@ -173,6 +173,59 @@ def _tdms_stream(path: Path, channel, rate) -> ChannelStream | None:
     )
 
 
+def _mdf_stream(path: Path, channel, rate) -> ChannelStream | None:
+    """An MDF4 channel named by the user, longer than the whole-file readers take, read a span at a time (asammdf's
+    record offsets); its rate from its time master's first and last stamps, the first 10 000 checked uniform at
+    it. None for a smaller file, a name that is missing or repeated, or a damaged file (the whole-file reader then
+    names the problem)."""
+    import math
+
+    from asammdf import MDF
+
+    if channel is None:
+        return None
+    try:
+        with MDF(str(path)) as handle:
+            places = handle.whereis(channel)
+            if len(places) != 1:
+                return None
+            group, index = places[0]
+            length = int(handle.groups[group].channel_group.cycles_nr)
+            if length <= MAX_SIGNAL_SAMPLES:
+                return None
+            head = np.asarray(handle.get_master(group, record_offset=0, record_count=10_000), dtype=float)
+            last = float(np.asarray(handle.get_master(group, record_offset=length - 1, record_count=1))[0])
+            unit = handle.get(channel, group=group, index=index, record_offset=0, record_count=1).unit
+    except Exception:
+        return None
+    step = (last - head[0]) / (length - 1)
+    if not (math.isfinite(step) and step > 0) or np.max(np.abs(np.diff(head) - step)) > 1e-6 * step:
+        raise SignalError(f"{path}: channel {channel!r}'s time master is not uniform: its stamps are not a rate's")
+    from_file = 1.0 / step
+    if rate is not None and abs(rate - from_file) > 1e-6 * from_file:
+        raise SignalError(
+            f"{path}: the sampling rate given, {rate:g} Hz, disagrees with channel {channel!r}'s time master "
+            f"({from_file:.6g} Hz): leave it out",
+            "--sampling-rate-hz",
+        )
+    if length > MAX_STREAM_SAMPLES:
+        raise SignalError(f"{path}: {length:.4g} samples, more than the {MAX_STREAM_SAMPLES:.3g} streamed")
+
+    def read(a: int, b: int) -> np.ndarray:
+        try:
+            with MDF(str(path)) as handle:
+                data = handle.get(channel, group=group, index=index, record_offset=a, record_count=b - a).samples
+        except Exception as err:
+            raise SignalError(
+                f"{path}: channel {channel!r} cannot be read ({err.__class__.__name__}: {str(err)[:160]})"
+            ) from None
+        return np.asarray(data, dtype=float)
+
+    return ChannelStream(
+        str(path), str(channel), from_file, length, (str(unit).strip() or None) if unit else None, read
+    )
+
+
 def open_stream(path, channel=None, sampling_rate_hz=None, time_unit=None, constant_ok: bool = False) -> ChannelStream:
     """One channel of the recording at ``path`` as a stream (module doc); errors as
     :func:`squeal_delay.signals.measured.read_signal`'s. ``constant_ok`` takes a channel that never changes (a
@@ -185,8 +238,9 @@ def open_stream(path, channel=None, sampling_rate_hz=None, time_unit=None, const
         raise SignalError(f"{path}: {problem}")
     if path.suffix.lower() in (".wav", ".flac"):
         return _sound_stream(path, channel, sampling_rate_hz)
-    if path.suffix.lower() == ".tdms":
-        stream = _tdms_stream(path, channel, sampling_rate_hz)
+    if path.suffix.lower() in (".tdms", ".mf4", ".mdf"):
+        opener = _tdms_stream if path.suffix.lower() == ".tdms" else _mdf_stream
+        stream = opener(path, channel, sampling_rate_hz)
         if stream is not None:
             return stream
     if constant_ok:
