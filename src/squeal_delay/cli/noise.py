@@ -175,10 +175,8 @@ def run_noise(args) -> str:
     try:  # the calibration is checked before any block is read
         sound_pressure_pa(np.zeros(1), sound.unit, args.sensitivity_V_per_Pa)
     except InputError as err:
-        raise UsageError(
-            "--sensitivity-V-per-Pa" if sound.unit in (None, "V", "mV", "Pa", "mPa", "kPa") else "--channel",
-            f"{sound.path} ({sound.channel}): {err}",
-        ) from None
+        option = "--channel" if err.parameter == "unit" else "--sensitivity-V-per-Pa"  # the unit is the channel's
+        raise UsageError(option, f"{sound.path} ({sound.channel}): {err}") from None
 
     def to_pa(values):
         return sound_pressure_pa(values, sound.unit, args.sensitivity_V_per_Pa)

@@ -48,7 +48,9 @@ __all__ = [
     "crossing_branches",
     "crossing_rows",
     "delay_free_roots",
+    "mode_participation",
     "onset_mode",
+    "shape_table",
     "stability_summary",
     "sweep_frequencies",
 ]
@@ -198,14 +200,27 @@ def onset_mode(result: CoupledStability) -> tuple[np.ndarray, np.ndarray] | None
         return None
     first = min(result.destabilizing, key=lambda b: b.first_delay_s)
     _, right, _ = _null_space(result.model, 1j * first.omega_rad_s, first.first_delay_s)
-    v = right[:, 0]
-    v = v / np.linalg.norm(v)
+    return mode_participation(result.model.mass_kg, right[:, 0])
+
+
+def mode_participation(mass_kg: np.ndarray, vector: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A mode's shape, ``vector`` scaled to unit length with its largest entry real and positive, and each degree
+    of freedom's participation: the share of the mode's kinetic energy, v_i conj((M v)_i), real parts summing to 1
+    (|v_i|^2 where M gives no positive energy)."""
+    v = vector / np.linalg.norm(vector)
     big = int(np.argmax(np.abs(v)))
     v = v * (abs(v[big]) / v[big])
-    energy = (v * np.conj(result.model.mass_kg @ v)).real
+    energy = (v * np.conj(mass_kg @ v)).real
     total = float(np.sum(energy))
-    share = energy / total if total > 0 else np.abs(v) ** 2
-    return v, share
+    return v, (energy / total if total > 0 else np.abs(v) ** 2)
+
+
+def shape_table(names, shape, share) -> dict:
+    """A mode's shape and participation per degree of freedom, by name, as JSON: ``{real, imag, participation}``."""
+    return {
+        name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
+        for name, v, p in zip(names, shape, share)
+    }
 
 
 def _scaled(model: CoupledModel):
@@ -510,15 +525,8 @@ def stability_summary(result: CoupledStability) -> dict:
     ascending delay, and the onset mode (:func:`onset_mode`) as real and imaginary parts and participation per
     degree of freedom (None without a margin > 0)."""
     onset = onset_mode(result)
-    mode = None
-    if onset is not None:
-        shape, share = onset
-        mode = {
-            name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
-            for name, v, p in zip(result.model.dof_names, shape, share)
-        }
     return {
-        "onset_mode": mode,
+        "onset_mode": None if onset is None else shape_table(result.model.dof_names, *onset),
         "dof": result.model.dof,
         "unstable_at_zero_delay": result.unstable_at_zero_delay,
         "delay_independent": result.delay_independent,

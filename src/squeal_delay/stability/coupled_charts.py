@@ -20,7 +20,7 @@ import scipy.linalg
 from squeal_delay.errors import InputError
 from squeal_delay.io import write_columns, write_csv, write_json
 from squeal_delay.model.coupled import FrictionModel
-from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
+from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots, mode_participation
 
 __all__ = [
     "CEA_COLUMNS",
@@ -157,14 +157,8 @@ def flutter_mode(model: FrictionModel, coefficient: float) -> tuple[complex, np.
     values, vectors = scipy.linalg.eig(a0 + a1)
     upper = values.imag >= -1e-9 * np.maximum(np.abs(values), 1.0)
     k = int(np.flatnonzero(upper)[np.argmax(values[upper].real)])
-    n = len(model.mass_kg)
-    v = vectors[:n, k]
-    v = v / np.linalg.norm(v)
-    big = int(np.argmax(np.abs(v)))
-    v = v * (abs(v[big]) / v[big])
-    energy = (v * np.conj(model.mass_kg @ v)).real
-    total = float(np.sum(energy))
-    return complex(values[k]), v, (energy / total if total > 0 else np.abs(v) ** 2)
+    shape, share = mode_participation(model.mass_kg, vectors[: len(model.mass_kg), k])
+    return complex(values[k]), shape, share
 
 
 def write_friction_chart(chart: FrictionChart, counts_parquet, curves_csv, chart_json, summary: dict) -> None:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from squeal_delay.model.sheet import SheetModel
+from squeal_delay.stability.coupled import shape_table
 from squeal_delay.stability.coupled_charts import (
     CEA_COLUMNS,
     FrictionChart,
@@ -44,13 +45,6 @@ TABLE_COLUMNS = (
 )
 
 
-def _shape(names, shape, share) -> dict:
-    return {
-        name: {"real": float(v.real), "imag": float(v.imag), "participation": float(p)}
-        for name, v, p in zip(names, shape, share)
-    }
-
-
 def cea_picture(item: SheetModel, points: int, delayed_points: int, count: int) -> tuple[dict, dict]:
     """The CEA picture of a sheet model over its friction range: the table of
     :func:`squeal_delay.stability.coupled_charts.cea_table` (columns :data:`CEA_COLUMNS`), on ``points`` friction
@@ -78,7 +72,7 @@ def cea_picture(item: SheetModel, points: int, delayed_points: int, count: int) 
     if mu is not None:
         root, shape, share = flutter_mode(friction, mu)
         summary["flutter_root"] = {"real": root.real, "imag": root.imag, "freq_hz": root.imag / (2 * np.pi)}
-        summary["flutter_mode"] = _shape(friction.dof_names, shape, share)
+        summary["flutter_mode"] = shape_table(friction.dof_names, shape, share)
     return table, summary
 
 
