@@ -164,6 +164,7 @@ def test_without_a_trigger_a_wav_file_is_one_application_in_pascal(rig):
         ),
         (["--threshold-dBA", "nan"], "--threshold-dBA", "finite"),
         (["--sensitivity-V-per-Pa", "0"], "--sensitivity-V-per-Pa", "> 0"),
+        (["--sensitivity-V-per-Pa", "1e300"], "--sensitivity-V-per-Pa", "1e-12 .. 1e6"),
         (
             ["--trigger-channel", "rig/pressure", "--trigger-above", "1", "--min-length-s", "0.1"],
             "--min-length-s",

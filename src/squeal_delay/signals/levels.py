@@ -154,10 +154,10 @@ class Calibration:
             )
         if self.unit == "V":
             s = self.sensitivity
-            if s is None or isinstance(s, bool) or not (isinstance(s, (int, float)) and math.isfinite(s) and s > 0):
+            if s is None or isinstance(s, bool) or not (isinstance(s, (int, float)) and 1e-12 <= s <= 1e6):
                 per = "V/Pa" if self.quantity == "sound_pressure" else "V/(m/s^2)"
-                raise InputError(
-                    f"a channel in V needs its sensitivity in {per}, a number > 0, got {s!r}", parameter="sensitivity"
+                raise InputError(  # past these, a pascal's square under- or overflows
+                    f"a channel in V needs its sensitivity in {per}, 1e-12 .. 1e6, got {s!r}", parameter="sensitivity"
                 )
         elif self.sensitivity is not None:
             raise InputError(
