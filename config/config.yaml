@@ -151,15 +151,30 @@ orbits:
   check_duration_s: 4.0       # run length cap of those simulations
   check_dt_s: 1.0e-6          # and their step: at the pipeline's 1e-5 s the kink of max() makes settled peaks jitter by 1e-4
 
-# A test campaign: the squeal events of every recording of a recording sheet (one job each), matched to the
-# mode sheet's onset frequencies. sheet: null runs the bundled stand-in campaign (five closed-form records in
-# five formats, written at build time; see data/campaign/README.md).
+# A test campaign: every recording of a recording sheet (one job each). An acceleration record's squeal events
+# (Sec. 5) are matched to the mode sheet's onset frequencies; a sound-pressure record's brake applications are
+# judged as SAE J2521 counts squeal (docs/noise.md). sheet: null runs the bundled stand-in campaign, written at
+# build time: five closed-form acceleration records in five formats (data/campaign/README.md) and three sections
+# of a synthetic J2521-like noise test (data/noise_test/README.md). None of it is a measurement.
 campaign:
   sheet: null
   threshold: null
   threads_per_job: 1
   mem_mb_per_job: 2000
   runtime_min_per_job: 10
+  noise:
+    threshold_dBA: 70.0       # SAE J2521: squeal from LAFmax >= 70 dB(A)
+    band_hz: null             # null: by each recording's rig (corner 1250-16000 Hz, no_corner 2000-16000 Hz)
+    window_s: 0.5             # the spectrum around the level's peak that gives the dominant tone (4 Hz lines)
+    min_length_s: 0.5
+    hold_off_s: 0.5
+    # ASSUMPTION: a squeal belongs to a predicted mode when its pitch lies within 10 % of the mode's onset
+    # frequency (the paper compares one squeal with one mode, Sec. 5, and states no tolerance).
+    match_tolerance_rel: 0.1
+    pressure_bins: null       # bin edges in the channels' unit; null: auto_bins equal bins over the test's range
+    speed_bins: null
+    temperature_bins: null
+    auto_bins: 4
 
 # Coupled modes (beyond the paper): each model of the models sheet (a brake's reduced model of n degrees of
 # freedom with friction, config/coupled/*.yaml) gets its exact crossing table, its CEA picture over the friction

@@ -594,6 +594,10 @@ def workdir(tmp_path_factory):
     (d / "rec_pad.tsv").write_text(sheet + "r1\ttone.wav\tPad\n")
     (d / "rec_events.tsv").write_text(sheet + "events.csv\ttone.wav\t1\n")
     (d / "rec_long.tsv").write_text(sheet + "a" * 100 + "\ttone.wav\t1\n")
+    noise = "recording\tpath\tchannel\tquantity\ttrigger_channel\ttrigger_above\n"
+    (d / "rec_trigger.tsv").write_text(noise + "r1\ttone.wav\t1\tsound_pressure\t3\t1\n")
+    (d / "rec_rig.tsv").write_text("recording\tpath\trig\nr1\ttone.wav\tcorner\n")
+    (d / "rec_level.tsv").write_text(noise.replace("\ttrigger_above", "") + "r1\ttone.wav\t1\tsound_pressure\t1\n")
     mode_header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "modes_propensity.tsv").write_text(mode_header + "propensity.csv\t1500\t0.005\t3e7\n")
     (d / "modes_zeros.tsv").write_text(mode_header + "m" + "0" * 20 + "\t1500\t0.005\t3e7\n")
@@ -675,6 +679,14 @@ CONFIG_CASES = [
     (["--config", "campaign={sheet: rec_pad.tsv}"], "channels of a sound file are numbered from 1"),
     (["--config", "campaign={sheet: rec_events.tsv}"], "'events.csv' ends in .csv"),
     (["--config", "campaign={sheet: rec_long.tsv}"], "repeated 100 times"),
+    # a noise test: the sheet's sound-pressure columns and the config's criteria
+    (["--config", "campaign={sheet: rec_trigger.tsv}"], "column 'trigger_channel'"),
+    (["--config", "campaign={sheet: rec_rig.tsv}"], "column 'rig' is for a record of sound pressure"),
+    (["--config", "campaign={sheet: rec_level.tsv}"], "without 'trigger_above'"),
+    (["--config", "campaign={noise: {band_hz: [3000, 1000]}}"], "campaign.noise.band_hz"),
+    (["--config", "campaign={noise: {match_tolerance_rel: 2}}"], "campaign.noise.match_tolerance_rel"),
+    (["--config", "campaign={noise: {speed_bins: [50, 10]}}"], "campaign.noise.speed_bins"),
+    (["--config", "campaign={noise: {min_length_s: 0.1}}"], "campaign.noise.min_length_s"),
     (["--config", "mode_sheet=modes_propensity.tsv"], "'propensity.csv' ends in .csv"),
     (["--config", "mode_sheet=modes_zeros.tsv"], "'0' repeated 20 times"),
     # coupled models: the models sheet and every model file it names

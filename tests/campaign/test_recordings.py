@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from squeal_delay.campaign.recordings import match_modes, read_recording_sheet, recording_event_rows
+from squeal_delay.campaign.recordings import Recording, match_modes, read_recording_sheet, recording_event_rows
 from squeal_delay.errors import RecordingSheetError
 from squeal_delay.signals.measured import EventSpec, RecordSpec, record_signal
 from squeal_delay.stability.modesheet import propensity_table, read_mode_sheet
@@ -89,6 +89,14 @@ def test_events_are_matched_to_the_nearest_onset_frequency_or_the_given_mode(tmp
         ("recording\tpath\tsampling_rate_hz\na\tx.npy\tfast\n", "text where a number belongs"),
         ("recording\tpath\tmode\na\tx.csv\tm9\n", "'m9' is not a mode of the mode sheet"),
         ("recording\tpath\na b\tx.csv\n", "column 'recording'"),
+        ("recording\tpath\tquantity\na\tx.wav\tvelocity\n", "column 'quantity'"),
+        ("recording\tpath\tquantity\ttrigger_channel\na\tx.wav\tsound_pressure\tp\n", "without 'trigger_above'"),
+        ("recording\tpath\tquantity\ttrigger_above\na\tx.wav\tsound_pressure\t1\n", "without 'trigger_channel'"),
+        ("recording\tpath\trig\na\tx.wav\tcorner\n", "column 'rig' is for a record of sound pressure"),
+        ("recording\tpath\tquantity\tspeed_channel\na\tx.wav\tacceleration\tv\n", "'speed_channel' is for"),
+        ("recording\tpath\tquantity\trig\na\tx.wav\tsound_pressure\tcar\n", "column 'rig'"),
+        ("recording\tpath\tsensitivity\na\tx.wav\t0\n", "column 'sensitivity'"),
+        ("recording\tpath\tsensitivity\na\tx.wav\t1e300\n", "column 'sensitivity'"),
     ],
 )
 def test_a_bad_recording_sheet_is_named_by_row_and_column(tmp_path, rows, problem):
@@ -110,3 +118,33 @@ def test_the_stand_in_campaign_is_deterministic_and_holds_its_stated_events(tmp_
     found = {r.name: recording_event_rows(r) for r in read_recording_sheet(tmp_path / "a" / "recordings.tsv")}
     for name, _, _, _, spec in STAND_IN_CAMPAIGN:
         assert [round(e["center_freq_hz"]) for e in found[name]] == [round(e.f_bounded_hz) for e in spec.events]
+
+
+def test_the_noise_columns_are_read_as_given(tmp_path):
+    sheet = tmp_path / "recordings.tsv"
+    sheet.write_text(
+        "recording\tpath\tchannel\tquantity\tsensitivity\ttrigger_channel\ttrigger_above\tpressure_channel\t"
+        "speed_channel\ttemperature_channel\trig\n"
+        "d\tdyno.tdms\tmic\tsound_pressure\t0.05\tp\t2.5\tp\tv\tT\tno_corner\n"
+        "e\tpad.wav\t1\t\t0.01\t\t\t\t\t\t\n"
+    )
+    d, e = read_recording_sheet(sheet)
+    assert (d.quantity, d.sensitivity, d.trigger_channel, d.trigger_above, d.rig) == (
+        "sound_pressure", 0.05, "p", 2.5, "no_corner"
+    )  # fmt: skip
+    assert d.conditions == {"pressure": "p", "speed": "v", "temperature": "T"}
+    assert (e.quantity, e.sensitivity, e.trigger_channel, e.rig, e.conditions) == ("acceleration", 0.01, None, "corner", {})
+
+
+def test_an_accelerometer_in_volts_is_read_in_m_s2(tmp_path):
+    """A WAV of no unit with the sheet's 10 mV/(m/s^2): the events' level is the acceleration's."""
+    spec = RecordSpec((EventSpec(0.3, 0.7, 1730.0, 1700.0),), duration_s=1.0, seed=7)
+    x = record_signal(spec)["value"]
+    sf.write(str(tmp_path / "pad.wav"), 0.01 * x, int(spec.sampling_rate_hz), subtype="FLOAT")
+    volts = Recording("v", str(tmp_path / "pad.wav"), "1")
+    calibrated = Recording("c", str(tmp_path / "pad.wav"), "1", sensitivity=0.01)
+    assert np.allclose(calibrated.read().values, volts.read().values / 0.01, rtol=1e-6)
+    assert calibrated.read().unit == "m/s^2"
+    (a,), (b,) = recording_event_rows(volts), recording_event_rows(calibrated)
+    assert b["peak_level"] == pytest.approx(a["peak_level"] / 0.01, rel=1e-6)
+    assert b["center_freq_hz"] == a["center_freq_hz"]

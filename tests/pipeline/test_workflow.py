@@ -137,6 +137,20 @@ FIGURE_TARGETS = {
     "fig_unstable_count": {"stability_scan", "stability_table", "fig_unstable_count"},
     "fig_campaign": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign"},
     "fig_campaign_drops": {"campaign_stand_in", "recording_events", "campaign_events", "fig_campaign_drops"},
+    "fig_noise_matrix": {
+        "campaign_stand_in",
+        "recording_applications",
+        "campaign_applications",
+        "campaign_occurrence",
+        "fig_noise_matrix",
+    },
+    "fig_occurrence": {
+        "campaign_stand_in",
+        "recording_applications",
+        "campaign_applications",
+        "campaign_occurrence",
+        "fig_occurrence",
+    },
     "fig_orbit_delay": {"orbit_branch_delay", "orbit_checks", "fig_orbit_delay"},
     "fig_orbit_coupling": {"orbit_branch_coupling", "orbit_checks", "fig_orbit_coupling"},
     "fig_map_orbits": {
@@ -437,6 +451,33 @@ def test_the_stand_in_campaign_builds_with_its_events(workdir):
     found = [(r["recording"], round(float(r["center_freq_hz"]))) for r in rows]
     assert found == [("dyno_01", 1690), ("dyno_02", 1695), ("dyno_02", 3100), ("dyno_03", 1700), ("vehicle_02", 2450)]
     assert all(r["mode"] for r in rows)  # each matched to a mode of the bundled mode sheet
+
+
+def test_the_stand_in_noise_test_builds_its_applications_and_occurrence(workdir):
+    """The three J2521-like sections through the pipeline: every application of the recipe, its class, and the
+    occurrence; each squeal matched to a mode or not by the 10 % tolerance of the config."""
+    import csv
+
+    from squeal_delay.campaign.j2521 import SECTIONS
+
+    proc = snakemake(workdir, "results/campaign/occurrence.csv")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    with open(workdir / "results/campaign/applications.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [r["recording"] for r in rows] == [s[0] for s in SECTIONS for _ in s[6]]
+    want = {"squeal": "squeal", "soft_squeal": "quiet", "moan": "low_frequency", "brush": "broadband"}
+    want |= {"voice": "broadband", "silent": "quiet"}
+    assert [r["class"] for r in rows] == [want[sound] for s in SECTIONS for sound, *_ in s[6]]
+    for r in rows:
+        if r["squeal"] == "true":
+            onset, f = float(r["mode_onset_freq_hz"]), float(r["freq_hz"])
+            assert (r["mode_matched"] == "true") == (abs(f - onset) <= 0.1 * onset), r
+        else:
+            assert r["mode"] == "" and r["mode_matched"] == ""
+    with open(workdir / "results/campaign/occurrence.csv", newline="") as handle:
+        overall = next(csv.DictReader(handle))
+    assert (overall["scope"], overall["applications"], overall["squeals"]) == ("overall", "16", "7")
+    assert float(overall["occurrence_percent"]) == 43.75
 
 
 def test_a_bad_recording_sheet_stops_before_any_job(workdir):

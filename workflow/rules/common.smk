@@ -9,10 +9,10 @@ from snakemake.exceptions import WorkflowError
 from snakemake.logging import logger
 
 try:
+    from squeal_delay.campaign.noise_test import open_noise_record
     from squeal_delay.campaign.recordings import (
-        STAND_IN_CAMPAIGN,
-        Recording,
         read_recording_sheet,
+        stand_in_recordings,
     )
     from squeal_delay.errors import (
         ConfigError,
@@ -156,10 +156,7 @@ STAND_IN_FOLDER = RESULTS.campaign("stand_in")
 if (
     SPECS.campaign.sheet is None
 ):  # the bundled stand-in campaign, written by rule campaign_stand_in
-    RECORDINGS = {
-        name: Recording(name, f"{STAND_IN_FOLDER}/{file}", channel, label=label)
-        for name, file, channel, label, _ in STAND_IN_CAMPAIGN
-    }
+    RECORDINGS = stand_in_recordings(STAND_IN_FOLDER)
 else:
     try:
         RECORDINGS = {
@@ -179,11 +176,19 @@ else:
             )
         try:  # its ending, and what its header says, before any job reads it
             probe_recording(_r.path, _r.channel)
-        except SignalError as err:
+            # and of a sound-pressure record its trigger, its conditions, its calibration
+            if _r.quantity == "sound_pressure":
+                open_noise_record(_r)
+        except (SignalError, RecordingSheetError) as err:
             raise WorkflowError(
                 f"Invalid configuration: campaign.sheet: {SPECS.campaign.sheet}: recording "
                 f"{_r.name!r}: {err}"
             ) from None
+
+
+# acceleration records: their squeal events (Sec. 5); sound pressure: their brake applications (SAE J2521)
+EVENT_RECORDINGS = [n for n, r in RECORDINGS.items() if r.quantity == "acceleration"]
+NOISE_RECORDINGS = [n for n, r in RECORDINGS.items() if r.quantity == "sound_pressure"]
 
 
 def specs(*names, **extra):
@@ -218,14 +223,16 @@ def figures(*names):
 
 ORBIT_BRANCHES = ["delay", "coupling"]
 # every record() a rule declares; rule all asks for each, so that a table built before it had one gets it
-RECORDS = []
+RECORDS = {}
 
 
-def record(csv):
+def record(csv, **wildcards):
     """The companion of a CSV output, ``<name>.csv.json``: the values its job was made with, which the job writes
-    (squeal_delay.pipeline.jobs) and squeal_delay.io.read_metadata reads back."""
+    (squeal_delay.pipeline.jobs) and squeal_delay.io.read_metadata reads back. ``wildcards`` gives the values of a
+    wildcard that takes fewer than all of its values here (``recording=NOISE_RECORDINGS``).
+    """
     path = str(companion_json(csv))
-    RECORDS.append(path)
+    RECORDS[path] = wildcards
     return path
 
 
@@ -239,9 +246,9 @@ def all_records():
         "branch": ORBIT_BRANCHES,
     }
     out = []
-    for pattern in dict.fromkeys(RECORDS):
+    for pattern, given in RECORDS.items():
         names = re.findall(r"{(\w+)}", pattern)
-        out += expand(pattern, **{name: values[name] for name in names})
+        out += expand(pattern, **({name: values[name] for name in names} | given))
     return out
 
 
@@ -303,6 +310,8 @@ REPORT_ITEMS = {
     "tf_comparison": "TIMEFREQ",
     "fig_campaign": "CAMPAIGN",
     "fig_campaign_drops": "CAMPAIGN",
+    "fig_noise_matrix": "CAMPAIGN",
+    "fig_occurrence": "CAMPAIGN",
     "map_amplitude": "MAPS",
     "map_frequency": "MAPS",
     "fig_orbit_delay": "ORBITS",

@@ -89,9 +89,13 @@ use rule notebook_scorecard as notebook_campaign with:
     input:
         notebook="notebooks/campaign.ipynb",
         events_csv=RESULTS.recordings("events.csv"),
+        applications_csv=RESULTS.campaign("applications.csv"),
+        occurrence_csv=RESULTS.campaign("occurrence.csv"),
         figures=[
             RESULTS.figure("fig_campaign")["svg"],
             RESULTS.figure("fig_campaign_drops")["svg"],
+            RESULTS.figure("fig_noise_matrix")["svg"],
+            RESULTS.figure("fig_occurrence")["svg"],
         ],
     output:
         RESULTS.notebook("campaign"),
@@ -102,6 +106,9 @@ use rule notebook_scorecard as notebook_campaign with:
         | {
             "sheet_path": SPECS.campaign.sheet or "(the bundled stand-in campaign)",
             "recordings": len(RECORDINGS),
+            "noise_recordings": len(NOISE_RECORDINGS),
+            "threshold_dBA": SPECS.campaign.noise.threshold_dBA,
+            "match_tolerance_rel": SPECS.campaign.noise.match_tolerance_rel,
         },
 
 

@@ -106,6 +106,33 @@ def _sound(kind: str, f, level, t: np.ndarray, rng) -> np.ndarray:
     return np.zeros(n)
 
 
+#: The time stamped in the MDF4 file's header and file history (a fixed one, so that two builds write the same bytes).
+MDF_TIME = "2026-01-01T00:00:00+00:00"
+
+
+def _write_mdf4(path: Path, t: np.ndarray, channels: dict) -> None:
+    """An MDF 4.10 file of ``channels`` (name: (values, unit)) on the time master ``t`` (s), written by asammdf with
+    a fixed header time and one file-history entry of that time, in place of the time of writing."""
+    from datetime import datetime
+
+    from asammdf import MDF, Signal
+    from asammdf.blocks.v4_blocks import FileHistory
+
+    stamp = datetime.fromisoformat(MDF_TIME)
+    with MDF(version="4.10") as mdf:
+        mdf.header.start_time = stamp
+        history = FileHistory()
+        history.abs_time = int(stamp.timestamp()) * 10**9
+        history.tz_offset = history.daylight_save_time = 0
+        history.comment = (
+            "<FHcomment><TX>created: synthetic SAE J2521-like stand-in test</TX><tool_id>squeal-delay</tool_id>"
+            "<tool_vendor>squeal-delay</tool_vendor><tool_version>1</tool_version></FHcomment>"
+        )
+        mdf.file_history.append(history)
+        mdf.append([Signal(values, t, name=name, unit=unit) for name, (values, unit) in channels.items()])
+        mdf.save(path, overwrite=True, add_history_block=False)
+
+
 def write_stand_in_test(folder, seed: int = 2521) -> list[Truth]:
     """Write the sections (module doc) into ``folder`` (``<section>.tdms`` or ``.mf4``) and return the truth of
     every application, in order."""
@@ -160,11 +187,7 @@ def write_stand_in_test(folder, seed: int = 2521) -> list[Truth]:
                     ]
                 )  # fmt: skip
         else:
-            from asammdf import MDF, Signal
-
-            with MDF(version="4.10") as mdf:
-                mdf.append([Signal(values, t, name=name, unit=unit) for name, (values, unit) in channels.items()])
-                mdf.save(path, overwrite=True)
+            _write_mdf4(path, t, channels)
     return truths
 
 

@@ -11,15 +11,18 @@ nearest, or the recording's own ``mode`` where the sheet names one.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from squeal_delay.errors import RecordingSheetError
+from squeal_delay.campaign.j2521 import SECTIONS, write_stand_in_test
+from squeal_delay.errors import InputError, RecordingSheetError
 from squeal_delay.schemas import load_schema
 from squeal_delay.signals.events import squeal_events
+from squeal_delay.signals.levels import physical_values
 from squeal_delay.signals.measured import EventSpec, RecordSpec, read_signal, record_signal
 
 __all__ = [
@@ -31,6 +34,9 @@ __all__ = [
     "match_modes",
     "STAND_IN_CAMPAIGN",
     "write_stand_in_campaign",
+    "stand_in_recordings",
+    "sheet_text",
+    "NOISE_COLUMNS",
     "gather_event_tables",
     "read_campaign_table",
 ]
@@ -50,13 +56,39 @@ class Recording:
     sampling_rate_hz: float | None = None
     label: str = ""
     mode: str | None = None
+    quantity: str = "acceleration"
+    sensitivity: float | None = None
+    trigger_channel: str | None = None
+    trigger_above: float | None = None
+    pressure_channel: str | None = None
+    speed_channel: str | None = None
+    temperature_channel: str | None = None
+    rig: str = "corner"
+
+    @property
+    def conditions(self) -> dict:
+        """The condition channels by condition (``pressure``, ``speed``, ``temperature``), those the sheet names."""
+        named = {
+            "pressure": self.pressure_channel,
+            "speed": self.speed_channel,
+            "temperature": self.temperature_channel,
+        }
+        return {k: v for k, v in named.items() if v is not None}
 
     def read(self, min_duration_s: float = 0.0):
-        """The recording's signal (:func:`squeal_delay.signals.measured.read_signal`)."""
+        """The recording's signal (:func:`squeal_delay.signals.measured.read_signal`), in m/s^2 where the sheet gives
+        an accelerometer's sensitivity for a channel in V."""
 
-        return read_signal(
+        sig = read_signal(
             self.path, self.sampling_rate_hz, self.channel, min_duration_s=min_duration_s, time_unit=self.time_unit
         )
+        if self.sensitivity is None:
+            return sig
+        try:
+            values = physical_values(sig.values, "acceleration", sig.unit, self.sensitivity)
+        except InputError as err:
+            raise RecordingSheetError(f"recording {self.name!r}: {self.path}: {err}", parameter=err.parameter) from None
+        return dataclasses.replace(sig, values=values, unit="m/s^2")
 
 
 def _schema() -> dict:
@@ -81,6 +113,23 @@ def read_recording_sheet(path, mode_names=None) -> tuple[Recording, ...]:
                 f"{path}: row {row} ({r['recording']}), column 'mode': {mode!r} is not a mode of the mode sheet "
                 f"({', '.join(list(mode_names)[:10])}{', ...' if len(mode_names) > 10 else ''})"
             )
+        where = f"{path}: row {row} ({r['recording']})"
+        quantity = r.get("quantity", "acceleration")
+        if ("trigger_channel" in r) != ("trigger_above" in r):
+            given, missing = (
+                ("trigger_channel", "trigger_above") if "trigger_channel" in r else ("trigger_above", "trigger_channel")
+            )
+            raise RecordingSheetError(
+                f"{where}: column {given!r} is given without {missing!r}; they go together", parameter=missing
+            )
+        if quantity != "sound_pressure":
+            noise_only = [k for k in NOISE_COLUMNS if k in r]
+            if noise_only:
+                raise RecordingSheetError(
+                    f"{where}: column {noise_only[0]!r} is for a record of sound pressure judged as SAE J2521 does; "
+                    f"this recording's quantity is {quantity} (set column 'quantity' to sound_pressure)",
+                    parameter=noise_only[0],
+                )
         out.append(
             Recording(
                 name=r["recording"],
@@ -90,9 +139,21 @@ def read_recording_sheet(path, mode_names=None) -> tuple[Recording, ...]:
                 sampling_rate_hz=r.get("sampling_rate_hz"),
                 label=r.get("label", ""),
                 mode=mode,
+                quantity=quantity,
+                sensitivity=r.get("sensitivity"),
+                trigger_channel=r.get("trigger_channel"),
+                trigger_above=r.get("trigger_above"),
+                pressure_channel=r.get("pressure_channel"),
+                speed_channel=r.get("speed_channel"),
+                temperature_channel=r.get("temperature_channel"),
+                rig=r.get("rig", "corner"),
             )
         )
     return tuple(out)
+
+
+#: The sheet's columns that only a record of sound pressure takes (its brake applications, its conditions, its rig).
+NOISE_COLUMNS = ("trigger_channel", "trigger_above", "pressure_channel", "speed_channel", "temperature_channel", "rig")
 
 
 #: Columns of one recording's event table: the recording, then :data:`squeal_delay.signals.events.EVENT_COLUMNS`.
@@ -227,16 +288,63 @@ STAND_IN_CAMPAIGN = (
 )
 
 
+#: The columns of the stand-in campaign's recording sheet.
+STAND_IN_SHEET_COLUMNS = ("recording", "path", "channel", "label", "quantity") + NOISE_COLUMNS
+
+
+def stand_in_recordings(folder) -> dict[str, Recording]:
+    """The bundled stand-in campaign's recordings, by name, with their files in ``folder``: the records of
+    :data:`STAND_IN_CAMPAIGN` (acceleration, their squeal events found as in Sec. 5) and the sections of the
+    synthetic SAE J2521-like noise test (:mod:`squeal_delay.campaign.j2521`: sound pressure, brake applications
+    where the brake pressure exceeds 1 bar)."""
+    folder = Path(folder).as_posix()
+    out = {
+        name: Recording(name, f"{folder}/{file}", channel, label=label)
+        for name, file, channel, label, _ in STAND_IN_CAMPAIGN
+    }
+    for section, stop, speed, temperature, pressure, ending, sounds in SECTIONS:
+        kind = "TDMS" if ending == ".tdms" else "MDF4"
+        out[section] = Recording(
+            section,
+            f"{folder}/{section}{ending}",
+            "mic",
+            label=f"J2521-like section: {len(sounds)} {stop} stops {'from' if stop == 'deceleration' else 'at'} "
+            f"{speed:g} km/h, {pressure:g} bar, rotor from {temperature:g} C ({kind}, synthetic)",
+            quantity="sound_pressure",
+            trigger_channel="pressure_bar",
+            trigger_above=1.0,
+            pressure_channel="pressure_bar",
+            speed_channel="speed_kph",
+            temperature_channel="temperature_C",
+        )
+    return out
+
+
+def sheet_text(recordings) -> str:
+    """The recording sheet of ``recordings`` (:class:`Recording`), in :data:`STAND_IN_SHEET_COLUMNS`."""
+    lines = ["\t".join(STAND_IN_SHEET_COLUMNS)]
+    for r in recordings:
+        noise = r.quantity == "sound_pressure"
+        cells = [r.name, r.path, r.channel or "", r.label, r.quantity]
+        cells += [
+            "" if v is None or not noise else (f"{v:g}" if isinstance(v, float) else str(v))
+            for v in (getattr(r, k) for k in NOISE_COLUMNS)
+        ]
+        lines.append("\t".join(cells))
+    return "\n".join(lines) + "\n"
+
+
 def write_stand_in_campaign(folder) -> str:
     """Write the stand-in campaign's recordings into ``folder``, each with its format's own library, and return
-    its recording sheet's text (paths inside ``folder``). Deterministic: the same bytes on every run."""
+    its recording sheet's text (:func:`stand_in_recordings`, paths inside ``folder``). Deterministic: the same bytes
+    on every run."""
     import soundfile as sf
     from nptdms import ChannelObject, GroupObject, TdmsWriter
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    lines = ["recording\tpath\tchannel\tlabel"]
-    for name, file, channel, label, spec in STAND_IN_CAMPAIGN:
+    write_stand_in_test(folder)
+    for _, file, _, _, spec in STAND_IN_CAMPAIGN:
         x = record_signal(spec)["value"]
         fs = spec.sampling_rate_hz
         path = folder / file
@@ -281,8 +389,7 @@ def write_stand_in_campaign(folder) -> str:
             t_ms = np.arange(len(x)) / fs * 1000.0
             rows = "".join(f"{a:.6f};{b:.9f}\n".replace(".", ",") for a, b in zip(t_ms, x))
             path.write_text("Zeit [ms];Beschleunigung [m/s2]\n" + rows, encoding="utf-8")
-        lines.append(f"{name}\t{path.as_posix()}\t{channel or ''}\t{label}")
-    return "\n".join(lines) + "\n"
+    return sheet_text(stand_in_recordings(folder).values())
 
 
 def gather_event_tables(paths) -> list[dict]:

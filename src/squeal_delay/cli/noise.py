@@ -214,13 +214,11 @@ def run_noise(args) -> str:
             figure.with_suffix(".svg"),
         )
     if args.format == "json":  # each squeal keeps the paper's six time-frequency metrics (Sec. 5, tf-metrics)
-        from squeal_delay.signals.events import tf_metrics
+        from squeal_delay.campaign.noise_test import squeal_metrics
 
-        rate = sound.rate_hz
         for a, row in zip(applications, rows):
             if a.squeal:
-                part = to_pa(sound.read(int(round(a.start_s * rate)), int(round(a.end_s * rate))))
-                row["metrics"] = tf_metrics(part, rate).as_dict()
+                row["metrics"] = squeal_metrics(sound, a, to_pa)
         return json_text(
             {
                 "recording": str(sound.path),

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from squeal_delay.campaign.noise_test import NoiseTestSpec
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
 from squeal_delay.yamlfile import read_config_file
@@ -310,6 +311,7 @@ class CampaignSpec:
     threads_per_job: int
     mem_mb_per_job: int
     runtime_min_per_job: int
+    noise: NoiseTestSpec = NoiseTestSpec()
 
 
 @dataclass(frozen=True)
@@ -487,13 +489,24 @@ def build_specs(config: dict) -> PipelineSpecs:
         maps=maps,
         orbits=OrbitsSpec(**c["orbits"], delay_s=ct["delay_s"], contact=contact),
         mode_sheet=mode_sheet,
-        campaign=CampaignSpec(**c["campaign"]),
+        campaign=CampaignSpec(
+            **(c["campaign"] | {"noise": _build("campaign.noise", _noise_test, **c["campaign"]["noise"])})
+        ),
         coupled=CoupledSpec(**c["coupled"]),
         paper_table1=c["paper"]["table1"],
         paper_rekasius_pairs=c["paper"]["rekasius_pairs"],
         report_title=c["report"]["title"],
         config=c,
     )
+
+
+def _noise_test(**noise) -> NoiseTestSpec:
+    for name in ("band_hz", "pressure_bins", "speed_bins", "temperature_bins"):
+        if noise.get(name) is not None:
+            noise[name] = tuple(float(v) for v in noise[name])
+    spec = NoiseTestSpec(**noise)
+    spec.criteria("corner")  # the threshold, the band and the window, checked
+    return spec
 
 
 def load_specs(*paths) -> PipelineSpecs:

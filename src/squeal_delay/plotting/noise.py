@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from squeal_delay.plotting.style import STYLE, plain
 
-__all__ = ["plot_noise_matrix"]
+__all__ = ["plot_noise_matrix", "plot_occurrence"]
 
 #: How each class is drawn: colour and marker.
 _CLASS_STYLE = {
@@ -34,9 +34,12 @@ def _nominal(centre_hz: float) -> str:
     return f"{value / 1000:g}k" if value >= 1000 else f"{value:g}"
 
 
-def plot_noise_matrix(applications: list[dict], occurrence: list[dict], threshold_dBA: float, band_hz, title: str):
+def plot_noise_matrix(
+    applications: list[dict], occurrence: list[dict], threshold_dBA: float, band_hz, title: str, modes=None
+):
     """(a) The noise matrix: each application with a dominant tone at its frequency and LAFmax, by class, with the
-    threshold and the squeal band; applications without a tone at the left edge. (b) The occurrence of squeal by
+    threshold and the squeal band; applications without a tone at the left edge; ``modes`` (name: onset frequency,
+    Hz) as dotted lines. (b) The occurrence of squeal by
     one-third-octave band, % of all applications. ``applications`` and ``occurrence`` are the rows of
     :func:`squeal_delay.signals.noise.Application.row` and :func:`squeal_delay.signals.noise.occurrence_table`."""
     import numpy as np
@@ -55,6 +58,10 @@ def plot_noise_matrix(applications: list[dict], occurrence: list[dict], threshol
             f = [float(a["freq_hz"]) if a["freq_hz"] not in (None, "") else left for a in chosen]
             level = [float(a["peak_level_dBA"]) for a in chosen]
             ax.scatter(f, level, c=color, marker=marker, s=18, label=f"{klass} ({len(chosen)})")
+        for k, (name, f) in enumerate(sorted((modes or {}).items(), key=lambda item: item[1])):
+            ax.axvline(f, color="C2", lw=0.7, ls=":", label="predicted onset frequencies" if k == 0 else None)
+            ax.annotate(plain(name), (f, 1.0), xycoords=("data", "axes fraction"), rotation=90, va="top", ha="right",
+                        fontsize=6, color="C2")  # fmt: skip
         ax.set_xscale("log")
         ax.set_xlabel("dominant tone (Hz; no tone: at the left edge)")
         ax.set_ylabel("LAFmax (dB(A) re 20 uPa)")
@@ -74,5 +81,39 @@ def plot_noise_matrix(applications: list[dict], occurrence: list[dict], threshol
                 f"{overall['applications']} applications",
                 fontsize=9,
             )
+        fig.tight_layout()
+    return fig
+
+
+def plot_occurrence(occurrence: list[dict], title: str):
+    """The occurrence of squeal, % of the applications in each group: by recording (a section of the test) and by
+    bin of each condition of :func:`squeal_delay.campaign.noise_test.campaign_occurrence`'s table, each bar
+    labelled with its squeals and applications."""
+    groups = [("recording", "by recording")] + [
+        (c, f"by {c}") for c in ("pressure", "speed", "temperature") if any(r["scope"] == c for r in occurrence)
+    ]
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(len(groups), 1, figsize=(7.0, 1.9 * len(groups) + 0.6), squeeze=False)
+        for ax, (scope, heading) in zip(axes[:, 0], groups):
+            rows = [r for r in occurrence if r["scope"] == scope]
+            if scope == "recording":
+                names = [plain(r["name"]) for r in rows]
+            else:
+                unit = plain(rows[0]["unit"]) if rows else ""
+                names = [f"{r['low']:.4g}-{r['high']:.4g} {unit}".strip() for r in rows]
+            values = [r["occurrence_percent"] or 0.0 for r in rows]
+            ax.bar(range(len(rows)), values, color="C3")
+            for k, r in enumerate(rows):
+                ax.annotate(f"{r['squeals']}/{r['applications']}", (k, values[k]), ha="center", va="bottom", fontsize=7)
+            ax.set_xticks(range(len(rows)), names, fontsize=7)
+            ax.set_ylim(0, max([100.0 * 1.15] + [v * 1.15 for v in values]))
+            ax.set_ylabel("squeal (%)")
+            ax.set_title(heading, fontsize=9)
+        overall = next((r for r in occurrence if r["scope"] == "overall"), None)
+        if overall is not None:
+            share = (
+                "no application" if overall["occurrence_percent"] is None else f"{overall['occurrence_percent']:.1f}%"
+            )
+            fig.suptitle(plain(f"{title}: {share} of {overall['applications']} applications"), fontsize=10)
         fig.tight_layout()
     return fig

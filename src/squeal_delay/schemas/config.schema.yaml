@@ -341,6 +341,28 @@ properties:
       threads_per_job: {type: integer, minimum: 1, maximum: 64, default: 1, description: "threads per recording job, 1..64"}
       mem_mb_per_job: {type: integer, minimum: 100, maximum: 1000000, default: 2000, description: "memory per recording job in MB"}
       runtime_min_per_job: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "runtime per recording job in minutes"}
+      noise:
+        type: object
+        description: "the recordings of sound pressure (quantity sound_pressure in the sheet), their brake applications judged as SAE J2521 counts squeal (docs/noise.md)"
+        additionalProperties: false
+        default: {}
+        properties:
+          threshold_dBA: {type: number, minimum: -50, maximum: 200, default: 70.0, description: "an application squeals from LAFmax >= this level, dB(A) re 20 uPa (SAE J2521: 70)"}
+          band_hz:
+            type: [array, "null"]
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            maxItems: 2
+            default: null
+            description: "the squeal band [low, high] in Hz for every recording; null: by each recording's rig (corner 1250-16000, no_corner 2000-16000)"
+          window_s: {type: number, minimum: 0.05, maximum: 10, default: 0.5, description: "the window around the level's peak whose spectrum gives the dominant tone, s (0.5: 4 Hz resolution)"}
+          min_length_s: {type: number, minimum: 0, maximum: 100000, default: 0.5, description: "applications shorter than this are dropped, s (at least window_s)"}
+          hold_off_s: {type: number, minimum: 0, maximum: 100000, default: 0.5, description: "trigger spans closer than this are one application, s"}
+          match_tolerance_rel: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "a squeal is matched to the nearest predicted mode when its tone lies within this fraction of the mode's onset frequency"}
+          pressure_bins: {type: [array, "null"], items: {type: number}, minItems: 2, default: null, description: "bin edges of the brake pressure (mean over an application), the channels' unit, ascending; null: auto_bins equal bins"}
+          speed_bins: {type: [array, "null"], items: {type: number}, minItems: 2, default: null, description: "bin edges of the speed at an application's start, the channels' unit, ascending; null: auto_bins equal bins"}
+          temperature_bins: {type: [array, "null"], items: {type: number}, minItems: 2, default: null, description: "bin edges of the temperature at an application's start, the channels' unit, ascending; null: auto_bins equal bins"}
+          auto_bins: {type: integer, minimum: 1, maximum: 100, default: 4, description: "equal bins over the test's range of a condition whose edges are null, 1..100"}
   coupled:
     type: object
     description: coupled modes (beyond the paper) - every model of a models sheet, n degrees of freedom with friction and delay

@@ -46,3 +46,44 @@ properties:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$"
     description: "the mode of the mode sheet known to squeal in this recording (empty: the nearest in frequency)"
+  quantity:
+    type: string
+    pattern: "^(acceleration|sound_pressure)$"
+    description: >-
+      what the channel measures: acceleration (m/s^2, or V with a sensitivity in V/(m/s^2); its squeal events are
+      found as in Sec. 5) or sound_pressure (Pa, or V with a sensitivity in V/Pa; its brake applications are judged
+      as SAE J2521 counts squeal); empty: acceleration
+  sensitivity:
+    type: number
+    minimum: 1.0e-12
+    maximum: 1.0e+6
+    description: >-
+      the transducer's sensitivity for a channel in V (or mV): V/Pa for sound pressure, V/(m/s^2) for acceleration,
+      1e-12 .. 1e6; empty: the channel is in Pa or m/s^2, or in the unit its file names
+  trigger_channel:
+    type: string
+    maxLength: 200
+    description: >-
+      the channel that marks the brake applications (brake pressure, speed) of a sound_pressure recording, named as
+      channel is; give trigger_above with it; empty: the whole record is one application
+  trigger_above:
+    type: number
+    description: an application is where the trigger channel exceeds this value (the channel's unit)
+  pressure_channel:
+    type: string
+    maxLength: 200
+    description: the brake pressure channel of a sound_pressure recording, read at each application's start and averaged over it
+  speed_channel:
+    type: string
+    maxLength: 200
+    description: the speed channel, read as pressure_channel
+  temperature_channel:
+    type: string
+    maxLength: 200
+    description: the brake (rotor or pad) temperature channel, read as pressure_channel
+  rig:
+    type: string
+    pattern: "^(corner|no_corner)$"
+    description: >-
+      the test rig of a sound_pressure recording, which sets SAE J2521's squeal band: corner (a full suspension
+      corner or axle, 1.25-16 kHz) or no_corner (2-16 kHz); empty: corner

@@ -41,6 +41,7 @@ __all__ = [
     "a_weighting_response",
     "fast_level",
     "fast_mean_square",
+    "physical_values",
     "sound_pressure_pa",
 ]
 
@@ -66,41 +67,62 @@ TAPER_FROM = 0.9
 QUANTITIES = {"sound_pressure": "Pa", "acceleration": "m/s^2"}
 
 
-#: The units a microphone's channel may be in, as files name them, with their factor to Pa or to V.
-PRESSURE_UNITS = {"Pa": 1.0, "mPa": 1e-3, "kPa": 1e3}
+#: The units a channel of each quantity may be in, as files name them, with their factor to the SI unit.
+QUANTITY_UNITS = {
+    "sound_pressure": {"Pa": 1.0, "mPa": 1e-3, "kPa": 1e3},
+    "acceleration": {"m/s^2": 1.0, "m/s2": 1.0, "m/s\u00b2": 1.0, "m s^-2": 1.0, "mm/s^2": 1e-3, "g": 9.80665},
+}
+
+#: The units a microphone's channel may be in, with their factor to Pa.
+PRESSURE_UNITS = QUANTITY_UNITS["sound_pressure"]
+
+#: The units of a channel in volts, with their factor to V.
 VOLTAGE_UNITS = {"V": 1.0, "mV": 1e-3}
 
 
-def sound_pressure_pa(values, unit: str | None, sensitivity_V_per_Pa: float | None = None) -> np.ndarray:
-    """A microphone's channel in Pa: its numbers in ``unit``, the unit its file names (TDMS ``unit_string``, MDF4
-    channel units; None where the file names none), with the microphone's sensitivity for a channel in volts.
+def physical_values(values, quantity: str, unit: str | None, sensitivity: float | None = None) -> np.ndarray:
+    """A transducer's channel in SI units (Pa for ``quantity`` ``"sound_pressure"``, m/s^2 for
+    ``"acceleration"``): its numbers in ``unit``, the unit its file names (TDMS ``unit_string``, MDF4 channel
+    units; None where the file names none), with the transducer's sensitivity (V/Pa or V/(m/s^2)) for a channel
+    in volts.
 
-    A channel in Pa (mPa, kPa) is used as its file says, and refuses a sensitivity; one in V (mV) needs it; one of no
-    named unit is in V with a sensitivity and in Pa without. Any other unit is refused, naming it.
+    A channel in the quantity's units (:data:`QUANTITY_UNITS`) is used as its file says, and refuses a
+    sensitivity; one in V (mV) needs it; one of no named unit is in V with a sensitivity and in SI units without.
+    Any other unit is refused, naming it.
     """
+    if quantity not in QUANTITY_UNITS:
+        raise InputError(f"quantity must be one of {', '.join(QUANTITY_UNITS)}, got {quantity!r}", parameter="quantity")
+    units = QUANTITY_UNITS[quantity]
+    what = "sound pressure" if quantity == "sound_pressure" else "acceleration"
+    per = "V/Pa" if quantity == "sound_pressure" else "V/(m/s^2)"
+    device = "microphone" if quantity == "sound_pressure" else "accelerometer"
     values = np.asarray(values, dtype=float)
-    if unit in PRESSURE_UNITS:
-        if sensitivity_V_per_Pa is not None:
+    if unit in units:
+        if sensitivity is not None:
             raise InputError(
-                f"the file names the channel's unit {unit}: it is sound pressure already, and takes no sensitivity",
+                f"the file names the channel's unit {unit}: it is {what} already, and takes no sensitivity",
                 parameter="sensitivity",
             )
-        return values * PRESSURE_UNITS[unit]
-    if unit in VOLTAGE_UNITS and sensitivity_V_per_Pa is None:
+        return values * units[unit]
+    if unit in VOLTAGE_UNITS and sensitivity is None:
         raise InputError(
-            f"the file names the channel's unit {unit}: give the microphone's sensitivity in V/Pa",
+            f"the file names the channel's unit {unit}: give the {device}'s sensitivity in {per}",
             parameter="sensitivity",
         )
-    if unit in VOLTAGE_UNITS or (unit is None and sensitivity_V_per_Pa is not None):
+    if unit in VOLTAGE_UNITS or (unit is None and sensitivity is not None):
         volts = values * VOLTAGE_UNITS.get(unit or "V", 1.0)
-        return Calibration("sound_pressure", "V", sensitivity_V_per_Pa).to_si(volts)
+        return Calibration(quantity, "V", sensitivity).to_si(volts)
     if unit is None:
         return values
     raise InputError(
-        f"the file names the channel's unit {unit!r}: a microphone's channel is in "
-        f"{', '.join([*PRESSURE_UNITS, *VOLTAGE_UNITS])}",
+        f"the file names the channel's unit {unit!r}: a channel of {what} is in {', '.join([*units, *VOLTAGE_UNITS])}",
         parameter="unit",
     )
+
+
+def sound_pressure_pa(values, unit: str | None, sensitivity_V_per_Pa: float | None = None) -> np.ndarray:
+    """A microphone's channel in Pa (:func:`physical_values` of sound pressure)."""
+    return physical_values(values, "sound_pressure", unit, sensitivity_V_per_Pa)
 
 
 def _analogue(freq_hz) -> np.ndarray:
