@@ -150,7 +150,11 @@ def test_conditions_are_binned_by_hand_counts_and_the_last_bin_is_closed():
     bins = [(r["low"], r["high"], r["applications"], r["squeals"]) for r in table if r["scope"] == "pressure"]
     assert bins == [(0.0, 10.0, 1, 1), (10.0, 20.0, 3, 2)]
     auto = [r for r in campaign_occurrence(rows, NoiseTestSpec(auto_bins=3)) if r["scope"] == "pressure"]
-    assert [(r["low"], r["high"], r["applications"]) for r in auto] == [(5.0, 10.0, 1), (10.0, 15.0, 1), (15.0, 20.0, 2)]
+    assert [(r["low"], r["high"], r["applications"]) for r in auto] == [
+        (5.0, 10.0, 1),
+        (10.0, 15.0, 1),
+        (15.0, 20.0, 2),
+    ]
     band = next(r for r in table if r["scope"] == "third_octave_hz" and r["low"] <= 3000.0 < r["high"])
     assert (band["squeals"], band["occurrence_percent"]) == (2, 50.0)  # 3000 and 3100 Hz share the 3.15k band
     assert [r["squeals"] for r in table if r["scope"] == "recording"] == [1, 2]

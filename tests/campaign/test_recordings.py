@@ -133,7 +133,13 @@ def test_the_noise_columns_are_read_as_given(tmp_path):
         "sound_pressure", 0.05, "p", 2.5, "no_corner"
     )  # fmt: skip
     assert d.conditions == {"pressure": "p", "speed": "v", "temperature": "T"}
-    assert (e.quantity, e.sensitivity, e.trigger_channel, e.rig, e.conditions) == ("acceleration", 0.01, None, "corner", {})
+    assert (e.quantity, e.sensitivity, e.trigger_channel, e.rig, e.conditions) == (
+        "acceleration",
+        0.01,
+        None,
+        "corner",
+        {},
+    )
 
 
 def test_an_accelerometer_in_volts_is_read_in_m_s2(tmp_path):
