@@ -739,3 +739,29 @@ def test_check_config_accepts_what_the_pipeline_accepts_and_names_the_key_it_ref
         main(["check-config", "ok.yaml"])
     err = capsys.readouterr().err
     assert stop.value.code == 2 and "config key 'coupled.sheet'" in err and "disc_4dof.yaml" in err, err
+
+
+def test_check_config_checks_the_recording_sheet_as_the_workflow_does(tmp_path, capsys, monkeypatch):
+    """A sound-pressure recording's trigger and condition channels are looked up in its file (npTDMS wrote it)."""
+    from nptdms import ChannelObject, TdmsWriter
+
+    monkeypatch.chdir(tmp_path)
+    shutil.copytree(ROOT / "config" / "coupled", tmp_path / "config" / "coupled")
+    shutil.copy(ROOT / "config" / "modes.tsv", tmp_path / "config" / "modes.tsv")
+    props = {"wf_increment": 1.0 / 25600, "unit_string": "Pa"}
+    with TdmsWriter("dyno.tdms") as writer:
+        writer.write_segment(
+            [ChannelObject("rig", "mic", np.random.default_rng(1).normal(0, 0.1, 25600), properties=props)]
+            + [ChannelObject("rig", "pressure_bar", np.zeros(25600), properties=props | {"unit_string": "bar"})]
+        )
+    head = "recording\tpath\tchannel\tquantity\ttrigger_channel\ttrigger_above\tspeed_channel\n"
+    (tmp_path / "c.yaml").write_text("campaign:\n  sheet: rec.tsv\n")
+    (tmp_path / "rec.tsv").write_text(head + "a\tdyno.tdms\tmic\tsound_pressure\tpressure_bar\t1\tspeed\n")
+    with pytest.raises(SystemExit) as stop:
+        main(["check-config", "c.yaml"])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "config key 'campaign.sheet': rec.tsv: recording 'a', column 'speed_channel'" in err
+    assert "no channel 'speed'" in err, err
+    (tmp_path / "rec.tsv").write_text(head + "a\tdyno.tdms\tmic\tsound_pressure\tpressure_bar\t1\tpressure_bar\n")
+    assert main(["check-config", "c.yaml"]) == 0
+    assert "with its mode, models and recording sheets" in capsys.readouterr().out

@@ -46,12 +46,41 @@ def run_check_config(args) -> str:
     for key, read, path in (
         ("mode_sheet", read_mode_sheet, specs.mode_sheet.path),
         ("coupled.sheet", read_model_sheet, specs.coupled.sheet),
+        ("campaign.sheet", _check_recordings, specs),
     ):
         try:
             read(path)
         except InputError as err:
             raise UsageError("FILE", f"config key '{key}': {err}") from None
-    return f"valid: {' + '.join(files)} (merged over the schema's defaults), with its mode and models sheets\n"
+    sheets = "mode, models and recording sheets" if specs.campaign.sheet else "mode and models sheets"
+    return f"valid: {' + '.join(files)} (merged over the schema's defaults), with its {sheets}\n"
+
+
+def _check_recordings(specs) -> None:
+    """The recording sheet as the workflow checks it when it starts: every file there, its header readable, and
+    of a sound-pressure recording its trigger, condition channels and calibration (nothing for the stand-in)."""
+    from squeal_delay.campaign.noise_test import open_noise_record
+    from squeal_delay.campaign.recordings import read_recording_sheet
+    from squeal_delay.io import input_file_problem
+    from squeal_delay.signals.readers import probe_recording
+    from squeal_delay.stability.modesheet import read_mode_sheet
+
+    if specs.campaign.sheet is None:
+        return
+    sheet = specs.campaign.sheet
+    for r in read_recording_sheet(sheet, mode_names=read_mode_sheet(specs.mode_sheet.path).names):
+        problem = input_file_problem(r.path)
+        if problem is not None:
+            raise InputError(f"{sheet}: recording {r.name!r}: {r.path}: {problem}")
+        try:
+            probe_recording(r.path, r.channel)
+        except InputError as err:
+            raise InputError(f"{sheet}: recording {r.name!r}: {err}") from None
+        if r.quantity == "sound_pressure":
+            try:
+                open_noise_record(r)
+            except InputError as err:  # it names the recording and the column
+                raise InputError(f"{sheet}: {err}") from None
 
 
 def results_dir(option: str, path: str) -> Path:
