@@ -12,3 +12,12 @@ friction:
   coupling_N_per_m: [[0.0, 1.0e+7], [0.0, 0.0]]
   coefficient: 0.3
   delayed_fraction: 0.5
+# The belt contact, for runs with contact separation: K_f above is its kappa t n^T (kappa = k_f, t the tangential
+# DOF, n the normal one). ASSUMED: a preload of 100 N (the contact opens at x2 < -1e-5 m), and the contact's spring
+# is part of k22 (the normal spring vanishes too while the contact is open).
+contacts:
+  - name: belt
+    normal: normal
+    tangential: tangential
+    stiffness_N_per_m: 1.0e+7
+    preload_N: 100.0

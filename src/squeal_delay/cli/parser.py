@@ -9,6 +9,7 @@ import re
 
 from squeal_delay import __version__
 from squeal_delay.cli.coupled import run_coupled_chart, run_coupled_roots, run_coupled_stability
+from squeal_delay.cli.coupled_time import add_coupled_simulate_command
 from squeal_delay.cli.noise import add_noise_command
 from squeal_delay.cli.options import (
     add_contact_options,
@@ -186,6 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", required=True, metavar="DIR", help="folder for the chart's files")
     p.set_defaults(handler=run_coupled_chart)
+    add_coupled_simulate_command(sub)
 
     p = sub.add_parser(
         "simulate",

@@ -7,7 +7,12 @@ Keys (SI units in the names, as :data:`squeal_delay.model.coupled.MATRIX_KEYS`):
 - ``delayed_stiffness_N_per_m``: D; or, in its place,
 - ``friction: {coupling_N_per_m, coefficient, delayed_fraction}``: K_f, mu and beta, so that
   K = K_0 - (1 - beta) mu K_f and D = beta mu K_f (:meth:`CoupledModel.from_friction`);
-- ``dof_names`` (optional): a name per degree of freedom.
+- ``dof_names`` (optional): a name per degree of freedom;
+- ``contacts`` (optional, with ``friction``): the contacts that may open (:mod:`squeal_delay.model.contacts`), a
+  list of ``{name, normal, tangential, stiffness_N_per_m, preload_N, spring_in_stiffness}``: ``normal`` and
+  ``tangential`` a degree of freedom's name or a vector over them, ``spring_in_stiffness`` (default true) whether K
+  holds the contact's normal spring. The contacts' ``kappa t n^T`` must sum to ``friction.coupling_N_per_m``, and
+  they share the friction's mu and beta.
 
 A model in modal coordinates uses the same keys with M = I. A matrix is a list of rows (a number for one degree
 of freedom), or the path of a file, relative to the model file's folder:
@@ -40,6 +45,7 @@ import numpy as np
 
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.io import input_file_problem
+from squeal_delay.model.contacts import Contact, contacts_coupling
 from squeal_delay.model.coupled import MATRIX_KEYS, CoupledModel, FrictionModel
 from squeal_delay.yamlfile import read_config_file
 
@@ -316,7 +322,7 @@ def model_from_mapping(data: Mapping, folder, where: str, friction_only: bool = 
     if not isinstance(data, Mapping):
         raise InputError(f"{where}: a model file holds a mapping of the model's keys", parameter="model")
     allowed = {"mass_kg", "damping_N_s_per_m", "stiffness_N_per_m", "delayed_stiffness_N_per_m", "friction"}
-    allowed.add("dof_names")
+    allowed |= {"dof_names", "contacts"}
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise InputError(
@@ -408,6 +414,7 @@ class ModelFile:
     model: CoupledModel
     friction: FrictionModel | None
     coefficient: float | None
+    contacts: tuple = ()
 
     @property
     def digest(self) -> str:
@@ -421,6 +428,7 @@ class ModelFile:
         for a in parts:
             h.update(np.ascontiguousarray(a, dtype=float).tobytes())
         h.update("\0".join(self.model.dof_names).encode())
+        h.update(repr(self.contacts).encode())
         return h.hexdigest()[:16]
 
 
@@ -440,6 +448,88 @@ def read_model_file(path) -> ModelFile:
         raise InputError(str(err), parameter="model") from None
     model = model_from_mapping(data, path.parent, str(path))
     if "friction" not in data:
+        if "contacts" in data:
+            _fail(str(path), "contacts", "contacts need the model's friction as friction: {coupling_N_per_m, ...}")
         return ModelFile(str(path), model, None, None)
     friction = model_from_mapping(data, path.parent, str(path), friction_only=True)
-    return ModelFile(str(path), model, friction, float(data["friction"]["coefficient"]))
+    coefficient = float(data["friction"]["coefficient"])
+    contacts = _contacts(data.get("contacts"), friction, coefficient, str(path))
+    return ModelFile(str(path), model, friction, coefficient, contacts)
+
+
+#: The keys of a contact, with what each is.
+CONTACT_KEYS = {
+    "name": "the contact's name (default c1, c2, ...)",
+    "normal": "its normal direction: a degree of freedom's name, or a vector over them",
+    "tangential": "its tangential direction (where its friction acts): a name or a vector",
+    "stiffness_N_per_m": "kappa, the contact stiffness, N/m (> 0)",
+    "preload_N": "N0, the normal force at rest, N (> 0)",
+    "spring_in_stiffness": "whether K holds the contact's normal spring kappa n n^T (default true)",
+}
+
+
+def _direction(value, names, where: str, key: str) -> tuple[float, ...]:
+    if isinstance(value, str):
+        if value not in names:
+            _fail(where, key, f"{value!r} is not a degree of freedom ({', '.join(names)})")
+        return tuple(1.0 if n == value else 0.0 for n in names)
+    if not isinstance(value, (list, tuple)) or len(value) != len(names):
+        _fail(where, key, f"must be a degree of freedom's name or a vector of {len(names)} numbers")
+    if any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
+        _fail(where, key, "must be a vector of numbers")
+    return tuple(float(v) for v in value)
+
+
+def _contacts(value, friction: FrictionModel, coefficient: float, where: str) -> tuple:
+    """The contacts of a model file (module doc), checked against its friction matrix."""
+    if value is None:
+        return ()
+    if not isinstance(value, list) or not value:
+        _fail(where, "contacts", "must be a list of contacts, each a mapping of " + ", ".join(CONTACT_KEYS))
+    names = friction.dof_names or tuple(f"x{k + 1}" for k in range(friction.mass_kg.shape[0]))
+    out = []
+    for i, item in enumerate(value, start=1):
+        key = f"contacts[{i}]"
+        if not isinstance(item, Mapping):
+            _fail(where, key, "must be a mapping of " + ", ".join(CONTACT_KEYS))
+        unknown = sorted(set(item) - set(CONTACT_KEYS))
+        if unknown:
+            _fail(where, f"{key}.{unknown[0]}", f"unknown key; a contact has {', '.join(CONTACT_KEYS)}")
+        for k in ("normal", "tangential", "stiffness_N_per_m", "preload_N"):
+            if k not in item:
+                _fail(where, f"{key}.{k}", f"is missing: {CONTACT_KEYS[k]}")
+        numbers = {k: _numbers_as_written(item[k]) for k in ("stiffness_N_per_m", "preload_N")}
+        for k, v in numbers.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                _fail(where, f"{key}.{k}", f"must be a number, got {v!r}")
+        spring = item.get("spring_in_stiffness", True)
+        if not isinstance(spring, bool):
+            _fail(where, f"{key}.spring_in_stiffness", f"must be true or false, got {spring!r}")
+        try:
+            out.append(
+                Contact(
+                    _direction(item["normal"], names, where, f"{key}.normal"),
+                    _direction(item["tangential"], names, where, f"{key}.tangential"),
+                    float(numbers["stiffness_N_per_m"]),
+                    float(numbers["preload_N"]),
+                    coefficient,
+                    friction.delayed_fraction,
+                    spring,
+                    str(item.get("name", f"c{i}")),
+                )
+            )
+        except InputError as err:
+            _fail(where, f"{key}.{err.parameter}", str(err).split(": ", 1)[-1])
+    given = friction.coupling_N_per_m
+    made = contacts_coupling(out, len(names))
+    if not np.allclose(made, given, rtol=0, atol=1e-9 * max(float(np.abs(given).max()), 1e-300)):
+        i, j = np.unravel_index(np.argmax(np.abs(made - given)), given.shape)
+        _fail(
+            where,
+            "contacts",
+            f"the contacts' kappa t n^T sum to {made[i, j]:.6g} at ({i + 1}, {j + 1}), friction.coupling_N_per_m "
+            f"holds {given[i, j]:.6g}: the contacts must be the model's friction",
+        )
+    if len({c.name for c in out}) != len(out):
+        _fail(where, "contacts", "each contact needs its own name")
+    return tuple(out)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from squeal_delay.errors import InputError
+from squeal_delay.model.contacts import Contact
 from squeal_delay.model.coupled import CoupledModel
 from squeal_delay.simulation.inputs import (
     MAX_RATE_STEP,
@@ -100,45 +101,6 @@ class ForcePulse:
             )
         if self.shape not in PULSE_SHAPES:
             raise InputError(f"shape must be one of {', '.join(PULSE_SHAPES)}, got {self.shape!r}", parameter="shape")
-
-
-@dataclass(frozen=True)
-class Contact:
-    """One contact of a model (module doc): its normal and tangential directions over the degrees of freedom,
-    its contact stiffness (N/m), its preload N0 (N), the friction coefficient mu and the part beta of the friction
-    that acts a delay late, and whether the model's K holds the contact's normal spring kappa n n^T."""
-
-    normal: tuple[float, ...]
-    tangential: tuple[float, ...]
-    stiffness_N_per_m: float
-    preload_N: float
-    friction_coefficient: float
-    delayed_fraction: float = 1.0
-    spring_in_stiffness: bool = True
-    name: str = ""
-
-    def __post_init__(self) -> None:
-        for name in ("normal", "tangential"):
-            vec = np.asarray(getattr(self, name), dtype=float)
-            if vec.ndim != 1 or not np.all(np.isfinite(vec)) or not np.any(vec):
-                raise InputError(f"{name}: must be a vector of finite numbers, not all zero", parameter=name)
-            object.__setattr__(self, name, tuple(float(v) for v in vec))
-        for name in ("stiffness_N_per_m", "preload_N"):
-            if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
-                raise InputError(f"{name}: must be a finite number > 0, got {getattr(self, name)!r}", parameter=name)
-        if not (math.isfinite(self.friction_coefficient) and self.friction_coefficient >= 0):
-            raise InputError(
-                f"friction_coefficient: must be a finite number >= 0, got {self.friction_coefficient!r}",
-                parameter="friction_coefficient",
-            )
-        if not 0.0 <= self.delayed_fraction <= 1.0:
-            raise InputError(
-                f"delayed_fraction: must lie in [0, 1], got {self.delayed_fraction!r}", parameter="delayed_fraction"
-            )
-
-    def normal_force_N(self, x: np.ndarray) -> np.ndarray:
-        """N = max(N0 + kappa n . x, 0) of the displacements ``x`` (steps, n)."""
-        return np.maximum(self.preload_N + self.stiffness_N_per_m * (np.asarray(x) @ np.asarray(self.normal)), 0.0)
 
 
 @dataclass(frozen=True)
