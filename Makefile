@@ -61,6 +61,8 @@ bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench
 	$(BIN)/python benchmarks/bench_modes.py
 	$(BIN)/python benchmarks/bench_campaign.py
 	$(BIN)/python benchmarks/bench_orbits.py
+	$(BIN)/python benchmarks/bench_coupled_engine.py
+	$(BIN)/python benchmarks/bench_noise.py
 
 test-slurm: setup ## the map through a single-node SLURM cluster started (and stopped) here; needs root
 	tests/slurm/cluster.sh start

@@ -219,3 +219,15 @@ def test_a_run_that_cannot_be_made_names_its_parameter(kwargs, parameter):
     with pytest.raises(InputError) as err:
         coupled_simulate(model, args.pop("delay"), args.pop("duration_s"), args.pop("dt_s"), **args)
     assert err.value.parameter == parameter, str(err.value)
+
+
+@pytest.mark.parametrize("scheme, history", [("rk4", "hermite"), ("rk4", "linear"), ("rk6", "quintic")])
+def test_a_delay_of_one_step_reads_the_steps_own_start(scheme, history):
+    """tau = dt: the last stage's delayed time is the step's start, never the step being computed (a run watched
+    by a progress bar starts from NaN-filled arrays, which any such read would spread)."""
+    one = simulate(PAPER, 1e-5, 0.05, 1e-5, history, Excitation(100.0, 0.01, 1e-4), scheme=scheme)
+    steps = []
+    many = coupled_simulate(CoupledModel.from_mode(PAPER), 1e-5, 0.05, 1e-5, ForcePulse(0, 100.0, 0.01, 1e-4), scheme,
+                            history, progress=steps.append)  # fmt: skip
+    assert np.all(np.isfinite(many.x_m)) and steps and steps[-1].done == steps[-1].total
+    assert np.abs(many.x_m[:, 0] - one.x_m).max() <= 1e-12 * np.abs(one.x_m).max()

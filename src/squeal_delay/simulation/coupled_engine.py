@@ -92,6 +92,46 @@ def _accel(xs, vs, xd, p, cm, km, dm, bvec, normals, delayed_dir, instant_dir, s
                 out[i] += (instant_dir[c, i] - spring_dir[c, i]) * gap
 
 
+@numba.njit(cache=True)
+def fixed_reads(delay, dt, rk_c, kind):
+    """For a constant delay: where each stage (and the step's end, the last row) reads the history, the same at every
+    step: the step offset j (the read lies on step n + j) and the interpolant's six weights (of x_j, x_j+1, v_j,
+    v_j+1, a_j, a_end_j, dt folded in), as :func:`_read` computes them."""
+    rows = rk_c.shape[0] + 1
+    offsets = np.zeros(rows, dtype=np.int64)
+    weights = np.zeros((rows, 6))
+    r = delay / dt
+    for s in range(rows):
+        c = rk_c[s] if s < rows - 1 else 1.0
+        j = math.floor(c - r)
+        th = (c - r) - j
+        if j >= 0:  # tau within rounding of c dt: the step's own start x_n, as the end of step n - 1
+            j = -1
+            th = 1.0
+        offsets[s] = j
+        if kind == 1:
+            weights[s, 0] = 1.0 - th
+            weights[s, 1] = th
+        elif kind == 0:
+            om = 1.0 - th
+            weights[s, 0] = (1.0 + 2.0 * th) * om * om
+            weights[s, 1] = th * th * (3.0 - 2.0 * th)
+            weights[s, 2] = th * om * om * dt
+            weights[s, 3] = -th * th * om * dt
+        else:
+            t2 = th * th
+            t3 = t2 * th
+            t4 = t3 * th
+            t5 = t4 * th
+            weights[s, 0] = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
+            weights[s, 1] = 10.0 * t3 - 15.0 * t4 + 6.0 * t5
+            weights[s, 2] = (th - 6.0 * t3 + 8.0 * t4 - 3.0 * t5) * dt
+            weights[s, 3] = (-4.0 * t3 + 7.0 * t4 - 3.0 * t5) * dt
+            weights[s, 4] = (0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5) * dt * dt
+            weights[s, 5] = (0.5 * t3 - t4 + 0.5 * t5) * dt * dt
+    return offsets, weights
+
+
 @numba.njit(cache=True, nogil=True)  # nogil: a caller's thread can watch the run
 def integrate_coupled(
     n_steps,
@@ -124,7 +164,10 @@ def integrate_coupled(
     """An explicit Runge-Kutta method of tableau (rk_a, rk_b, rk_c) over n_steps of dt from the constant history
     x(t) = x0, x'(t) = 0 (t <= 0); fills x, v, a (x'' at each step's start) and a_end (x'' at each step's end, its
     left-hand value), each (n_steps + 1, n). A rectangular pulse is held at its mid-step value over each step, a
-    smooth one sampled at the stage times. Every delayed time lies in the steps already taken (tau >= dt)."""
+    smooth one sampled at the stage times. Every delayed time lies in the steps already taken (tau >= dt).
+
+    A constant delay reads the history at fixed offsets with fixed weights (:func:`fixed_reads`); a step's first
+    stage is the previous step's end with the pulse's change (the same state, history and delayed time)."""
     n = x0.shape[0]
     stages = rk_b.shape[0]
     kx = np.zeros((stages, n))
@@ -136,10 +179,21 @@ def integrate_coupled(
         x[0, i] = x0[i]
         v[0, i] = 0.0
     inv_dt = 1.0 / dt
+    fixed = knot_t.shape[0] == 1
+    offsets, weights = fixed_reads(knot_d[0], dt, rk_c, kind)
+    p_last = 0.0
     for step in range(n_steps):
         t = step * dt
         p_mid = _pulse(t + 0.5 * dt, amp, start, width, 0) if shape == 0 else 0.0
-        for s in range(stages):
+        first = 0
+        if step > 0:  # the first stage: the previous step's end, with this step's pulse
+            p0 = p_mid if shape == 0 else _pulse(t, amp, start, width, 1)
+            for i in range(n):
+                kv[0, i] = a_end[step - 1, i] + bvec[i] * (p0 - p_last)
+                kx[0, i] = v[step, i]
+                a[step, i] = kv[0, i]
+            first = 1
+        for s in range(first, stages):
             for i in range(n):
                 sx = x[step, i]
                 sv = v[step, i]
@@ -149,12 +203,30 @@ def integrate_coupled(
                     sv += w * kv[r, i]
                 xs[i] = sx
                 vs[i] = sv
-            ts = t + rk_c[s] * dt
-            _read((ts - _delay(ts, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, step, kind, x0, xd)
-            p = p_mid if shape == 0 else _pulse(ts, amp, start, width, 1)
+                kx[s, i] = sv
+            if fixed:  # written out here: as a function call it costs half the run
+                jj = step + offsets[s]
+                w0 = weights[s, 0]
+                w1 = weights[s, 1]
+                w2 = weights[s, 2]
+                w3 = weights[s, 3]
+                if jj < 0:
+                    for i in range(n):
+                        xd[i] = x0[i]
+                elif kind == 2:
+                    w4 = weights[s, 4]
+                    w5 = weights[s, 5]
+                    for i in range(n):
+                        xd[i] = (w0 * x[jj, i] + w1 * x[jj + 1, i] + (w2 * v[jj, i] + w3 * v[jj + 1, i])
+                                 + (w4 * a[jj, i] + w5 * a_end[jj, i]))  # fmt: skip
+                else:
+                    for i in range(n):
+                        xd[i] = w0 * x[jj, i] + w1 * x[jj + 1, i] + (w2 * v[jj, i] + w3 * v[jj + 1, i])
+            else:
+                ts = t + rk_c[s] * dt
+                _read((ts - _delay(ts, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, step, kind, x0, xd)
+            p = p_mid if shape == 0 else _pulse(t + rk_c[s] * dt, amp, start, width, 1)
             _accel(xs, vs, xd, p, cm, km, dm, bvec, normals, delayed_dir, instant_dir, spring_dir, u_floor, kv[s])
-            for i in range(n):
-                kx[s, i] = vs[i]
             if s == 0:
                 for i in range(n):
                     a[step, i] = kv[0, i]
@@ -167,13 +239,31 @@ def integrate_coupled(
                 sv += w * kv[s, i]
             x[step + 1, i] = sx
             v[step + 1, i] = sv
-        t1 = t + dt
-        _read((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, step + 1, kind, x0, xd)
-        p1 = p_mid if shape == 0 else _pulse(t1, amp, start, width, 1)
-        _accel(x[step + 1], v[step + 1], xd, p1, cm, km, dm, bvec, normals, delayed_dir, instant_dir, spring_dir,
-               u_floor, a_end[step])  # fmt: skip
+        p_last = p_mid if shape == 0 else _pulse(t + dt, amp, start, width, 1)
+        if fixed:
+            jj = step + offsets[stages]
+            w0 = weights[stages, 0]
+            w1 = weights[stages, 1]
+            w2 = weights[stages, 2]
+            w3 = weights[stages, 3]
+            if jj < 0:
+                for i in range(n):
+                    xd[i] = x0[i]
+            elif kind == 2:
+                w4 = weights[stages, 4]
+                w5 = weights[stages, 5]
+                for i in range(n):
+                    xd[i] = (w0 * x[jj, i] + w1 * x[jj + 1, i] + (w2 * v[jj, i] + w3 * v[jj + 1, i])
+                             + (w4 * a[jj, i] + w5 * a_end[jj, i]))  # fmt: skip
+            else:
+                for i in range(n):
+                    xd[i] = w0 * x[jj, i] + w1 * x[jj + 1, i] + (w2 * v[jj, i] + w3 * v[jj + 1, i])
+        else:
+            t1 = t + dt
+            _read((t1 - _delay(t1, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, step + 1, kind, x0, xd)
+        _accel(x[step + 1], v[step + 1], xd, p_last, cm, km, dm, bvec, normals, delayed_dir, instant_dir,
+               spring_dir, u_floor, a_end[step])  # fmt: skip
     t_end = n_steps * dt
-    _read((t_end - _delay(t_end, knot_t, knot_d)) * inv_dt, x, v, a, a_end, dt, n_steps, kind, x0, xd)
     p_end = _pulse(t_end + 0.5 * dt, amp, start, width, 0) if shape == 0 else _pulse(t_end, amp, start, width, 1)
-    _accel(x[n_steps], v[n_steps], xd, p_end, cm, km, dm, bvec, normals, delayed_dir, instant_dir, spring_dir,
-           u_floor, a[n_steps])  # fmt: skip
+    for i in range(n):
+        a[n_steps, i] = a_end[n_steps - 1, i] + bvec[i] * (p_end - p_last)
