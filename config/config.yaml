@@ -186,6 +186,15 @@ coupled:
   cea_friction_points: 241
   cea_delay_friction_points: 41
   cea_roots: 4
+  runs:                       # for each model with a run_delay_s: a linear run, and one with contact separation
+    dt_s: 5.0e-6              # where its model file names contacts (coupled-simulate's engine)
+    scheme: rk4
+    linear_duration_s: 0.3
+    contact_duration_s: 1.5   # the bundled Hoffmann model's cycle settles within about a second
+    pulse_N: 100.0
+    pulse_start_s: 0.01
+    pulse_width_s: 1.0e-4
+    window_s: 0.1
 
 report:
   title: "squeal-delay: reproduction of Chen et al. (2008)"

@@ -617,6 +617,10 @@ def workdir(tmp_path_factory):
         "friction: {coupling_N_per_m: [[0, 1], [0, 0]], coefficient: 0.3}\n"
     )
     (d / "models_singular.tsv").write_text(models + "m1\tsingular.yaml\t0.001\t0\t0.5\t\n")
+    runs = models.replace("\n", "\trun_delay_s\trun_pulse_dof\n")
+    (d / "models_pulse.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t1e-4\twheel\n")
+    (d / "models_run_delay.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t1e-6\t\n")
+    (d / "models_pulse_alone.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t\tnormal\n")
     header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
     return d
@@ -698,6 +702,11 @@ CONFIG_CASES = [
     (["--config", "coupled={sheet: models_clash.tsv}"], "ends in .csv"),
     (["--config", "coupled={sheet: models_singular.tsv}"], "singular.yaml: mass_kg: the mass matrix is singular"),
     (["--config", "coupled={chart_delay_points: 1}"], "coupled.chart_delay_points"),
+    (["--config", "coupled={sheet: models_pulse.tsv}"], "column 'run_pulse_dof': 'wheel' is not a degree of freedom"),
+    (["--config", "coupled={sheet: models_run_delay.tsv}"], "coupled.runs.dt_s = 5e-06 for model 'm1'"),
+    (["--config", "coupled={sheet: models_pulse_alone.tsv}"], "needs their delay, run_delay_s"),
+    (["--config", "coupled={runs: {dt_s: 2.0e-4}}"], "cannot resolve the model"),
+    (["--config", "coupled={runs: {linear_duration_s: 0.1}}"], "coupled.runs.linear_duration_s"),
 ]
 
 

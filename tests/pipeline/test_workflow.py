@@ -561,7 +561,37 @@ def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in notebook and "<script>alert" not in notebook
 
 
+def test_a_coupled_models_runs_grow_at_its_root_and_its_contact_bounds_them(workdir):
+    """The bundled Hoffmann model's runs: the linear run's growth and pitch, fitted here, are the rightmost root that
+    `squeal-delay coupled-roots` prints; with its belt contact the cycle settles and the contact opens."""
+    from squeal_delay.io import read_columns
+    from squeal_delay.signals.timefreq import fit_damped_sinusoid
+
+    proc = snakemake(workdir, "results/coupled/hoffmann_2dof/runs.png")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    roots = subprocess.run(
+        [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-roots", "config/coupled/hoffmann_2dof.yaml", "--delay-s",
+         "1e-4", "--count", "1", "--format", "json"], cwd=workdir, capture_output=True, text=True,
+    )  # fmt: skip
+    assert roots.returncode == 0, roots.stderr
+    root = json.loads(roots.stdout)[0]
+    run = read_columns(workdir / "results/coupled/hoffmann_2dof/run_linear.parquet")
+    late = run["t_s"] > run["t_s"][-1] - 0.1
+    for dof in ("tangential", "normal"):
+        growth, freq = fit_damped_sinusoid(run["t_s"][late], run[f"x_{dof}_m"][late])
+        assert growth == pytest.approx(root["real"], rel=1e-3) and freq == pytest.approx(root["freq_hz"], rel=1e-5)
+    bounded = read_columns(workdir / "results/coupled/hoffmann_2dof/run_contact.parquet")
+    t, x = bounded["t_s"], bounded["x_normal_m"]
+    last, before = np.abs(x[t > t[-1] - 0.1]).max(), np.abs(x[(t > t[-1] - 0.2) & (t <= t[-1] - 0.1)]).max()
+    assert last == pytest.approx(before, rel=1e-3) and bounded["normal_force_belt_N"].min() == 0.0
+    assert np.abs(x).max() < 1e-3 < np.abs(run["x_normal_m"]).max()
+    summary = json.loads((workdir / "results/coupled/hoffmann_2dof/runs.json").read_text())
+    assert summary["contact"]["settled"] and summary["contact"]["amplitude_m"]["normal"] == pytest.approx(last)
+
+
 def test_a_coupled_figure_is_a_target_of_its_own(workdir):
     proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/cea.png")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert planned_rules(proc.stdout + proc.stderr) == {"coupled_cea_data", "coupled_cea"}
+    proc = snakemake(workdir, "-n", "results/coupled/paper_mode/runs.png")
+    assert planned_rules(proc.stdout + proc.stderr) == {"coupled_run", "coupled_run_summary", "coupled_runs"}

@@ -10,6 +10,7 @@ from snakemake.logging import logger
 
 try:
     from squeal_delay.campaign.noise_test import open_noise_record
+    from squeal_delay.simulation.coupled import check_run_step
     from squeal_delay.campaign.recordings import (
         read_recording_sheet,
         stand_in_recordings,
@@ -206,6 +207,25 @@ MODES = list(MODE_SHEET.names)
 MODELS = list(COUPLED_MODELS)
 
 
+# the models with time runs (a run_delay_s in the sheet), and the contacts' runs of those whose files name contacts
+RUN_MODELS = [name for name, m in COUPLED_MODELS.items() if m.run_delay_s is not None]
+for _name in RUN_MODELS:
+    _m, _runs = COUPLED_MODELS[_name], SPECS.coupled.runs
+    try:
+        check_run_step(_m.file.model, _m.run_delay_s, _runs.dt_s, _runs.scheme)
+    except InputError as err:
+        raise WorkflowError(
+            f"Invalid configuration: coupled.runs.dt_s = {_runs.dt_s:g} for model {_name!r} of "
+            f"{SPECS.coupled.sheet} (run_delay_s {_m.run_delay_s:g}): {err}"
+        ) from None
+
+
+def run_files(model):
+    """The runs of a model with a run delay: linear, and with contact separation where its file names contacts."""
+    kinds = ["linear"] + (["contact"] if COUPLED_MODELS[model].file.contacts else [])
+    return [RESULTS.coupled(f"{model}/run_{kind}.parquet") for kind in kinds]
+
+
 def model_file(wildcards):
     """The sheet and the model file of the model ``wildcards.model`` (its matrix files are in its params' digest)."""
     return [SPECS.coupled.sheet, COUPLED_MODELS[wildcards.model].file.path]
@@ -323,6 +343,7 @@ REPORT_ITEMS = {
     "coupled_cea": "COUPLED",
     "coupled_chart": "COUPLED",
     "coupled_onset": "COUPLED",
+    "coupled_runs": "COUPLED",
 }
 
 

@@ -5,6 +5,7 @@
 
 wildcard_constraints:
     model="|".join(re.escape(m) for m in MODELS),
+    kind="linear|contact",
 
 
 rule coupled_stability:
@@ -130,6 +131,58 @@ rule coupled_table:
         "../scripts/coupled_table.py"
 
 
+rule coupled_run:
+    input:
+        model_file,
+    output:
+        RESULTS.coupled("{model}/run_{kind}.parquet"),
+    log:
+        RESULTS.log("coupled/{model}_run_{kind}"),
+    conda:
+        CONDA_ENV
+    params:
+        specs=lambda wildcards: specs(
+            "coupled", sheet_model=COUPLED_MODELS[wildcards.model], kind=wildcards.kind
+        ),
+    script:
+        "../scripts/coupled_run.py"
+
+
+rule coupled_run_summary:
+    input:
+        model=model_file,
+        runs=lambda wildcards: run_files(wildcards.model),
+    output:
+        RESULTS.coupled("{model}/runs.json"),
+    log:
+        RESULTS.log("coupled/{model}_run_summary"),
+    conda:
+        CONDA_ENV
+    params:
+        specs=lambda wildcards: specs(
+            "coupled", sheet_model=COUPLED_MODELS[wildcards.model]
+        ),
+    script:
+        "../scripts/coupled_run_summary.py"
+
+
+rule coupled_runs:
+    input:
+        runs=lambda wildcards: run_files(wildcards.model),
+        summary=RESULTS.coupled("{model}/runs.json"),
+    output:
+        reported(RESULTS.coupled("{model}/runs.png"), "coupled_runs"),
+        RESULTS.coupled("{model}/runs.svg"),
+    log:
+        RESULTS.log("coupled/{model}_runs"),
+    conda:
+        CONDA_ENV
+    params:
+        specs=lambda wildcards: specs(sheet_model=COUPLED_MODELS[wildcards.model]),
+    script:
+        "../scripts/fig_coupled_runs.py"
+
+
 rule coupled:
     input:
         RESULTS.coupled("models.csv"),
@@ -137,3 +190,4 @@ rule coupled:
         expand(RESULTS.coupled("{model}/cea.png"), model=MODELS),
         expand(RESULTS.coupled("{model}/chart.png"), model=MODELS),
         expand(RESULTS.coupled("{model}/onset_mode.png"), model=MODELS),
+        expand(RESULTS.coupled("{model}/runs.png"), model=RUN_MODELS),

@@ -201,6 +201,8 @@ use rule notebook_scorecard as notebook_coupled with:
             model=MODELS,
             figure=["cea", "chart", "onset_mode"],
         ),
+        runs=expand(RESULTS.coupled("{model}/runs.json"), model=RUN_MODELS),
+        runs_figures=expand(RESULTS.coupled("{model}/runs.svg"), model=RUN_MODELS),
     output:
         RESULTS.notebook("coupled"),
     log:
@@ -218,9 +220,16 @@ use rule notebook_scorecard as notebook_coupled with:
                 }
                 for m in MODELS
             },
+            "runs_json": dict(zip(RUN_MODELS, input.runs)),
+            "runs_figures": dict(zip(RUN_MODELS, input.runs_figures)),
             "captions": {
                 name: CAPTIONS[name]
-                for name in ["coupled_cea", "coupled_chart", "coupled_onset"]
+                for name in [
+                    "coupled_cea",
+                    "coupled_chart",
+                    "coupled_onset",
+                    "coupled_runs",
+                ]
             },
         },
 

@@ -36,13 +36,16 @@ class SheetModel:
     friction_to: float
     cea_delays_s: tuple[float, ...]
     label: str
+    run_delay_s: float | None = None
+    run_pulse_dof: int = 0
 
     def __repr__(self) -> str:  # a job's params: what it was made with, in full (Snakemake reruns on a change)
         return (
             f"SheetModel(name={self.name!r}, file={self.file.path!r}, values={self.file.digest}, "
             f"tau_max_s={self.tau_max_s!r}, "
             f"friction_from={self.friction_from!r}, friction_to={self.friction_to!r}, "
-            f"cea_delays_s={self.cea_delays_s!r}, label={self.label!r})"
+            f"cea_delays_s={self.cea_delays_s!r}, label={self.label!r}, run_delay_s={self.run_delay_s!r}, "
+            f"run_pulse_dof={self.run_pulse_dof!r})"
         )
 
 
@@ -97,9 +100,23 @@ def read_model_sheet(path) -> tuple[SheetModel, ...]:
                 "{coupling_N_per_m, coefficient, delayed_fraction} in place of delayed_stiffness_N_per_m",
                 "file",
             )
+        names = read.model.dof_names
+        dof = r.get("run_pulse_dof")
+        if dof is not None and dof not in names:
+            fail(f"{dof!r} is not a degree of freedom of {r['file']} ({', '.join(names)})", "run_pulse_dof")
+        if dof is not None and "run_delay_s" not in r:
+            fail("a pulse for the time runs needs their delay, run_delay_s", "run_pulse_dof")
         out.append(
             SheetModel(
-                r["model"], read, r["tau_max_s"], r["friction_from"], r["friction_to"], delays, r.get("label", "")
-            )
+                r["model"],
+                read,
+                r["tau_max_s"],
+                r["friction_from"],
+                r["friction_to"],
+                delays,
+                r.get("label", ""),
+                r.get("run_delay_s"),
+                names.index(dof) if dof is not None else 0,
+            )  # fmt: skip
         )
     return tuple(out)

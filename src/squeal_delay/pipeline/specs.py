@@ -18,6 +18,7 @@ import numpy as np
 from squeal_delay.campaign.noise_test import NoiseTestSpec
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.simulation.coupled_studies import CoupledRunSpec
 from squeal_delay.yamlfile import read_config_file
 
 if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
@@ -324,6 +325,7 @@ class CoupledSpec:
     cea_friction_points: int
     cea_delay_friction_points: int
     cea_roots: int
+    runs: CoupledRunSpec = CoupledRunSpec()
 
 
 @dataclass(frozen=True)
@@ -492,7 +494,9 @@ def build_specs(config: dict) -> PipelineSpecs:
         campaign=CampaignSpec(
             **(c["campaign"] | {"noise": _build("campaign.noise", _noise_test, **c["campaign"]["noise"])})
         ),
-        coupled=CoupledSpec(**c["coupled"]),
+        coupled=CoupledSpec(
+            **(c["coupled"] | {"runs": _build("coupled.runs", CoupledRunSpec, **c["coupled"]["runs"])})
+        ),
         paper_table1=c["paper"]["table1"],
         paper_rekasius_pairs=c["paper"]["rekasius_pairs"],
         report_title=c["report"]["title"],

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, plain
 
-__all__ = ["plot_cea", "plot_friction_chart", "plot_onset_mode"]
+__all__ = ["plot_cea", "plot_coupled_runs", "plot_friction_chart", "plot_onset_mode"]
 
 
 def plot_friction_chart(counts_parquet, curves_csv, chart_json):
@@ -146,5 +146,67 @@ def plot_onset_mode(stability_json, cea_json):
         ax.set_title(plain(f"{cea['model']}: the unstable modes' shapes"))
         if modes:
             ax.legend(loc="upper right", fontsize=7)
+        fig.tight_layout()
+    return fig
+
+
+def plot_coupled_runs(runs: dict, summary_json):
+    """A coupled model's time runs (``runs``: the stored columns by kind, ``linear`` and ``contact``): (a) the linear
+    run's |x| per degree of freedom on a log scale beside the growth exp(Re s t) of the rightmost root; (b) the run
+    with contact separation, x per degree of freedom; (c) its last 10 ms with each contact's normal force."""
+    import numpy as np
+
+    summary = json.loads(Path(summary_json).read_text(encoding="utf-8"))
+    names = summary["dof_names"]
+    contact = runs.get("contact")
+    rows = 3 if contact is not None else 1
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(rows, 1, figsize=(7.0, 2.6 * rows + 0.4), squeeze=False)
+        ax = axes[0, 0]
+        lin = runs["linear"]
+        t = np.asarray(lin["t_s"])
+        peak = 0.0
+        for k, name in enumerate(names):
+            x = np.abs(np.asarray(lin[f"x_{name}_m"]))
+            ax.semilogy(t, np.where(x > 0, x, np.nan), lw=0.5, color=f"C{k}", label=plain(name))
+            peak = max(peak, float(np.nanmax(x)))
+        root = summary["linear"]["rightmost_root"]
+        ax.semilogy(t, peak * np.exp(root["real_1_s"] * (t - t[-1])), "k--", lw=0.8,
+                    label=f"exp(Re s t), Re s = {root['real_1_s']:.4g} 1/s ({root['freq_hz']:.5g} Hz)")  # fmt: skip
+        ax.set_ylim(peak * 1e-12, peak * 10)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("|x| (m)")
+        errors = summary["linear"]
+        ax.set_title(
+            plain(f"(a) linear, tau = {summary['delay_s'] * 1e3:.4g} ms: fitted growth within "
+                  f"{errors['growth_rel_error']:.1e}, pitch within {errors['freq_rel_error']:.1e} of the root"),
+            fontsize=9,
+        )  # fmt: skip
+        ax.legend(loc="lower right", fontsize=7)
+        if contact is not None:
+            t = np.asarray(contact["t_s"])
+            ax = axes[1, 0]
+            for k, name in enumerate(names):
+                ax.plot(t, np.asarray(contact[f"x_{name}_m"]) * 1e6, lw=0.4, color=f"C{k}", label=plain(name))
+            ax.set_xlabel("t (s)")
+            ax.set_ylabel("x (um)")
+            c = summary["contact"]
+            pitch = "" if c["pitch_hz"] is None else f", {c['pitch_hz']:.5g} Hz"
+            ax.set_title(plain(f"(b) with contact separation: settled {c['settled']}{pitch}"), fontsize=9)
+            ax.legend(loc="upper right", fontsize=7)
+            ax = axes[2, 0]
+            last = t > t[-1] - 0.01
+            for k, name in enumerate(names):
+                ax.plot(t[last] * 1e3, np.asarray(contact[f"x_{name}_m"])[last] * 1e6, lw=0.8, color=f"C{k}")
+            ax.set_xlabel("t (ms)")
+            ax.set_ylabel("x (um)")
+            force = ax.twinx()
+            for i, key in enumerate(k for k in contact if k.startswith("normal_force_")):
+                force.plot(t[last] * 1e3, np.asarray(contact[key])[last], lw=0.8, ls=":", color=f"C{i + len(names)}",
+                           label=plain(key.replace("normal_force_", "N ").replace("_N", " (N)")))  # fmt: skip
+            force.set_ylabel("normal force (N)")
+            force.legend(loc="upper right", fontsize=7)
+            shares = ", ".join(f"{n} open {100 * v:.0f}%" for n, v in c["open_share"].items())
+            ax.set_title(plain(f"(c) the last 10 ms: {shares}"), fontsize=9)
         fig.tight_layout()
     return fig

@@ -380,6 +380,20 @@ properties:
       cea_friction_points: {type: integer, minimum: 2, maximum: 2000, default: 241, description: "friction coefficients of the delay-free CEA picture, 2..2000"}
       cea_delay_friction_points: {type: integer, minimum: 2, maximum: 500, default: 41, description: "friction coefficients of each delayed CEA picture (a collocation per point), 2..500"}
       cea_roots: {type: integer, minimum: 1, maximum: 20, default: 4, description: "rightmost roots with Im s >= 0 shown per friction coefficient, 1..20"}
+      runs:
+        type: object
+        description: "the time runs of each model with a run_delay_s in the models sheet: a linear run, and one with contact separation where its model file names contacts"
+        additionalProperties: false
+        default: {}
+        properties:
+          dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 5.0e-6, description: "the runs' step, s (small enough for each model's fastest root and at most its run delay)"}
+          scheme: {type: string, enum: [rk4, rk6], default: rk4, description: "rk4 (Hermite history) or rk6 (quintic history)"}
+          linear_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.3, description: "length of the linear run, s (it grows without bound where the model squeals)"}
+          contact_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.5, description: "length of the run with contact separation, s (long enough for its cycle to settle)"}
+          pulse_N: {type: number, default: 100.0, description: "the force pulse on the sheet's run_pulse_dof, N"}
+          pulse_start_s: {type: number, minimum: 0, default: 0.01, description: "when the pulse starts, s"}
+          pulse_width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "how long it lasts, s"}
+          window_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "the last window of each run: the linear fit, the settled cycle, s"}
   report:
     type: object
     additionalProperties: false

@@ -48,3 +48,14 @@ properties:
     maxLength: 200
     pattern: "^[^\\x00-\\x1f\\x7f]*$"
     description: free text shown in the report, at most 200 characters and no control characters (optional)
+  run_delay_s:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1.0
+    description: >-
+      the delay (s) of the model's time runs (coupled_run): a linear run, and a run with contact separation where
+      the model file names its contacts; 0 < value <= 1, at least the runs' step (optional; empty: no runs)
+  run_pulse_dof:
+    type: string
+    maxLength: 100
+    description: "the degree of freedom (its name) the runs' force pulse acts on (optional; empty: the first)"

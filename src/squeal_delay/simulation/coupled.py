@@ -47,6 +47,7 @@ __all__ = [
     "CoupledSimulationResult",
     "ForcePulse",
     "TABLEAUX",
+    "check_run_step",
     "coupled_simulate",
     "largest_coupled_step_s",
 ]
@@ -141,6 +142,21 @@ def largest_coupled_step_s(model: CoupledModel, scheme: str = "rk4") -> float:
     return limit / rate if rate > 0 else math.inf
 
 
+def check_run_step(model: CoupledModel, delay, dt_s: float, scheme: str = "rk4") -> None:
+    """Refuse a step ``dt_s`` (s) longer than the delay (a constant one, s, or a :class:`DelaySchedule`) or than
+    :func:`largest_coupled_step_s`: a longer one would need the state inside the step, or make the scheme itself
+    grow, which would look like squeal."""
+    schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
+    check_delay(schedule, dt_s)
+    largest = largest_coupled_step_s(model, scheme)
+    if dt_s > largest:
+        raise InputError(
+            f"the time step dt_s = {dt_s:g} s cannot resolve the model (its roots reach |s| = "
+            f"{model.root_radius_rad_s():.4g} rad/s): it needs dt_s <= {largest:.3g} s",
+            parameter="dt_s",
+        )
+
+
 def coupled_simulate(
     model: CoupledModel,
     delay: float | DelaySchedule,
@@ -185,14 +201,7 @@ def coupled_simulate(
         )
     steps = check_run_size(dt_s, duration_s, arrays=4 * n)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
-    check_delay(schedule, dt_s)
-    largest = largest_coupled_step_s(model, scheme)
-    if dt_s > largest:
-        raise InputError(
-            f"the time step dt_s = {dt_s:g} s cannot resolve the model (its roots reach |s| = "
-            f"{model.root_radius_rad_s():.4g} rad/s): it needs dt_s <= {largest:.3g} s",
-            parameter="dt_s",
-        )
+    check_run_step(model, schedule, dt_s, scheme)
     x0 = np.zeros(n) if initial_displacement_m is None else np.asarray(initial_displacement_m, dtype=float)
     if x0.shape != (n,) or not np.all(np.isfinite(x0)):
         raise InputError(
