@@ -243,7 +243,7 @@ def coupled_simulate(
         rows["instant"][c] = inv @ ((1.0 - beta) * mu * kappa * tangent)
         rows["spring"][c] = inv @ (kappa * normal) if contact.spring_in_stiffness else 0.0
         u_floor[c] = -contact.preload_N / kappa
-    from squeal_delay.simulation.coupled_engine import KINDS, integrate_coupled
+    from squeal_delay.simulation.coupled_engine import KINDS, kernel_for
 
     rk_a, rk_b, rk_c = TABLEAUX[scheme]
     x = np.empty((steps + 1, n)) if progress is None else np.full((steps + 1, n), np.nan)
@@ -251,7 +251,7 @@ def coupled_simulate(
     a = np.empty((steps + 1, n))
     a_end = np.zeros((steps + 1, n))
     run = functools.partial(
-        integrate_coupled,
+        kernel_for(n),
         steps,
         float(dt_s),
         rk_a,
