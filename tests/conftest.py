@@ -14,7 +14,17 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 #: Modules whose every test is slow.
-SLOW_MODULES = {"test_workflow", "test_hostile_input", "test_package", "test_report_browser", "test_slurm", "test_cli"}
+SLOW_MODULES = {
+    "test_workflow",
+    "test_hostile_input",
+    "test_package",
+    "test_report_browser",
+    "test_slurm",
+    "test_cli",
+    "test_noise_cli",
+    "test_coupled_simulate_cli",
+    "test_j2521",
+}
 
 
 def pytest_collection_modifyitems(config, items):

@@ -48,6 +48,7 @@ def test_one_degree_of_freedom_writes_what_simulate_writes(tmp_path):
     assert meta["rows"] == len(b) and meta["dof_names"] == ["x"]
 
 
+@pytest.mark.slow
 def test_a_hidden_two_mode_model_is_the_modes_own_response(tmp_path):
     """Two modes of Eq. (1) behind transforms M = P Q, ...: x = Q^-1 y, each y by the one-mode method of steps."""
     modes = [(1500.0, 0.005, 3e7), (2400.0, 0.008, 6e7)]
@@ -75,6 +76,7 @@ def test_a_hidden_two_mode_model_is_the_modes_own_response(tmp_path):
     assert np.abs(got - truth).max() <= 1e-6 * np.abs(truth).max()
 
 
+@pytest.mark.slow
 def test_the_bundled_brake_model_squeals_into_a_cycle_its_belt_contact_bounds(tmp_path):
     args = ["coupled-simulate", HOFFMANN, "--delay-s", "1e-4", "--duration-s", "1.5", "--dt-s", "5e-6",
             "--impulse-dof", "normal"]  # fmt: skip

@@ -81,7 +81,11 @@ HIDDEN = [
 ]  # fmt: skip
 
 
-@pytest.mark.parametrize("modes, seed", HIDDEN, ids=[f"{len(m)}dof" for m, _ in HIDDEN])
+@pytest.mark.parametrize(
+    "modes, seed",
+    [pytest.param(m, seed, marks=[pytest.mark.slow] if len(m) > 2 else []) for m, seed in HIDDEN],
+    ids=[f"{len(m)}dof" for m, _ in HIDDEN],
+)
 def test_hidden_models_converge_at_the_order_each_scheme_promises(modes, seed):
     p, q, model = hidden(modes, seed)
     tau, duration, dof, amp = 2.0e-4, 0.02, 1, 100.0
@@ -103,6 +107,7 @@ def test_hidden_models_converge_at_the_order_each_scheme_promises(modes, seed):
         assert errors[-1] < (1e-4 if scheme == "rk4" else 1e-8), (scheme, errors)
 
 
+@pytest.mark.slow
 def test_the_general_reference_agrees_with_the_modes_own():
     """The n-DOF method of steps (used below with contacts) against the per-mode truth on a hidden model."""
     p, q, model = hidden(HIDDEN[1][0], HIDDEN[1][1])
@@ -153,6 +158,7 @@ def two_dof_contact(preload_N=50.0):
     return CoupledModel(m, c, k, d, ("tangential", "normal")), contact
 
 
+@pytest.mark.slow
 def test_contact_separation_agrees_with_an_independent_method_of_steps():
     model, contact = two_dof_contact()
     assert complex(coupled_rightmost_roots(model, 3e-4, 1)[0].value).real > 0  # the closed contact squeals
