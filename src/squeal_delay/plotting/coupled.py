@@ -173,7 +173,8 @@ def plot_coupled_runs(runs: dict, summary_json):
         root = summary["linear"]["rightmost_root"]
         ax.semilogy(t, peak * np.exp(root["real_1_s"] * (t - t[-1])), "k--", lw=0.8,
                     label=f"exp(Re s t), Re s = {root['real_1_s']:.4g} 1/s ({root['freq_hz']:.5g} Hz)")  # fmt: skip
-        ax.set_ylim(peak * 1e-12, peak * 10)
+        first = t[np.argmax(t > 0.0)]  # the dashed line's value where the run starts to respond, a decade below
+        ax.set_ylim(max(peak * np.exp(root["real_1_s"] * (first - t[-1])) / 10.0, peak * 1e-30), peak * 10)
         ax.set_xlabel("t (s)")
         ax.set_ylabel("|x| (m)")
         errors = summary["linear"]
@@ -182,7 +183,7 @@ def plot_coupled_runs(runs: dict, summary_json):
                   f"{errors['growth_rel_error']:.1e}, pitch within {errors['freq_rel_error']:.1e} of the root"),
             fontsize=9,
         )  # fmt: skip
-        ax.legend(loc="lower right", fontsize=7)
+        ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
         if contact is not None:
             t = np.asarray(contact["t_s"])
             ax = axes[1, 0]

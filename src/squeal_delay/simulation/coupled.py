@@ -39,7 +39,7 @@ from squeal_delay.simulation.inputs import (
     check_delay,
     check_run_size,
 )
-from squeal_delay.simulation.simulate import _watched
+from squeal_delay.simulation.simulate import watch_run
 
 __all__ = [
     "COUPLED_SCHEMES",
@@ -279,7 +279,7 @@ def coupled_simulate(
     if progress is None:
         run()
     else:
-        _watched(run, x[:, 0], steps, progress)
+        watch_run(run, x[:, 0], steps, progress)
     normal = np.stack([c.normal_force_N(x) for c in contacts], axis=1) if contacts else None
     settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
     return CoupledSimulationResult(np.arange(steps + 1) * dt_s, x, v, a, normal, model.dof_names, settings)

@@ -60,6 +60,7 @@ __all__ = [
     "simulate_ensemble",
     "STATUS",
     "simulate_summaries",
+    "watch_run",
 ]
 
 
@@ -128,7 +129,7 @@ def _steps_done(x) -> int:
     return max(lo - 1, 0)
 
 
-def _watched(run, x, steps: int, progress) -> None:
+def watch_run(run, x, steps: int, progress) -> None:
     """Run the compiled ``run`` (which releases the GIL) in a thread, reporting its steps to ``progress``."""
     import threading
 
@@ -210,7 +211,7 @@ def simulate(
     if progress is None:
         run()
     else:
-        _watched(run, x, steps, progress)
+        watch_run(run, x, steps, progress)
     t = np.arange(steps + 1) * dt_s
     normal = None
     if contact is not None:
