@@ -383,6 +383,34 @@ def read_csv_columns(path, text_columns: Sequence[str] = ()) -> dict[str, np.nda
     return out
 
 
+def read_csv_rows(paths, text=(), optional_text=(), flags=(), integers=()) -> list[dict]:
+    """The rows of the CSV tables ``paths`` (as :func:`csv_text` writes them), in order, typed by column: ``text``
+    kept as written, ``optional_text`` as written or None where empty, ``flags`` as booleans (None where empty),
+    ``integers`` as integers, every other column as a float (None where empty)."""
+    import csv
+
+    rows = []
+    for path in paths:
+        with open(path, newline="", encoding="utf-8") as handle:
+            for raw in csv.DictReader(handle):
+                row = {}
+                for k, v in raw.items():
+                    if k in text:
+                        row[k] = v
+                    elif v == "":
+                        row[k] = None
+                    elif k in optional_text:
+                        row[k] = v
+                    elif k in flags:
+                        row[k] = v == "true"
+                    elif k in integers:
+                        row[k] = int(v)
+                    else:
+                        row[k] = float(v)
+                rows.append(row)
+    return rows
+
+
 def _is_symlink_loop(path: Path) -> bool:
     try:
         os.stat(path)

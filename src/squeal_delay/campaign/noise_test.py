@@ -15,13 +15,13 @@ the modes the analysis predicts, and the occurrence over the test.
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from squeal_delay.errors import InputError, RecordingSheetError, SignalError
+from squeal_delay.io import read_csv_rows
 from squeal_delay.signals.events import tf_metrics
 from squeal_delay.signals.levels import physical_values
 from squeal_delay.signals.noise import SQUEAL_BANDS_HZ, Application, NoiseCriteria, noise_test, third_octave_bands
@@ -255,33 +255,17 @@ def match_squeals(rows: list[dict], propensity: dict, tolerance_rel: float = 0.1
     return out
 
 
-_TEXT = {"recording", "label", "rig", "class", "pressure_unit", "speed_unit", "temperature_unit", "mode"}
-_FLAGS = {"squeal", "mode_matched", "mode_given"}
-
-
 def gather_application_tables(paths) -> list[dict]:
     """The rows of every recording's application table, in the order of ``paths``, typed: text as text (None where
     empty, the label ``""``), flags as booleans, the application's number as an integer, the rest as floats."""
-    rows = []
-    for path in paths:
-        with open(path, newline="", encoding="utf-8") as handle:
-            for raw in csv.DictReader(handle):
-                row = {}
-                for k, v in raw.items():
-                    if k == "label":
-                        row[k] = v
-                    elif v == "":
-                        row[k] = None
-                    elif k in _TEXT:
-                        row[k] = v
-                    elif k in _FLAGS:
-                        row[k] = v == "true"
-                    elif k == "application":
-                        row[k] = int(v)
-                    else:
-                        row[k] = float(v)
-                rows.append(row)
-    return rows
+    units = tuple(f"{c}_unit" for c in CONDITIONS)
+    return read_csv_rows(
+        paths,
+        text=("label",),
+        optional_text=("recording", "rig", "class", "mode", *units),
+        flags=("squeal", "mode_matched", "mode_given"),
+        integers=("application",),
+    )
 
 
 #: Columns of a campaign's occurrence table: the scope (``overall``, ``recording``, ``third_octave_hz``, or a
@@ -366,16 +350,4 @@ def test_band_hz(rows: list[dict], spec: NoiseTestSpec = NoiseTestSpec()) -> tup
 def read_occurrence_table(path) -> list[dict]:
     """A campaign's occurrence table (:data:`CAMPAIGN_OCCURRENCE_COLUMNS`), typed: counts as integers, bins and
     percentages as floats (None where empty)."""
-    out = []
-    with open(path, newline="", encoding="utf-8") as handle:
-        for raw in csv.DictReader(handle):
-            row = {}
-            for k, v in raw.items():
-                if k in ("scope", "name", "unit"):
-                    row[k] = v
-                elif k in ("applications", "squeals"):
-                    row[k] = int(v)
-                else:
-                    row[k] = float(v) if v != "" else None
-            out.append(row)
-    return out
+    return read_csv_rows([path], text=("scope", "name", "unit"), integers=("applications", "squeals"))

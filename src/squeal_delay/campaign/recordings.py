@@ -20,6 +20,7 @@ import numpy as np
 
 from squeal_delay.campaign.j2521 import SECTIONS, write_stand_in_test
 from squeal_delay.errors import InputError, RecordingSheetError
+from squeal_delay.io import read_csv_rows
 from squeal_delay.schemas import load_schema
 from squeal_delay.signals.events import squeal_events
 from squeal_delay.signals.levels import physical_values
@@ -395,26 +396,9 @@ def write_stand_in_campaign(folder) -> str:
 def gather_event_tables(paths) -> list[dict]:
     """The rows of every recording's event table (:data:`RECORDING_EVENT_COLUMNS`), in the order of ``paths``,
     typed: numbers as floats (None where empty), flags as booleans. Only the small tables are read."""
-    import csv
-
-    text_columns = {"recording", "label"}
-    flags = {"from_record_start", "to_record_end"}
-    rows = []
-    for path in paths:
-        with open(path, newline="", encoding="utf-8") as handle:
-            for raw in csv.DictReader(handle):
-                row = {}
-                for k, v in raw.items():
-                    if k in text_columns:
-                        row[k] = v
-                    elif k in flags:
-                        row[k] = v == "true"
-                    elif k == "event":
-                        row[k] = int(v)
-                    else:
-                        row[k] = float(v) if v != "" else None
-                rows.append(row)
-    return rows
+    return read_csv_rows(
+        paths, text=("recording", "label"), flags=("from_record_start", "to_record_end"), integers=("event",)
+    )
 
 
 def read_campaign_table(path):
