@@ -93,6 +93,7 @@ def test_the_bundled_brake_model_squeals_into_a_cycle_its_belt_contact_bounds(tm
     assert late == pytest.approx(earlier, rel=1e-4)  # settled (it takes about a second)
     lin = pd.read_parquet(tmp_path / "linear.parquet")
     assert lin["x_normal_m"].abs().max() > 10 * late  # the closed contact alone grows on
+    assert "past 1 m" in linear.stderr and "past 1 m" not in bounded.stderr  # said, as simulate says it
     meta = read_metadata(tmp_path / "bounded.parquet")
     assert meta["contacts"] == ["belt"] and meta["max_abs_x_m"]["normal"] == pytest.approx(b["x_normal_m"].abs().max())
 

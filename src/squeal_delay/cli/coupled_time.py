@@ -227,6 +227,12 @@ def run_coupled_simulate(args) -> str:
             f"the response grew past the floating-point range at t = {result.t_s[bad]:.6g} s; {args.out} holds the "
             "run up to there",
         )
+    elif peak.max() > 1.0:  # as simulate warns
+        warn(
+            args,
+            f"the response grows to |x| = {peak.max():.3g} m, past 1 m: far outside a brake's vibration (linear "
+            "growth without bound; --contact-separation bounds it where the model's contacts allow)",
+        )
     lines = [
         f"wrote {len(columns['t_s'])} rows to {args.out}: {model.dof} degree{'s' if model.dof > 1 else ''} of "
         f"freedom ({', '.join(model.dof_names)}), {result.settings['scheme']} at dt = {args.dt_s:g} s"
