@@ -48,6 +48,7 @@ __all__ = [
     "ForcePulse",
     "TABLEAUX",
     "check_run_step",
+    "contact_rows",
     "coupled_simulate",
     "largest_coupled_step_s",
 ]
@@ -157,6 +158,32 @@ def check_run_step(model: CoupledModel, delay, dt_s: float, scheme: str = "rk4")
         )
 
 
+def contact_rows(model: CoupledModel, contacts) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """What the kernels need of ``contacts`` (module doc): per contact its normal direction (``normal``), the
+    directions of its delayed friction, its instant friction and its normal spring, each times its gain per unit
+    mass (``delayed``, ``instant``, ``spring``; (contacts, n) each), and the normal displacement at which it opens,
+    -N0 / kappa (m)."""
+    n = model.dof
+    inv = np.linalg.inv(model.mass_kg)
+    contacts = tuple(contacts)
+    rows = {k: np.zeros((len(contacts), n)) for k in ("normal", "delayed", "instant", "spring")}
+    u_floor = np.zeros(len(contacts))
+    for c, contact in enumerate(contacts):
+        if len(contact.normal) != n or len(contact.tangential) != n:
+            raise InputError(
+                f"contact {contact.name or c + 1}: its directions need {n} entries (one per degree of freedom)",
+                parameter="contacts",
+            )
+        normal, tangent = np.asarray(contact.normal), np.asarray(contact.tangential)
+        kappa, mu, beta = contact.stiffness_N_per_m, contact.friction_coefficient, contact.delayed_fraction
+        rows["normal"][c] = normal
+        rows["delayed"][c] = inv @ (beta * mu * kappa * tangent)
+        rows["instant"][c] = inv @ ((1.0 - beta) * mu * kappa * tangent)
+        rows["spring"][c] = inv @ (kappa * normal) if contact.spring_in_stiffness else 0.0
+        u_floor[c] = -contact.preload_N / kappa
+    return rows, u_floor
+
+
 def coupled_simulate(
     model: CoupledModel,
     delay: float | DelaySchedule,
@@ -227,22 +254,7 @@ def coupled_simulate(
             raise InputError(f"the pulse is under half a step ({dt_s:g} s) wide: it would vanish", parameter="width_s")
         bvec = inv[:, excitation.dof].copy()
         pulse = (excitation.amplitude_N, excitation.start_s, excitation.width_s, PULSE_SHAPES[excitation.shape])
-    contacts = tuple(contacts)
-    rows = {k: np.zeros((len(contacts), n)) for k in ("normal", "delayed", "instant", "spring")}
-    u_floor = np.zeros(len(contacts))
-    for c, contact in enumerate(contacts):
-        if len(contact.normal) != n or len(contact.tangential) != n:
-            raise InputError(
-                f"contact {contact.name or c + 1}: its directions need {n} entries (one per degree of freedom)",
-                parameter="contacts",
-            )
-        normal, tangent = np.asarray(contact.normal), np.asarray(contact.tangential)
-        kappa, mu, beta = contact.stiffness_N_per_m, contact.friction_coefficient, contact.delayed_fraction
-        rows["normal"][c] = normal
-        rows["delayed"][c] = inv @ (beta * mu * kappa * tangent)
-        rows["instant"][c] = inv @ ((1.0 - beta) * mu * kappa * tangent)
-        rows["spring"][c] = inv @ (kappa * normal) if contact.spring_in_stiffness else 0.0
-        u_floor[c] = -contact.preload_N / kappa
+    rows, u_floor = contact_rows(model, contacts)
     from squeal_delay.simulation.coupled_engine import KINDS, kernel_for
 
     rk_a, rk_b, rk_c = TABLEAUX[scheme]
@@ -280,6 +292,7 @@ def coupled_simulate(
         run()
     else:
         watch_run(run, x[:, 0], steps, progress)
+    contacts = tuple(contacts)
     normal = np.stack([c.normal_force_N(x) for c in contacts], axis=1) if contacts else None
     settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
     return CoupledSimulationResult(np.arange(steps + 1) * dt_s, x, v, a, normal, model.dof_names, settings)
