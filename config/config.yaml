@@ -195,6 +195,23 @@ coupled:
     pulse_start_s: 0.01
     pulse_width_s: 1.0e-4
     window_s: 0.1
+  maps:                       # for each model whose file names contacts: runs with contact separation over
+    friction_points: 24       # (mu, tau), mu over the sheet's friction range, and over (tau, N0) at the file's mu
+    delay_points: 24          # tau over (0, tau_max_s] of the sheet
+    preload_points: 12
+    preload_factor_from: 0.25 # N0 from a quarter to four times the model file's (the bundled 100 N is ASSUMED)
+    preload_factor_to: 4.0
+    dt_s: 5.0e-6
+    min_duration_s: 0.1
+    max_duration_s: 1.0
+    bound_factor: 100.0       # unbounded past 100 x the displacement N0 / kappa that opens the contact
+    window_s: 0.02            # about eight cycles of the bundled Hoffmann model's 390 Hz
+    tol: 1.0e-3
+    pulse_N: 100.0
+    pulse_start_s: 0.01
+    pulse_width_s: 1.0e-4
+    check_cells: 8            # stable cells run as the check that the exact chart's stable cells decay
+    shards: 2
 
 report:
   title: "squeal-delay: reproduction of Chen et al. (2008)"

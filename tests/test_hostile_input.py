@@ -707,6 +707,8 @@ CONFIG_CASES = [
     (["--config", "coupled={sheet: models_pulse_alone.tsv}"], "needs their delay, run_delay_s"),
     (["--config", "coupled={runs: {dt_s: 2.0e-4}}"], "cannot resolve the model"),
     (["--config", "coupled={runs: {linear_duration_s: 0.1}}"], "coupled.runs.linear_duration_s"),
+    (["--config", "coupled={maps: {dt_s: 2.0e-4}}"], "coupled.maps for model 'hoffmann_2dof'"),
+    (["--config", "coupled={maps: {min_duration_s: 0.05}}"], "coupled.maps.min_duration_s"),
 ]
 
 

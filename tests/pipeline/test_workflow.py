@@ -595,3 +595,7 @@ def test_a_coupled_figure_is_a_target_of_its_own(workdir):
     assert planned_rules(proc.stdout + proc.stderr) == {"coupled_cea_data", "coupled_cea"}
     proc = snakemake(workdir, "-n", "results/coupled/paper_mode/runs.png")
     assert planned_rules(proc.stdout + proc.stderr) == {"coupled_run", "coupled_run_summary", "coupled_runs"}
+    proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/map_preload.png")
+    assert planned_rules(proc.stdout + proc.stderr) == {
+        "coupled_map_plan", "coupled_map_shard", "coupled_map_gather", "coupled_map"
+    }  # fmt: skip

@@ -47,7 +47,7 @@ def test_counts_are_the_spectral_counts(item, friction_map):
 
 def test_stable_cells_decay_and_runs_follow_their_roots(item, friction_map):
     plan, _, columns = friction_map
-    summary = coupled_map_summary(item, SPEC, "friction", columns, None)
+    summary = coupled_map_summary(item, SPEC, "friction", columns)
     assert summary["stable_checks"] and summary["stable_checks_all_decay"]
     for check in summary["stable_checks"]:
         assert check["growth_rate_1_s"] * SPEC.max_duration_s <= -5.0
@@ -75,7 +75,7 @@ def test_the_bounded_cycle_scales_with_the_preload(item):
     columns = simulate_coupled_plan(item, spec, "preload", plan)
     _, delays = coupled_map_axes(item, spec, "preload")
     assert np.array_equal(plan["unstable_roots"].reshape(3, -1), np.tile(plan["unstable_roots"][:4], (3, 1)))
-    summary = coupled_map_summary(item, spec, "preload", columns, None)
+    summary = coupled_map_summary(item, spec, "preload", columns)
     assert summary["status_of_unstable"].get("bounded", 0) >= 2
     assert summary["amplitude_per_preload_spread_rel"] <= 3 * spec.tol
 

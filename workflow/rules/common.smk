@@ -220,6 +220,32 @@ for _name in RUN_MODELS:
         ) from None
 
 
+# the models with coupled maps: those whose files name contacts (and the friction parts a map varies)
+MAP_MODELS = [
+    n
+    for n, m in COUPLED_MODELS.items()
+    if m.file.contacts and m.file.friction is not None
+]
+for _name in MAP_MODELS:
+    _m, _maps = COUPLED_MODELS[_name], SPECS.coupled.maps
+    try:
+        check_run_step(
+            _m.file.friction.at(_m.friction_to),
+            _m.tau_max_s / _maps.delay_points,
+            _maps.dt_s,
+        )
+        check_run_step(
+            _m.file.friction.at(_m.friction_from),
+            _m.tau_max_s / _maps.delay_points,
+            _maps.dt_s,
+        )
+    except InputError as err:
+        raise WorkflowError(
+            f"Invalid configuration: coupled.maps for model {_name!r} of {SPECS.coupled.sheet} "
+            f"(its smallest delay {_m.tau_max_s / _maps.delay_points:g} s): {err}"
+        ) from None
+
+
 def run_files(model):
     """The runs of a model with a run delay: linear, and with contact separation where its file names contacts."""
     kinds = ["linear"] + (["contact"] if COUPLED_MODELS[model].file.contacts else [])
@@ -344,6 +370,7 @@ REPORT_ITEMS = {
     "coupled_chart": "COUPLED",
     "coupled_onset": "COUPLED",
     "coupled_runs": "COUPLED",
+    "coupled_map": "COUPLED",
 }
 
 

@@ -191,3 +191,8 @@ rule coupled:
         expand(RESULTS.coupled("{model}/chart.png"), model=MODELS),
         expand(RESULTS.coupled("{model}/onset_mode.png"), model=MODELS),
         expand(RESULTS.coupled("{model}/runs.png"), model=RUN_MODELS),
+        expand(
+            RESULTS.coupled("{model}/map_{mapkind}.png"),
+            model=MAP_MODELS,
+            mapkind=["friction", "preload"],
+        ),

@@ -203,6 +203,16 @@ use rule notebook_scorecard as notebook_coupled with:
         ),
         runs=expand(RESULTS.coupled("{model}/runs.json"), model=RUN_MODELS),
         runs_figures=expand(RESULTS.coupled("{model}/runs.svg"), model=RUN_MODELS),
+        maps=expand(
+            RESULTS.coupled("{model}/map_{mapkind}.json"),
+            model=MAP_MODELS,
+            mapkind=["friction", "preload"],
+        ),
+        maps_figures=expand(
+            RESULTS.coupled("{model}/map_{mapkind}.svg"),
+            model=MAP_MODELS,
+            mapkind=["friction", "preload"],
+        ),
     output:
         RESULTS.notebook("coupled"),
     log:
@@ -222,6 +232,20 @@ use rule notebook_scorecard as notebook_coupled with:
             },
             "runs_json": dict(zip(RUN_MODELS, input.runs)),
             "runs_figures": dict(zip(RUN_MODELS, input.runs_figures)),
+            "maps_json": {
+                m: {
+                    k: RESULTS.coupled(f"{m}/map_{k}.json")
+                    for k in ["friction", "preload"]
+                }
+                for m in MAP_MODELS
+            },
+            "maps_figures": {
+                m: {
+                    k: RESULTS.coupled(f"{m}/map_{k}.svg")
+                    for k in ["friction", "preload"]
+                }
+                for m in MAP_MODELS
+            },
             "captions": {
                 name: CAPTIONS[name]
                 for name in [
@@ -229,6 +253,7 @@ use rule notebook_scorecard as notebook_coupled with:
                     "coupled_chart",
                     "coupled_onset",
                     "coupled_runs",
+                    "coupled_map",
                 ]
             },
         },

@@ -18,6 +18,7 @@ import numpy as np
 from squeal_delay.campaign.noise_test import NoiseTestSpec
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.simulation.coupled_maps import CoupledMapSpec
 from squeal_delay.simulation.coupled_studies import CoupledRunSpec
 from squeal_delay.yamlfile import read_config_file
 
@@ -326,6 +327,7 @@ class CoupledSpec:
     cea_delay_friction_points: int
     cea_roots: int
     runs: CoupledRunSpec = CoupledRunSpec()
+    maps: CoupledMapSpec = CoupledMapSpec()
 
 
 @dataclass(frozen=True)
@@ -495,7 +497,13 @@ def build_specs(config: dict) -> PipelineSpecs:
             **(c["campaign"] | {"noise": _build("campaign.noise", _noise_test, **c["campaign"]["noise"])})
         ),
         coupled=CoupledSpec(
-            **(c["coupled"] | {"runs": _build("coupled.runs", CoupledRunSpec, **c["coupled"]["runs"])})
+            **(
+                c["coupled"]
+                | {
+                    "runs": _build("coupled.runs", CoupledRunSpec, **c["coupled"]["runs"]),
+                    "maps": _build("coupled.maps", CoupledMapSpec, **c["coupled"]["maps"]),
+                }
+            )  # fmt: skip
         ),
         paper_table1=c["paper"]["table1"],
         paper_rekasius_pairs=c["paper"]["rekasius_pairs"],

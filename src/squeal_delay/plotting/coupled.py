@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, plain
 
-__all__ = ["plot_cea", "plot_coupled_runs", "plot_friction_chart", "plot_onset_mode"]
+__all__ = ["plot_cea", "plot_coupled_map", "plot_coupled_runs", "plot_friction_chart", "plot_onset_mode"]
 
 
 def plot_friction_chart(counts_parquet, curves_csv, chart_json):
@@ -210,4 +210,66 @@ def plot_coupled_runs(runs: dict, summary_json):
             shares = ", ".join(f"{n} open {100 * v:.0f}%" for n, v in c["open_share"].items())
             ax.set_title(plain(f"(c) the last 10 ms: {shares}"), fontsize=9)
         fig.tight_layout()
+    return fig
+
+
+def plot_coupled_map(table_parquet, curves_csv, summary_json):
+    """A coupled map (``coupled_map_gather``'s table and summary, ``coupled_map_plan``'s crossings): (a) the peak
+    |x| of the largest degree of freedom over the last window of each bounded run (grey: unbounded; crossed: not
+    settled in its longest run; white: stable, the sampled stable cells ringed), (b) its pitch; over both the exact
+    crossings (red: destabilizing, blue: stabilizing) and, over mu, the delay-free flutter boundary mu* (dashed)."""
+    import numpy as np
+    from matplotlib.colors import LogNorm
+
+    table = read_columns(table_parquet)
+    curves = read_csv_columns(curves_csv)
+    summary = json.loads(Path(summary_json).read_text())
+    friction = summary["kind"] == "friction"
+    values = np.unique(table["parameter_value"])
+    tau = np.unique(table["delay_s"])
+    shape = (len(values), len(tau))
+    status = np.asarray(table["status"]).reshape(shape)
+    amp_cols = [k for k in table if k.startswith("amplitude_") and k.endswith("_m")]
+    amp = np.max(np.stack([np.asarray(table[k], dtype=float) for k in amp_cols]), axis=0).reshape(shape)
+    freq = np.asarray(table["freq_hz"], dtype=float).reshape(shape)
+    role = np.asarray(table["role"]).reshape(shape)
+    settled = (status == "bounded") | ((status == "not settled") & (role == "unstable"))
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.6), sharey=True)
+        for ax, data, label, kw in (
+            (axes[0], np.where(settled, amp * 1e6, np.nan), "peak |x| of the last window (um), largest DOF",
+             {"norm": LogNorm(), "cmap": "magma_r"}),
+            (axes[1], np.where(settled, freq, np.nan), "pitch of the last window (Hz)", {"cmap": "viridis"}),
+        ):  # fmt: skip
+            grey = np.where(status == "unbounded", 1.0, np.nan)
+            ax.pcolormesh(tau * 1e3, values, grey, cmap="Greys", vmin=0, vmax=2.5, shading="nearest", rasterized=True)
+            if np.isfinite(data).any():
+                mesh = ax.pcolormesh(tau * 1e3, values, data, shading="nearest", rasterized=True, **kw)
+                fig.colorbar(mesh, ax=ax).set_label(label)
+            rows, cols = np.nonzero((status == "not settled") & (role == "unstable"))
+            ax.plot(tau[cols] * 1e3, values[rows], "x", color="0.3", ms=3, label="not settled in the longest run")
+            rows, cols = np.nonzero(role == "stable_check")
+            ax.plot(tau[cols] * 1e3, values[rows], "o", mfc="none", color="C2", ms=5, label="stable cell run: decays")
+            rt = np.asarray(curves["root_tendency"], dtype=float)
+            x = np.asarray(curves["delay_s"], dtype=float) * 1e3
+            y = np.asarray(curves["parameter_value"], dtype=float)
+            ax.plot(x[rt > 0], y[rt > 0], ".", color="C3", ms=2, label="exact crossing, destabilizing")
+            ax.plot(x[rt < 0], y[rt < 0], ".", color="C0", ms=2, label="exact crossing, stabilizing")
+            if friction and summary.get("flutter_coefficient") is not None:
+                mu = summary["flutter_coefficient"]
+                ax.axhline(mu, color="k", lw=0.8, ls="--", label=f"flutter without delay, mu* = {mu:.4g}")
+            ax.set_xlabel("delay tau (ms)")
+            ax.set_xlim(0, tau[-1] * 1e3 * 1.02)
+        if not friction:
+            axes[0].set_yscale("log")
+        axes[0].set_ylabel("friction coefficient mu" if friction else "preload N0 (N)")
+        counts = ", ".join(f"{v} {k}" for k, v in summary["status_of_unstable"].items())
+        axes[0].set_title(plain(f"(a) {summary['unstable_cells']} unstable cells: {counts}"), fontsize=9)
+        decays = "all decay" if summary["stable_checks_all_decay"] else "NOT all decay"
+        axes[1].set_title(plain(f"(b) pitch; {len(summary['stable_checks'])} stable cells run: {decays}"), fontsize=9)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, markerscale=2, frameon=False)
+        fig.suptitle(plain(f"{summary['model']}: runs with contact separation over "
+                           f"({'mu' if friction else 'N0'}, tau)"), fontsize=10)  # fmt: skip
+        fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig

@@ -394,6 +394,28 @@ properties:
           pulse_start_s: {type: number, minimum: 0, default: 0.01, description: "when the pulse starts, s"}
           pulse_width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "how long it lasts, s"}
           window_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: "the last window of each run: the linear fit, the settled cycle, s"}
+      maps:
+        type: object
+        description: "the coupled propensity maps of each model whose file names contacts: runs with contact separation over (friction coefficient, delay) and over (delay, preload), dealt to shards"
+        additionalProperties: false
+        default: {}
+        properties:
+          friction_points: {type: integer, minimum: 2, maximum: 1000, default: 24, description: "friction coefficients over the sheet's friction_from .. friction_to, 2..1000"}
+          delay_points: {type: integer, minimum: 2, maximum: 1000, default: 24, description: "delays over (0, tau_max_s] of the sheet, evenly spaced, 2..1000"}
+          preload_points: {type: integer, minimum: 2, maximum: 1000, default: 12, description: "preloads of the preload map, log spaced, 2..1000"}
+          preload_factor_from: {type: number, exclusiveMinimum: 0, default: 0.25, description: "the preload map's smallest preload, as a factor of the model file's"}
+          preload_factor_to: {type: number, exclusiveMinimum: 0, default: 4.0, description: "its largest, as a factor of the model file's"}
+          dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 5.0e-6, description: "the runs' step, s (RK4, Hermite history); at most the smallest delay"}
+          min_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.1, description: "the shortest run an unstable cell gets, s"}
+          max_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "the longest, s (and the length of each stable check)"}
+          bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded once any |x| passes this many times the smallest opening displacement N0 / kappa"}
+          window_s: {type: number, exclusiveMinimum: 0, default: 0.02, description: "the statistics window, s; it should hold several cycles (the pitch is read over one)"}
+          tol: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 1.0e-3, description: "settled when the peaks of four windows agree within tol"}
+          pulse_N: {type: number, default: 100.0, description: "the force pulse on the sheet's run_pulse_dof, N"}
+          pulse_start_s: {type: number, minimum: 0, default: 0.01, description: "when the pulse starts, s"}
+          pulse_width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "how long it lasts, s"}
+          check_cells: {type: integer, minimum: 0, maximum: 100, default: 8, description: "stable cells run as the check that the exact chart's stable cells decay"}
+          shards: {type: integer, minimum: 1, maximum: 10000, default: 2, description: "jobs per map (each a one-thread job); raise for a cluster"}
   report:
     type: object
     additionalProperties: false

@@ -28,6 +28,7 @@ import numba
 import numpy as np
 
 from squeal_delay.simulation.batched import _in_threads
+from squeal_delay.simulation.coupled import TABLEAUX
 from squeal_delay.simulation.coupled_engine import MAX_SPECIALIZED_DOF, fixed_reads
 from squeal_delay.simulation.kernels import LANES, _fetch_add, ring_length
 
@@ -422,8 +423,6 @@ def coupled_summaries_batched(runs: dict, dt: float, start: float, width: float,
     window (over the run for an unbounded one; runs, n; m); ``open`` each contact's open share of the last window
     (runs, contacts). Rows not simulated are status 0 and NaN. ``stats``, if given, receives the lane utilisation
     per thread (lane-steps of runs over lane-steps stepped)."""
-    from squeal_delay.simulation.coupled import TABLEAUX
-
     rk_a, rk_b, rk_c = TABLEAUX["rk4"]
     max_steps = np.asarray(runs["max_steps"], dtype=np.int64)
     max_steps = np.ascontiguousarray(-(-max_steps // window) * window)  # whole windows: runs stop at their ends

@@ -36,10 +36,13 @@ import numpy as np
 
 from squeal_delay.errors import InputError
 from squeal_delay.io import read_columns
+from squeal_delay.simulation.coupled import check_run_step, contact_rows
 from squeal_delay.simulation.maps import deal_by_cost
+from squeal_delay.simulation.simulate import STATUS
 
 __all__ = [
     "COUPLED_MAP_KINDS",
+    "CROSSING_COLUMNS",
     "CoupledMapSpec",
     "coupled_map_axes",
     "coupled_map_plan",
@@ -62,7 +65,8 @@ ROLES = ("unstable", "stable_check", "stable")
 class CoupledMapSpec:
     """A coupled map's settings (config ``coupled.maps``): cells per axis, the preload range as factors of the
     model's own, the step (s), run lengths (s), the bound factor, the statistics window (s; it should hold several
-    cycles), the settling tolerance, the force pulse (N, s) and the stable cells sampled for the decay check."""
+    cycles), the settling tolerance, the force pulse (N, s), the stable cells sampled for the decay check, and the
+    jobs (shards) per map in the pipeline."""
 
     friction_points: int = 24
     delay_points: int = 24
@@ -79,6 +83,7 @@ class CoupledMapSpec:
     pulse_start_s: float = 0.01
     pulse_width_s: float = 1e-4
     check_cells: int = 8
+    shards: int = 2
 
     def __post_init__(self) -> None:
         for name in ("friction_points", "delay_points", "preload_points"):
@@ -94,6 +99,8 @@ class CoupledMapSpec:
             )
         if not self.pulse_start_s + self.pulse_width_s < self.min_duration_s:
             raise InputError("the pulse must end within min_duration_s", parameter="pulse_start_s")
+        if not self.shards >= 1:
+            raise InputError(f"shards must be at least 1, got {self.shards!r}", parameter="shards")
         if not (self.bound_factor > 1 and self.tol > 0 and self.check_cells >= 0):
             raise InputError("need bound_factor > 1, tol > 0 and check_cells >= 0", parameter="bound_factor")
 
@@ -126,6 +133,9 @@ def _row_model(item, kind: str, value: float):
     contacts = tuple(dataclasses.replace(c, preload_N=c.preload_N * factor) for c in file.contacts)
     return file.model, contacts
 
+
+#: The columns of a map's crossing points: the exact crossings of each row, as :func:`coupled_map_plan` gives them.
+CROSSING_COLUMNS = ("parameter_value", "delay_s", "omega_rad_s", "root_tendency")
 
 PLAN_COLUMNS = ("cell", "delay_s", "parameter_value", "unstable_roots", "role", "growth_rate_1_s", "freq_root_hz",
                 "max_duration_s", "shard")  # fmt: skip
@@ -225,9 +235,7 @@ def simulate_coupled_plan(item, spec: CoupledMapSpec, kind: str, plan: dict, thr
     ``amplitude_<dof>_m`` (each degree of freedom's peak |x| over the last window; for an unbounded run, over the
     run), ``freq_hz`` (the pitch of the largest), ``t_bounded_s``, ``t_end_s``, ``peak_m`` (the run's largest |x|)
     and ``open_<contact>`` (the share of the last window that contact spends open)."""
-    from squeal_delay.simulation.coupled import check_run_step, contact_rows
     from squeal_delay.simulation.coupled_batched import coupled_summaries_batched
-    from squeal_delay.simulation.simulate import STATUS
 
     _check_kind(kind)
     values, delays = coupled_map_axes(item, spec, kind)
@@ -288,9 +296,15 @@ def gather_coupled_shards(paths) -> dict[str, np.ndarray]:
     return columns
 
 
-def coupled_map_summary(item, spec: CoupledMapSpec, kind: str, columns: dict, flutter: float | None) -> dict:
+def coupled_map_summary(item, spec: CoupledMapSpec, kind: str, columns: dict) -> dict:
     """What the map shows: counts per status of the unstable cells, the decay check of the sampled stable cells, the
-    loudest cell, and for a preload map how the bounded amplitude scales with N0."""
+    loudest cell, the delay-free flutter boundary mu* over a friction map's range (None if none there), and for a
+    preload map how the bounded amplitude scales with N0."""
+    from squeal_delay.stability.coupled_charts import flutter_coefficient
+
+    flutter = None
+    if kind == "friction":
+        flutter = flutter_coefficient(item.file.friction, item.friction_from, item.friction_to)
     status, role = np.asarray(columns["status"]), np.asarray(columns["role"])
     names = item.file.model.dof_names
     amp = np.stack([np.asarray(columns[f"amplitude_{n}_m"], dtype=float) for n in names], axis=1)
