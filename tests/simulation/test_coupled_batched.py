@@ -1,6 +1,7 @@
 """The batched kernel of the coupled maps (squeal_delay.simulation.coupled_batched) against what it must equal:
 
-- every lane's run is ``coupled_simulate``'s run: the statistics it keeps (each degree of freedom's peak over the
+- every lane's run is ``coupled_simulate``'s run (with the generated worker and with the loop worker): the
+  statistics it keeps (each degree of freedom's peak over the
   last window, each contact's open share, the pitch, the peak up to the bound) recomputed here from that engine's
   dense output, on a 3-DOF model with two contacts and on the bundled Hoffmann model, with more runs than lanes,
   on one thread and on two;
@@ -90,15 +91,15 @@ def reference(model, contacts, delay, dof, out_row, window):
     return status, amp, open_share, freq
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_every_lane_is_coupled_simulates_run(threads):
+@pytest.mark.parametrize("threads, kernel", [(1, "generated"), (2, "generated"), (2, "loops")])
+def test_every_lane_is_coupled_simulates_run(threads, kernel):
     window = 2000  # 10 ms
     cells = [(*three_dof(mu), tau) for mu in (0.3, 0.5, 0.7) for tau in (1e-4, 2.5e-4, 4e-4)]
     cells += [(*hoffmann(mu), tau) for mu in (0.25, 0.35) for tau in (1e-4, 3e-4)]
     cells = cells[:9] * 2 + cells[:9]  # 27 runs: more than the lanes, so lanes are refilled
     assert len(cells) > LANES
     runs = batch(cells[:27], 2, 40000, 5e-4)
-    out, amp, open_share = coupled_summaries_batched(runs, DT, START, WIDTH, window, 1e-3, threads)
+    out, amp, open_share = coupled_summaries_batched(runs, DT, START, WIDTH, window, 1e-3, threads, kernel=kernel)
     assert set(np.unique(out[:, 0]).astype(int)) >= {2, 4} or set(np.unique(out[:, 0]).astype(int)) >= {1, 2}
     for k in (0, 4, 8, 13, 26):
         model, contacts, tau = cells[k]
