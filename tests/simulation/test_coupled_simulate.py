@@ -237,3 +237,41 @@ def test_a_delay_of_one_step_reads_the_steps_own_start(scheme, history):
                             history, progress=steps.append)  # fmt: skip
     assert np.all(np.isfinite(many.x_m)) and all(s.done <= s.total for s in steps)  # a fast run may report none
     assert np.abs(many.x_m[:, 0] - one.x_m).max() <= 1e-12 * np.abs(one.x_m).max()
+
+
+@pytest.mark.parametrize(
+    "dof, contact, scheme, history, shape",
+    [(2, True, "rk4", "hermite", "rect"), (2, True, "rk6", "quintic", "smooth"), (2, False, "rk4", "linear", "rect"),
+     (3, False, "rk6", "quintic", "rect"), (5, False, "rk4", "hermite", "smooth"), (1, False, "rk4", "hermite", "rect")],
+)  # fmt: skip
+def test_the_generated_kernel_is_the_loop_kernel_bit_for_bit(dof, contact, scheme, history, shape):
+    """The kernel written out per size (coupled_unrolled) does the loop kernel's operations in its order."""
+    if contact:
+        model, c = two_dof_contact()
+        contacts = [c]
+    else:
+        modes = [(1500.0 + 700.0 * k, 0.005, 3e7 * (1 + k)) for k in range(dof)]
+        _, _, model = hidden(modes, dof)
+        contacts = []
+    kw = dict(contacts=contacts, scheme=scheme, history=history,
+              excitation=ForcePulse(0, 20.0, 0.002, 2e-4, shape))  # fmt: skip
+    a = coupled_simulate(model, 3e-4, 0.03, 2e-6, **kw)
+    b = coupled_simulate(model, 3e-4, 0.03, 2e-6, kernel="loops", **kw)
+    assert np.abs(a.x_m).max() > 0
+    if contact:
+        assert np.any(a.normal_force_N == 0.0)  # the contact opened: its branches ran
+    for name in ("x_m", "v_m_s", "a_m_s2"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+def test_a_delay_schedule_runs_the_loop_kernel():
+    from squeal_delay.simulation.inputs import DelaySchedule
+
+    _, _, model = hidden([(1500.0, 0.005, 3e7), (2600.0, 0.01, 5e7)], 3)
+    schedule = DelaySchedule((0.0, 0.02), (3e-4, 1e-4))
+    a = coupled_simulate(model, schedule, 0.03, 2e-6, ForcePulse(0, 20.0, 0.002, 2e-4))
+    b = coupled_simulate(model, schedule, 0.03, 2e-6, ForcePulse(0, 20.0, 0.002, 2e-4), kernel="loops")
+    assert np.array_equal(a.x_m, b.x_m)
+    with pytest.raises(InputError) as err:
+        coupled_simulate(model, 3e-4, 0.03, 2e-6, kernel="fast")
+    assert err.value.parameter == "kernel"

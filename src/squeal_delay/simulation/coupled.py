@@ -195,6 +195,7 @@ def coupled_simulate(
     contacts=(),
     initial_displacement_m=None,
     progress=None,
+    kernel: str = "generated",
 ) -> CoupledSimulationResult:
     """Integrate ``model`` (module doc) for ``duration_s`` seconds at the step ``dt_s``.
 
@@ -216,6 +217,11 @@ def coupled_simulate(
         x0 of the constant history x(t) = x0, x'(t) = 0 for t <= 0 (default 0), m.
     progress : callable, optional
         Called about five times a second with a :class:`squeal_delay.progress.Step`.
+    kernel : str
+        ``generated`` (default): for a constant delay and a model of up to six degrees of freedom and four contacts,
+        the kernel written out for its size (:mod:`squeal_delay.simulation.coupled_unrolled`), else the loop
+        kernel; ``loops``: the loop kernel (:mod:`squeal_delay.simulation.coupled_engine`), its reference. They
+        agree bit for bit.
     """
     n = model.dof
     if scheme not in COUPLED_SCHEMES:
@@ -256,6 +262,15 @@ def coupled_simulate(
         pulse = (excitation.amplitude_N, excitation.start_s, excitation.width_s, PULSE_SHAPES[excitation.shape])
     rows, u_floor = contact_rows(model, contacts)
     from squeal_delay.simulation.coupled_engine import KINDS, kernel_for
+    from squeal_delay.simulation.coupled_unrolled import MAX_UNROLLED_CONTACTS, MAX_UNROLLED_DOF, unrolled_kernel
+
+    if kernel not in ("generated", "loops"):
+        raise InputError(f"kernel must be generated or loops, got {kernel!r}", parameter="kernel")
+    constant = len(schedule.times_s) == 1
+    if kernel == "generated" and constant and n <= MAX_UNROLLED_DOF and len(u_floor) <= MAX_UNROLLED_CONTACTS:
+        integrate = unrolled_kernel(n, len(u_floor), len(TABLEAUX[scheme][1]), history == "quintic")
+    else:
+        integrate = kernel_for(n)
 
     rk_a, rk_b, rk_c = TABLEAUX[scheme]
     x = np.empty((steps + 1, n)) if progress is None else np.full((steps + 1, n), np.nan)
@@ -263,7 +278,7 @@ def coupled_simulate(
     a = np.empty((steps + 1, n))
     a_end = np.zeros((steps + 1, n))
     run = functools.partial(
-        kernel_for(n),
+        integrate,
         steps,
         float(dt_s),
         rk_a,

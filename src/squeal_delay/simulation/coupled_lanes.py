@@ -6,9 +6,7 @@ vectorized: :mod:`squeal_delay.simulation.coupled_batched`, whose loop worker re
 The source is generated from the layout of the lane state (:func:`_layout`, which the loop worker shares)
 and the same order of operations as the single-run engine (:mod:`squeal_delay.simulation.coupled_engine`), so a
 lane's run equals ``coupled_simulate``'s bit for bit, as the loop worker's does. It is written once per size to
-a module in the user's cache folder (``$SQUEAL_DELAY_CACHE``, else ``$XDG_CACHE_HOME/squeal-delay`` or
-``~/.cache/squeal-delay``), named by a hash of its text, and imported from there, so that numba caches its
-compiled code beside it as it does for the package's own modules.
+the user's cache folder and imported from there (:func:`squeal_delay.simulation.generated.load_generated`).
 
 A step of all lanes is three loops, none of which both reads and writes one array at rows the compiler cannot
 tell apart: the delayed displacements from the ring (gathered, or contiguous while every lane has one delay), the
@@ -18,18 +16,13 @@ step itself on the lane state, and the new state into the ring.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
-import os
-import sys
 from pathlib import Path
 
 import numba
 
+from squeal_delay.simulation.generated import load_generated
+
 __all__ = ["worker_source", "lane_worker"]
-
-#: Bump when the generated text's meaning changes without its text changing (it never should).
-_VERSION = 1
-
 
 #: Stages of the scheme (classical RK4).
 _STAGES = 4
@@ -285,14 +278,6 @@ def _helpers_digest() -> str:
     return h.hexdigest()[:16]
 
 
-def _cache_folder() -> Path:
-    root = os.environ.get("SQUEAL_DELAY_CACHE")
-    if root:
-        return Path(root)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base, "squeal-delay")
-
-
 _LOADED: dict = {}
 
 
@@ -301,19 +286,6 @@ def lane_worker(n: int, nc: int):
     key = (n, nc)
     if key in _LOADED:
         return _LOADED[key]
-    text = worker_source(n, nc)
-    digest = hashlib.sha256(f"{_VERSION}\n{text}".encode()).hexdigest()[:16]
-    name = f"coupled_lanes_n{n}_c{nc}_{digest}"
-    folder = _cache_folder() / "kernels"
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"{name}.py"
-    if not path.exists() or path.read_text(encoding="utf-8") != text:
-        tmp = folder / f".{name}.{os.getpid()}.tmp"
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)  # atomic: shards that generate it at once write the same text
-    spec = importlib.util.spec_from_file_location(f"_squeal_delay_generated.{name}", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
+    module = load_generated(f"coupled_lanes_n{n}_c{nc}", worker_source(n, nc))
     _LOADED[key] = module.worker
     return module.worker
