@@ -31,6 +31,7 @@ import numpy as np
 from squeal_delay.errors import InputError
 from squeal_delay.model.contacts import Contact
 from squeal_delay.model.coupled import CoupledModel
+from squeal_delay.simulation.coupled_unrolled import MAX_UNROLLED_CONTACTS, MAX_UNROLLED_DOF, unrolled_kernel
 from squeal_delay.simulation.inputs import (
     MAX_RATE_STEP,
     MAX_RATE_STEP_RK6,
@@ -262,7 +263,6 @@ def coupled_simulate(
         pulse = (excitation.amplitude_N, excitation.start_s, excitation.width_s, PULSE_SHAPES[excitation.shape])
     rows, u_floor = contact_rows(model, contacts)
     from squeal_delay.simulation.coupled_engine import KINDS, kernel_for
-    from squeal_delay.simulation.coupled_unrolled import MAX_UNROLLED_CONTACTS, MAX_UNROLLED_DOF, unrolled_kernel
 
     if kernel not in ("generated", "loops"):
         raise InputError(f"kernel must be generated or loops, got {kernel!r}", parameter="kernel")
