@@ -202,8 +202,8 @@ coupled:
     preload_factor_from: 0.25 # N0 from a quarter to four times the model file's (the bundled 100 N is ASSUMED)
     preload_factor_to: 4.0
     dt_s: 5.0e-6
-    min_duration_s: 0.1
-    max_duration_s: 1.0
+    min_duration_s: 2.0       # each unstable cell runs 2 .. 3 s (its length from its growth rate) or until settled:
+    max_duration_s: 3.0       # at 1 s, 153 of the 481 unstable cells of the (mu, tau) map had not settled, at 3 s 17
     bound_factor: 100.0       # unbounded past 100 x the displacement N0 / kappa that opens the contact
     window_s: 0.02            # about eight cycles of the bundled Hoffmann model's 390 Hz
     tol: 1.0e-3

@@ -96,7 +96,9 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
         problems.append(f"only {len(marked)} outputs are marked with report()")
     for path, name in marked:
         caption = (copy / "workflow/report" / f"{name}.rst").read_text().split("{{")[0].split(":")[0][:40]
-        if Path(path).name not in html:
+        # a wildcard in the file's own name ({model}/map_{mapkind}.png) stands for any of its values
+        pattern = re.sub(r"\\\{\w+\\\}", r"\\w+", re.escape(Path(path).name))
+        if not re.search(pattern, html):
             problems.append(f"{path} missing")
         if caption not in html:
             problems.append(f"caption of {name} missing")

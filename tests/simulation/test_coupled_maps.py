@@ -23,7 +23,9 @@ from squeal_delay.simulation.coupled_maps import (
 )
 from squeal_delay.stability.coupled_spectrum import coupled_unstable_count
 
-SPEC = CoupledMapSpec(friction_points=5, delay_points=6, preload_points=4, max_duration_s=0.6, check_cells=3)
+SPEC = CoupledMapSpec(
+    friction_points=5, delay_points=6, preload_points=4, min_duration_s=0.1, max_duration_s=0.6, check_cells=3
+)
 
 
 @pytest.fixture(scope="module")

@@ -406,8 +406,8 @@ properties:
           preload_factor_from: {type: number, exclusiveMinimum: 0, default: 0.25, description: "the preload map's smallest preload, as a factor of the model file's"}
           preload_factor_to: {type: number, exclusiveMinimum: 0, default: 4.0, description: "its largest, as a factor of the model file's"}
           dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 5.0e-6, description: "the runs' step, s (RK4, Hermite history); at most the smallest delay"}
-          min_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.1, description: "the shortest run an unstable cell gets, s"}
-          max_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "the longest, s (and the length of each stable check)"}
+          min_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "the shortest run an unstable cell gets, s (it stops sooner once settled, unbounded or decayed)"}
+          max_duration_s: {type: number, exclusiveMinimum: 0, maximum: 100, default: 3.0, description: "the longest, s (and the length of each stable check)"}
           bound_factor: {type: number, exclusiveMinimum: 1, default: 100.0, description: "unbounded once any |x| passes this many times the smallest opening displacement N0 / kappa"}
           window_s: {type: number, exclusiveMinimum: 0, default: 0.02, description: "the statistics window, s; it should hold several cycles (the pitch is read over one)"}
           tol: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 1.0e-3, description: "settled when the peaks of four windows agree within tol"}

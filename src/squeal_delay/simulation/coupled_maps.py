@@ -74,8 +74,8 @@ class CoupledMapSpec:
     preload_factor_from: float = 0.25
     preload_factor_to: float = 4.0
     dt_s: float = 5e-6
-    min_duration_s: float = 0.1
-    max_duration_s: float = 1.0
+    min_duration_s: float = 2.0
+    max_duration_s: float = 3.0
     bound_factor: float = 100.0
     window_s: float = 0.02
     tol: float = 1e-3
