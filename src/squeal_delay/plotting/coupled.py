@@ -264,7 +264,8 @@ def plot_coupled_map(table_parquet, curves_csv, summary_json):
             axes[0].set_yscale("log")
         axes[0].set_ylabel("friction coefficient mu" if friction else "preload N0 (N)")
         counts = ", ".join(f"{v} {k}" for k, v in summary["status_of_unstable"].items())
-        axes[0].set_title(plain(f"(a) {summary['unstable_cells']} unstable cells: {counts}"), fontsize=9)
+        title = f"(a) {summary['unstable_cells']} unstable cells: {counts}" if counts else "(a) no unstable cell"
+        axes[0].set_title(plain(title), fontsize=9)
         decays = "all decay" if summary["stable_checks_all_decay"] else "NOT all decay"
         axes[1].set_title(plain(f"(b) pitch; {len(summary['stable_checks'])} stable cells run: {decays}"), fontsize=9)
         handles, labels = axes[0].get_legend_handles_labels()
