@@ -2,12 +2,13 @@
 
 from squeal_delay.io import write_columns, write_json
 from squeal_delay.pipeline.jobs import job, made_with
-from squeal_delay.simulation.coupled_maps import coupled_map_summary, gather_coupled_shards
+from squeal_delay.simulation.coupled_maps import coupled_map_summary
+from squeal_delay.simulation.maps import gather_shards
 
 with job(snakemake):
     s = snakemake.params.specs
     item, kind = s["sheet_model"], s["kind"]
-    columns = gather_coupled_shards(snakemake.input.shards)
+    columns = gather_shards(snakemake.input.shards)
     meta = made_with(snakemake.rule, dict(snakemake.wildcards.items()), s)
     write_columns(snakemake.output.table, columns, metadata=meta)
     summary = coupled_map_summary(item, s["coupled"].maps, kind, columns)

@@ -413,11 +413,11 @@ def coupled_summaries_batched(runs: dict, dt: float, start: float, width: float,
     out[:, 0] = 0.0
     amplitude = np.full((cells, n), np.nan)
     open_share = np.full((cells, contacts), np.nan)
-    delay = delay_s = np.ascontiguousarray(runs["delay_s"], dtype=float)
+    delay = np.ascontiguousarray(runs["delay_s"], dtype=float)
     todo = np.flatnonzero(max_steps > 0)
     if len(todo) == 0:
         return out, amplitude, open_share
-    order = todo[_queue_order(max_steps[todo], delay_s[todo])].astype(np.int64)
+    order = todo[_queue_order(max_steps[todo], delay[todo])].astype(np.int64)
     ring = ring_length(float(np.max(delay[todo])) / dt)
     max_windows = int(np.max(max_steps[todo])) // window + 2
     counter = np.zeros(1, dtype=np.int64)

@@ -35,7 +35,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeal_delay.errors import InputError
-from squeal_delay.io import read_columns
 from squeal_delay.simulation.coupled import check_run_step, contact_rows
 from squeal_delay.simulation.maps import deal_by_cost
 from squeal_delay.simulation.simulate import STATUS
@@ -47,7 +46,6 @@ __all__ = [
     "coupled_map_axes",
     "coupled_map_plan",
     "coupled_map_summary",
-    "gather_coupled_shards",
     "simulate_coupled_plan",
 ]
 
@@ -282,17 +280,6 @@ def simulate_coupled_plan(item, spec: CoupledMapSpec, kind: str, plan: dict, thr
     columns["peak_m"] = out[:, 4]
     for k, contact in enumerate(file.contacts):
         columns[f"open_{contact.name or k + 1}"] = open_share[:, k]
-    return columns
-
-
-def gather_coupled_shards(paths) -> dict[str, np.ndarray]:
-    """Join shard tables into one, ordered by cell; every cell must appear exactly once."""
-    parts = [read_columns(p) for p in paths]
-    columns = {k: np.concatenate([part[k] for part in parts]) for k in parts[0]}
-    order = np.argsort(columns["cell"], kind="stable")
-    columns = {k: v[order] for k, v in columns.items()}
-    if not np.array_equal(columns["cell"], np.arange(len(columns["cell"]))):
-        raise ValueError("the shards do not cover the map's cells exactly once")
     return columns
 
 
