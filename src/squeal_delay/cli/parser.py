@@ -9,6 +9,7 @@ import re
 
 from squeal_delay import __version__
 from squeal_delay.cli.coupled import run_coupled_chart, run_coupled_roots, run_coupled_stability
+from squeal_delay.cli.coupled_orbit import add_coupled_orbit_commands
 from squeal_delay.cli.coupled_time import add_coupled_simulate_command
 from squeal_delay.cli.noise import add_noise_command
 from squeal_delay.cli.options import (
@@ -188,6 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="folder for the chart's files")
     p.set_defaults(handler=run_coupled_chart)
     add_coupled_simulate_command(sub)
+    add_coupled_orbit_commands(sub)
 
     p = sub.add_parser(
         "simulate",
