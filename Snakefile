@@ -31,6 +31,7 @@ include: "workflow/rules/orbits.smk"
 include: "workflow/rules/campaign.smk"
 include: "workflow/rules/coupled.smk"
 include: "workflow/rules/coupled_maps.smk"
+include: "workflow/rules/coupled_orbits.smk"
 include: "workflow/rules/scorecard.smk"
 include: "workflow/rules/report.smk"
 

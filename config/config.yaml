@@ -212,6 +212,10 @@ coupled:
     pulse_width_s: 1.0e-4
     check_cells: 8            # stable cells run as the check that the exact chart's stable cells decay
     shards: 2
+  orbits:                     # for each model whose file names contacts: branches of limit cycles over the delay
+    first_delay_fraction: 0.01  # from 1 % of the sheet's tau_max_s to tau_max_s, at the file's mu
+    max_step: 0.05
+    waveform_points: 256      # the orbit at the sheet's run delay, one period
 
 report:
   title: "squeal-delay: reproduction of Chen et al. (2008)"

@@ -621,6 +621,7 @@ def workdir(tmp_path_factory):
     (d / "models_pulse.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t1e-4\twheel\n")
     (d / "models_run_delay.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t1e-6\t\n")
     (d / "models_pulse_alone.tsv").write_text(runs + f"m1\t{ok}\t0.001\t0\t0.5\t\t\tnormal\n")
+    (d / "models_orbit_delay.tsv").write_text(models + f"m1\t{ok}\t0.05\t0\t0.5\t\n")
     header = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\n"
     (d / "many_modes.tsv").write_text(header + "".join(f"m{i}\t{1000 + i}\t0.005\t3e7\n" for i in range(201)))
     return d
@@ -709,6 +710,8 @@ CONFIG_CASES = [
     (["--config", "coupled={runs: {linear_duration_s: 0.1}}"], "coupled.runs.linear_duration_s"),
     (["--config", "coupled={maps: {dt_s: 2.0e-4}}"], "coupled.maps for model 'hoffmann_2dof'"),
     (["--config", "coupled={maps: {min_duration_s: 0.05}}"], "coupled.maps.min_duration_s"),
+    (["--config", "coupled={orbits: {max_step: 0}}"], "coupled.orbits.max_step"),
+    (["--config", "coupled={sheet: models_orbit_delay.tsv}"], "too long for its orbits"),
 ]
 
 

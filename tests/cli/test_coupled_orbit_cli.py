@@ -83,6 +83,7 @@ def test_the_orbit_keys_in_every_format(tmp_path):
     assert json.loads(stable.stdout)["status"] == "no_orbit_equilibrium_stable"  # below the 6.7 us delay margin
 
 
+@pytest.mark.slow
 def test_the_friction_branch_in_csv(tmp_path):
     proc = run("coupled-orbit-branch", HOFFMANN, "--friction-from", "0", "--friction-to", "0.6", "--delay-s", "1e-4",
                "--points", "12", cwd=tmp_path)  # fmt: skip

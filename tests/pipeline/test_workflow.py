@@ -589,6 +589,34 @@ def test_a_coupled_models_runs_grow_at_its_root_and_its_contact_bounds_them(work
     assert summary["contact"]["settled"] and summary["contact"]["amplitude_m"]["normal"] == pytest.approx(last)
 
 
+def test_a_coupled_models_limit_cycles_are_the_command_lines_and_its_runs(workdir):
+    """The bundled Hoffmann model's orbit branch: its orbit at the run delay is the one `squeal-delay coupled-orbit`
+    prints, the pipeline's own run with contact separation settles on it, and the branch through it is stable up to
+    its band edge."""
+    proc = snakemake(workdir, "results/coupled/hoffmann_2dof/orbit_branch.png")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    cli = subprocess.run(
+        [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-orbit", "config/coupled/hoffmann_2dof.yaml", "--delay-s",
+         "1e-4", "--format", "json"], cwd=workdir, capture_output=True, text=True,
+    )  # fmt: skip
+    assert cli.returncode == 0, cli.stderr
+    summary = json.loads((workdir / "results/coupled/hoffmann_2dof/orbit_branch.json").read_text())
+    assert summary["orbit"] == json.loads(cli.stdout)
+    assert summary["run_check"]["peak_rel_error"] < 1e-3 and summary["run_check"]["pitch_rel_error"] < 1e-4
+    through = [b for b in summary["branches"] if b["born_at_delay_s"] is None]
+    assert (
+        len(through) == 1 and through[0]["ends"] == "edge" and through[0]["stable_orbits"] >= through[0]["orbits"] - 1
+    )
+    edge = through[0]["band_edges_s"][0]
+    assert summary["stable_delays_s"][1] < edge < 2 * summary["stable_delays_s"][1]
+    from squeal_delay.io import read_csv_columns
+
+    table = read_csv_columns(workdir / "results/coupled/hoffmann_2dof/orbit_branch.csv")
+    assert list(table)[-3:] == ["amplitude_tangential_m", "amplitude_normal_m", "open_fraction_belt"]
+    assert len(table["delay_s"]) == sum(b["orbits"] for b in summary["branches"])
+    assert (workdir / "results/coupled/hoffmann_2dof/orbit_branch.png").stat().st_size > 10_000
+
+
 def test_a_coupled_figure_is_a_target_of_its_own(workdir):
     proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/cea.png")
     assert proc.returncode == 0, proc.stderr[-2000:]
@@ -598,4 +626,10 @@ def test_a_coupled_figure_is_a_target_of_its_own(workdir):
     proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/map_preload.png")
     assert planned_rules(proc.stdout + proc.stderr) == {
         "coupled_map_plan", "coupled_map_shard", "coupled_map_gather", "coupled_map"
+    }  # fmt: skip
+    proc = snakemake(
+        workdir, "-n", "results/coupled/hoffmann_2dof/orbit_branch.png", "--forcerun", "coupled_orbit_branch_data"
+    )
+    assert {"coupled_orbit_branch_data", "coupled_orbit_branch"} <= planned_rules(proc.stdout + proc.stderr) <= {
+        "coupled_run", "coupled_run_summary", "coupled_orbit_branch_data", "coupled_orbit_branch"
     }  # fmt: skip

@@ -10,6 +10,7 @@ from snakemake.logging import logger
 
 try:
     from squeal_delay.campaign.noise_test import open_noise_record
+    from squeal_delay.orbits.coupled_points import check_orbit_delay
     from squeal_delay.simulation.coupled import check_run_step
     from squeal_delay.campaign.recordings import (
         read_recording_sheet,
@@ -246,6 +247,20 @@ for _name in MAP_MODELS:
         ) from None
 
 
+# the models with limit cycles: the same as those with maps (contacts, and friction to continue in); the orbit
+# solver takes delays of at most 12 periods of the fastest root a model may have
+ORBIT_MODELS = list(MAP_MODELS)
+for _name in ORBIT_MODELS:
+    _m = COUPLED_MODELS[_name]
+    try:
+        check_orbit_delay(_m.file.model, _m.tau_max_s, parameter="tau_max_s")
+    except InputError as err:
+        raise WorkflowError(
+            f"Invalid configuration: model {_name!r} of {SPECS.coupled.sheet}: its tau_max_s is too long for "
+            f"its orbits: {err}"
+        ) from None
+
+
 def run_files(model):
     """The runs of a model with a run delay: linear, and with contact separation where its file names contacts."""
     kinds = ["linear"] + (["contact"] if COUPLED_MODELS[model].file.contacts else [])
@@ -371,6 +386,7 @@ REPORT_ITEMS = {
     "coupled_onset": "COUPLED",
     "coupled_runs": "COUPLED",
     "coupled_map": "COUPLED",
+    "coupled_orbit_branch": "COUPLED",
 }
 
 

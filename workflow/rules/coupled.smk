@@ -196,3 +196,4 @@ rule coupled:
             model=MAP_MODELS,
             mapkind=["friction", "preload"],
         ),
+        expand(RESULTS.coupled("{model}/orbit_branch.png"), model=ORBIT_MODELS),

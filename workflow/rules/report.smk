@@ -213,6 +213,10 @@ use rule notebook_scorecard as notebook_coupled with:
             model=MAP_MODELS,
             mapkind=["friction", "preload"],
         ),
+        orbits=expand(RESULTS.coupled("{model}/orbit_branch.json"), model=ORBIT_MODELS),
+        orbits_figures=expand(
+            RESULTS.coupled("{model}/orbit_branch.svg"), model=ORBIT_MODELS
+        ),
     output:
         RESULTS.notebook("coupled"),
     log:
@@ -246,6 +250,8 @@ use rule notebook_scorecard as notebook_coupled with:
                 }
                 for m in MAP_MODELS
             },
+            "orbits_json": dict(zip(ORBIT_MODELS, input.orbits)),
+            "orbits_figures": dict(zip(ORBIT_MODELS, input.orbits_figures)),
             "captions": {
                 name: CAPTIONS[name]
                 for name in [
@@ -254,6 +260,7 @@ use rule notebook_scorecard as notebook_coupled with:
                     "coupled_onset",
                     "coupled_runs",
                     "coupled_map",
+                    "coupled_orbit_branch",
                 ]
             },
         },

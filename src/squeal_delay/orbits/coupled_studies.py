@@ -83,6 +83,7 @@ def orbit_branch_study(sheet_model, spec: CoupledOrbitSpec, progress=None):
     stable = [p.delay_s for b in branches for p in b.points if p.stable]
     summary["stable_delays_s"] = [min(stable), max(stable)] if stable else None
     summary["band_edges_s"] = sorted(e.delay_s for b in branches for e in b.edges)
+    summary["bounded_band_edges_s"] = sorted(e.delay_s for b in branches for e in _stable_edges(b))
     waveform = {}
     if through is not None:
         orbit = coupled_periodic_orbit(read, through, spec.waveform_points)
@@ -90,6 +91,18 @@ def orbit_branch_study(sheet_model, spec: CoupledOrbitSpec, progress=None):
         if orbit.point is not None:
             waveform = {"t_s": orbit.t_s} | {f"x_{n}_m": orbit.x_m[:, k] for k, n in enumerate(orbit.dof_names)}
     return rows, summary, waveform
+
+
+def _stable_edges(branch):
+    """The edges of ``branch`` that its stable orbits reach: where the bounded squeal ends (the orbit next to the
+    edge is stable), not where an unstable branch's amplitude grows without bound."""
+    out = []
+    if len(branch.points) > 1:
+        if branch.end == "edge" and branch.points[-2].stable:
+            out.append(branch.points[-1])
+        if branch.begins == "edge" and branch.points[1].stable:
+            out.append(branch.points[0])
+    return out
 
 
 def run_check(orbit: dict, runs: dict) -> dict | None:

@@ -18,6 +18,7 @@ import numpy as np
 from squeal_delay.campaign.noise_test import NoiseTestSpec
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
+from squeal_delay.orbits.coupled_spec import CoupledOrbitSpec
 from squeal_delay.simulation.coupled_maps import CoupledMapSpec
 from squeal_delay.simulation.coupled_studies import CoupledRunSpec
 from squeal_delay.yamlfile import read_config_file
@@ -328,6 +329,7 @@ class CoupledSpec:
     cea_roots: int
     runs: CoupledRunSpec = CoupledRunSpec()
     maps: CoupledMapSpec = CoupledMapSpec()
+    orbits: CoupledOrbitSpec = CoupledOrbitSpec()
 
 
 @dataclass(frozen=True)
@@ -502,6 +504,7 @@ def build_specs(config: dict) -> PipelineSpecs:
                 | {
                     "runs": _build("coupled.runs", CoupledRunSpec, **c["coupled"]["runs"]),
                     "maps": _build("coupled.maps", CoupledMapSpec, **c["coupled"]["maps"]),
+                    "orbits": _build("coupled.orbits", CoupledOrbitSpec, **c["coupled"]["orbits"]),
                 }
             )  # fmt: skip
         ),

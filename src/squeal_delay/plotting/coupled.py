@@ -15,7 +15,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 from squeal_delay.io import read_columns, read_csv_columns
 from squeal_delay.plotting.style import STYLE, plain
 
-__all__ = ["plot_cea", "plot_coupled_map", "plot_coupled_runs", "plot_friction_chart", "plot_onset_mode"]
+__all__ = [
+    "plot_cea",
+    "plot_coupled_map",
+    "plot_coupled_orbit_branch",
+    "plot_coupled_runs",
+    "plot_friction_chart",
+    "plot_onset_mode",
+]
 
 
 def plot_friction_chart(counts_parquet, curves_csv, chart_json):
@@ -274,3 +281,79 @@ def plot_coupled_map(table_parquet, curves_csv, summary_json):
                            f"({'mu' if friction else 'N0'}, tau)"), fontsize=10)  # fmt: skip
         fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig
+
+
+def plot_coupled_orbit_branch(table_csv, summary_json):
+    """A coupled model's branches of limit cycles over the delay (``coupled_orbit_branch_data``'s table and
+    summary): (a) each degree of freedom's amplitude, half the peak-to-peak over the period (solid where the orbit
+    is stable, dotted where not), the edges where the amplitude grows without bound (dashed where stable orbits
+    reach it: the bounded band's edge) and the orbit at the run delay
+    (star); (b) the frequency, with the births at the exact crossings (circles)."""
+    import numpy as np
+
+    table = read_csv_columns(table_csv)
+    summary = json.loads(Path(summary_json).read_text())
+    names = summary["dof_names"]
+    branch = np.asarray(table["branch"], dtype=int) if len(table.get("branch", [])) else np.zeros(0, dtype=int)
+    tau = np.asarray(table.get("delay_s", []), dtype=float) * 1e3
+    freq = np.asarray(table.get("freq_hz", []), dtype=float)
+    stable = np.asarray([str(v).lower() == "true" for v in table.get("stable", [])], dtype=bool)
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.4), sharex=True)
+        for b in np.unique(branch):
+            mine = branch == b
+            for k, name in enumerate(names):
+                amp = np.asarray(table[f"amplitude_{name}_m"], dtype=float)[mine] * 1e6
+                _segments(axes[0], tau[mine], amp, stable[mine], f"C{k}")
+            _segments(axes[1], tau[mine], freq[mine], stable[mine], "k")
+        bounded = summary.get("bounded_band_edges_s", [])
+        for edge in summary["band_edges_s"]:
+            for ax in axes:
+                ax.axvline(
+                    edge * 1e3, color="k" if edge in bounded else "0.6", lw=0.8, ls="--" if edge in bounded else ":"
+                )
+        births = [(b["born_at_delay_s"], b["birth_freq_hz"]) for b in summary["branches"] if b["born_at_delay_s"]]
+        if births:
+            axes[1].plot([t * 1e3 for t, _ in births], [f for _, f in births], "o", mfc="none", color="C3",
+                         label="birth at an exact crossing")  # fmt: skip
+        orbit = summary.get("orbit")
+        if orbit and orbit["status"] == "orbit":
+            for k, name in enumerate(names):
+                axes[0].plot(orbit["delay_s"] * 1e3, orbit["amplitude_m"][name] * 1e6, "*", color=f"C{k}", ms=9)
+            axes[1].plot(orbit["delay_s"] * 1e3, orbit["freq_hz"], "*", color="k", ms=9,
+                         label="the orbit at the run delay")  # fmt: skip
+        if np.isfinite(tau).any():
+            axes[0].set_yscale("log")
+        axes[0].set_ylabel("amplitude (um), half the peak-to-peak")
+        axes[1].set_ylabel("frequency (Hz)")
+        for ax in axes:
+            ax.set_xlabel("delay tau (ms)")
+        for k, name in enumerate(names):
+            axes[0].plot([], [], "-", color=f"C{k}", lw=3, label=name)
+        axes[0].plot([], [], "-", color="0.3", label="stable orbit")
+        axes[0].plot([], [], ":", color="0.3", label="unstable orbit")
+        axes[0].plot([], [], "--", color="k", lw=0.8, label="edge of the bounded band: amplitude -> infinity")
+        axes[0].plot([], [], ":", color="0.6", lw=0.8, label="an unstable branch's amplitude -> infinity")
+        axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.22, 1.0))
+        if axes[1].get_legend_handles_labels()[0]:
+            axes[1].legend(fontsize=7, loc="best")
+        span = summary["stable_delays_s"]
+        where = f"stable orbits for tau in [{span[0] * 1e3:.4g}, {span[1] * 1e3:.4g}] ms" if span else "no stable orbit"
+        axes[0].set_title(plain(f"(a) {len(summary['branches'])} branches; {where}"), fontsize=9)
+        axes[1].set_title("(b) frequency", fontsize=9)
+        fig.suptitle(plain(f"{summary['model']}: limit cycles with contact separation at mu = "
+                           f"{summary['friction_coefficient']:g}"), fontsize=10)  # fmt: skip
+        fig.tight_layout()
+    return fig
+
+
+def _segments(ax, x, y, stable, color):
+    """Draw y(x) solid where ``stable`` and dotted where not, split where stability changes."""
+    import numpy as np
+
+    change = np.flatnonzero(stable[1:] != stable[:-1]) + 1
+    for part in np.split(np.arange(len(x)), change):
+        if len(part) == 0:
+            continue
+        idx = np.append(part, part[-1] + 1) if part[-1] + 1 < len(x) else part  # join to the next segment
+        ax.plot(x[idx], y[idx], "-" if stable[part[0]] else ":", color=color, lw=1.2)

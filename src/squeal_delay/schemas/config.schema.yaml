@@ -416,6 +416,15 @@ properties:
           pulse_width_s: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "how long it lasts, s"}
           check_cells: {type: integer, minimum: 0, maximum: 100, default: 8, description: "stable cells run as the check that the exact chart's stable cells decay"}
           shards: {type: integer, minimum: 1, maximum: 10000, default: 2, description: "jobs per map (each a one-thread job); raise for a cluster"}
+      orbits:
+        type: object
+        description: "the limit cycles of each model whose file names contacts: the branches of periodic orbits over the delay at the file's friction coefficient, born at the exact crossings or through the orbit at the sheet's run delay"
+        additionalProperties: false
+        default: {}
+        properties:
+          first_delay_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.01, description: "the delay range starts at this share of the sheet's tau_max_s"}
+          max_step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: "the continuation's largest step (arclength over the scaled period, 1 / amplitude and delay)"}
+          waveform_points: {type: integer, minimum: 16, maximum: 100000, default: 256, description: "points of the period of the orbit at the run delay that is written"}
   report:
     type: object
     additionalProperties: false
