@@ -302,27 +302,43 @@ def _sampled(mesh: _Mesh, coef: np.ndarray, per_interval: int) -> tuple[np.ndarr
 
 
 def _crossings(s: _State, level: float, samples: int = 6) -> np.ndarray:
-    """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level), refined by Newton."""
+    """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level), refined by Newton, kept inside
+    the sample interval of each (all crossings at once)."""
     mesh = s.mesh
     pts, values = _sampled(mesh, s.w, samples * mesh.degree)
     f = values - level
     f_next = np.roll(f, -1)
     idx = np.nonzero((f > 0) != (f_next > 0))[0]
-    out = []
-    for i in idx:
-        a, b = pts[i], pts[i + 1] if i + 1 < len(pts) else 1.0
-        fa, fb = f[i], f_next[i]
-        u = a + (b - a) * fa / (fa - fb) if fa != fb else a
-        for _ in range(20):  # Newton, kept inside [a, b]
-            val, der = _local(mesh, s.w, u % 1.0)
-            val -= level
-            step = val / der if der != 0 else 0.0
-            u_new = min(max(u - step, a), b)
-            if abs(u_new - u) < 1e-15:
-                break
-            u = u_new
-        out.append(u % 1.0)
-    return np.sort(np.array(out))
+    if len(idx) == 0:
+        return np.zeros(0)
+    a = pts[idx]
+    b = np.where(idx + 1 < len(pts), pts[np.minimum(idx + 1, len(pts) - 1)], 1.0)
+    fa, fb = f[idx], f_next[idx]
+    same = fa == fb
+    u = np.where(same, a, a + (b - a) * fa / np.where(same, 1.0, fa - fb))
+    active = np.ones(len(u), dtype=bool)
+    for _ in range(20):
+        if not active.any():
+            break
+        val, der = _local_many(mesh, s.w, np.mod(u[active], 1.0))
+        val = val - level
+        step = np.where(der != 0, val / np.where(der != 0, der, 1.0), 0.0)
+        u_new = np.minimum(np.maximum(u[active] - step, a[active]), b[active])
+        moved = np.abs(u_new - u[active]) >= 1e-15
+        where = np.flatnonzero(active)
+        u[where[moved]] = u_new[moved]
+        active[where[~moved]] = False
+    return np.sort(np.mod(u, 1.0))
+
+
+def _local_many(mesh: _Mesh, coef: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """w and w_u at the points ``u`` of [0, 1), each from its interval's m + 1 nodes only."""
+    j = np.clip(np.searchsorted(mesh.breaks, u, side="right") - 1, 0, mesh.intervals - 1)
+    h = mesh.breaks[j + 1] - mesh.breaks[j]
+    x = _lobatto_nodes(mesh.degree)
+    values, derivs = _lagrange(x, _lobatto_weights(mesh.degree), (u - mesh.breaks[j]) / h)
+    c = coef[(j[:, None] * mesh.degree + np.arange(mesh.degree + 1)[None, :]) % mesh.size]
+    return np.einsum("ij,ij->i", values, c), np.einsum("ij,ij->i", derivs, c) / h
 
 
 def _required_points(s: _State, levels: int = LEVELS) -> np.ndarray:

@@ -66,6 +66,44 @@ def _df_guesses(zeta: float, coupling: float, delay: float) -> list[tuple[float,
     return out
 
 
+def _df_guesses_many(zeta: float, coupling: float, delays) -> list[list[tuple[float, float]]]:
+    """:func:`_df_guesses` at each of ``delays`` (scaled), in one vectorized bisection over every delay's targets
+    (elementwise the same operations, so the same numbers; a map row's cells need them all)."""
+    delays = np.asarray(delays, dtype=float)
+    sign = math.copysign(1.0, coupling)
+    coupling_abs = abs(coupling)
+    w_max = math.sqrt(1.0 + coupling_abs) + 2 * zeta + 1e-9
+    first = math.pi if sign < 0 else 2 * math.pi
+    per = [np.arange(first, _phase(w_max, zeta, float(d)), 2 * math.pi) for d in delays]
+    if not any(len(t) for t in per):
+        return [[] for _ in delays]
+    targets = np.concatenate(per)
+    delay = np.repeat(delays, [len(t) for t in per])
+    lo = np.full(len(targets), 1e-12)
+    hi = np.full(len(targets), w_max)
+    for _ in range(26):
+        mid = 0.5 * (lo + hi)
+        below = np.arctan2(2 * zeta * mid, 1 - mid * mid) + mid * delay < targets
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    w = 0.5 * (lo + hi)
+    for _ in range(4):
+        f = np.arctan2(2 * zeta * w, 1 - w * w) + w * delay - targets
+        df = 2 * zeta * (1 + w * w) / ((1 - w * w) ** 2 + 4 * zeta * zeta * w * w) + delay
+        w = np.clip(w - f / df, lo, hi)
+    out, at = [], 0
+    for t in per:
+        row = []
+        for x in w[at : at + len(t)]:
+            x = float(x)
+            ratio = abs(complex(1 - x * x, 2 * zeta * x)) / coupling_abs
+            if 0.5 < ratio < 1.0:
+                row.append((2 * math.pi / x, _df_ratio_to_eps(ratio)))
+        out.append(row)
+        at += len(t)
+    return out
+
+
 def _start(period: float, eps: float, delay: float, coupling: float, intervals=INTERVALS, degree=DEGREE) -> _State:
     """The sinusoid w = cos(2 pi u) as a first guess, on a mesh through its switching times' images."""
     mesh, _ = _mesh_through(np.array([0.0]), intervals, degree)

@@ -8,7 +8,7 @@ import numpy as np
 
 from squeal_delay.errors import OrbitSolveError
 from squeal_delay.orbits.collocation import _Mesh, _one_blas_thread, _residual, _solve, _State
-from squeal_delay.orbits.guesses import _df_guesses, _start
+from squeal_delay.orbits.guesses import _df_guesses_many, _start
 from squeal_delay.orbits.points import OrbitPoint, _Scale, _summary
 
 
@@ -36,6 +36,8 @@ def orbits_along_delays(mode, contact, delays_s, unstable_roots) -> list[OrbitPo
         if not any(_same_orbit(t, new) for t in found[idx]):
             found[idx].append(new)
 
+    unstable = [idx for idx in range(len(delays)) if unstable_roots[idx] != 0]
+    guesses = dict(zip(unstable, _df_guesses_many(scale.zeta, scale.k, scale.omega_n * delays[unstable])))
     for direction in (1, -1):
         order = range(len(delays)) if direction == 1 else range(len(delays) - 1, -1, -1)
         for idx in order:
@@ -50,7 +52,7 @@ def orbits_along_delays(mode, contact, delays_s, unstable_roots) -> list[OrbitPo
                         older = found[before] if 0 <= before < len(delays) else []
                         attempt(idx, _secant(older, s, tau, scale.zeta), 6)
             if direction == 1:
-                for period, eps in _df_guesses(scale.zeta, scale.k, tau):
+                for period, eps in guesses[idx]:
                     if not known(idx, period):
                         attempt(idx, _start(period, eps, tau, scale.k), 12)
     out: list[OrbitPoint | None] = []
