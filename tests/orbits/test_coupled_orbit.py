@@ -19,6 +19,7 @@ from squeal_delay.orbits.coupled_collocation import SCALARS, coupled_problem, re
 from squeal_delay.orbits.coupled_continuation import births_in_delay, delay_branches, friction_branches
 from squeal_delay.orbits.coupled_guesses import run_orbit_state
 from squeal_delay.orbits.coupled_orbit import coupled_periodic_orbit
+from squeal_delay.orbits.coupled_points import point_of
 from squeal_delay.orbits.orbit import periodic_orbit
 from squeal_delay.simulation.coupled import coupled_simulate
 from squeal_delay.simulation.inputs import ContactSeparation
@@ -189,3 +190,56 @@ def test_bad_arguments_are_refused_by_name(hoffmann, tmp_path):
     with pytest.raises(InputError) as err:
         coupled_problem(read.model, ())
     assert err.value.parameter == "contacts"
+
+
+TWO_PADS = {
+    "dof_names": ["slide", "inner", "outer"],
+    "mass_kg": np.diag([1.0, 0.8, 0.9]).tolist(),
+    "damping_N_s_per_m": np.diag([20.0, 18.0, 22.0]).tolist(),
+    "stiffness_N_per_m": [[1.2e7, 1.5e6, 1.0e6], [1.5e6, 1.3e7, 0.0], [1.0e6, 0.0, 1.6e7]],
+    "friction": {"coupling_N_per_m": [[0.0, 1e7, 8e6], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]], "coefficient": 0.35,
+                 "delayed_fraction": 0.6},
+    "contacts": [{"name": "inner", "normal": "inner", "tangential": "slide", "stiffness_N_per_m": 1e7,
+                  "preload_N": 100.0},
+                 {"name": "outer", "normal": "outer", "tangential": "slide", "stiffness_N_per_m": 8e6,
+                  "preload_N": 60.0}],
+}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def two_pads(tmp_path_factory):
+    """A slider between two pads of their own stiffness and preload (a user's model, flutter-unstable without delay)."""
+    path = tmp_path_factory.mktemp("two") / "two.yaml"
+    path.write_text(yaml.safe_dump(TWO_PADS))
+    return read_model_file(path)
+
+
+def test_an_unstable_orbit_that_a_run_passes_is_said_unstable_and_the_run_grows(two_pads):
+    """At 0.1 ms a run lingers near an orbit whose largest multiplier is 1.0003 (it looks settled for a while), then
+    grows without bound: the orbit is returned as unstable, and the run past it passes 1 m."""
+    orbit = coupled_periodic_orbit(two_pads, 1e-4)
+    p = orbit.point
+    assert orbit.status == "orbit" and not p.stable and 1.0 < p.floquet_max_abs < 1.01
+    assert p.open_fraction[0] > 0.5 and p.open_fraction[1] == 0.0
+    run = coupled_simulate(two_pads.model, 1e-4, 12.0, 1e-5, None, "rk6", contacts=two_pads.contacts,
+                           initial_displacement_m=np.array([0.0, 2e-5, 0.0]))  # fmt: skip
+    early = run.t_s < 2.0
+    assert np.abs(run.x_m[early, 1]).max() < 3 * abs(p.x_min_m[1])  # near the orbit for two seconds
+    assert not np.all(np.abs(run.x_m[~early]) < 1.0)  # then away without bound (or past the floats)
+
+
+@pytest.mark.slow
+def test_an_orbit_that_opens_both_contacts_is_found_on_a_branch(two_pads):
+    """At 1 ms no run settles (each grows without bound); the branches born at the crossings give the orbit, on
+    which both pads open, and its Jacobian is the residual's derivative with both contacts' terms switched on."""
+    from squeal_delay.orbits.coupled_continuation import orbit_at_delay
+
+    assert run_orbit_state(two_pads, 1e-3) is None
+    s = orbit_at_delay(two_pads, 1e-3)
+    pr, _ = coupled_problem(two_pads.model, two_pads.contacts, two_pads.friction)
+    assert min(point_of(s, pr).open_fraction) > 0.3
+    r, J = residual(s, pr)
+    x = unknowns(s, SCALARS)
+    dx = 1e-7 * np.random.default_rng(3).standard_normal(len(x))
+    r2, _ = residual(with_unknowns(s, SCALARS, x + dx), pr, jacobian=False)
+    assert np.max(np.abs(r2 - r - J @ dx)) <= 1e-3 * np.max(np.abs(J @ dx))

@@ -92,11 +92,18 @@ def continue_branch(
     max_steps: int = 400,
     first_step: float = 0.01,
     min_step: float = 1e-6,
+    summaries: bool = True,
 ):
     """Pseudo-arclength continuation of the branch through ``s`` with ``param`` free (scaled units, within
-    [lo, hi]), first along ``guide`` (over period, eps, param). Returns (states, points, changes, end)."""
+    [lo, hi]), first along ``guide`` (over period, eps, param). Returns (states, points, changes, end). Without
+    ``summaries`` the points carry no multipliers and no change of stability is looked for: a quick trace of where
+    the branch goes."""
+
+    def describe(st, problem):
+        return point_of(st, problem, with_multipliers=summaries)
+
     free = ("period", "eps", param)
-    states, points, changes = [s], [point_of(s, pr)], []
+    states, points, changes = [s], [describe(s, pr)], []
     ts, tf = _tangent(s, pr, free, guide)
     h, end = first_step, "steps"
     while len(states) < max_steps:
@@ -114,7 +121,7 @@ def continue_branch(
                 continue
             if lo <= getattr(edge, param) <= hi:
                 states.append(edge)
-                points.append(point_of(edge, pr))
+                points.append(describe(edge, pr))
                 end = "edge"
             else:
                 end = "range"
@@ -124,7 +131,7 @@ def continue_branch(
             try:
                 last = solve(replace(base, **{param: bound}), pr)
                 states.append(last)
-                points.append(point_of(last, pr))
+                points.append(describe(last, pr))
             except OrbitSolveError:
                 pass
             end = "range"
@@ -144,8 +151,8 @@ def continue_branch(
         if not _opens(new, pr):
             end = "birth"
             break
-        point = point_of(new, pr)
-        if (points[-1].floquet_max_abs - 1.0) * (point.floquet_max_abs - 1.0) < 0:
+        point = describe(new, pr)
+        if summaries and (points[-1].floquet_max_abs - 1.0) * (point.floquet_max_abs - 1.0) < 0:
             found = _locate(base, ts, tf, x0, h, pr, free, points[-1])
             if found is not None:
                 changes.append(found)
@@ -219,12 +226,18 @@ def births_in_delay(model, stop_s: float) -> list[tuple[float, float]]:
 
 @_one_blas_thread
 def delay_branches(
-    model_file, start_s: float, stop_s: float, through_s: float | None = None, max_step: float = 0.05, progress=None
+    model_file,
+    start_s: float,
+    stop_s: float,
+    through_s: float | None = None,
+    max_step: float = 0.05,
+    progress=None,
+    summaries: bool = True,
 ) -> list[CoupledBranch]:
     """Every branch of orbits in delay, at the model file's friction coefficient, that passes through
     [start_s, stop_s] (s): those born at the crossings in (0, 1.5 stop_s], and with ``through_s`` the branch through
     the orbit a run settles on at that delay (continued both ways; left out where it is one of the others). Each
-    point carries its Floquet multipliers."""
+    point carries its Floquet multipliers (unless ``summaries`` is false)."""
     if not (math.isfinite(start_s) and math.isfinite(stop_s) and 0 < start_s < stop_s):
         raise InputError(f"need 0 < start < stop, got {start_s!r}, {stop_s!r}", parameter="stop_s")
     model = model_file.model
@@ -236,7 +249,7 @@ def delay_branches(
     for i, (tau, omega) in enumerate(births, start=1):
         if any(_ends_at(b, tau, omega) for b in out):  # traced already, from its other end
             continue
-        out.append(_branch_from_birth(model, pr, mu, tau, omega, 0.5 * start_s, reach, max_step))
+        out.append(_branch_from_birth(model, pr, mu, tau, omega, 0.5 * start_s, reach, max_step, summaries))
         if progress is not None:
             b = out[-1]
             progress(Step(f"branch {i}/{len(births)} born at tau = {tau:.9g} s: {len(b.points)} orbits, ends: {b.end}",
@@ -310,14 +323,14 @@ def _spans(branch: CoupledBranch, delay_s: float) -> bool:
     return bool(taus) and min(taus) <= delay_s <= max(taus)
 
 
-def _branch_from_birth(model, pr, mu, tau, omega, lo_s, reach_s, max_step) -> CoupledBranch:
+def _branch_from_birth(model, pr, mu, tau, omega, lo_s, reach_s, max_step, summaries=True) -> CoupledBranch:
     try:
         s = birth_state(model, pr, mu, tau, omega, "delay")
     except OrbitSolveError:
         return CoupledBranch("delay", tau, omega / (2 * math.pi), (), (), "failed")
     guide = np.array([0.0, -1.0, 0.0])  # eps decreasing: away from the birth
     lo, hi = lo_s * pr.omega_s, reach_s * pr.omega_s
-    states, points, changes, end = continue_branch(s, pr, "delay", lo, hi, guide, max_step)
+    states, points, changes, end = continue_branch(s, pr, "delay", lo, hi, guide, max_step, summaries=summaries)
     return CoupledBranch("delay", tau, omega / (2 * math.pi), tuple(points), tuple(changes), end, tuple(states))
 
 
@@ -326,7 +339,7 @@ def orbit_at_delay(model_file, delay_s: float) -> CoupledState | None:
     there is one, else the least unstable, None if no branch reaches this delay."""
     pr, _ = coupled_problem(model_file.model, model_file.contacts, model_file.friction)
     found = []
-    for b in delay_branches(model_file, 0.5 * delay_s, delay_s):  # births only: no run settles here
+    for b in delay_branches(model_file, 0.5 * delay_s, delay_s, max_step=0.1, summaries=False):  # no run settled
         for a, c in zip(b.states[:-1], b.states[1:]):
             ta, tc = a.delay / pr.omega_s, c.delay / pr.omega_s
             if (ta - delay_s) * (tc - delay_s) <= 0 and a.eps > 0:

@@ -9,15 +9,20 @@ import numpy as np
 
 from squeal_delay.errors import OrbitSolveError
 from squeal_delay.orbits.coupled_collocation import CoupledState, coupled_problem, solve, state_from_samples
+from squeal_delay.orbits.coupled_points import point_of
 from squeal_delay.simulation.coupled import coupled_simulate, largest_coupled_step_s
+from squeal_delay.simulation.inputs import MAX_STORED_VALUES
 
-#: Steps per period of the rightmost root in the run that makes the first guess, and the most steps it may take.
+#: Steps per period of the rightmost root in the runs that make the first guess.
 RUN_STEPS_PER_PERIOD = 200
-RUN_MAX_STEPS = 20_000_000
 
-#: The run has settled when the first contact's largest normal displacement over the last ten periods and over
+#: A run has settled when the first contact's largest normal displacement over the last ten periods and over
 #: the ten before agree to this (relative).
 RUN_SETTLED = 1e-3
+
+#: The runs' lengths, as factors of the first (40 e-folds of the rightmost root's growth, at least 400 periods):
+#: a longer run is tried when the orbit found from a shorter one is unstable, or when it has not settled.
+RUN_FACTORS = (1.0, 4.0, 16.0)
 
 
 def _rightmost(model, delay_s: float) -> complex:
@@ -26,30 +31,27 @@ def _rightmost(model, delay_s: float) -> complex:
     return complex(coupled_rightmost_roots(model, delay_s, 1)[0].value)
 
 
-def settled_run(model, contacts, delay_s: float, root: complex, progress=None):
-    """A run with contact separation from a constant history that opens the first contact, long enough to
-    settle: (t_s, x_m, v_m_s, settled). Its step is a :data:`RUN_STEPS_PER_PERIOD`-th of the rightmost root's
-    period (and at most the delay); its length is 40 e-folds of that root's growth and at least 400 periods,
-    four times longer if it has not settled."""
+def settled_run(model, contacts, delay_s: float, root: complex, factor: float = 1.0, progress=None):
+    """A run with contact separation from a constant history that opens the first contact: (t_s, x_m, v_m_s,
+    settled, longest). Its step is a :data:`RUN_STEPS_PER_PERIOD`-th of the rightmost root's period (and at most
+    the delay); its length ``factor`` times 40 e-folds of that root's growth and at least 400 periods, clipped to
+    the longest run ``coupled_simulate`` stores (``longest`` says whether it was)."""
     period = 2 * math.pi / abs(root.imag)
     dt = min(period / RUN_STEPS_PER_PERIOD, delay_s, 0.5 * largest_coupled_step_s(model, "rk6"))
     first = contacts[0]
     normal = np.asarray(first.normal)
     x0 = 2.0 * (first.preload_N / first.stiffness_N_per_m) * normal / (normal @ normal)
-    duration = max(40.0 / root.real, 400 * period)
-    for _ in range(2):
-        duration = min(duration, RUN_MAX_STEPS * dt)
-        run = coupled_simulate(model, delay_s, duration, dt, None, "rk6", contacts=contacts, initial_displacement_m=x0,
-                               progress=progress)  # fmt: skip
-        u = run.x_m @ normal
-        if not np.all(np.isfinite(u)) or np.max(np.abs(u)) > 1e6 * abs(x0 @ normal):
-            return run.t_s, run.x_m, run.v_m_s, False
-        window = int(round(10 * period / dt))
-        last, before = np.max(u[-window:]), np.max(u[-2 * window : -window])
-        if abs(last - before) <= RUN_SETTLED * abs(last):
-            return run.t_s, run.x_m, run.v_m_s, True
-        duration *= 4.0
-    return run.t_s, run.x_m, run.v_m_s, False
+    duration = factor * max(40.0 / root.real, 400 * period)
+    most = 0.99 * MAX_STORED_VALUES / (4 * model.dof) * dt
+    longest = duration >= most
+    run = coupled_simulate(model, delay_s, min(duration, most), dt, None, "rk6", contacts=contacts,
+                           initial_displacement_m=x0, progress=progress)  # fmt: skip
+    u = run.x_m @ normal
+    if not np.all(np.isfinite(u)) or np.max(np.abs(u)) > 1e6 * abs(x0 @ normal):
+        return run.t_s, run.x_m, run.v_m_s, False, longest
+    window = int(round(10 * period / dt))
+    last, before = np.max(u[-window:]), np.max(u[-2 * window : -window])
+    return run.t_s, run.x_m, run.v_m_s, bool(abs(last - before) <= RUN_SETTLED * abs(last)), longest
 
 
 def state_from_run(t, x, v, pr, delay_s: float, friction: float, samples: int = 256) -> CoupledState:
@@ -85,14 +87,25 @@ def state_from_run(t, x, v, pr, delay_s: float, friction: float, samples: int = 
 
 
 def run_orbit_state(model_file, delay_s: float, progress=None) -> CoupledState | None:
-    """The orbit a run with contact separation settles on at ``delay_s`` (s), solved by collocation from the run;
-    None where the run does not settle or the solve fails."""
+    """The orbit a run with contact separation settles on at ``delay_s`` (s), solved by collocation from the run:
+    runs of :data:`RUN_FACTORS` times the first length until one has settled on a stable orbit. A run can pass
+    near an unstable orbit slowly and seem settled (a multiplier of 1.0003 drifts by 0.3 % in ten periods): that
+    orbit is returned when no longer run settles on a stable one. None where no run settles or every solve fails."""
     model, contacts = model_file.model, tuple(model_file.contacts)
     pr, mu = coupled_problem(model, contacts, model_file.friction)
-    t, x, v, settled = settled_run(model, contacts, delay_s, _rightmost(model, delay_s), progress)
-    if not settled:
-        return None
-    try:
-        return solve(state_from_run(t, x, v, pr, delay_s, mu), pr)
-    except OrbitSolveError:
-        return None
+    root = _rightmost(model, delay_s)
+    unstable = None
+    for factor in RUN_FACTORS:
+        t, x, v, settled, longest = settled_run(model, contacts, delay_s, root, factor, progress)
+        if settled:
+            try:
+                state = solve(state_from_run(t, x, v, pr, delay_s, mu), pr)
+            except OrbitSolveError:
+                state = None
+            if state is not None:
+                if point_of(state, pr).stable:
+                    return state
+                unstable = unstable or state
+        if longest:
+            break
+    return unstable
