@@ -14,7 +14,6 @@ import resource
 import shutil
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -512,31 +511,41 @@ def files(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def cli_results(files, tmp_path_factory):
-    """Every command-line case, run three at a time (each in its own empty working folder)."""
+    """Every command-line case, all in one process under the cases' memory limit (tests/cli_runs.py: the command's
+    own main), each in its own empty working folder."""
     before = sorted(p.name for p in files.iterdir())
-
-    def one(index):
-        cwd = tmp_path_factory.mktemp(f"cli{index}")
-        args = CLI_CASES[index][0]
-        proc = run([str(BIN / "squeal-delay"), *(a.replace("{d}", str(files)) for a in args)], cwd)
-        return proc, sorted(p.name for p in cwd.iterdir())
-
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        results = list(pool.map(one, range(len(CLI_CASES))))
+    folders = [tmp_path_factory.mktemp(f"cli{index}") for index in range(len(CLI_CASES))]
+    jobs = [[[a.replace("{d}", str(files)) for a in args], str(cwd)] for (args, _), cwd in zip(CLI_CASES, folders)]
+    proc = subprocess.run([sys.executable, str(Path(__file__).parent / "cli_runs.py")], input=json.dumps(jobs),
+                          capture_output=True, text=True, timeout=900, preexec_fn=limited)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    results = [(r, sorted(p.name for p in cwd.iterdir())) for r, cwd in zip(json.loads(proc.stdout), folders)]
     return results, before, sorted(p.name for p in files.iterdir())
+
+
+def _refused(result, named, files):
+    assert result["code"] == 2, (result["code"], result["stdout"][-500:], result["stderr"][-1500:])
+    assert named.replace("{d}", str(files)) in result["stderr"], result["stderr"][-1500:]
+    assert "Traceback" not in result["stderr"] and result["stdout"] == ""
+    assert len(result["stderr"]) < 3000  # the usage lines and one readable message, never an echo of a huge value
 
 
 @pytest.mark.parametrize("index", range(len(CLI_CASES)), ids=[f"{a[0]}-{i}" for i, (a, _) in enumerate(CLI_CASES)])
 def test_the_command_line_refuses_by_name(cli_results, files, index):
     results, before, after = cli_results
-    proc, left_in_cwd = results[index]
-    named = CLI_CASES[index][1]
-    assert proc.returncode == 2, (proc.returncode, proc.stdout[-500:], proc.stderr[-1500:])
-    assert named.replace("{d}", str(files)) in proc.stderr, proc.stderr[-1500:]
-    assert "Traceback" not in proc.stderr and proc.stdout == ""
-    assert len(proc.stderr) < 3000  # the usage lines and one readable message, never an echo of a huge value
+    result, left_in_cwd = results[index]
+    _refused(result, CLI_CASES[index][1], files)
     assert left_in_cwd == []
     assert after == before  # nothing written beside the inputs, no temporary left
+
+
+@pytest.mark.parametrize("index", [0, len(CLI_CASES) // 2, len(CLI_CASES) - 1])
+def test_the_real_command_exits_2_naming_the_mistake(files, tmp_path, index):
+    """Three of the cases through the squeal-delay process itself: its exit status and what it prints."""
+    args, named = CLI_CASES[index]
+    proc = run([str(BIN / "squeal-delay"), *(a.replace("{d}", str(files)) for a in args)], tmp_path)
+    _refused({"code": proc.returncode, "stdout": proc.stdout, "stderr": proc.stderr}, named, files)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_an_8_bit_wav_is_read_around_its_offset(files, tmp_path):
@@ -717,24 +726,34 @@ CONFIG_CASES = [
 
 @pytest.fixture(scope="module")
 def config_results(workdir):
-    """Every config case as a dry run, three at a time (a dry run writes only .snakemake/, which is shared)."""
-
-    def one(args):
-        return run([str(BIN / "snakemake"), "--cores", "1", "-n", "--nolock", *args], workdir)
-
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        return list(pool.map(one, [args for args, _ in CONFIG_CASES]))
+    """Every config case as a dry run, all in one process (tests/dry_runs.py: the command line's own parser and
+    API call; a dry run writes only .snakemake/)."""
+    proc = subprocess.run([sys.executable, str(Path(__file__).parent / "dry_runs.py")], cwd=workdir,
+                          input=json.dumps([args for args, _ in CONFIG_CASES]), capture_output=True, text=True,
+                          timeout=600)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout)
 
 
 @pytest.mark.parametrize("index", range(len(CONFIG_CASES)), ids=[f"config-{i}" for i in range(len(CONFIG_CASES))])
 def test_the_workflow_refuses_before_any_job(config_results, workdir, index):
-    proc = config_results[index]
+    result = config_results[index]
     named = CONFIG_CASES[index][1]
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0, message[-1500:]
+    message = result["text"]
+    assert not result["ok"], message[-1500:]
     assert "Invalid configuration" in message and named in message, message[-1500:]
     assert "Traceback" not in message
     assert not (workdir / "results").exists()
+
+
+@pytest.mark.parametrize("index", [0, len(CONFIG_CASES) - 1])
+def test_the_real_command_exits_nonzero_on_a_bad_config(workdir, index):
+    """Two of the cases through the snakemake process itself: its exit status and what it prints."""
+    args, named = CONFIG_CASES[index]
+    proc = run([str(BIN / "snakemake"), "--cores", "1", "-n", "--nolock", *args], workdir)
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "Invalid configuration" in message and named in message, message[-1500:]
+    assert "Traceback" not in message and not (workdir / "results").exists()
 
 
 def test_a_time_column_named_in_ms_is_read_in_ms(files, tmp_path):
