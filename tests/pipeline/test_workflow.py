@@ -177,23 +177,25 @@ def planned_rules(output: str) -> set[str]:
 
 @pytest.fixture(scope="module")
 def plans(tmp_path_factory):
-    """The dry run of every figure target, three at a time in one copy (a dry run writes only .snakemake/)."""
-    from concurrent.futures import ThreadPoolExecutor
-
+    """The dry run of every figure target in one copy, all in one process (tests/dry_runs.py: Snakemake's own
+    parser and API call; a dry run writes only .snakemake/)."""
     d = tmp_path_factory.mktemp("plans")
     for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        procs = pool.map(lambda target: snakemake(d, "-n", "--nolock", target), sorted(FIGURE_TARGETS))
-        return dict(zip(sorted(FIGURE_TARGETS), procs))
+    targets = sorted(FIGURE_TARGETS)
+    proc = subprocess.run([sys.executable, str(ROOT / "tests" / "dry_runs.py")], cwd=d,
+                          input=json.dumps([[t] for t in targets]), capture_output=True, text=True,
+                          timeout=600)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return dict(zip(targets, json.loads(proc.stdout)))
 
 
 @pytest.mark.parametrize("target", sorted(FIGURE_TARGETS))
 def test_each_figure_target_plans_just_what_it_needs(plans, target):
-    proc = plans[target]
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned_rules(proc.stdout + proc.stderr) == FIGURE_TARGETS[target]
+    result = plans[target]
+    assert result["ok"], result["text"][-2000:]
+    assert planned_rules(result["text"]) == FIGURE_TARGETS[target]
 
 
 @pytest.mark.parametrize("target", ["fig09", "chart_tau_frequency", "fig16", "fig23"])
