@@ -183,12 +183,35 @@ def plans(tmp_path_factory):
     for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
-    targets = sorted(FIGURE_TARGETS)
+    targets = sorted(FIGURE_TARGETS) + ["all"]
     proc = subprocess.run([sys.executable, str(ROOT / "tests" / "dry_runs.py")], cwd=d,
                           input=json.dumps([[t] for t in targets]), capture_output=True, text=True,
                           timeout=600)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
     return dict(zip(targets, json.loads(proc.stdout)))
+
+
+def planned_jobs(output: str) -> list[tuple[str, dict]]:
+    """(rule, wildcards) of every job a dry run lists."""
+    jobs, rule = [], None
+    for line in output.splitlines():
+        head = line.strip()
+        if head.startswith(("rule ", "localrule ")) and head.endswith(":"):
+            rule = head.split()[1][:-1]
+            jobs.append((rule, {}))
+        elif head.startswith("wildcards:") and jobs:
+            jobs[-1][1].update(dict(p.strip().split("=", 1) for p in head[len("wildcards:") :].split(",")))
+    return jobs
+
+
+def test_the_full_build_runs_contact_rules_only_for_models_with_contacts(plans):
+    """The maps and limit cycles need contacts: the full build plans them for the bundled model that names its
+    contacts and no other (a record's wildcard left open once asked for every model's)."""
+    result = plans["all"]
+    assert result["ok"], result["text"][-2000:]
+    contact_rules = ("coupled_map", "coupled_orbit")
+    models = {w["model"] for rule, w in planned_jobs(result["text"]) if rule.startswith(contact_rules)}
+    assert models == {"hoffmann_2dof"}
 
 
 @pytest.mark.parametrize("target", sorted(FIGURE_TARGETS))

@@ -15,7 +15,7 @@ rule coupled_orbit_branch_data:
         table=RESULTS.coupled("{model}/orbit_branch.csv"),
         summary=RESULTS.coupled("{model}/orbit_branch.json"),
         waveform=RESULTS.coupled("{model}/orbit_waveform.parquet"),
-        record=record(RESULTS.coupled("{model}/orbit_branch.csv")),
+        record=record(RESULTS.coupled("{model}/orbit_branch.csv"), model=ORBIT_MODELS),
     log:
         RESULTS.log("coupled/{model}_orbit_branch_data"),
     conda:
