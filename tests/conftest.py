@@ -23,6 +23,8 @@ SLOW_MODULES = {
     "test_cli",
     "test_noise_cli",
     "test_coupled_simulate_cli",
+    "test_coupled_cli",
+    "test_coupled_orbit_cli",
     "test_j2521",
 }
 

@@ -200,6 +200,7 @@ def test_output_and_input_problems_name_what_is_wrong(tmp_path):
     assert output_file_problem(tmp_path / "o.csv") is None
 
 
+@pytest.mark.slow
 def test_a_long_csv_is_written_without_a_copy_of_every_column(tmp_path):
     """A frame per chunk: the peak traced memory is one chunk's text, under 75% of the columns' size (a frame of
     the whole run copied every column at once, and a 9e6-step simulate --out ran out of memory there)."""

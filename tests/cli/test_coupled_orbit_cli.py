@@ -41,7 +41,6 @@ def pad3(tmp_path_factory):
     return folder
 
 
-@pytest.mark.slow
 def test_a_users_three_dof_orbit_is_the_cycle_coupled_simulate_settles_on(pad3):
     orbit = run("coupled-orbit", "pad3.yaml", "--delay-s", "1.2e-4", "--format", "json", "--waveform", "wave.csv",
                 cwd=pad3)  # fmt: skip
@@ -83,7 +82,6 @@ def test_the_orbit_keys_in_every_format(tmp_path):
     assert json.loads(stable.stdout)["status"] == "no_orbit_equilibrium_stable"  # below the 6.7 us delay margin
 
 
-@pytest.mark.slow
 def test_the_friction_branch_in_csv(tmp_path):
     proc = run("coupled-orbit-branch", HOFFMANN, "--friction-from", "0", "--friction-to", "0.6", "--delay-s", "1e-4",
                "--points", "12", cwd=tmp_path)  # fmt: skip

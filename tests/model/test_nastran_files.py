@@ -72,6 +72,7 @@ def numpy_print_options():
     np.set_printoptions(**saved)
 
 
+@pytest.mark.slow
 def test_reading_nastran_files_leaves_numpys_print_options_alone():
     """pyyeti sets np.set_printoptions(legacy="1.13") when its modules load: numpy then prints 12 digits and pandas'
     CSV writer writes them so (a table of the pipeline lost its last digits after a Nastran model was read)."""
@@ -119,6 +120,7 @@ def test_a_model_of_nastran_files_is_the_inline_model(hoffmann_files):
         assert np.array_equal(getattr(read.model, name), getattr(same.model, name)), name
 
 
+@pytest.mark.slow
 def test_the_command_line_gives_the_inline_table_for_nastran_files(hoffmann_files):
     tables = [
         subprocess.run(
@@ -134,6 +136,7 @@ def test_the_command_line_gives_the_inline_table_for_nastran_files(hoffmann_file
     assert tables[0].stdout == tables[1].stdout and tables[0].stdout.count("\n") >= 4
 
 
+@pytest.mark.slow
 def test_a_damaged_nastran_file_exits_2_naming_it(hoffmann_files):
     (hoffmann_files / "mc.op4").write_bytes(b"\x00\x01garbage" * 10)
     proc = subprocess.run(

@@ -164,6 +164,7 @@ def test_branches_are_born_at_the_exact_crossings_with_their_frequency(hoffmann)
         assert max(first.open_fraction) < 0.05  # the contact just opens at the birth
 
 
+@pytest.mark.slow
 def test_the_friction_branch_holds_the_files_orbit_and_folds_once(hoffmann, hoffmann_orbit):
     read = hoffmann[0]
     (branch,) = friction_branches(read, TAU, 0.0, 0.6)
