@@ -164,6 +164,35 @@ def test_simulate_linear_history_and_schedule(tmp_path):
     assert list(read_columns(out)) == ["t_s", "x_m", "v_m_s", "a_m_s2"]
 
 
+def test_simulate_output_spacing_coarser_steps(tmp_path, capsys):
+    """--output-dt-s writes the run every 1e-5 s from 4e-5 s RK6 steps; the rows on the steps are the steps."""
+    from squeal_delay.io import read_columns
+    from squeal_delay.model.mode import PAPER_MODE
+    from squeal_delay.simulation.inputs import Excitation
+    from squeal_delay.simulation.simulate import simulate
+
+    out = tmp_path / "run.csv"
+    args = [*SIM, "--delay", "0.0003", "--scheme", "rk6", "--dt", "4e-5", "--output-dt-s", "1e-5", "--out", str(out)]
+    assert main(args) == 0
+    data = read_columns(out)
+    assert len(data["t_s"]) == 5001 and data["t_s"][1] == 1e-5
+    steps = simulate(PAPER_MODE, 0.0003, 0.05, 4e-5, "quintic", Excitation(100.0, 0.01, 1e-4), scheme="rk6")
+    np.testing.assert_array_equal(data["x_m"][::4], steps.x_m)
+
+
+@pytest.mark.parametrize("value", ["0", "0.06", "1e-12", "nan"])
+def test_simulate_bad_output_spacing(tmp_path, capsys, value):
+    out = tmp_path / "run.csv"
+    try:
+        code = main([*SIM, "--delay", "0.0003", "--output-dt-s", value, "--out", str(out)])
+    except SystemExit as stop:  # argparse's own refusals
+        code = stop.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "--output-dt-s" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
 @pytest.mark.parametrize(
     "extra, option",
     [

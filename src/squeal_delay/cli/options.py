@@ -161,6 +161,7 @@ OPTIONS = {
     "delay_schedule": "--delay-schedule",
     "tau_max_s": "--tau-max-s",
     "dt_s": "--dt-s",
+    "output_dt_s": "--output-dt-s",
     "duration_s": "--duration-s",
     "scheme": "--scheme",
     "history": "--history",

@@ -245,6 +245,17 @@ def build_parser() -> argparse.ArgumentParser:
     # (group, flag, kind of number, unit, metavar, default, required, help); a None default is "not given"
     for group, flag, kind, unit, metavar, default, required, text in (
         (p, "--duration-s", "positive", "s", "T", None, True, "simulated time, s (> 0)"),
+        (
+            p,
+            "--output-dt-s",
+            "positive",
+            "s",
+            "DT_OUT",
+            None,
+            False,
+            "write the run every DT_OUT s (> 0) instead of at every step, read off the scheme's history "
+            "interpolant (quintic with rk6, cubic with hermite), so --dt-s may be coarser than the output",
+        ),
         (excitation, "--impulse-amplitude-m-s2", "any", "m/s^2", "A", amp, False, f"m/s^2 (default {amp:g})"),
         (excitation, "--impulse-start-s", "nonnegative", "s", "S", start, False, f"s (>= 0, default {start:g})"),
         (excitation, "--impulse-width-s", "positive", "s", "W", width, False, f"s (> 0, default {width:g})"),

@@ -242,7 +242,16 @@ def run_simulate(args) -> str:
         excitation = Excitation(args.impulse_amplitude_m_s2, args.impulse_start_s, args.impulse_width_s)
         watch = ProgressBar("simulate", "step") if interactive() else None
         result = simulate(
-            mode_of(args), delay, args.duration_s, args.dt_s, args.history, excitation, contact, args.scheme, watch
+            mode_of(args),
+            delay,
+            args.duration_s,
+            args.dt_s,
+            args.history,
+            excitation,
+            contact,
+            args.scheme,
+            watch,
+            output_dt_s=args.output_dt_s,
         )
     except InputError as err:
         raise blame(err, options, "--delay-s") from None

@@ -386,17 +386,18 @@ def _fb6(t, x, v, a, a_end, dt, inv_dt, n, kn, floor, knot_t, knot_d):
 
 
 @numba.njit(cache=True, nogil=True)  # nogil: a caller's thread can watch the run
-def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, width, shape, x, v, a):
+def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, width, shape, x, v, a, a_end):
     """Eq. (1) by Butcher's seven-stage Runge-Kutta method of order six at a fixed step (Butcher 1964; the
     tableau as in Hairer, Norsett & Wanner, Solving Ordinary Differential Equations I, Sec. II.5), the delayed
-    displacement by quintic Hermite interpolation of the stored x, v and a; fills x, v, a (n_steps + 1 each).
+    displacement by quintic Hermite interpolation of the stored x, v and a; fills x, v, a (n_steps + 1 each) and
+    a_end, x'' at the end of each step (its left-hand value there, which the interpolant on that step uses).
 
     With tau >= dt every stage's delayed time lies in the steps already taken; the acceleration a_n (the
     interpolant's second derivative at t_n) is computed before the delayed values are read, as the step ending
     at t_n may hold one. A rectangular pulse is held at its mid-step value, as in the fourth-order engine."""
     x[0] = 0.0
     v[0] = 0.0
-    a_end = np.zeros(n_steps + 1)  # x'' at the end of each step, its left-hand value there
+    a_end[:] = 0.0
     inv_dt = 1.0 / dt
     f0 = _fb6(0.0, x, v, a, a_end, dt, inv_dt, 0, kn, floor, knot_t, knot_d)
     third = 1.0 / 3.0
@@ -466,3 +467,68 @@ def _integrate6(n_steps, dt, wn2, two_n, kn, floor, knot_t, knot_d, amp, start, 
     else:
         p_end = _pulse(n_steps * dt, amp, start, width, 1)
     a[n_steps] = -two_n * v[n_steps] - wn2 * x[n_steps] + f0 + p_end
+
+
+@numba.njit(cache=True)
+def _dense_output(x, v, a, a_end, dt, out_dt, kind, x_out, v_out, a_out):
+    """The run's state at t_k = k out_dt (k = 0 .. len(x_out) - 1) from its steps, by the history interpolant of
+    its scheme, so that the output keeps the scheme's order between the steps:
+
+    - ``kind`` 2, quintic Hermite of x, v and the one-sided x'' at both ends (RK6, order 6 in x);
+    - ``kind`` 0, cubic Hermite of x and v (RK4 with Hermite history, order 4 in x), x'' linear in between;
+    - ``kind`` 1, linear (the paper's Simulink set-up, order 2), v and x'' linear too.
+
+    Each step's polynomial is put in powers of the step fraction once, then evaluated (Horner) at the output
+    times within it. A time that falls on a step (up to rounding) gives that step's values exactly."""
+    n_out = x_out.shape[0]
+    last = x.shape[0] - 2  # the last step's start
+    ratio = out_dt / dt
+    inv_dt = 1.0 / dt
+    inv_dt2 = inv_dt * inv_dt
+    k = 0
+    for j in range(last + 1):
+        if k >= n_out:
+            break
+        x0, x1, v0, v1 = x[j], x[j + 1], v[j], v[j + 1]
+        dv0 = dt * v0
+        dv1 = dt * v1
+        dx = x1 - x0
+        c2 = c3 = c4 = c5 = 0.0
+        if kind == 2:
+            a0 = dt * dt * a[j]
+            a1 = dt * dt * a_end[j]
+            c2 = 0.5 * a0
+            c3 = 10.0 * dx - 6.0 * dv0 - 4.0 * dv1 - 1.5 * a0 + 0.5 * a1
+            c4 = -15.0 * dx + 8.0 * dv0 + 7.0 * dv1 + 1.5 * a0 - a1
+            c5 = 6.0 * dx - 3.0 * dv0 - 3.0 * dv1 - 0.5 * a0 + 0.5 * a1
+        elif kind == 0:
+            c2 = 3.0 * dx - 2.0 * dv0 - dv1
+            c3 = -2.0 * dx + dv0 + dv1
+        while k < n_out:
+            r = k * ratio
+            near = math.floor(r + 0.5)
+            if abs(r - near) < 1e-9:  # on a step (out_dt a multiple of dt, up to rounding)
+                r = near
+            th = r - j
+            if th >= 1.0 and j < last:
+                break
+            if th == 0.0:  # on the step: its values exactly
+                x_out[k] = x0
+                v_out[k] = v0
+                a_out[k] = a[j]
+            elif th == 1.0:  # the run's last step
+                x_out[k] = x1
+                v_out[k] = v1
+                a_out[k] = a[j + 1]
+            elif kind == 1:
+                x_out[k] = x0 + th * dx
+                v_out[k] = v0 + th * (v1 - v0)
+                a_out[k] = a[j] + th * (a[j + 1] - a[j])
+            else:
+                x_out[k] = x0 + th * (dv0 + th * (c2 + th * (c3 + th * (c4 + th * c5))))
+                v_out[k] = (dv0 + th * (2.0 * c2 + th * (3.0 * c3 + th * (4.0 * c4 + th * 5.0 * c5)))) * inv_dt
+                if kind == 2:
+                    a_out[k] = (2.0 * c2 + th * (6.0 * c3 + th * (12.0 * c4 + th * 20.0 * c5))) * inv_dt2
+                else:
+                    a_out[k] = a[j] + th * (a[j + 1] - a[j])
+            k += 1

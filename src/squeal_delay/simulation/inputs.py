@@ -24,6 +24,7 @@ __all__ = [
     "parse_delay_schedule",
     "MAX_RATE_STEP",
     "MAX_STORED_VALUES",
+    "check_output_spacing",
     "check_run_size",
     "largest_step_s",
     "check_resolved",
@@ -178,6 +179,26 @@ def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
             f"duration_s ({duration_s!r}) must be at least one step dt_s ({dt_s!r})", parameter="duration_s"
         )
     return steps
+
+
+def check_output_spacing(output_dt_s: float, duration_s: float) -> int:
+    """The number of output values at t = 0, output_dt_s, ... up to ``duration_s`` (the run's steps' span),
+    refused past :data:`MAX_STORED_VALUES` (four arrays) or for a spacing that is not a finite number > 0."""
+    if not (isinstance(output_dt_s, (int, float)) and math.isfinite(output_dt_s) and output_dt_s > 0):
+        raise InputError(f"output_dt_s must be a finite number > 0, got {output_dt_s!r}", parameter="output_dt_s")
+    if output_dt_s > duration_s * (1 + 1e-12):
+        raise InputError(
+            f"output_dt_s ({output_dt_s!r}) must be at most the run's length ({duration_s:.6g} s)",
+            parameter="output_dt_s",
+        )
+    count = duration_s / output_dt_s
+    if not count * 4 <= MAX_STORED_VALUES:
+        raise InputError(
+            f"duration_s / output_dt_s = {count:.3g} output values; at most {MAX_STORED_VALUES // 4:g}: use a larger "
+            "output_dt_s",
+            parameter="output_dt_s",
+        )
+    return int(math.floor(count + 1e-9)) + 1
 
 
 #: The largest |s| dt a run may take, |s| the fastest rate it must follow (:func:`largest_step_s`). Classical RK4

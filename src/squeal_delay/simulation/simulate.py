@@ -47,6 +47,7 @@ from squeal_delay.simulation.inputs import (
     DelaySchedule,
     Excitation,
     check_delay,
+    check_output_spacing,
     check_pulse,
     check_resolved,
     check_run_size,
@@ -161,6 +162,7 @@ def simulate(
     contact: ContactSeparation | None = None,
     scheme: str = "rk4",
     progress=None,
+    output_dt_s: float | None = None,
 ) -> SimulationResult:
     """Integrate Eq. (1) (or its contact-separation form) from rest for ``duration_s`` seconds.
 
@@ -171,6 +173,10 @@ def simulate(
     Returns the state and the acceleration at every step, t = 0, dt, ..., and N(t) with contact separation.
     ``progress``, if given, is called about five times a second with a :class:`squeal_delay.progress.Step`
     counting the steps done (the compiled run goes on in a thread; the numbers are the same either way).
+    ``output_dt_s``, if given, returns the run at t = 0, output_dt_s, 2 output_dt_s, ... instead of at its steps,
+    read off the scheme's own history interpolant in compiled code (quintic Hermite for RK6 and cubic Hermite
+    for RK4, so that x keeps the scheme's order between steps; linear for the linear history). A step coarser than
+    the output spacing then costs only the interpolation per output value.
     """
     if scheme not in SCHEMES:
         raise InputError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}", parameter="scheme")
@@ -181,6 +187,7 @@ def simulate(
             parameter="history",
         )
     steps = check_run_size(dt_s, duration_s)
+    outputs = None if output_dt_s is None else check_output_spacing(output_dt_s, steps * dt_s)
     schedule = delay if isinstance(delay, DelaySchedule) else DelaySchedule.constant(delay)
     check_delay(schedule, dt_s)
     check_resolved(ModeArrays.of(mode), dt_s, scheme)
@@ -191,7 +198,8 @@ def simulate(
     x = np.empty(steps + 1) if progress is None else np.full(steps + 1, np.nan)
     v = np.empty(steps + 1)
     a = np.empty(steps + 1)
-    from squeal_delay.simulation.engine import _integrate, _integrate6
+    a_end = np.empty(steps + 1 if scheme == "rk6" else 1)  # RK6's one-sided x'' at each step's end
+    from squeal_delay.simulation.engine import _dense_output, _integrate, _integrate6
 
     common = (
         steps,
@@ -205,18 +213,25 @@ def simulate(
     )
     pulse = (excitation.amplitude_m_s2, excitation.start_s, excitation.width_s, PULSE_SHAPES[excitation.shape])
     if scheme == "rk6":
-        run = functools.partial(_integrate6, *common, *pulse, x, v, a)
+        run = functools.partial(_integrate6, *common, *pulse, x, v, a, a_end)
     else:
         run = functools.partial(_integrate, *common, HISTORY_KINDS[history], *pulse, x, v, a)
     if progress is None:
         run()
     else:
         watch_run(run, x, steps, progress)
+    settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
     t = np.arange(steps + 1) * dt_s
+    if outputs is not None:
+        t = np.arange(outputs) * output_dt_s
+        x_out, v_out, a_out = np.empty(outputs), np.empty(outputs), np.empty(outputs)
+        kind = 2 if scheme == "rk6" else HISTORY_KINDS[history]
+        _dense_output(x, v, a, a_end, float(dt_s), float(output_dt_s), kind, x_out, v_out, a_out)
+        x, v, a = x_out, v_out, a_out
+        settings["output_dt_s"] = output_dt_s
     normal = None
     if contact is not None:
         normal = np.maximum(contact.normal_force_N + contact.contact_stiffness_N_m(mode) * x, 0.0)
-    settings = {"dt_s": dt_s, "history": history, "steps": steps, "scheme": scheme}
     return SimulationResult(t, x, v, a, normal, settings)
 
 
