@@ -12,9 +12,10 @@ from squeal_delay.io import csv_text, json_text
 COUPLED_ROOT_COLUMNS = ("real", "imag", "freq_hz", "residual")
 
 
-def read_model(text: str, friction_only: bool = False):
-    """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key); with
-    ``friction_only`` its parts without the friction coefficient (the file must give ``friction``)."""
+def read_model_parts(text: str, contacts_for: tuple[str, str] | None = None):
+    """The model file ``text`` names, read (:class:`squeal_delay.model.files.ModelFile`: the model, its friction
+    and its contacts), or an error naming the file and key. ``contacts_for`` = (option, why): the option that
+    needs the file's contacts, and why, blamed if the file names none."""
     from squeal_delay.model.files import read_model_file
 
     if not text.strip():
@@ -23,6 +24,20 @@ def read_model(text: str, friction_only: bool = False):
         read = read_model_file(text)
     except InputError as err:
         raise UsageError("MODEL", str(err)) from None
+    if contacts_for is not None and not read.contacts:
+        option, why = contacts_for
+        raise UsageError(
+            option,
+            f"{text} names no contacts: {why}; give its contacts (normal, tangential, stiffness_N_per_m, preload_N) "
+            "under contacts, with its friction (docs/coupled.md)",
+        )
+    return read
+
+
+def read_model(text: str, friction_only: bool = False):
+    """The coupled model of the YAML or JSON model file ``text`` names (an error naming the file and key); with
+    ``friction_only`` its parts without the friction coefficient (the file must give ``friction``)."""
+    read = read_model_parts(text)
     if not friction_only:
         return read.model
     if read.friction is None:

@@ -3,6 +3,7 @@ contact separation at its contacts, as periodic orbits (docs/coupled.md)."""
 
 from __future__ import annotations
 
+from squeal_delay.cli.coupled import read_model_parts
 from squeal_delay.cli.options import ProgressBar, bounded_type, check_output_file, whole_type
 from squeal_delay.errors import InputError, UsageError
 from squeal_delay.io import csv_text, json_text
@@ -92,22 +93,8 @@ def add_coupled_orbit_commands(sub) -> None:
     p.set_defaults(handler=run_coupled_orbit_branch)
 
 
-def _model_file(text: str):
-    from squeal_delay.model.files import read_model_file
-
-    if not text.strip():
-        raise UsageError("MODEL", "is empty: give a model file (YAML or JSON)")
-    try:
-        read = read_model_file(text)
-    except InputError as err:
-        raise UsageError("MODEL", str(err)) from None
-    if not read.contacts:
-        raise UsageError(
-            "MODEL",
-            f"{text} names no contacts: an orbit needs contact separation; give its contacts (normal, tangential, "
-            "stiffness_N_per_m, preload_N) under contacts, with its friction (docs/coupled.md)",
-        )
-    return read
+#: The model argument needs contacts, and why (read_model_parts).
+ORBIT_CONTACTS = ("MODEL", "an orbit needs contact separation")
 
 
 def _flat(data: dict) -> dict:
@@ -128,7 +115,7 @@ def run_coupled_orbit(args) -> str:
     from squeal_delay.io import TABLE_FORMATS, write_columns
     from squeal_delay.orbits.coupled_orbit import coupled_periodic_orbit
 
-    read = _model_file(args.model)
+    read = read_model_parts(args.model, ORBIT_CONTACTS)
     if args.waveform is not None:
         check_output_file("--waveform", args.waveform, TABLE_FORMATS)
     bar = ProgressBar("coupled-orbit", "step", lines=True)
@@ -198,7 +185,7 @@ def run_coupled_orbit_branch(args) -> str:
             "--delay-from-s", "give either --delay-from-s and --delay-to-s, or --friction-from, --friction-to and "
             "--delay-s",
         )  # fmt: skip
-    read = _model_file(args.model)
+    read = read_model_parts(args.model, ORBIT_CONTACTS)
     bar = ProgressBar("coupled-orbit-branch", "branch", lines=True)
     try:
         if args.delay_from_s is not None or args.delay_to_s is not None:

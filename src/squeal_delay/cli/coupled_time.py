@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+from squeal_delay.cli.coupled import read_model_parts
 from squeal_delay.cli.options import (
     ProgressBar,
     blame,
@@ -158,24 +159,13 @@ def run_coupled_simulate(args) -> str:
 
     from squeal_delay import __version__
     from squeal_delay.io import TABLE_FORMATS, write_columns
-    from squeal_delay.model.files import read_model_file
     from squeal_delay.simulation.coupled import ForcePulse, coupled_simulate
     from squeal_delay.simulation.inputs import parse_delay_schedule
 
     check_output_file("--out", args.out, TABLE_FORMATS)
-    if not args.model.strip():
-        raise UsageError("MODEL", "is empty: give a model file (YAML or JSON)")
-    try:
-        read = read_model_file(args.model)
-    except InputError as err:
-        raise UsageError("MODEL", str(err)) from None
+    contacts = ("--contact-separation", "contact separation opens contacts") if args.contact_separation else None
+    read = read_model_parts(args.model, contacts)
     model = read.model
-    if args.contact_separation and not read.contacts:
-        raise UsageError(
-            "--contact-separation",
-            f"{args.model} names no contacts: give its contacts (normal, tangential, stiffness_N_per_m, preload_N) "
-            "under contacts, with its friction (docs/coupled.md)",
-        )
     dof = _dof(args.impulse_dof, model.dof_names)
     x0 = _initial(args.initial_displacement_m, model.dof_names)
     watch = None

@@ -28,7 +28,7 @@ from squeal_delay.orbits.coupled_collocation import (
     unknowns,
     with_unknowns,
 )
-from squeal_delay.orbits.coupled_guesses import run_orbit_state
+from squeal_delay.orbits.coupled_guesses import NOT_RUN, run_orbit_state
 from squeal_delay.orbits.coupled_points import CoupledOrbitPoint, check_orbit_delay, point_of
 from squeal_delay.progress import Step
 
@@ -233,11 +233,13 @@ def delay_branches(
     max_step: float = 0.05,
     progress=None,
     summaries: bool = True,
+    through_state=NOT_RUN,
 ) -> list[CoupledBranch]:
     """Every branch of orbits in delay, at the model file's friction coefficient, that passes through
     [start_s, stop_s] (s): those born at the crossings in (0, 1.5 stop_s], and with ``through_s`` the branch through
     the orbit a run settles on at that delay (continued both ways; left out where it is one of the others). Each
-    point carries its Floquet multipliers (unless ``summaries`` is false)."""
+    point carries its Floquet multipliers (unless ``summaries`` is false). ``through_state``: what
+    :func:`run_orbit_state` gave at ``through_s`` already, if the caller ran it (the run is then not repeated)."""
     if not (math.isfinite(start_s) and math.isfinite(stop_s) and 0 < start_s < stop_s):
         raise InputError(f"need 0 < start < stop, got {start_s!r}, {stop_s!r}", parameter="stop_s")
     model = model_file.model
@@ -257,7 +259,7 @@ def delay_branches(
     out = [b for b in out if any(start_s <= p.delay_s <= stop_s for p in b.points) or _spans(b, start_s)]
     if through_s is not None:
         check_orbit_delay(model, through_s, parameter="through_s")
-        state = run_orbit_state(model_file, through_s)
+        state = run_orbit_state(model_file, through_s) if through_state is NOT_RUN else through_state
         if state is not None and not any(_on(b, state, pr) for b in out):
             out.append(_both_ways(state, pr, "delay", 0.5 * start_s * pr.omega_s, reach * pr.omega_s, max_step))
     return out

@@ -14,6 +14,9 @@ from squeal_delay.simulation.coupled import coupled_simulate, largest_coupled_st
 from squeal_delay.simulation.inputs import MAX_STORED_VALUES
 
 #: Steps per period of the rightmost root in the runs that make the first guess.
+#: "run_orbit_state was not called": a caller that ran it passes its result (None included) on instead.
+NOT_RUN = object()
+
 RUN_STEPS_PER_PERIOD = 200
 
 #: A run has settled when the first contact's largest normal displacement over the last ten periods and over

@@ -13,7 +13,7 @@ import numpy as np
 from squeal_delay.orbits.collocation import _one_blas_thread
 from squeal_delay.orbits.coupled_collocation import coupled_problem
 from squeal_delay.orbits.coupled_continuation import orbit_at_delay
-from squeal_delay.orbits.coupled_guesses import run_orbit_state
+from squeal_delay.orbits.coupled_guesses import NOT_RUN, run_orbit_state
 from squeal_delay.orbits.coupled_points import CoupledOrbitPoint, check_orbit_delay, point_of, waveform
 
 #: ``status`` of :func:`coupled_periodic_orbit`.
@@ -70,9 +70,12 @@ class CoupledOrbit:
 
 
 @_one_blas_thread
-def coupled_periodic_orbit(model_file, delay_s: float, points: int = 256, progress=None) -> CoupledOrbit:
+def coupled_periodic_orbit(
+    model_file, delay_s: float, points: int = 256, progress=None, settled=NOT_RUN
+) -> CoupledOrbit:
     """The squeal limit cycle of a model file's model with contact separation at its contacts, at one delay (s)
-    (module doc). ``model_file``: a :class:`squeal_delay.model.files.ModelFile` with contacts."""
+    (module doc). ``model_file``: a :class:`squeal_delay.model.files.ModelFile` with contacts. ``settled``: what
+    :func:`~squeal_delay.orbits.coupled_guesses.run_orbit_state` gave at this delay, if the caller ran it."""
     from squeal_delay.stability.coupled import analyse_coupled
 
     model, contacts = model_file.model, tuple(model_file.contacts)
@@ -83,7 +86,7 @@ def coupled_periodic_orbit(model_file, delay_s: float, points: int = 256, progre
     count = int(analyse_coupled(model, delay_s).unstable_count(delay_s))
     if count == 0:
         return CoupledOrbit("no_orbit_equilibrium_stable", delay_s, mu, 0, *names, method="direct method")
-    state = run_orbit_state(model_file, delay_s, progress)
+    state = run_orbit_state(model_file, delay_s, progress) if settled is NOT_RUN else settled
     method = "collocation from a settled run with contact separation"
     if state is None:
         if progress is not None:

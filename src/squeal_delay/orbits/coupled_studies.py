@@ -13,6 +13,7 @@ import numpy as np
 from squeal_delay.errors import InputError
 from squeal_delay.orbits.coupled_collocation import coupled_problem
 from squeal_delay.orbits.coupled_continuation import COUPLED_BRANCH_COLUMNS, coupled_branch_rows, delay_branches
+from squeal_delay.orbits.coupled_guesses import run_orbit_state
 from squeal_delay.orbits.coupled_orbit import coupled_periodic_orbit
 from squeal_delay.orbits.coupled_spec import CoupledOrbitSpec
 
@@ -54,7 +55,10 @@ def orbit_branch_study(sheet_model, spec: CoupledOrbitSpec, progress=None):
     pr, mu = coupled_problem(read.model, read.contacts, read.friction)
     start = spec.first_delay_fraction * sheet_model.tau_max_s
     through = sheet_model.run_delay_s
-    branches = delay_branches(read, start, sheet_model.tau_max_s, through, spec.max_step, progress)
+    settled = None if through is None else run_orbit_state(read, through)  # once, for the branch and the orbit
+    branches = delay_branches(
+        read, start, sheet_model.tau_max_s, through, spec.max_step, progress, through_state=settled
+    )
     rows = coupled_branch_rows(branches, pr.dof_names, pr.contact_names)
     summary = {
         "model": sheet_model.name,
@@ -86,7 +90,7 @@ def orbit_branch_study(sheet_model, spec: CoupledOrbitSpec, progress=None):
     summary["bounded_band_edges_s"] = sorted(e.delay_s for b in branches for e in _stable_edges(b))
     waveform = {}
     if through is not None:
-        orbit = coupled_periodic_orbit(read, through, spec.waveform_points)
+        orbit = coupled_periodic_orbit(read, through, spec.waveform_points, settled=settled)
         summary["orbit"] = orbit.as_dict()
         if orbit.point is not None:
             waveform = {"t_s": orbit.t_s} | {f"x_{n}_m": orbit.x_m[:, k] for k, n in enumerate(orbit.dof_names)}
@@ -113,6 +117,8 @@ def run_check(orbit: dict, runs: dict) -> dict | None:
     if orbit.get("status") != "orbit" or contact is None:
         return None
     peaks = {n: max(abs(orbit["x_max_m"][n]), abs(orbit["x_min_m"][n])) for n in orbit["x_max_m"]}
+    if not all(math.isfinite(v) for v in peaks.values()):
+        return None
     run_peaks = contact["amplitude_m"]
     out = {
         "orbit_peak_abs_x_m": peaks,
@@ -123,6 +129,4 @@ def run_check(orbit: dict, runs: dict) -> dict | None:
     }
     if contact.get("pitch_hz"):
         out["pitch_rel_error"] = abs(orbit["freq_hz"] - contact["pitch_hz"]) / orbit["freq_hz"]
-    if not all(math.isfinite(v) for v in peaks.values()):
-        return None
     return out
