@@ -485,9 +485,9 @@ def _dense_output(x, v, a, a_end, dt, out_dt, kind, x_out, v_out, a_out):
     ratio = out_dt / dt
     inv_dt = 1.0 / dt
     inv_dt2 = inv_dt * inv_dt
-    k = 0
+    first = 0  # the first output not yet written
     for j in range(last + 1):
-        if k >= n_out:
+        if first >= n_out:
             break
         x0, x1, v0, v1 = x[j], x[j + 1], v[j], v[j + 1]
         dv0 = dt * v0
@@ -504,14 +504,14 @@ def _dense_output(x, v, a, a_end, dt, out_dt, kind, x_out, v_out, a_out):
         elif kind == 0:
             c2 = 3.0 * dx - 2.0 * dv0 - dv1
             c3 = -2.0 * dx + dv0 + dv1
-        while k < n_out:
-            r = k * ratio
-            near = math.floor(r + 0.5)
-            if abs(r - near) < 1e-9:  # on a step (out_dt a multiple of dt, up to rounding)
-                r = near
-            th = r - j
-            if th >= 1.0 and j < last:
-                break
+        # the outputs in [t_j, t_j+1) (up to rounding), the last step's closing t_j+1 too
+        k_end = n_out if j == last else min(int(math.ceil((j + 1 - 1e-9) / ratio)), n_out)
+        for k in range(first, k_end):
+            th = k * ratio - j
+            if th < 1e-9:  # on the step (out_dt a multiple of dt, up to rounding)
+                th = 0.0
+            elif th > 1.0 - 1e-9 and j == last:
+                th = 1.0
             if th == 0.0:  # on the step: its values exactly
                 x_out[k] = x0
                 v_out[k] = v0
@@ -531,4 +531,4 @@ def _dense_output(x, v, a, a_end, dt, out_dt, kind, x_out, v_out, a_out):
                     a_out[k] = (2.0 * c2 + th * (6.0 * c3 + th * (12.0 * c4 + th * 20.0 * c5))) * inv_dt2
                 else:
                     a_out[k] = a[j] + th * (a[j + 1] - a[j])
-            k += 1
+        first = k_end
