@@ -374,8 +374,10 @@ def squeal_events(
     bands: dict = {}
 
     def band_of(f_c: float):
-        """The band-passed signal around f_c, its smoothed envelope, unwrapped phase and noise level (the last band
-        is kept: each holds five copies of the record, so a long record with many bands would not fit)."""
+        """The band-passed signal around f_c, its smoothed envelope, analytic signal and noise level (the last band
+        is kept: each holds five copies of the record, so a long record with many bands would not fit). The
+        unwrapped phase is taken of the analytic signal only for the events kept: the peeling below looks at
+        hundreds of bands in a long noisy record, and needs only their envelopes."""
         if f_c not in bands:
             bands.clear()
             lo_hz, hi_hz = f_c * (1 - band_rel), min(f_c * (1 + band_rel), 0.49 * fs)
@@ -391,7 +393,7 @@ def squeal_events(
             count = uniform_filter1d(valid.astype(float), width, mode="nearest")
             with np.errstate(invalid="ignore", divide="ignore"):
                 slow = np.where(valid, total / count, np.nan)  # the average over the valid samples only
-            bands[f_c] = (band, env, np.unwrap(np.angle(analytic)), eta, slow)
+            bands[f_c] = (band, env, analytic, eta, slow)
         return bands[f_c]
 
     found = []
@@ -409,7 +411,7 @@ def squeal_events(
             same = frames[np.abs(f_ridge[frames] - f_ridge[j]) <= 0.1 * f_ridge[j]]
             loud = same[p_ridge[same] >= 0.25 * p_ridge[j]]
             f_c = float(np.median(f_ridge[loud]))
-            band, env, phase, eta, slow = band_of(f_c)
+            _, env, _, eta, slow = band_of(f_c)
             i0 = max(int(round(track.t_s[c] * fs)) - half, edge)
             i1 = min(int(round(track.t_s[d - 1] * fs)) + half, len(x) - edge)
             left[c:d] = False
@@ -446,7 +448,8 @@ def squeal_events(
 
     events = []
     for lo, hi, _, a_pk, f_c in merged:
-        band, env, phase, eta, _ = band_of(f_c)
+        band, env, analytic, eta, _ = band_of(f_c)
+        phase = np.unwrap(np.angle(analytic))
         at_start, at_end = lo <= edge, hi >= len(x) - edge
         metrics = burst_metrics(x, band, env, phase, fs, f_c, eta, lo, hi, at_start, at_end)
         start_s = float(t[0]) if at_start else float(t[lo])  # under way at the record's first or last sample
