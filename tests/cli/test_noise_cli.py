@@ -1,5 +1,7 @@
 """squeal-delay noise through the real command line, on files written by the tools rigs use (npTDMS, soundfile)."""
 
+import csv
+import io
 import json
 import math
 import subprocess
@@ -91,9 +93,9 @@ def test_a_channel_whose_file_names_its_unit_is_read_in_it(rig):
         ["dyno.mf4", "--channel", "mic"],
         ["dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05"],
     ):
-        proc = run(*args, "--format", "json", cwd=rig)
+        proc = run(*args, "--format", "csv", cwd=rig)  # the table: JSON adds the metrics, 30 s on a 20 s record
         assert proc.returncode == 0, proc.stderr
-        levels.append(json.loads(proc.stdout)["applications"][0]["peak_level_dBA"])
+        levels.append(float(next(csv.DictReader(io.StringIO(proc.stdout)))["peak_level_dBA"]))
     assert levels[0] == pytest.approx(levels[2], abs=1e-9) and levels[1] == pytest.approx(levels[2], abs=1e-6)
     for args, named in (
         (["--channel", "rig/mic"], "unit V: give the microphone's sensitivity"),
