@@ -5,6 +5,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 CORES ?= all
+# pytest workers of make test (pytest-xdist; each test module stays on one worker, so its fixtures are made once;
+# one BLAS thread each, so that two workers do not run four threads on two cores)
+TEST_WORKERS ?= 2
 # config files of your own, in override order: checked by squeal-delay check-config before Snakemake reads them
 # (Snakemake reads --configfile first, and waits for ever on a FIFO)
 CONFIG ?=
@@ -41,7 +44,7 @@ format: setup
 	$(BIN)/snakefmt Snakefile workflow/rules
 
 test: setup lint docs ## lint, the documentation site, the test suite, then two clean pipeline builds compared byte for byte
-	$(BIN)/python -m pytest
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
 	$(BIN)/python tests/reproducibility_check.py
 
 docs: setup ## the documentation site (docs/*.md and the API from the docstrings) into results/docs; warnings fail
