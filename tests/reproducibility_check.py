@@ -38,8 +38,10 @@ def make_copy(dest: Path) -> None:
         shutil.copy2(ROOT / rel, target)
 
 
-def run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess:
+def run(cmd: list[str], cwd: Path, numba_cache: Path | None = None) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(cwd / "src"))  # the copy's library, not the installed one
+    if numba_cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(numba_cache)
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
 
 
@@ -105,13 +107,13 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
     return problems
 
 
-def cli_check(copy: Path, out: Path) -> list[str]:
+def cli_check(copy: Path, out: Path, numba_cache: Path | None = None) -> list[str]:
     """`squeal-delay sweep`, `chart` and `map` with --figures, run in the clean build's folder, write the same
     bytes as the rules did, data and figures (the promise that a user without Snakemake gets the same results)."""
     exe = Path(sys.executable).with_name("squeal-delay")
     problems = []
     for command in ("sweep", "chart", "map"):
-        proc = run([str(exe), command, "--figures", "--results-dir", str(out)], copy)
+        proc = run([str(exe), command, "--figures", "--results-dir", str(out)], copy, numba_cache)
         if proc.returncode != 0:
             problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
     made = sorted(p for p in out.rglob("*") if p.is_file())
@@ -131,31 +133,37 @@ def main() -> int:
     cores = os.environ.get("REPRO_CORES", "2")
     builds = []
     with tempfile.TemporaryDirectory(prefix="squeal-repro-") as tmp:
+        # Both builds run at the same path, the first moved aside when it is done, and share one numba cache
+        # (keyed by the source's path): build 1 compiles every kernel, as on a new machine; build 2 finds them
+        # compiled, as every rebuild after the first does. Their outputs must agree all the same.
+        numba_cache = Path(tmp) / "numba-cache"
         for k in (1, 2):
-            copy = Path(tmp) / f"build{k}"
+            copy = Path(tmp) / "build"
             make_copy(copy)
             start = time.perf_counter()
-            proc = run([str(SNAKEMAKE), "--cores", cores, "--quiet"], copy)
+            proc = run([str(SNAKEMAKE), "--cores", cores, "--quiet"], copy, numba_cache)
             elapsed = time.perf_counter() - start
             if proc.returncode != 0:
                 print(proc.stdout[-3000:], proc.stderr[-3000:], sep="\n")
                 print(f"FAIL: build {k} failed")
                 return 1
-            print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores")
+            cache = "a cold numba cache (every kernel compiled)" if k == 1 else "the numba cache build 1 left"
+            print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores, with {cache}")
             dry = run([str(SNAKEMAKE), "-n", "--cores", "1"], copy)
             if dry.returncode != 0 or "Nothing to be done" not in dry.stdout + dry.stderr:
                 print(dry.stdout[-3000:], dry.stderr[-3000:], sep="\n")
                 print(f"FAIL: `snakemake -n` after build {k} still has jobs to run")
                 return 1
-            builds.append(outputs(copy / "results"))
             if k == 1:
                 browser_problems = browser_check(copy)
                 browser_problems += snakemake_report_check(copy, Path(tmp) / "provenance.html")
-                browser_problems += cli_check(copy, Path(tmp) / "cli-results")
+                browser_problems += cli_check(copy, Path(tmp) / "cli-results", numba_cache)
                 sys.path.insert(0, str(ROOT / "tests"))
                 from golden_check import compare
 
                 golden_problems, worst = compare(copy / "results")
+                copy = copy.rename(Path(tmp) / "build1")
+            builds.append(outputs(copy / "results"))
         first, second = builds
         problems = []
         for rel in sorted(set(first) | set(second)):
