@@ -87,6 +87,10 @@ def test_output_on_the_steps_is_the_steps(scheme, history):
     for name in ("x_m", "v_m_s", "a_m_s2"):
         assert np.array_equal(getattr(dense, name), getattr(plain, name)[::2]), name
     assert dense.settings["output_dt_s"] == 2e-5
+    # 2.5 steps apart: every second output falls on a step, read off the interpolant at fraction 0
+    between = simulate(PAPER_MODE, DELAY_S, 0.01, 1e-5, history, SMOOTH, scheme=scheme, output_dt_s=2.5e-5)
+    for name in ("x_m", "v_m_s", "a_m_s2"):
+        assert np.array_equal(getattr(between, name)[::2], getattr(plain, name)[::5]), name
 
 
 def test_velocity_between_steps_is_the_derivative_of_the_output():

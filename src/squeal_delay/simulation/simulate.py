@@ -224,10 +224,14 @@ def simulate(
     t = np.arange(steps + 1) * dt_s
     if outputs is not None:
         t = np.arange(outputs) * output_dt_s
-        x_out, v_out, a_out = np.empty(outputs), np.empty(outputs), np.empty(outputs)
-        kind = 2 if scheme == "rk6" else HISTORY_KINDS[history]
-        _dense_output(x, v, a, a_end, float(dt_s), float(output_dt_s), kind, x_out, v_out, a_out)
-        x, v, a = x_out, v_out, a_out
+        every = round(output_dt_s / dt_s)
+        if every >= 1 and abs(output_dt_s / dt_s - every) < 1e-9:  # every k-th step: the steps themselves
+            x, v, a = x[::every][:outputs], v[::every][:outputs], a[::every][:outputs]
+        else:
+            x_out, v_out, a_out = np.empty(outputs), np.empty(outputs), np.empty(outputs)
+            kind = 2 if scheme == "rk6" else HISTORY_KINDS[history]
+            _dense_output(x, v, a, a_end, float(dt_s), float(output_dt_s), kind, x_out, v_out, a_out)
+            x, v, a = x_out, v_out, a_out
         settings["output_dt_s"] = output_dt_s
     normal = None
     if contact is not None:
