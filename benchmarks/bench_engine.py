@@ -9,9 +9,10 @@ against the independent method of steps (scipy's DOP853, tests/method_of_steps.p
 
 Methods, each a curve of error against wall time:
 - this engine, RK4 with Hermite history (the default), RK4 with linear history (the paper's Simulink set-up)
-  and RK6 with quintic Hermite history, at steps 4e-5 .. 1.25e-6 s that divide 1 s: steps finer than the output
-  spacing give it at every k-th step, coarser ones through the scheme's own history interpolant evaluated in
-  compiled code (``simulate(..., output_dt_s=1e-5)``: quintic for RK6, cubic for RK4, linear for linear);
+  and RK6 with quintic Hermite history, at steps 4.5e-5 .. 1.25e-6 s: steps that divide the output spacing give
+  it at every k-th step, coarser ones through the scheme's own history interpolant evaluated in compiled code
+  (``simulate(..., output_dt_s=1e-5)``: quintic for RK6, cubic for RK4, linear for linear); a step that does
+  not divide 1 s runs one step past it;
 - jitcdde (envs/requirements-bench.txt), adaptive, its rtol 1e-3 .. 1e-11 and atol 1e-9 .. 1e-17 m swept and its
   Pareto front (the runs no other run beats in both error and time) taken, three ways:
   - one ``integrate`` call per output time (its documented way to a dense record);
@@ -24,13 +25,15 @@ Methods, each a curve of error against wall time:
 - jitcdde at fixed steps 1e-5 .. 2.5e-6 s, one call per output.
 Every timed configuration: best of 5, the repeats interleaved across configurations (jitcdde's adaptive grids
 first run once to find their fronts, then the fronts run 4 more times with the others). The speed-up at equal
-accuracy is read at errors 1e-4, 1e-6 and 1e-8 by log-log interpolation along each front.
+accuracy is read at errors 1e-4, 1e-6 and 1e-8 by log-log interpolation along each front (past its loosest run,
+that run's time: the cheapest run that meets the target).
 Writes results/benchmarks/engine.{json,md} and engine_work_precision.png.
 """
 
 from __future__ import annotations
 
 import os
+import pickle
 import platform
 import sys
 import time
@@ -75,8 +78,11 @@ def error(x, ref):
 def ours(scheme, history, dt):
     """A run of this engine, returned at every 1e-5 s (its steps' interpolant between coarser steps)."""
 
+    span = T_END if abs(T_END / dt - round(T_END / dt)) < 1e-9 else T_END + dt  # steps that reach 1 s
+    n = int(round(T_END / DT)) + 1
+
     def run():
-        return simulate(PAPER_MODE, TAU, T_END, dt, history, BUMP, scheme=scheme, output_dt_s=DT).x_m
+        return simulate(PAPER_MODE, TAU, span, dt, history, BUMP, scheme=scheme, output_dt_s=DT).x_m[:n]
 
     return run
 
@@ -163,26 +169,54 @@ def pareto(points):
 
 
 def time_at(front, target):
-    """Seconds at error ``target`` along a front (log-log interpolation), or None outside its range."""
+    """Seconds at error ``target`` along a front: log-log interpolation between the runs on either side of it;
+    past the front's loosest run, that run's time (the cheapest run that meets the target: every looser run
+    took longer, or it would be on the front); None where the front does not get down to the target."""
+    if len(front) == 0:
+        return None
     errors = np.array([p["error"] for p in front])
     seconds = np.array([p["seconds"] for p in front])
-    if len(front) == 0 or not (errors.min() <= target <= errors.max()):
+    if target < errors.min():
         return None
-    if len(front) == 1:
-        return float(seconds[0])
+    if target >= errors.max():
+        return float(seconds[np.argmax(errors)])
     order = np.argsort(errors)
     return float(np.exp(np.interp(np.log(target), np.log(errors[order]), np.log(seconds[order]))))
 
 
+def timed(fn):
+    """fn's result and its seconds."""
+    start = time.perf_counter()
+    x = fn()
+    return x, time.perf_counter() - start
+
+
+def timed_apart(fn):
+    """:func:`timed` in a forked child, which exits after: jitcdde's ``get_full_state`` leaks the anchors it
+    returns (1.9 GB a run at rtol 1e-11), and 45 dense runs in one process exhausted the machine's 24 GB."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: time the run, send it, exit without cleaning up
+        os.close(read)
+        with os.fdopen(write, "wb") as out:
+            pickle.dump(timed(fn), out)
+        os._exit(0)
+    os.close(write)
+    with os.fdopen(read, "rb") as got:
+        result = pickle.load(got)
+    os.waitpid(pid, 0)
+    return result
+
+
 def measure(configs, ref, repeats, errors=None):
     """Best-of-``repeats`` seconds and the error of every config ({name: (family, settings, fn)}), interleaved.
-    A config whose output is not the whole grid (stepping only) takes its error from ``errors`` by name."""
+    A config whose output is not the whole grid (stepping only) takes its error from ``errors`` by name.
+    jitcdde's dense output and its stepping alone (one call over the whole run, which holds its whole past until
+    it returns) run in a child process each time (:func:`timed_apart`)."""
     out = {}
     for _ in range(repeats):
         for name, (family, settings, fn) in configs.items():
-            start = time.perf_counter()
-            x = fn()
-            seconds = time.perf_counter() - start
+            x, seconds = (timed_apart if family in (FAMILIES["dense"], FAMILIES["stepping"]) else timed)(fn)
             if name not in out:
                 if np.size(x) == len(ref):
                     err = error(np.asarray(x), ref)
@@ -219,7 +253,7 @@ def main() -> int:
     for scheme, history, steps in (
         ("rk4", "hermite", (4e-5, 2.5e-5, 2e-5, 1.25e-5, 1e-5, 5e-6, 2.5e-6, 1.25e-6)),
         ("rk4", "linear", (4e-5, 2e-5, 1e-5, 5e-6, 2.5e-6)),
-        ("rk6", "quintic", (4e-5, 3.2e-5, 2.5e-5, 2e-5, 1.6e-5, 1.25e-5, 1e-5, 5e-6, 2.5e-6)),
+        ("rk6", "quintic", (4.5e-5, 4e-5, 3.2e-5, 2.5e-5, 2e-5, 1.6e-5, 1.25e-5, 1e-5, 5e-6, 2.5e-6)),
     ):
         family = f"this engine, {scheme} {history}"
         for dt in steps:
