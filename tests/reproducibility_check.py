@@ -45,6 +45,31 @@ def run(cmd: list[str], cwd: Path, numba_cache: Path | None = None) -> subproces
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
 
 
+def job_times(copy: Path) -> tuple[float, list[tuple[str, int, float]]]:
+    """The build's job time in all, and per rule (rule, jobs, seconds), longest first, from its Snakemake log
+    (timestamps to the second: each job from its start to its 'Finished' line)."""
+    import datetime
+    import re
+
+    logs = sorted((copy / ".snakemake" / "log").glob("*.snakemake.log"))
+    if not logs:
+        return 0.0, []
+    now = rule = None
+    started, rules, per_rule = {}, {}, {}
+    for line in logs[-1].read_text().splitlines():
+        if m := re.match(r"^\[(\w+ \w+ +\d+ [\d:]+ \d+)\]", line):
+            now = datetime.datetime.strptime(m.group(1), "%a %b %d %H:%M:%S %Y")
+        elif m := re.match(r"^(?:local)?rule (\w+):", line):
+            rule = m.group(1)
+        elif (m := re.match(r"^\s+jobid: (\d+)", line)) and rule is not None:
+            started[m.group(1)], rules[m.group(1)] = now, rule
+        elif (m := re.match(r"^Finished jobid: (\d+)", line)) and m.group(1) in started:
+            jobs, seconds = per_rule.get(rules[m.group(1)], (0, 0.0))
+            per_rule[rules[m.group(1)]] = (jobs + 1, seconds + (now - started[m.group(1)]).total_seconds())
+    ranked = sorted(((r, n, t) for r, (n, t) in per_rule.items()), key=lambda x: -x[2])
+    return sum(t for _, _, t in ranked), ranked
+
+
 def outputs(results: Path) -> dict[str, Path]:
     found = {}
     for path in sorted(results.rglob("*")):
@@ -141,7 +166,7 @@ def main() -> int:
             copy = Path(tmp) / "build"
             make_copy(copy)
             start = time.perf_counter()
-            proc = run([str(SNAKEMAKE), "--cores", cores, "--quiet"], copy, numba_cache)
+            proc = run([str(SNAKEMAKE), "--cores", cores], copy, numba_cache)  # (its log times the jobs)
             elapsed = time.perf_counter() - start
             if proc.returncode != 0:
                 print(proc.stdout[-3000:], proc.stderr[-3000:], sep="\n")
@@ -149,6 +174,9 @@ def main() -> int:
                 return 1
             cache = "a cold numba cache (every kernel compiled)" if k == 1 else "the numba cache build 1 left"
             print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores, with {cache}")
+            total, ranked = job_times(copy)
+            longest = ", ".join(f"{r} {n} x {t / n:.0f} s" if n > 1 else f"{r} {t:.0f} s" for r, n, t in ranked[:6])
+            print(f"  {sum(n for _, n, _ in ranked)} jobs, {total:.0f} s of job time; the longest: {longest}")
             dry = run([str(SNAKEMAKE), "-n", "--cores", "1"], copy)
             if dry.returncode != 0 or "Nothing to be done" not in dry.stdout + dry.stderr:
                 print(dry.stdout[-3000:], dry.stderr[-3000:], sep="\n")
