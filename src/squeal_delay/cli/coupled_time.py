@@ -163,7 +163,8 @@ def run_coupled_simulate(args) -> str:
     from squeal_delay.simulation.inputs import parse_delay_schedule
 
     check_output_file("--out", args.out, TABLE_FORMATS)
-    contacts = ("--contact-separation", "contact separation opens contacts") if args.contact_separation else None
+    needs = ("--contact-separation", "contact separation needs the contacts it opens")
+    contacts = needs if args.contact_separation else None
     read = read_model_parts(args.model, contacts)
     model = read.model
     dof = _dof(args.impulse_dof, model.dof_names)

@@ -184,7 +184,7 @@ def check_run_size(dt_s: float, duration_s: float, arrays: int = 4) -> int:
 def check_output_spacing(output_dt_s: float, duration_s: float) -> int:
     """The number of output values at t = 0, output_dt_s, ... up to ``duration_s`` (the run's steps' span),
     refused past :data:`MAX_STORED_VALUES` (four arrays) or for a spacing that is not a finite number > 0."""
-    if not (isinstance(output_dt_s, (int, float)) and math.isfinite(output_dt_s) and output_dt_s > 0):
+    if not (math.isfinite(output_dt_s) and output_dt_s > 0):  # as check_run_size takes dt_s
         raise InputError(f"output_dt_s must be a finite number > 0, got {output_dt_s!r}", parameter="output_dt_s")
     if output_dt_s > duration_s * (1 + 1e-12):
         raise InputError(
