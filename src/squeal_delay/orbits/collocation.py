@@ -15,6 +15,8 @@ from squeal_delay.errors import OrbitSolveError
 
 # scipy and threadpoolctl load on first use, so that importing this module (for its checks) stays light
 scipy = lazy_module("scipy", submodules=("linalg", "sparse.linalg"))
+# ... and so does the compiled core (numba)
+kernels = lazy_module("squeal_delay.orbits.collocation_kernels")
 
 
 #: Polynomial degree m on every mesh interval, and the number of intervals per period.
@@ -98,6 +100,24 @@ def _sample_basis(m: int, samples: int) -> tuple[np.ndarray, np.ndarray]:
     theta = np.arange(samples) / samples
     values, _ = _lagrange(_lobatto_nodes(m), _lobatto_weights(m), theta)
     return theta, values.T
+
+
+@functools.cache
+def _kernel_basis(m: int) -> tuple[np.ndarray, ...]:
+    """What the compiled core needs of an interval's basis: nodes, barycentric weights, differentiation matrix,
+    Gauss points, and the basis values and theta-derivatives at the Gauss points (m x (m + 1))."""
+    x, wts = _lobatto_nodes(m), _lobatto_weights(m)
+    dmat = (wts[None, :] / wts[:, None]) / np.where(np.eye(len(x), dtype=bool), 1.0, x[:, None] - x[None, :])
+    np.fill_diagonal(dmat, 0.0)
+    np.fill_diagonal(dmat, -dmat.sum(axis=1))
+    e_loc, d_loc = _lagrange(x, wts, _gauss_points(m))
+    return tuple(np.ascontiguousarray(a) for a in (x, wts, dmat, _gauss_points(m), e_loc, d_loc))
+
+
+@functools.cache
+def _kernel_sample(m: int, samples: int) -> np.ndarray:
+    """Basis values at ``samples`` evenly spaced points of an interval, points x (m + 1), for the compiled core."""
+    return np.ascontiguousarray(_sample_basis(m, samples)[1].T)
 
 
 def _bary_weights(x: np.ndarray) -> np.ndarray:
@@ -248,41 +268,6 @@ def _residual(s: _State, zeta: float, jacobian: bool = True):
     return r, J
 
 
-def _newton(
-    s: _State, zeta: float, free: tuple[str, ...], extra=None, max_iter: int = 30, tol: float = NEWTON_TOL
-) -> _State:
-    """Newton's method on the collocation system with the scalars ``free`` as unknowns beside w and v.
-
-    ``extra = (row, target)`` adds one linear equation ``row . p = target`` over the free scalars p (the
-    arclength condition of a continuation step); then ``free`` holds one scalar more than the system is square
-    in. It does not involve w and v, so it survives a change of mesh."""
-    n = s.mesh.size
-    cols = np.concatenate([np.arange(2 * n), [2 * n + _SCALARS.index(f) for f in free]])
-    for _ in range(max_iter):
-        r, J = _residual(s, zeta)
-        if extra is None and np.max(np.abs(r)) < RESIDUAL_TOL * tol / NEWTON_TOL:  # converged: no solve needed
-            return s
-        A = J[:, cols]
-        if extra is not None:  # a linear condition on the free scalars (the continuation's arclength)
-            row, target = extra
-            A = np.vstack([A, np.concatenate([np.zeros(2 * n), row])])
-            r = np.concatenate([r, [row @ np.array([getattr(s, f) for f in free]) - target]])
-        if A.shape[0] != A.shape[1]:
-            raise ValueError(f"free scalars {free} do not make the system square")
-        if not np.all(np.isfinite(A)) or not np.all(np.isfinite(r)):
-            raise OrbitSolveError("the Newton iterate left the finite numbers")
-        try:
-            dx = scipy.linalg.solve(A, -r, check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
-            raise OrbitSolveError("singular Jacobian") from None
-        s = _with_unknowns(s, free, _unknowns(s, free) + dx)
-        if s.period <= 0 or s.eps < -1e-9:
-            raise OrbitSolveError("the Newton iterate left the admissible range (period > 0, eps >= 0)")
-        if np.max(np.abs(dx)) < tol * max(1.0, np.max(np.abs(s.v))):
-            return s
-    raise OrbitSolveError(f"Newton's method did not converge in {max_iter} iterations")
-
-
 def _unknowns(s: _State, free: tuple[str, ...]) -> np.ndarray:
     return np.concatenate([s.w, s.v, [getattr(s, f) for f in free]])
 
@@ -292,111 +277,61 @@ def _with_unknowns(s: _State, free: tuple[str, ...], x: np.ndarray) -> _State:
     return replace(s, w=x[:n], v=x[n : 2 * n], **{f: float(x[2 * n + i]) for i, f in enumerate(free)})
 
 
-def _sampled(mesh: _Mesh, coef: np.ndarray, per_interval: int) -> tuple[np.ndarray, np.ndarray]:
-    """(points, values) of the piecewise polynomial at ``per_interval`` evenly spaced points of every interval."""
-    theta, basis = _sample_basis(mesh.degree, per_interval)
-    cols = (np.arange(mesh.intervals)[:, None] * mesh.degree + np.arange(mesh.degree + 1)[None, :]) % mesh.size
-    h = np.diff(mesh.breaks)
-    pts = (mesh.breaks[:-1, None] + h[:, None] * theta[None, :]).ravel()
-    return pts, (coef[cols] @ basis).ravel()
-
-
 def _crossings(s: _State, level: float, samples: int = 6) -> np.ndarray:
-    """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level), refined by Newton, kept inside
-    the sample interval of each (all crossings at once)."""
-    mesh = s.mesh
-    pts, values = _sampled(mesh, s.w, samples * mesh.degree)
-    f = values - level
-    f_next = np.roll(f, -1)
-    idx = np.nonzero((f > 0) != (f_next > 0))[0]
-    if len(idx) == 0:
-        return np.zeros(0)
-    a = pts[idx]
-    b = np.where(idx + 1 < len(pts), pts[np.minimum(idx + 1, len(pts) - 1)], 1.0)
-    fa, fb = f[idx], f_next[idx]
-    same = fa == fb
-    u = np.where(same, a, a + (b - a) * fa / np.where(same, 1.0, fa - fb))
-    active = np.ones(len(u), dtype=bool)
-    for _ in range(20):
-        if not active.any():
-            break
-        val, der = _local_many(mesh, s.w, np.mod(u[active], 1.0))
-        val = val - level
-        step = np.where(der != 0, val / np.where(der != 0, der, 1.0), 0.0)
-        u_new = np.minimum(np.maximum(u[active] - step, a[active]), b[active])
-        moved = np.abs(u_new - u[active]) >= 1e-15
-        where = np.flatnonzero(active)
-        u[where[moved]] = u_new[moved]
-        active[where[~moved]] = False
-    return np.sort(np.mod(u, 1.0))
-
-
-def _local_many(mesh: _Mesh, coef: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """w and w_u at the points ``u`` of [0, 1), each from its interval's m + 1 nodes only."""
-    j = np.clip(np.searchsorted(mesh.breaks, u, side="right") - 1, 0, mesh.intervals - 1)
-    h = mesh.breaks[j + 1] - mesh.breaks[j]
-    x = _lobatto_nodes(mesh.degree)
-    values, derivs = _lagrange(x, _lobatto_weights(mesh.degree), (u - mesh.breaks[j]) / h)
-    c = coef[(j[:, None] * mesh.degree + np.arange(mesh.degree + 1)[None, :]) % mesh.size]
-    return np.einsum("ij,ij->i", values, c), np.einsum("ij,ij->i", derivs, c) / h
+    """Times u in [0, 1) at which w crosses ``level`` (sign changes of w - level at ``samples`` points per node
+    interval), refined by Newton inside the sample interval of each, sorted (compiled:
+    :func:`~squeal_delay.orbits.collocation_kernels.crossings`)."""
+    m = s.mesh.degree
+    coef = np.ascontiguousarray(s.w, dtype=float)
+    return kernels.crossings(_breaks(s.mesh), m, _kernel_basis(m), _kernel_sample(m, samples * m), coef, float(level))
 
 
 def _required_points(s: _State, levels: int = LEVELS) -> np.ndarray:
     """0 (the phase condition's point) and the switching times' images s_i + l tau / T (mod 1), l = 1..levels."""
-    switches = _crossings(s, -s.eps)
-    shift = s.delay / s.period
-    pts = [0.0] + [float((x + l * shift) % 1.0) for x in switches for l in range(1, levels + 1)]
-    pts = np.sort(np.mod(pts, 1.0))
-    keep = [pts[0]]
-    for p in pts[1:]:
-        if p - keep[-1] > 1e-10 and 1.0 - p > 1e-10:
-            keep.append(p)
-    return np.array(keep)
+    m = s.mesh.degree
+    w = np.ascontiguousarray(s.w, dtype=float)
+    basis, sample = _kernel_basis(m), _kernel_sample(m, 6 * m)
+    return kernels.required_points(_breaks(s.mesh), m, basis, sample, w, float(s.eps), s.delay / s.period, levels)
 
 
 def _mesh_through(points: np.ndarray, intervals: int, degree: int, counts=None) -> tuple[_Mesh, np.ndarray]:
     """A mesh with the given points as breakpoints and the gaps between them split evenly, about ``intervals``
     intervals in all; ``counts`` (intervals per gap) kept from a previous mesh with as many points."""
-    ends = np.append(points, 1.0)
-    gaps = np.diff(ends)
-    if counts is None or len(counts) != len(gaps):
-        counts = np.maximum(1, np.round(gaps * intervals)).astype(int)
-    breaks = np.concatenate(
-        [a + (b - a) * np.arange(c) / c for a, b, c in zip(ends[:-1], ends[1:], counts)] + [np.array([1.0])]
-    )
+    counts = np.zeros(0, dtype=np.int64) if counts is None else np.asarray(counts, dtype=np.int64)
+    breaks, counts = kernels.mesh_through(np.ascontiguousarray(points, dtype=float), int(intervals), counts)
     return _Mesh(breaks, degree), counts
 
 
-def _remesh(s: _State, mesh: _Mesh) -> _State:
-    value, _ = s.mesh.evaluation(mesh.nodes)
-    return replace(s, mesh=mesh, w=value @ s.w, v=value @ s.v)
+def _breaks(mesh: _Mesh) -> np.ndarray:
+    return np.ascontiguousarray(mesh.breaks, dtype=float)
 
 
 def _solve(
     s: _State, zeta: float, free: tuple[str, ...], extra=None, levels: int = LEVELS, intervals=INTERVALS, max_iter=30
 ):
-    """Newton on a fixed mesh, then the mesh moved to the new switching times, until they stop moving."""
-    counts = None
-    tol = LOOSE_TOL
-    for _ in range(25):
-        s = _newton(s, zeta, free, extra, max_iter=max_iter, tol=tol)
-        mesh, counts = _mesh_through(_required_points(s, levels), intervals, s.mesh.degree, counts)
-        same = len(mesh.breaks) == len(s.mesh.breaks)
-        moved = np.max(np.abs(mesh.breaks - s.mesh.breaks)) if same else np.inf
-        if moved < MESH_TOL and tol == NEWTON_TOL:
-            return s
-        if moved < LOOSE_MESH:  # the mesh has nearly settled: the next rounds solve to full accuracy
-            tol = NEWTON_TOL
-        if moved >= MESH_TOL:
-            s = _remesh(s, mesh)
-    raise OrbitSolveError("the switching times did not settle")
+    """Newton on a fixed mesh with the scalars ``free`` as unknowns beside w and v, then the mesh moved to the new
+    switching times, until they stop moving: one compiled call
+    (:func:`~squeal_delay.orbits.collocation_kernels.solve`, on the equations of :func:`_residual`).
 
-
-def _local(mesh: _Mesh, coef: np.ndarray, u: float) -> tuple[float, float]:
-    """w and w_u at one point, from its interval's m + 1 nodes only."""
-    j = min(max(int(np.searchsorted(mesh.breaks, u, side="right")) - 1, 0), mesh.intervals - 1)
-    h = mesh.breaks[j + 1] - mesh.breaks[j]
-    x = _lobatto_nodes(mesh.degree)
-    values, derivs = _lagrange(x, _lobatto_weights(mesh.degree), np.array([(u - mesh.breaks[j]) / h]))
-    c = coef[(j * mesh.degree + np.arange(mesh.degree + 1)) % mesh.size]
-    return float(values[0] @ c), float(derivs[0] @ c) / h
+    Newton stops at LOOSE_TOL while the mesh still moves by more than LOOSE_MESH, then at NEWTON_TOL, and after
+    ``max_iter`` iterations on one mesh. ``extra = (row, target)`` adds one linear equation ``row . p = target``
+    over the free scalars p (the arclength condition of a continuation step); then ``free`` holds one scalar
+    more than the system is square in. It does not involve w and v, so it survives a change of mesh."""
+    if len(free) != 2 + (extra is not None):
+        raise ValueError(f"free scalars {free} do not make the system square")
+    m = s.mesh.degree
+    which = np.array([_SCALARS.index(f) for f in free], dtype=np.int64)
+    row, target = (np.zeros(0), 0.0) if extra is None else (np.asarray(extra[0], dtype=float), float(extra[1]))
+    scalars = s.scalars().astype(float)
+    tols = (NEWTON_TOL, RESIDUAL_TOL, MESH_TOL, LOOSE_TOL, LOOSE_MESH)
+    try:
+        status, breaks, w, v = kernels.solve(
+            *(_breaks(s.mesh), m, _kernel_basis(m), _kernel_sample(m, 6 * m)),
+            *(np.array(s.w, dtype=float), np.array(s.v, dtype=float), scalars, float(zeta), which, row, target),
+            *(int(levels), int(intervals), int(max_iter), tols),
+        )
+    except np.linalg.LinAlgError:
+        raise OrbitSolveError("singular Jacobian") from None
+    if status != kernels.OK:
+        raise OrbitSolveError(kernels.MESSAGES[status].format(max_iter=max_iter))
+    return replace(s, mesh=_Mesh(breaks, m), w=w, v=v, **{f: float(scalars[i]) for i, f in enumerate(_SCALARS)})

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from squeal_delay.errors import InputError
-from squeal_delay.orbits.collocation import _crossings, _local, _sampled, _State
+from squeal_delay.orbits.collocation import _breaks, _crossings, _kernel_basis, _kernel_sample, _State, kernels
 from squeal_delay.orbits.floquet import _multipliers
 
 #: ``status`` of :func:`periodic_orbit`.
@@ -99,30 +99,12 @@ class _Scale:
 
 
 def _extremes(s: _State) -> tuple[float, float]:
-    """Largest and smallest w over the period: the samples' extremes refined by the secant method on w_u = 0
-    inside the sample spacing around them."""
-    mesh = s.mesh
-    pts, ws = _sampled(mesh, s.w, 8 * mesh.degree)
-    step = float(np.max(np.diff(mesh.breaks))) / (8 * mesh.degree)
-    out = []
-    for i in (int(np.argmax(ws)), int(np.argmin(ws))):
-        a, b = pts[i] - step, pts[i] + step
-        da, db = _local(mesh, s.w, a % 1.0)[1], _local(mesh, s.w, b % 1.0)[1]
-        best = ws[i]
-        if da * db < 0:
-            for _ in range(40):  # regula falsi (Illinois) on the derivative
-                c = b - db * (b - a) / (db - da)
-                wc, dc = _local(mesh, s.w, c % 1.0)
-                best = wc
-                if abs(dc) < 1e-13 or b - a < 1e-15:
-                    break
-                if dc * db < 0:
-                    a, da = b, db
-                else:
-                    da *= 0.5
-                b, db = c, dc
-        out.append(best)
-    return max(out[0], ws.max()), min(out[1], ws.min())
+    """Largest and smallest w over the period: the samples' extremes (8 a node interval) refined by regula falsi
+    on w_u = 0 inside the sample spacing around them (compiled:
+    :func:`~squeal_delay.orbits.collocation_kernels.extremes`)."""
+    m = s.mesh.degree
+    w = np.ascontiguousarray(s.w, dtype=float)
+    return kernels.extremes(_breaks(s.mesh), m, _kernel_basis(m), _kernel_sample(m, 8 * m), w)
 
 
 def _open_fraction(s: _State) -> float:
