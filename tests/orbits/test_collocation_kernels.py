@@ -21,12 +21,13 @@ from squeal_delay.orbits.collocation import (
     _Mesh,
     _mesh_through,
     _residual,
+    _residual_size,
     _solve,
     _State,
 )
 from squeal_delay.orbits.floquet import _monodromy
 from squeal_delay.orbits.guesses import _df_guesses, _start
-from squeal_delay.orbits.points import _extremes, _Scale
+from squeal_delay.orbits.points import _extremes, _open_fraction, _Scale
 from squeal_delay.simulation.inputs import ContactSeparation
 from squeal_delay.stability.spectrum import rightmost_roots
 
@@ -118,6 +119,18 @@ def test_crossings_of_a_quadratic_are_its_roots(level):
     disc = math.sqrt(1.0 - 4.0 * (0.21 - level))
     expected = [(1 - disc) / 2, (1 + disc) / 2]
     np.testing.assert_allclose(_crossings(s, level), expected, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("eps", [0.0, 0.01])
+def test_open_fraction_of_a_quadratic_is_the_span_between_its_roots(eps):
+    """w(u) = (u - 0.3)(u - 0.7) < -eps between its roots, sqrt(1 - 4 (0.21 + eps)) apart."""
+    s = _state(_mesh(seed=6), lambda u: (u - 0.3) * (u - 0.7), np.zeros_like, eps=eps)
+    assert _open_fraction(s) == pytest.approx(math.sqrt(1.0 - 4.0 * (0.21 + eps)), abs=1e-14)
+
+
+def test_residual_size_is_the_largest_dense_residual():
+    s = _periodic_state(_mesh(seed=11))
+    assert _residual_size(s, ZETA) == pytest.approx(np.max(np.abs(_residual(s, ZETA, jacobian=False)[0])), rel=1e-12)
 
 
 def test_crossings_of_a_level_never_reached_are_none():

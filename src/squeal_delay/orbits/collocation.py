@@ -268,6 +268,13 @@ def _residual(s: _State, zeta: float, jacobian: bool = True):
     return r, J
 
 
+def _residual_size(s: _State, zeta: float) -> float:
+    """max |r| of :func:`_residual` (compiled: :func:`~squeal_delay.orbits.collocation_kernels.residual_size`)."""
+    m = s.mesh.degree
+    w, v = (np.ascontiguousarray(a, dtype=float) for a in (s.w, s.v))
+    return kernels.residual_size(_breaks(s.mesh), m, _kernel_basis(m), w, v, s.scalars().astype(float), float(zeta))
+
+
 def _unknowns(s: _State, free: tuple[str, ...]) -> np.ndarray:
     return np.concatenate([s.w, s.v, [getattr(s, f) for f in free]])
 

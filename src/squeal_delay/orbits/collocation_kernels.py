@@ -534,3 +534,32 @@ def extremes(breaks, m, basis, sample, coef):
                 b, db = c, dc
         out[which] = best
     return max(out[0], ws[top]), min(out[1], ws[bottom])
+
+
+@numba.njit(cache=True)
+def residual_size(breaks, m, basis, w, v, scalars, zeta):
+    """max |r| of the collocation residual (:func:`assemble`, without the Jacobian)."""
+    nodes, wts, dmat, gauss, e_loc, d_loc = basis
+    n = (len(breaks) - 1) * m
+    r = np.empty(2 * n + 2)
+    none = np.empty((0, 0)).T  # the Jacobian's storage, untouched
+    free = np.zeros(0, np.int64)
+    assemble(breaks, m, nodes, wts, dmat, gauss, e_loc, d_loc, w, v, scalars, zeta, free, False, none, r)
+    return _max_abs(r)
+
+
+@numba.njit(cache=True)
+def open_fraction(breaks, m, basis, sample, w, eps):
+    """The share of the period where w < -eps (the contact open): the spans between successive crossings of -eps
+    whose midpoint lies below it (points._open_fraction)."""
+    nodes, wts, dmat = basis[0], basis[1], basis[2]
+    switches = crossings(breaks, m, basis, sample, w, -eps)
+    values = np.empty(m + 1)
+    derivs = np.empty(m + 1)
+    total = 0.0
+    for i in range(len(switches)):
+        a = switches[i]
+        b = switches[i + 1] if i + 1 < len(switches) else switches[0] + 1.0
+        if _local(breaks, m, nodes, wts, dmat, w, (0.5 * (a + b)) % 1.0, values, derivs)[0] < -eps:
+            total += b - a
+    return total

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from squeal_delay.errors import InputError
-from squeal_delay.orbits.collocation import _breaks, _crossings, _kernel_basis, _kernel_sample, _State, kernels
+from squeal_delay.orbits.collocation import _breaks, _kernel_basis, _kernel_sample, _State, kernels
 from squeal_delay.orbits.floquet import _multipliers
 
 #: ``status`` of :func:`periodic_orbit`.
@@ -108,14 +108,11 @@ def _extremes(s: _State) -> tuple[float, float]:
 
 
 def _open_fraction(s: _State) -> float:
-    switches = _crossings(s, -s.eps)
-    if len(switches) == 0:
-        return 0.0
-    ends = np.append(switches, switches[0] + 1.0)
-    mids = 0.5 * (ends[:-1] + ends[1:])
-    value, _ = s.mesh.evaluation(mids)
-    below = value @ s.w < -s.eps
-    return float(np.sum(np.diff(ends)[below]))
+    """The share of the period the contact is open (w < -eps; compiled:
+    :func:`~squeal_delay.orbits.collocation_kernels.open_fraction`)."""
+    m = s.mesh.degree
+    w = np.ascontiguousarray(s.w, dtype=float)
+    return kernels.open_fraction(_breaks(s.mesh), m, _kernel_basis(m), _kernel_sample(m, 6 * m), w, float(s.eps))
 
 
 def _summary(s: _State, scale: _Scale) -> OrbitPoint:

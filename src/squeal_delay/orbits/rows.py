@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from squeal_delay.errors import OrbitSolveError
-from squeal_delay.orbits.collocation import _Mesh, _one_blas_thread, _residual, _solve, _State
+from squeal_delay.orbits.collocation import _Mesh, _one_blas_thread, _residual_size, _solve, _State
 from squeal_delay.orbits.guesses import _df_guesses_many, _start
 from squeal_delay.orbits.points import OrbitPoint, _Scale, _summary
 
@@ -85,7 +85,7 @@ def _secant(older: list[_State], s: _State, delay: float, zeta: float) -> _State
                 period=s.period + f * (s.period - o.period),
                 eps=min(max(s.eps + f * (s.eps - o.eps), 0.0), 1.0),
             )
-            size = [np.max(np.abs(_residual(x, zeta, jacobian=False)[0])) for x in (line, plain)]
+            size = [_residual_size(x, zeta) for x in (line, plain)]
             return line if size[0] < size[1] else plain
     return plain
 
