@@ -198,8 +198,9 @@ def newton(breaks, m, basis, w, v, scalars, zeta, free, extra, target, max_iter,
     w, v and ``scalars`` in place (collocation._newton): a status code (module docstring).
 
     ``extra`` (one weight per free scalar, or empty) adds the linear equation ``extra . p = target`` over the
-    free scalars p (a continuation step's arclength condition); then ``free`` holds one scalar more. The
-    residual test before a step (``residual_tol``) is made only without it."""
+    free scalars p (a continuation step's arclength condition); then ``free`` holds one scalar more. Before a
+    step, a residual below ``residual_tol`` (that equation's included) is converged: a mesh moved by little
+    leaves the last solution converged, with no solve."""
     nodes, wts, dmat, gauss, e_loc, d_loc = basis
     n = (len(breaks) - 1) * m
     rows = 2 * n + 2 + (1 if len(extra) else 0)
@@ -208,10 +209,7 @@ def newton(breaks, m, basis, w, v, scalars, zeta, free, extra, target, max_iter,
     dx = np.empty((1, rows)).T
     for _ in range(max_iter):
         assemble(breaks, m, nodes, wts, dmat, gauss, e_loc, d_loc, w, v, scalars, zeta, free, True, A, r)
-        if len(extra) == 0:
-            if _max_abs(r) < residual_tol:  # converged: no solve needed
-                return OK
-        else:
+        if len(extra):
             for j in range(2 * n):
                 A[rows - 1, j] = 0.0
             value = 0.0
@@ -219,6 +217,8 @@ def newton(breaks, m, basis, w, v, scalars, zeta, free, extra, target, max_iter,
                 A[rows - 1, 2 * n + f] = extra[f]
                 value += extra[f] * scalars[free[f]]
             r[rows - 1] = value - target
+        if _max_abs(r) < residual_tol:  # converged: no solve needed
+            return OK
         if not (_all_finite(A) and _all_finite(r)):
             return NOT_FINITE
         for i in range(rows):

@@ -13,13 +13,13 @@ import numpy as np
 from squeal_delay.errors import InputError, OrbitSolveError
 from squeal_delay.orbits.collocation import (
     _SCALARS,
+    _lu_solve,
     _one_blas_thread,
     _residual,
     _solve,
     _State,
     _unknowns,
     _with_unknowns,
-    scipy,
 )
 from squeal_delay.orbits.guesses import _critical_frequencies, _start
 from squeal_delay.orbits.points import (
@@ -87,7 +87,7 @@ def _tangent(s: _State, zeta: float, free: tuple[str, ...], previous: np.ndarray
     rhs = np.zeros(A.shape[0])
     rhs[-1] = 1.0
     try:
-        t = scipy.linalg.solve(A, rhs, check_finite=False)
+        t = _lu_solve(A, rhs)
     except (np.linalg.LinAlgError, ValueError):
         raise OrbitSolveError("singular bordered Jacobian at a branch point") from None
     t = t / np.linalg.norm(t[2 * n :])

@@ -36,9 +36,9 @@ from squeal_delay.orbits.collocation import (
     NEWTON_TOL,
     RESIDUAL_TOL,
     _crossings,
+    _lu_solve,
     _Mesh,
     _mesh_through,
-    scipy,
 )
 from squeal_delay.simulation.coupled import contact_rows
 
@@ -156,9 +156,17 @@ def _kron_rows(mat: np.ndarray, blocks: np.ndarray) -> np.ndarray:
     return np.einsum("ij,iab->iajb", mat, blocks).reshape(p * n, q * n)
 
 
-def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True):
+def mesh_blocks(mesh, pr: CoupledProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The Jacobian's blocks that depend on the mesh alone: D (x) I, E (x) I and E (x) C (Kronecker products)."""
+    _, _, E, D = mesh.collocation
+    eye = np.eye(pr.c.shape[0])
+    return np.kron(D, eye), np.kron(E, eye), np.kron(E, pr.c)
+
+
+def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True, blocks=None):
     """The residual of (Q)'s collocation equations, phase and amplitude conditions, and its Jacobian: columns for
-    y (N n), v (N n) and the scalars in :data:`SCALARS` order."""
+    y (N n), v (N n) and the scalars in :data:`SCALARS` order. ``blocks``: :func:`mesh_blocks` of the state's
+    mesh, if the caller keeps them (Newton on one mesh does)."""
     mesh, y, v, T, eps, tau, mu = s.mesh, s.y, s.v, s.period, s.eps, s.delay, s.friction
     N, n = y.shape
     k, d, a, b = pr.at(mu)
@@ -178,17 +186,17 @@ def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True):
     if not jacobian:
         return r, None
     npts = E.shape[0]
-    eye = np.eye(n)
+    d_eye, e_eye, e_c = mesh_blocks(mesh, pr) if blocks is None else blocks
     # per point: d(Q)/d(y_d) = G_i and the instant terms' d/dy, as (points, n, n)
     G = np.broadcast_to(d, (npts, n, n)) - np.einsum("pc,ca,cb->pab", hd, a, pr.normals)
     Kp = np.broadcast_to(k, (npts, n, n)) + np.einsum("pc,ca,cb->pab", h, b, pr.normals)
     J = np.zeros((2 * npts * n + 2, 2 * N * n + 4))
     rows1, rows2 = slice(0, npts * n), slice(npts * n, 2 * npts * n)
     cy, cv = slice(0, N * n), slice(N * n, 2 * N * n)
-    J[rows1, cy] = np.kron(D, eye)
-    J[rows1, cv] = -np.kron(E, eye)
+    J[rows1, cy] = d_eye
+    J[rows1, cv] = -e_eye
     J[rows2, cy] = T * T * (_kron_rows(E, Kp) - _kron_rows(P, G))
-    J[rows2, cv] = np.kron(D, eye) + T * np.kron(E, pr.c)
+    J[rows2, cv] = d_eye + T * e_c
     Pdy = Pd @ y
     Gy = np.einsum("pab,pb->pa", G, Pdy)  # G_i y_u(u - tau / T)
     col = 2 * N * n
@@ -229,10 +237,9 @@ def newton(
     adds the linear condition ``row . p = target`` on the free scalars p (a continuation step's arclength)."""
     m = s.y.size
     cols = _columns(s, free)
+    blocks = mesh_blocks(s.mesh, pr)
     for _ in range(max_iter):
-        r, J = residual(s, pr)
-        if extra is None and np.max(np.abs(r)) < RESIDUAL_TOL * tol / NEWTON_TOL:
-            return s
+        r, J = residual(s, pr, blocks=blocks)
         A = J[:, cols]
         if extra is not None:
             row, target = extra
@@ -240,10 +247,12 @@ def newton(
             r = np.concatenate([r, [row @ np.array([getattr(s, f) for f in free]) - target]])
         if A.shape[0] != A.shape[1]:
             raise ValueError(f"free scalars {free} do not make the system square")
+        if np.max(np.abs(r)) < RESIDUAL_TOL * tol / NEWTON_TOL:  # converged (a mesh moved by little): no solve
+            return s
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(r))):
             raise OrbitSolveError("the Newton iterate left the finite numbers")
         try:
-            dx = scipy.linalg.solve(A, -r, check_finite=False)
+            dx = _lu_solve(A, -r)
         except (np.linalg.LinAlgError, ValueError):
             raise OrbitSolveError("singular Jacobian") from None
         s = with_unknowns(s, free, unknowns(s, free) + dx)

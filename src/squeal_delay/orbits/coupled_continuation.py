@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from squeal_delay.errors import InputError, OrbitSolveError
-from squeal_delay.orbits.collocation import _one_blas_thread, scipy
+from squeal_delay.orbits.collocation import _lu_solve, _one_blas_thread
 from squeal_delay.orbits.coupled_collocation import (
     SCALARS,
     CoupledProblem,
@@ -70,7 +70,7 @@ def _tangent(s: CoupledState, pr: CoupledProblem, free, guide: np.ndarray):
     rhs = np.zeros(A.shape[0])
     rhs[-1] = 1.0
     try:
-        t = scipy.linalg.solve(A, rhs, check_finite=False)
+        t = _lu_solve(A, rhs)
     except (np.linalg.LinAlgError, ValueError):
         raise OrbitSolveError("singular bordered Jacobian at a branch point") from None
     t = t / np.linalg.norm(t[2 * m :])

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from squeal_delay.orbits.collocation import scipy
+from squeal_delay.orbits.collocation import _lu_solve, scipy
 from squeal_delay.orbits.coupled_collocation import CoupledProblem, CoupledState, _kron_rows
 from squeal_delay.orbits.floquet import _nonperiodic
 
@@ -71,7 +71,7 @@ def monodromy(s: CoupledState, pr: CoupledProblem) -> tuple[np.ndarray, np.ndarr
     B[npts * n :, : (nh - 1) * n] = bot_z[:, hist_cols]
     B[: npts * n, (nh - 1) * n :] = top_zu[:, :n]
     B[npts * n :, (nh - 1) * n :] = bot_zu[:, :n]
-    sol = -scipy.linalg.solve(A, B, check_finite=False)  # new z at nodes 1..N, then new z_u at nodes 1..N
+    sol = -_lu_solve(A, B)  # new z at nodes 1..N, then new z_u at nodes 1..N
     U = np.zeros((nh * n, nh * n))
     for r, e in enumerate(hist):
         later = e + N
