@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from squeal_delay.orbits.collocation import _lu_solve, scipy
-from squeal_delay.orbits.coupled_collocation import CoupledProblem, CoupledState, _kron_rows
+from squeal_delay.orbits.coupled_collocation import CoupledProblem, CoupledState, _kron_rows, kron
 from squeal_delay.orbits.floquet import _nonperiodic
 
 #: Above this many history coordinates the multipliers come from ARPACK (the largest few), not a dense solve.
@@ -59,10 +59,10 @@ def monodromy(s: CoupledState, pr: CoupledProblem) -> tuple[np.ndarray, np.ndarr
     Zd[:, K * N : K * N + N + 1] = Dcol
     Ze = np.zeros((npts, total))
     Ze[:, K * N : K * N + N + 1] = Ecol
-    top_z = np.kron(Zd, eye)
+    top_z = kron(Zd, eye)
     bot_z = T * T * (_kron_rows(Ze, Kp) - _kron_rows(Pext, G))
-    top_zu = -np.kron(Ecol, eye)
-    bot_zu = np.kron(Dcol, eye) + T * np.kron(Ecol, pr.c)
+    top_zu = -kron(Ecol, eye)
+    bot_zu = kron(Dcol, eye) + T * kron(Ecol, pr.c)
     new_z = (np.arange(K * N + 1, total)[:, None] * n + np.arange(n)[None, :]).ravel()
     hist_cols = (hist[:, None] * n + np.arange(n)[None, :]).ravel()
     A = np.block([[top_z[:, new_z], top_zu[:, n:]], [bot_z[:, new_z], bot_zu[:, n:]]])
