@@ -129,17 +129,9 @@ def assemble(breaks, m, nodes, wts, dmat, gauss, e_loc, d_loc, w, v, scalars, ze
                 ev += e_loc[q, l] * v[col]
                 dw += (d_loc[q, l] / h) * w[col]
                 dv += (d_loc[q, l] / h) * v[col]
-            u = (breaks[jj] + h * gauss[q] - shift) % 1.0  # the delayed point, and w there
+            u = (breaks[jj] + h * gauss[q] - shift) % 1.0  # the delayed point, and w there (its basis in values)
+            wd, wdu = _local(breaks, m, nodes, wts, dmat, w, u, values, derivs)
             jd = _interval(breaks, u)
-            hd = breaks[jd + 1] - breaks[jd]
-            _basis(nodes, wts, dmat, (u - breaks[jd]) / hd, values, derivs)
-            wd = 0.0
-            wdu = 0.0
-            for l in range(m + 1):
-                cw = w[(jd * m + l) % n]
-                wd += values[l] * cw
-                wdu += derivs[l] * cw
-            wdu /= hd
             closed = wd > -eps
             g = wd if closed else -eps
             r[i] = dw - ev
