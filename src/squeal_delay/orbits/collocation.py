@@ -77,8 +77,10 @@ def _one_blas_thread(func):
 
 
 def _lu_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """A x = b by LAPACK's getrf and getrs, as scipy.linalg.solve computes it (the same numbers) without its
-    condition estimate, which costs 15-40% more at the sizes solved here; LinAlgError if A is singular."""
+    """A x = b by LAPACK's getrf and getrs (LU with partial pivoting, as scipy.linalg.solve), without
+    scipy.linalg.solve's condition estimate, which costs 15-40% more at the sizes solved here; LinAlgError if A is
+    singular. The last digits can differ from scipy.linalg.solve's (it may factor the transpose of a C-ordered
+    matrix): the coupled branch study moved by 5e-12 at most."""
     lu, piv, info = scipy.linalg.lapack.dgetrf(A)
     if info != 0:
         raise np.linalg.LinAlgError("singular matrix" if info > 0 else f"dgetrf: illegal argument {-info}")
@@ -119,9 +121,7 @@ def _kernel_basis(m: int) -> tuple[np.ndarray, ...]:
     """What the compiled core needs of an interval's basis: nodes, barycentric weights, differentiation matrix,
     Gauss points, and the basis values and theta-derivatives at the Gauss points (m x (m + 1))."""
     x, wts = _lobatto_nodes(m), _lobatto_weights(m)
-    dmat = (wts[None, :] / wts[:, None]) / np.where(np.eye(len(x), dtype=bool), 1.0, x[:, None] - x[None, :])
-    np.fill_diagonal(dmat, 0.0)
-    np.fill_diagonal(dmat, -dmat.sum(axis=1))
+    dmat = _differentiation_matrix(x, wts)
     e_loc, d_loc = _lagrange(x, wts, _gauss_points(m))
     return tuple(np.ascontiguousarray(a) for a in (x, wts, dmat, _gauss_points(m), e_loc, d_loc))
 
@@ -138,6 +138,14 @@ def _bary_weights(x: np.ndarray) -> np.ndarray:
     return 1.0 / diff.prod(axis=1)
 
 
+def _differentiation_matrix(x: np.ndarray, wts: np.ndarray) -> np.ndarray:
+    """D[i, j] = l_j'(x_i) of the Lagrange basis on nodes x with barycentric weights wts."""
+    dmat = (wts[None, :] / wts[:, None]) / np.where(np.eye(len(x), dtype=bool), 1.0, x[:, None] - x[None, :])
+    np.fill_diagonal(dmat, 0.0)
+    np.fill_diagonal(dmat, -dmat.sum(axis=1))
+    return dmat
+
+
 def _lagrange(x: np.ndarray, wts: np.ndarray, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Values and derivatives of the Lagrange basis on nodes x at points theta (barycentric formulas)."""
     theta = np.asarray(theta, dtype=float)
@@ -150,9 +158,7 @@ def _lagrange(x: np.ndarray, wts: np.ndarray, theta: np.ndarray) -> tuple[np.nda
     s = (1.0 / diff).sum(axis=1, keepdims=True)
     derivs = values * (s - 1.0 / diff)
     if on_node.any():  # the differentiation matrix's row of that node
-        dmat = (wts[None, :] / wts[:, None]) / np.where(np.eye(len(x), dtype=bool), 1.0, x[:, None] - x[None, :])
-        np.fill_diagonal(dmat, 0.0)
-        np.fill_diagonal(dmat, -dmat.sum(axis=1))
+        dmat = _differentiation_matrix(x, wts)
         rows = np.nonzero(on_node)[0]
         k = hit[rows].argmax(axis=1)
         values[rows] = 0.0
