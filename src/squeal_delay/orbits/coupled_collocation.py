@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from squeal_delay._lazy import lazy_module
 from squeal_delay.errors import InputError, OrbitSolveError
 from squeal_delay.orbits.collocation import (
     DEGREE,
@@ -35,12 +36,17 @@ from squeal_delay.orbits.collocation import (
     MESH_TOL,
     NEWTON_TOL,
     RESIDUAL_TOL,
+    _breaks,
     _crossings,
+    _kernel_basis,
     _lu_solve,
     _Mesh,
     _mesh_through,
 )
 from squeal_delay.simulation.coupled import contact_rows
+
+# the compiled assembly (numba) loads on first use, as the one-mode core does
+coupled_kernels = lazy_module("squeal_delay.orbits.coupled_kernels")
 
 #: The scalar unknowns in the order the solver keeps them: period, 1 / amplitude, delay, friction coefficient.
 SCALARS = ("period", "eps", "delay", "friction")
@@ -168,57 +174,22 @@ def kron(M: np.ndarray, B: np.ndarray) -> np.ndarray:
     return out
 
 
-def mesh_blocks(mesh, pr: CoupledProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The Jacobian's blocks that depend on the mesh alone: D (x) I, E (x) I and E (x) C (Kronecker products)."""
-    _, _, E, D = mesh.collocation
-    eye = np.eye(pr.c.shape[0])
-    return kron(D, eye), kron(E, eye), kron(E, pr.c)
-
-
-def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True, blocks=None):
+def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True):
     """The residual of (Q)'s collocation equations, phase and amplitude conditions, and its Jacobian: columns for
-    y (N n), v (N n) and the scalars in :data:`SCALARS` order. ``blocks``: :func:`mesh_blocks` of the state's
-    mesh, if the caller keeps them (Newton on one mesh does)."""
-    mesh, y, v, T, eps, tau, mu = s.mesh, s.y, s.v, s.period, s.eps, s.delay, s.friction
-    N, n = y.shape
-    k, d, a, b = pr.at(mu)
-    _, _, E, D = mesh.collocation
-    P, Pd = mesh.evaluation(mesh.collocation[0] - tau / T)
-    Ey, Ev, Py = E @ y, E @ v, P @ y
-    floors = -eps * pr.ratios
-    gap_d = floors[None, :] - Py @ pr.normals.T  # (points, contacts): > 0 where the contact was open a delay ago
-    gap = floors[None, :] - Ey @ pr.normals.T  # ... where it is open now
-    hd, h = (gap_d > 0).astype(float), (gap > 0).astype(float)
-    gd, g = hd * gap_d, h * gap
-    Q = Py @ d.T + gd @ a + g @ b
-    r1 = D @ y - Ev
-    r2 = D @ v + T * (Ev @ pr.c.T) + T * T * (Ey @ k.T) - T * T * Q
-    n1 = pr.normals[0]
-    r = np.concatenate([r1.ravel(), r2.ravel(), [v[0] @ n1], [y[0] @ n1 - 1.0]])
-    if not jacobian:
-        return r, None
-    npts = E.shape[0]
-    d_eye, e_eye, e_c = mesh_blocks(mesh, pr) if blocks is None else blocks
-    # per point: d(Q)/d(y_d) = G_i and the instant terms' d/dy, as (points, n, n)
-    G = np.broadcast_to(d, (npts, n, n)) - np.einsum("pc,ca,cb->pab", hd, a, pr.normals)
-    Kp = np.broadcast_to(k, (npts, n, n)) + np.einsum("pc,ca,cb->pab", h, b, pr.normals)
-    J = np.zeros((2 * npts * n + 2, 2 * N * n + 4))
-    rows1, rows2 = slice(0, npts * n), slice(npts * n, 2 * npts * n)
-    cy, cv = slice(0, N * n), slice(N * n, 2 * N * n)
-    J[rows1, cy] = d_eye
-    J[rows1, cv] = -e_eye
-    J[rows2, cy] = T * T * (_kron_rows(E, Kp) - _kron_rows(P, G))
-    J[rows2, cv] = d_eye + T * e_c
-    Pdy = Pd @ y
-    Gy = np.einsum("pab,pb->pa", G, Pdy)  # G_i y_u(u - tau / T)
-    col = 2 * N * n
-    J[rows2, col] = (Ev @ pr.c.T + 2 * T * (Ey @ k.T) - 2 * T * Q - tau * Gy).ravel()
-    J[rows2, col + 1] = (T * T * ((hd * pr.ratios) @ a + (h * pr.ratios) @ b)).ravel()
-    J[rows2, col + 2] = (T * Gy).ravel()
-    J[rows2, col + 3] = (T * T * (Ey @ pr.k1.T - Py @ pr.d1.T - gd @ pr.a1 - g @ pr.b1)).ravel()
-    J[2 * npts * n, N * n : N * n + n] = n1
-    J[2 * npts * n + 1, :n] = n1
-    return r, J
+    y (N n), v (N n) and the scalars in :data:`SCALARS` order (compiled:
+    :func:`~squeal_delay.orbits.coupled_kernels.coupled_assemble`)."""
+    N, n = s.y.shape
+    m = s.mesh.degree
+    k, d, a, b = pr.at(s.friction)
+    mats = tuple(np.ascontiguousarray(x, dtype=float) for x in (k, d, a, b, pr.c, pr.normals, pr.ratios))
+    slopes = tuple(np.ascontiguousarray(x, dtype=float) for x in (pr.k1, pr.d1, pr.a1, pr.b1))
+    y, v = (np.ascontiguousarray(x, dtype=float) for x in (s.y, s.v))
+    scalars = np.array([getattr(s, f) for f in SCALARS], dtype=float)
+    r = np.empty(2 * N * n + 2)
+    J = np.empty((2 * N * n + 2, 2 * N * n + 4) if jacobian else (0, 0))
+    basis = _kernel_basis(m)
+    coupled_kernels.coupled_assemble(_breaks(s.mesh), m, basis, y, v, scalars, mats, slopes, jacobian, J, r)
+    return r, (J if jacobian else None)
 
 
 def unknowns(s: CoupledState, free: tuple[str, ...]) -> np.ndarray:
@@ -249,9 +220,8 @@ def newton(
     adds the linear condition ``row . p = target`` on the free scalars p (a continuation step's arclength)."""
     m = s.y.size
     cols = _columns(s, free)
-    blocks = mesh_blocks(s.mesh, pr)
     for _ in range(max_iter):
-        r, J = residual(s, pr, blocks=blocks)
+        r, J = residual(s, pr)
         # the Jacobian's free columns, and below them the arclength row if any (slices: no fancy-index copy)
         A = np.empty((J.shape[0] + (extra is not None), len(cols)))
         A[: J.shape[0], : 2 * m] = J[:, : 2 * m]
