@@ -8,11 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from coupled_reference import dense_residual
+from coupled_reference import dense_monodromy, dense_residual
 
 from squeal_delay.model.files import read_model_file
 from squeal_delay.orbits.collocation import INTERVALS, _Mesh
 from squeal_delay.orbits.coupled_collocation import CoupledState, coupled_problem, residual
+from squeal_delay.orbits.coupled_floquet import monodromy
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -24,7 +25,7 @@ def _mesh(intervals, seed):
     return _Mesh(np.concatenate([[0.0], np.cumsum(gaps) / gaps.sum()]))
 
 
-def _state(pr, mesh, eps, mu, seed=0):
+def _state(pr, mesh, eps, mu, seed=0, delay=2.3):
     """Sinusoids of random phase per degree of freedom (the first contact's normal displacement 1 at u = 0)."""
     rng = np.random.default_rng(seed)
     u = mesh.nodes
@@ -32,7 +33,7 @@ def _state(pr, mesh, eps, mu, seed=0):
     phase = rng.uniform(0, 2 * np.pi, n)
     y = np.cos(2 * np.pi * u[:, None] + phase[None, :]) * rng.uniform(0.5, 1.5, n)
     v = -2 * np.pi * np.sin(2 * np.pi * u[:, None] + phase[None, :]) * rng.uniform(0.5, 1.5, n)
-    return CoupledState(mesh, y, v, 6.1, eps, 2.3, mu)
+    return CoupledState(mesh, y, v, 6.1, eps, delay, mu)
 
 
 HOFFMANN = ROOT / "config" / "coupled" / "hoffmann_2dof.yaml"
@@ -74,6 +75,19 @@ def test_the_compiled_residual_and_jacobian_are_the_dense_ones(request, model, s
     np.testing.assert_allclose(J1, J0, rtol=0, atol=1e-11 * np.max(np.abs(J0)))
     r2, none = residual(s, pr, jacobian=False)
     assert none is None and np.array_equal(r2, r1)
+
+
+@pytest.mark.parametrize("model", ["hoffmann", "two_contacts"])
+@pytest.mark.parametrize("delay", [2.3, 8.0])  # a delay of 0.38 and of 1.31 periods (history over two periods)
+@pytest.mark.parametrize("eps", [0.3, 50.0])
+def test_the_compiled_monodromy_operator_is_the_dense_one(request, model, delay, eps):
+    pr, mu = request.getfixturevalue(model)
+    s = _state(pr, _mesh(INTERVALS + 3, 5), eps, mu, delay=delay)
+    U0, t0 = dense_monodromy(s, pr)
+    U1, t1 = monodromy(s, pr)
+    assert U1.shape == U0.shape
+    np.testing.assert_allclose(U1, U0, rtol=0, atol=1e-10 * np.max(np.abs(U0)))
+    np.testing.assert_allclose(t1, t0, rtol=0, atol=1e-12 * np.max(np.abs(t0)))
 
 
 @pytest.mark.parametrize("model", ["hoffmann", "two_contacts"])

@@ -155,25 +155,6 @@ class CoupledState:
     friction: float
 
 
-def _kron_rows(mat: np.ndarray, blocks: np.ndarray) -> np.ndarray:
-    """The matrix whose block (i, j) is ``mat[i, j] * blocks[i]``: rows (point, component), columns (node, dof)."""
-    p, q = mat.shape
-    n = blocks.shape[1]
-    return np.einsum("ij,iab->iajb", mat, blocks).reshape(p * n, q * n)
-
-
-def kron(M: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """np.kron(M, B) for a small B (n x n, n the degrees of freedom): the same products, written block entry by
-    block entry (n^2 strided copies) instead of through np.kron's general outer product, 5-10x faster here."""
-    p, q = M.shape
-    n1, n2 = B.shape
-    out = np.empty((p * n1, q * n2))
-    for a in range(n1):
-        for b in range(n2):
-            out[a::n1, b::n2] = M * B[a, b]
-    return out
-
-
 def residual(s: CoupledState, pr: CoupledProblem, jacobian: bool = True):
     """The residual of (Q)'s collocation equations, phase and amplitude conditions, and its Jacobian: columns for
     y (N n), v (N n) and the scalars in :data:`SCALARS` order (compiled:

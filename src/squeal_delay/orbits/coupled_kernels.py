@@ -11,7 +11,15 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from squeal_delay.orbits.collocation_kernels import _basis, _interval
+from squeal_delay.orbits.collocation_kernels import _basis, _gesv, _interval
+
+
+@numba.njit(cache=True)
+def _sizes(breaks, m, y, normals, scalars):
+    """Mesh intervals, nodes N, degrees of freedom n, contacts, T, eps, tau and tau / T of a state."""
+    intervals = len(breaks) - 1
+    T, eps, tau = scalars[0], scalars[1], scalars[2]
+    return intervals, intervals * m, y.shape[1], normals.shape[0], T, eps, tau, tau / T
 
 
 @numba.njit(cache=True)
@@ -26,12 +34,7 @@ def coupled_assemble(breaks, m, basis, y, v, scalars, mats, slopes, jacobian, J,
     nodes, wts, dmat, gauss, e_loc, d_loc = basis
     k, d, a, b, c, normals, ratios = mats
     k1, d1, a1, b1 = slopes
-    intervals = len(breaks) - 1
-    N = intervals * m
-    n = y.shape[1]
-    nc = normals.shape[0]
-    T, eps, tau = scalars[0], scalars[1], scalars[2]
-    shift = tau / T
+    intervals, N, n, nc, T, eps, tau, shift = _sizes(breaks, m, y, normals, scalars)
     values = np.empty(m + 1)
     derivs = np.empty(m + 1)
     Ey, Ev, Dy, Dv, Py, Pdy = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
@@ -141,3 +144,124 @@ def coupled_assemble(breaks, m, basis, y, v, scalars, mats, slopes, jacobian, J,
         for beta in range(n):
             J[2 * N * n, top + beta] = normals[0, beta]
             J[2 * N * n + 1, beta] = normals[0, beta]
+
+
+@numba.njit(cache=True)
+def coupled_monodromy(breaks, m, basis, y, v, scalars, mats):
+    """The discretized monodromy operator of (Q)'s variational equation about an orbit, and the time-shift
+    eigenfunction's vector in its coordinates (coupled_floquet.monodromy, whose docstring gives the coordinates:
+    z, n values a node, at the extended nodes that meet [-tau / T, 0], then z_u(0)), as
+    :func:`squeal_delay.orbits.collocation_kernels.monodromy` for one mode."""
+    nodes, wts, dmat, gauss, e_loc, d_loc = basis
+    k, d, a, b, c, normals, ratios = mats
+    intervals, N, n, nc, T, eps, tau, shift = _sizes(breaks, m, y, normals, scalars)
+    K = int(np.ceil(shift - 1e-14))  # periods of history the delay reaches back
+    e0 = 0
+    if K:
+        e0 = (np.searchsorted(breaks, (-shift) % 1.0, side="right") - 1) * m  # the first history node
+    nh = K * N + 1 - e0 + 1  # nodes of the history, then z_u(0)
+    now = K * N  # the extended index of u = 0
+    A = np.zeros((2 * N * n, 2 * N * n)).T  # Fortran order, for LAPACK
+    B = np.zeros((nh * n, 2 * N * n)).T
+    values = np.empty(m + 1)
+    derivs = np.empty(m + 1)
+    Ey, Py = np.empty(n), np.empty(n)
+    G = np.empty((n, n))
+    Kp = np.empty((n, n))
+    for jj in range(intervals):
+        width = breaks[jj + 1] - breaks[jj]
+        for q in range(m):
+            i = jj * m + q
+            Ey.fill(0.0)
+            for l in range(m + 1):
+                for beta in range(n):
+                    Ey[beta] += e_loc[q, l] * y[(jj * m + l) % N, beta]
+            u = breaks[jj] + width * gauss[q] - shift  # the delayed point, in its period p
+            p = np.floor(u)
+            local = (u - p) % 1.0
+            jd = _interval(breaks, local)
+            hw = breaks[jd + 1] - breaks[jd]
+            _basis(nodes, wts, dmat, (local - breaks[jd]) / hw, values, derivs)
+            Py.fill(0.0)
+            for l in range(m + 1):
+                for beta in range(n):
+                    Py[beta] += values[l] * y[(jd * m + l) % N, beta]
+            for alpha in range(n):
+                for beta in range(n):
+                    G[alpha, beta] = d[alpha, beta]
+                    Kp[alpha, beta] = k[alpha, beta]
+            for cc in range(nc):
+                gap_d = -eps * ratios[cc]
+                gap = -eps * ratios[cc]
+                for beta in range(n):
+                    gap_d -= Py[beta] * normals[cc, beta]
+                    gap -= Ey[beta] * normals[cc, beta]
+                for alpha in range(n):
+                    for beta in range(n):
+                        if gap_d > 0:
+                            G[alpha, beta] -= a[cc, alpha] * normals[cc, beta]
+                        if gap > 0:
+                            Kp[alpha, beta] += b[cc, alpha] * normals[cc, beta]
+            for l in range(m + 1):
+                node = jj * m + l  # 0..N: the end of the last interval is node N, not node 0
+                e, dd = e_loc[q, l], d_loc[q, l] / width
+                for alpha in range(n):
+                    top, bottom = i * n + alpha, N * n + i * n + alpha
+                    _z_block(A, B, now, e0, n, top, now + node, alpha, dd)
+                    for beta in range(n):
+                        _z_block(A, B, now, e0, n, bottom, now + node, beta, T * T * e * Kp[alpha, beta])
+                    _zu_block(A, B, N, nh, n, top, node, alpha, -e)
+                    _zu_block(A, B, N, nh, n, bottom, node, alpha, dd)
+                    for beta in range(n):
+                        _zu_block(A, B, N, nh, n, bottom, node, beta, T * e * c[alpha, beta])
+            for l in range(m + 1):
+                X = (int(p) + K) * N + jd * m + l
+                for alpha in range(n):
+                    for beta in range(n):
+                        coef = -T * T * values[l] * G[alpha, beta]
+                        _z_block(A, B, now, e0, n, N * n + i * n + alpha, X, beta, coef)
+    if not _gesv(A, B):
+        raise np.linalg.LinAlgError("the monodromy operator's collocation matrix is singular")
+    # -B (2 N n x nh n) is now the new z and z_u (nodes 1..N) from the history
+    U = np.zeros((nh * n, nh * n))
+    for r in range(nh - 1):
+        later = e0 + r + N
+        for alpha in range(n):
+            if later <= now:
+                U[r * n + alpha, (later - e0) * n + alpha] = 1.0
+            else:
+                for col in range(nh * n):
+                    U[r * n + alpha, col] = -B[(later - now - 1) * n + alpha, col]
+    for alpha in range(n):
+        for col in range(nh * n):
+            U[(nh - 1) * n + alpha, col] = -B[(2 * N - 1) * n + alpha, col]
+    trivial = np.empty(nh * n)
+    for r in range(nh - 1):
+        for alpha in range(n):
+            trivial[r * n + alpha] = v[(e0 + r) % N, alpha]
+    for alpha in range(n):
+        dv = 0.0
+        for l in range(m + 1):
+            dv += (dmat[0, l] / (breaks[1] - breaks[0])) * v[l % N, alpha]
+        trivial[(nh - 1) * n + alpha] = dv
+    return U, trivial
+
+
+@numba.njit(cache=True)
+def _z_block(A, B, now, e0, n, row, X, beta, value):
+    """Add ``value`` to equation ``row``'s coefficient of component beta of z at extended node X: an unknown (a
+    node after ``now``) or the history's (from node e0)."""
+    if X >= now + 1:
+        A[row, (X - now - 1) * n + beta] += value
+    elif X >= e0:
+        B[row, (X - e0) * n + beta] += value
+
+
+@numba.njit(cache=True)
+def _zu_block(A, B, N, nh, n, row, node, beta, value):
+    """Add ``value`` to equation ``row``'s coefficient of component beta of z_u at node 0..N of [0, 1]: an unknown
+    (nodes 1..N) or the history's z_u(0)."""
+    if node >= 1:
+        A[row, N * n + (node - 1) * n + beta] += value
+    else:
+        B[row, (nh - 1) * n + beta] += value

@@ -22,17 +22,6 @@ def _monodromy(s: _State, zeta: float) -> tuple[np.ndarray, np.ndarray]:
     return kernels.monodromy(_breaks(s.mesh), m, _kernel_basis(m), w, v, s.scalars().astype(float), float(zeta))
 
 
-def _nonperiodic(M: np.ndarray, j: np.ndarray, m: int, n: int) -> np.ndarray:
-    """Columns 0..n (n + 1) of a periodic evaluation matrix, a row of interval j taking its last node as n
-    when the interval is the last one (where the periodic matrix wrapped it to column 0)."""
-    out = np.zeros((M.shape[0], n + 1))
-    out[:, :n] = M
-    last = j == (n // m - 1)
-    out[last, n] = M[last, 0]
-    out[last, 0] = 0.0
-    return out
-
-
 #: Above this many history coordinates the multipliers come from ARPACK (the largest few), not a dense solve.
 DENSE_EIG_MAX = 160
 
