@@ -244,17 +244,14 @@ def _sorted(a):
 
 
 @numba.njit(cache=True)
-def crossings(breaks, m, basis, sample, coef, level):
-    """Times u in [0, 1) at which the piecewise polynomial ``coef`` crosses ``level``, sorted: the sign changes of
-    its values at the points of ``sample`` (basis values, points x (m + 1), at evenly spaced points of every
-    interval), each refined by Newton inside its sample interval (collocation._crossings)."""
-    nodes, wts, dmat = basis[0], basis[1], basis[2]
+def _samples(breaks, m, sample, coef):
+    """The points of ``sample`` (basis values, points x (m + 1), at evenly spaced points of every interval, the
+    interval's end excluded) and the piecewise polynomial ``coef`` there."""
     intervals = len(breaks) - 1
     n = intervals * m
     per = sample.shape[0]
-    total = intervals * per
-    pts = np.empty(total)
-    f = np.empty(total)
+    pts = np.empty(intervals * per)
+    values = np.empty(intervals * per)
     for jj in range(intervals):
         h = breaks[jj + 1] - breaks[jj]
         for q in range(per):
@@ -262,7 +259,20 @@ def crossings(breaks, m, basis, sample, coef, level):
             for l in range(m + 1):
                 val += coef[(jj * m + l) % n] * sample[q, l]
             pts[jj * per + q] = breaks[jj] + h * (q / per)
-            f[jj * per + q] = val - level
+            values[jj * per + q] = val
+    return pts, values
+
+
+@numba.njit(cache=True)
+def crossings(breaks, m, basis, sample, coef, level):
+    """Times u in [0, 1) at which the piecewise polynomial ``coef`` crosses ``level``, sorted: the sign changes of
+    its values at the points of ``sample`` (basis values, points x (m + 1), at evenly spaced points of every
+    interval), each refined by Newton inside its sample interval (collocation._crossings)."""
+    nodes, wts, dmat = basis[0], basis[1], basis[2]
+    pts, f = _samples(breaks, m, sample, coef)
+    total = len(pts)
+    for i in range(total):
+        f[i] -= level
     out = np.empty(total)
     found = 0
     values = np.empty(m + 1)
@@ -480,23 +490,12 @@ def extremes(breaks, m, basis, sample, coef):
     at the points of ``sample`` (as in :func:`crossings`), each refined by regula falsi (Illinois) on the
     derivative inside the sample spacing around it (points._extremes)."""
     nodes, wts, dmat = basis[0], basis[1], basis[2]
-    intervals = len(breaks) - 1
-    n = intervals * m
-    per = sample.shape[0]
-    total = intervals * per
-    pts = np.empty(total)
-    ws = np.empty(total)
+    pts, ws = _samples(breaks, m, sample, coef)
+    total = len(pts)
     widest = 0.0
-    for jj in range(intervals):
-        h = breaks[jj + 1] - breaks[jj]
-        widest = max(widest, h)
-        for q in range(per):
-            val = 0.0
-            for l in range(m + 1):
-                val += coef[(jj * m + l) % n] * sample[q, l]
-            pts[jj * per + q] = breaks[jj] + h * (q / per)
-            ws[jj * per + q] = val
-    step = widest / per
+    for jj in range(len(breaks) - 1):
+        widest = max(widest, breaks[jj + 1] - breaks[jj])
+    step = widest / sample.shape[0]
     top, bottom = 0, 0  # the first largest and the first smallest sample
     for i in range(total):
         if ws[i] > ws[top]:
