@@ -13,6 +13,8 @@ from squeal_delay.stability.spectrum import (
     collocation_matrix,
     rightmost_roots,
     root_radius_bound,
+    roots_right_of,
+    unstable_root_count,
 )
 
 
@@ -42,6 +44,37 @@ def test_rightmost_roots_match_lambert_w(coupling, tau):
     for r in got:
         assert min(abs(r - e) for e in expected) <= 1e-9 * max(abs(r), 1.0)
     assert len(got) == len(expected)
+
+
+@pytest.mark.parametrize("coupling", [3e7, -3e7, 2e8, 9e8])
+@pytest.mark.parametrize("tau", [2e-4, 1e-3, 4e-3])
+@pytest.mark.parametrize("sigma_tau", [0.0, -0.5, -1.5])
+def test_roots_right_of_match_lambert_w(coupling, tau, sigma_tau):
+    """Every closed-form root right of Re s = sigma, then the next one to the left, and no other (sigma in
+    units of 1/tau: the roots of a long delay crowd towards the axis)."""
+    mode = ModeParameters(1500.0, 1.0, coupling)
+    sigma = sigma_tau / tau
+    expected = lambert_roots(mode, tau, branches=80)
+    right = [e for e in expected if e.real > sigma]
+    following = max((e for e in expected if e.real <= sigma), key=lambda e: e.real)
+    got = [r.value for r in roots_right_of(mode, tau, sigma)]
+    assert len(got) == len(right) + 1
+    for r in got[:-1]:
+        assert min(abs(r - e) for e in right) <= 1e-9 * max(abs(r), 1.0)
+    assert abs(got[-1].real - following.real) <= 1e-9 * abs(following)
+    assert unstable_root_count(mode, tau, sigma) == len(right)
+
+
+def test_roots_right_of_a_delay_free_mode_lists_both_roots():
+    """tau = 0 leaves the two roots of s^2 + 2 n s + omega_n^2 - k_n = 0: both right of a line far enough left,
+    then none follows them."""
+    mode = ModeParameters(1500.0, 0.01, 3e7)
+    n, c = mode.damping_rate_1_s, mode.natural_frequency_rad_s**2 - mode.coupling_per_s2
+    pair = np.roots([1.0, 2.0 * n, c])
+    assert [r.value for r in roots_right_of(mode, 0.0, -1e3)] == pytest.approx(sorted(pair, key=lambda r: -r.imag))
+    assert unstable_root_count(mode, 0.0, -1e3) == 2
+    assert unstable_root_count(mode, 0.0) == 0
+    assert len(roots_right_of(mode, 0.0)) == 1
 
 
 def test_differentiation_matrix_is_exact_for_polynomials():

@@ -43,7 +43,7 @@ def stability_scan(mode: ModeParameters, tau_max_s: float, points: int, progress
     pairs = zip(delays, direct)
     for tau, count in progress(pairs, total=points) if progress else pairs:
         roots = roots_right_of(mode, float(tau), 0.0)
-        spectral = len(roots) - 1
+        spectral = sum(r.real > 0.0 for r in roots)
         rows.append(
             {
                 "delay_s": float(tau),

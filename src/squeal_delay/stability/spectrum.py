@@ -202,17 +202,32 @@ def _sorted(roots: list[RefinedRoot]) -> list[RefinedRoot]:
     return sorted(roots, key=lambda r: (-r.real, -r.imag))
 
 
-def _collocated_roots(mode: ModeParameters, delay_s: float, order: int, count: int) -> list[RefinedRoot]:
+def _last_needed(found: list[RefinedRoot], count: int | None, right_of: float | None) -> float | None:
+    """Re s of the leftmost root the caller needs, once it is among the roots ``found``: the ``count``-th from
+    the right, or the rightmost one at or left of ``right_of``; None while it is not found yet."""
+    if count is not None and len(found) >= count:
+        return _sorted(found)[count - 1].real
+    if right_of is not None:
+        left = [r.real for r in found if r.real <= right_of]
+        return max(left) if left else None
+    return None
+
+
+def _collocated_roots(
+    mode: ModeParameters, delay_s: float, order: int, count: int | None = None, right_of: float | None = None
+) -> list[RefinedRoot]:
+    """The refined roots of one collocation of order ``order``, sorted: eigenvalues are refined from the right
+    until the ``count`` rightmost roots are found, or (``right_of``) every root right of Re s = right_of and the
+    next one to its left."""
     eig = scipy.linalg.eigvals(collocation_matrix(mode, delay_s, order), overwrite_a=True, check_finite=False)
     eig = eig[np.isfinite(eig)]
     eig = eig[np.argsort(-eig.real)]
     found: list[RefinedRoot] = []
     with np.errstate(over="ignore", invalid="ignore"):
         for e in eig:
-            if len(found) >= count:
-                kth = _sorted(found)[count - 1].real
-                if e.real < kth - 1e-3 * max(abs(e), 1.0):
-                    break  # every later eigenvalue lies further left
+            last = _last_needed(found, count, right_of)
+            if last is not None and e.real < last - 1e-3 * max(abs(e), 1.0):
+                break  # every later eigenvalue lies further left
             if e.imag < 0:
                 continue  # conjugates come from the upper half-plane
             root = newton_refine(e, mode, delay_s)
@@ -291,20 +306,40 @@ def rightmost_roots(
 def roots_right_of(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0) -> list[RefinedRoot]:
     """Every characteristic root with Re s > sigma_1_s, and after them the next root to the left.
 
-    So the list is never empty and its first entry is the rightmost root. For sigma_1_s >= 0 all the
-    roots sought lie in |s| <= R(0), which the collocation resolves, so none is missed.
+    So the list is never empty and its first entry is the rightmost root (a delay-free equation, tau = 0, has
+    two roots only: if both lie right of sigma_1_s, no root follows them). For sigma_1_s >= 0 all the roots
+    sought lie in |s| <= R(0), which the collocation resolves, so none is missed; and as in
+    :func:`rightmost_roots` the collocation grows until it resolves R(sigma) down to the last root listed.
+
+    One eigenvalue solve per collocation size: the roots are refined from the right until the first one at or
+    left of sigma_1_s is found.
     """
-    count = 2
+    delay_s = float(delay_s)
+    if not delay_s >= MIN_DELAY_S:  # tau = 0 (two roots), or a delay that rightmost_roots refuses by name
+        roots = rightmost_roots(mode, delay_s, 2)
+        return [r for r in roots if r.real > sigma_1_s] + [r for r in roots if r.real <= sigma_1_s][:1]
+    order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + 3
     while True:
-        roots = rightmost_roots(mode, delay_s, count=count)
-        if roots[-1].real <= sigma_1_s or len(roots) < count:
-            return [r for r in roots if r.real > sigma_1_s] + [next(r for r in roots if r.real <= sigma_1_s)]
-        count *= 2
+        if order > MAX_COLLOCATION_POINTS:
+            raise InputError(
+                f"delay_s * |s| is too large for the dense collocation: the roots right of Re s = {sigma_1_s:g} "
+                f"need N = {order} > {MAX_COLLOCATION_POINTS} points ({_solve_cost(order)})",
+                parameter="delay_s",
+            )
+        roots = _collocated_roots(mode, delay_s, order, right_of=sigma_1_s)
+        left = [r for r in roots if r.real <= sigma_1_s]
+        if not left:
+            order = int(order * 1.5) + 8
+            continue
+        needed = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, min(left[0].real, 0.0)))
+        if needed <= order:
+            return [r for r in roots if r.real > sigma_1_s] + left[:1]
+        order = needed + 3
 
 
 def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
     """Number of characteristic roots with Re s > tol_1_s, from the collocation (an independent count)."""
-    return len(roots_right_of(mode, delay_s, tol_1_s)) - 1
+    return sum(r.real > tol_1_s for r in roots_right_of(mode, delay_s, tol_1_s))
 
 
 def continue_root(mode: ModeParameters, s0: complex, delays_s) -> list[RefinedRoot]:
