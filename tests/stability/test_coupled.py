@@ -369,3 +369,25 @@ def test_the_delayed_cea_picture_lists_roots_of_the_delay_equation():
         assert abs(value) <= 1e-9 * (abs(s) ** 2 + w * w)
     zero = table["delay_s"] == 0
     assert table["real_1_s"][zero & (table["rank"] == 1)] == pytest.approx([-n, -n], rel=1e-12)
+
+
+@pytest.mark.parametrize("n, rank_one, seed", [(2, True, 0), (3, False, 1), (3, True, 5)])
+def test_unstable_only_lists_exactly_the_roots_the_exact_count_has(n, rank_one, seed):
+    """``unstable_only`` (a collocation of half the reach): at delays across the model's crossings, the roots it
+    lists in Re s > 0, conjugates and multiplicity counted, are as many as the exact method counts; the first
+    equals the rightmost root of the default collocation (twice the reach) to 1e-10."""
+    model = _random_model(n, rank_one, seed)
+    exact = analyse_coupled(model, 0.004)
+    delays = np.linspace(2e-5, 0.004, 9)
+    unstable_seen = 0
+    for tau in delays:
+        count = exact.unstable_count(float(tau))
+        found = coupled_rightmost_roots(model, float(tau), count=4 * n, unstable_only=True)
+        assert all(r.value.real > 0 for r in found)
+        listed = sum(r.multiplicity * (1 if r.value.imag == 0 else 2) for r in found)
+        assert listed == count, (tau, found)
+        if count:
+            unstable_seen += 1
+            reference = coupled_rightmost_roots(model, float(tau), count=1)[0].value
+            assert abs(found[0].value - reference) <= 1e-10 * abs(reference)
+    assert 0 < unstable_seen < len(delays)  # the delays cover both verdicts

@@ -169,7 +169,11 @@ def coupled_map_plan(item, spec: CoupledMapSpec, kind: str, shards: int = 1, pro
         key = (i if kind == "friction" else 0, j)  # a preload map's rows share their roots
         if key not in root_cache:
             model, _ = _row_model(item, kind, values[i])
-            root_cache[key] = complex(coupled_rightmost_roots(model, float(delays[j]), 1)[0].value)
+            # an unstable cell's rightmost root lies right of the axis, which a collocation of half the reach
+            # resolves (the exact count says it is unstable)
+            tau = float(delays[j])
+            found = coupled_rightmost_roots(model, tau, 1, unstable_only=bool(count[k] > 0))
+            root_cache[key] = complex((found or coupled_rightmost_roots(model, tau, 1))[0].value)
         return root_cache[key]
 
     for k in np.flatnonzero(count > 0):

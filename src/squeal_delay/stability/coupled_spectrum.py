@@ -148,27 +148,37 @@ def coupled_unstable_count(model: CoupledModel, delay_s: float) -> int:
     return counts[-1]
 
 
-def coupled_rightmost_roots(model: CoupledModel, delay_s: float, count: int = 6) -> list[CoupledRoot]:
+def coupled_rightmost_roots(
+    model: CoupledModel, delay_s: float, count: int = 6, *, unstable_only: bool = False
+) -> list[CoupledRoot]:
     """The ``count`` rightmost roots with Im s >= 0 at ``delay_s`` (s), rightmost first, each refined, with its
     multiplicity and residual (module doc).
 
     Fewer are returned where fewer are found: a collocation eigenvalue that does not refine to a root (residual
     above :data:`ROOT_RESIDUAL`) ends the list, so that every root listed is a root and no root lies between two
-    listed ones. A model with D = 0 has only its 2n roots."""
+    listed ones. A model with D = 0 has only its 2n roots.
+
+    ``unstable_only`` lists the roots in Re s > 0 only (at most ``count``; none if the model is stable there).
+    They lie within R(0) (module doc), which a collocation of half the default reach resolves; the default
+    resolves twice R(0), so that the rightmost roots left of the axis are resolved too."""
     if delay_s == 0.0:
         from squeal_delay.stability.coupled import delay_free_roots
 
         eig = delay_free_roots(model)
         eig = eig[np.argsort(-eig.real, kind="stable")]
     else:
-        # twice the radius of the roots in Re s >= 0: the rightmost ones left of the axis are resolved too
-        eig = _collocated(model, delay_s, collocation_order(model, delay_s, 2.0 * root_radius(model, delay_s)))
+        reach = (1.0 if unstable_only else 2.0) * root_radius(model, delay_s)
+        eig = _collocated(model, delay_s, collocation_order(model, delay_s, reach))
     found: list[list] = []  # [root, multiplicity]
     for e in eig:
         if e.imag < -1e-9 * max(abs(e), 1.0):
             continue
+        if unstable_only and e.real < -1e-3 * max(abs(e), 1.0):
+            break  # this and every later eigenvalue lie left of the axis, further than Newton moves a root
         s = _refine(model, e, delay_s) if delay_s > 0 else complex(e)
         if not (math.isfinite(s.real) and math.isfinite(s.imag)) or abs(s - e) > 1e-3 * max(abs(e), 1.0) + 1e-6:
+            continue
+        if unstable_only and s.real <= 0.0:
             continue
         if abs(s.imag) <= 1e-12 * max(abs(s), 1.0):
             s = complex(s.real, 0.0)
