@@ -106,3 +106,36 @@ def test_every_curve_of_the_map_is_in_its_legend(tmp_path):
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     for words in ("destabilizing", "(stabilizing)", "k_n/2", "configured mode's k_n", "unbounded", "not settled"):
         assert any(words in t for t in labels), (words, labels)
+
+
+@pytest.mark.parametrize("layout", ["tight_layout", "constrained", None])
+def test_a_saved_figure_is_what_matplotlib_saves_with_its_own_layout_pass(tmp_path, layout):
+    """save_figure skips the layout pass of a layout already fixed: its PNG and SVG are, byte for byte, what
+    matplotlib's savefig writes with that pass, for a figure laid out by tight_layout(), by the constrained engine,
+    or not at all; and the figure is closed."""
+    import matplotlib.pyplot as plt
+
+    def figure():
+        with plt.rc_context(STYLE):
+            fig, (a, b) = plt.subplots(1, 2, layout="constrained" if layout == "constrained" else None)
+            a.plot([0.0, 0.001], [1.0, 2.0], label="direct method")
+            a.set_xlabel("delay τ (s)")
+            mesh = b.pcolormesh([[0, 1], [2, 3]])
+            fig.colorbar(mesh, ax=b, label="roots with Re s > 0")
+            a.legend()
+            if layout == "tight_layout":
+                fig.tight_layout()
+        return fig
+
+    ours, theirs = tmp_path / "ours", tmp_path / "theirs"
+    ours.mkdir(), theirs.mkdir()
+    fig = figure()
+    save_figure(fig, ours / "f.png", ours / "f.svg")
+    assert not plt.fignum_exists(fig.number)
+    fig = figure()
+    for name, metadata in (("f.png", {"Software": None}), ("f.svg", {"Date": None, "Creator": None})):
+        with plt.rc_context(STYLE | {"svg.hashsalt": f"squeal-delay:{name}"}):
+            fig.savefig(theirs / name, metadata=metadata)
+    plt.close(fig)
+    for name in ("f.png", "f.svg"):
+        assert (ours / name).read_bytes() == (theirs / name).read_bytes(), name

@@ -45,19 +45,19 @@ def save_figure(fig, *paths) -> Path:
     SVG keeps its text as text (``svg.fonttype = none``: sharp, searchable, drawn in the reader's sans-serif);
     its ids are salted with the file's name, so two figures inlined in one page never share an id.
 
-    A save with a layout engine draws the figure twice, once to lay it out and once to render it. So a layout
-    that is already fixed (``tight_layout()`` leaves a placeholder engine) is not laid out again, and a
-    constrained layout is computed for the first file only and kept for the others."""
+    A save with a layout engine draws the figure twice, once to lay it out and once to render it: a layout that
+    is already fixed (``tight_layout()`` leaves a placeholder engine) is not laid out again. The files are those
+    of matplotlib's own savefig, byte for byte."""
     from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
     if not paths:
         raise ValueError("save_figure needs at least one path")
     try:
-        for k, path in enumerate(paths):
+        for path in paths:
             fmt = Path(path).suffix.lstrip(".").lower()
             metadata = {"Software": None} if fmt == "png" else {"Date": None, "Creator": None} if fmt == "svg" else {}
             style = STYLE | {"svg.hashsalt": f"squeal-delay:{Path(path).name}"}
-            if k > 0 or isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+            if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
                 fig.set_layout_engine(None)  # laid out already: the same positions, one draw less
             with atomic_path(path, suffix=f".{fmt}") as tmp, plt.rc_context(style):
                 fig.savefig(tmp, format=fmt, metadata=metadata)
