@@ -203,3 +203,30 @@ def test_config_readme_holds_the_generated_reference_of_every_key():
             assert float(shown) == value, key
         elif isinstance(value, str):
             assert shown == value, key
+
+
+def test_a_job_unpickling_its_specs_loads_only_the_stages_they_hold(tmp_path):
+    """A rule's job unpickles the specs it is given (Snakemake's script wrapper): for the mode and the stability
+    scan, that loads neither the coupled models' nor the noise test's stages, nor YAML or the config's schema; for
+    the campaign, the noise test's stage. Each costs a job's start-up 0.03-0.06 s."""
+    import pickle
+    import subprocess
+    import sys
+
+    s = default_specs()
+    probe = (
+        "import pickle, sys; specs = pickle.load(open(sys.argv[1], 'rb'));"
+        "print(' '.join(sorted(m for m in sys.modules if m.startswith(('squeal_delay.', 'yaml', 'jsonschema')))))"
+    )
+
+    def loaded(specs):
+        path = tmp_path / "specs.pickle"
+        path.write_bytes(pickle.dumps(specs))
+        out = subprocess.run([sys.executable, "-c", probe, str(path)], capture_output=True, text=True, check=True)
+        return set(out.stdout.split())
+
+    light = loaded({"mode": s.mode, "stability": s.stability})
+    assert "squeal_delay.model.mode" in light
+    for heavy in ("squeal_delay.simulation.coupled_maps", "squeal_delay.campaign.noise_test", "yaml", "jsonschema"):
+        assert heavy not in light
+    assert "squeal_delay.campaign.noise_test" in loaded({"campaign": s.campaign})

@@ -9,27 +9,26 @@ quantities: the schema is the only source of them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import importlib
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from squeal_delay.campaign.noise_test import NoiseTestSpec
 from squeal_delay.errors import ConfigError, InputError
 from squeal_delay.model.mode import PAPER_MODE, ModeArrays, ModeParameters
-from squeal_delay.orbits.coupled_spec import CoupledOrbitSpec
-from squeal_delay.simulation.coupled_maps import CoupledMapSpec
-from squeal_delay.simulation.coupled_studies import CoupledRunSpec
-from squeal_delay.yamlfile import read_config_file
 
-if TYPE_CHECKING:  # jsonschema loads when a config is validated: a job that only unpickles its specs skips it
-    pass
-if TYPE_CHECKING:  # the science modules are imported when specs are built, so that reading a default is quick
+# The science modules, the config's validation (jsonschema) and YAML are imported when specs are built, not when a
+# job unpickles the few specs it is given (each rule's job did, 0.1 s apiece)
+if TYPE_CHECKING:
+    from squeal_delay.campaign.noise_test import NoiseTestSpec
+    from squeal_delay.orbits.coupled_spec import CoupledOrbitSpec
+    from squeal_delay.simulation.coupled_maps import CoupledMapSpec
+    from squeal_delay.simulation.coupled_studies import CoupledRunSpec
     from squeal_delay.simulation.inputs import ContactSeparation, DelaySchedule, Excitation
     from squeal_delay.simulation.maps import MapSpec
     from squeal_delay.stability.sensitivity import SweepSpec
-from squeal_delay.pipeline.config import validate_config
 
 __all__ = [
     "StabilitySpec",
@@ -58,6 +57,11 @@ __all__ = [
 
 #: Stability charts: plane name -> swept parameter (the rows).
 CHARTS = {"tau_coupling": "coupling", "tau_frequency": "natural_frequency"}
+
+
+def _default(module: str, name: str):
+    """A dataclass field whose default is ``module.name()``, imported only when a default is made."""
+    return field(default_factory=lambda: getattr(importlib.import_module(module), name)())
 
 
 @dataclass(frozen=True)
@@ -314,7 +318,7 @@ class CampaignSpec:
     threads_per_job: int
     mem_mb_per_job: int
     runtime_min_per_job: int
-    noise: NoiseTestSpec = NoiseTestSpec()
+    noise: NoiseTestSpec = _default("squeal_delay.campaign.noise_test", "NoiseTestSpec")
 
 
 @dataclass(frozen=True)
@@ -327,9 +331,9 @@ class CoupledSpec:
     cea_friction_points: int
     cea_delay_friction_points: int
     cea_roots: int
-    runs: CoupledRunSpec = CoupledRunSpec()
-    maps: CoupledMapSpec = CoupledMapSpec()
-    orbits: CoupledOrbitSpec = CoupledOrbitSpec()
+    runs: CoupledRunSpec = _default("squeal_delay.simulation.coupled_studies", "CoupledRunSpec")
+    maps: CoupledMapSpec = _default("squeal_delay.simulation.coupled_maps", "CoupledMapSpec")
+    orbits: CoupledOrbitSpec = _default("squeal_delay.orbits.coupled_spec", "CoupledOrbitSpec")
 
 
 @dataclass(frozen=True)
@@ -388,6 +392,10 @@ def _ramp(key: str, r: dict, excitation: Excitation, start_s: float) -> RampScen
 
 def build_specs(config: dict) -> PipelineSpecs:
     """Validate ``config`` (see :func:`validate_config`) and turn it into :class:`PipelineSpecs`."""
+    from squeal_delay.orbits.coupled_spec import CoupledOrbitSpec
+    from squeal_delay.pipeline.config import validate_config
+    from squeal_delay.simulation.coupled_maps import CoupledMapSpec
+    from squeal_delay.simulation.coupled_studies import CoupledRunSpec
     from squeal_delay.simulation.inputs import ContactSeparation, Excitation, check_resolved
     from squeal_delay.simulation.maps import MapSpec, map_axes
     from squeal_delay.stability.sensitivity import SweepSpec
@@ -516,6 +524,8 @@ def build_specs(config: dict) -> PipelineSpecs:
 
 
 def _noise_test(**noise) -> NoiseTestSpec:
+    from squeal_delay.campaign.noise_test import NoiseTestSpec
+
     for name in ("band_hz", "pressure_bins", "speed_bins", "temperature_bins"):
         if noise.get(name) is not None:
             noise[name] = tuple(float(v) for v in noise[name])
@@ -526,6 +536,8 @@ def _noise_test(**noise) -> NoiseTestSpec:
 
 def load_specs(*paths) -> PipelineSpecs:
     """Specs from YAML config files, later files overriding earlier ones key by key (as ``--configfile``)."""
+    from squeal_delay.yamlfile import read_config_file
+
     merged: dict = {}
     for path in paths:
         _merge(merged, read_config_file(path))
