@@ -85,6 +85,7 @@ def execute_notebook(source, output, parameters: dict) -> Path:
             kernel_name="python3",
             progress_bar=False,
             log_output=True,
+            request_save_on_cell_execute=False,  # written once, when done: a save after every cell took 0.1 s
         )
         nb = normalize_notebook(nbformat.read(tmp, as_version=4))
         write_text(output, nbformat.writes(nb) + "\n")
