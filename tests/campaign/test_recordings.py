@@ -115,7 +115,10 @@ def test_the_stand_in_campaign_is_deterministic_and_holds_its_stated_events(tmp_
     for _, file, *_ in STAND_IN_CAMPAIGN:
         assert (tmp_path / "a" / file).read_bytes() == (tmp_path / "b" / file).read_bytes(), file
     (tmp_path / "a" / "recordings.tsv").write_text(text)
-    found = {r.name: recording_event_rows(r) for r in read_recording_sheet(tmp_path / "a" / "recordings.tsv")}
+    records = {name for name, *_ in STAND_IN_CAMPAIGN}  # the J2521 sections are judged by application: test_noise_test
+    sheet = read_recording_sheet(tmp_path / "a" / "recordings.tsv")
+    found = {r.name: recording_event_rows(r) for r in sheet if r.name in records}
+    assert records <= {r.name for r in sheet}
     for name, _, _, _, spec in STAND_IN_CAMPAIGN:
         assert [round(e["center_freq_hz"]) for e in found[name]] == [round(e.f_bounded_hz) for e in spec.events]
 
