@@ -3,6 +3,7 @@
 import csv
 import io
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -726,12 +727,17 @@ def _on_a_terminal(args, cwd):
 
 def test_the_map_shows_a_progress_bar_on_a_terminal_and_none_in_a_pipe(tmp_path):
     """The map takes seconds: on a terminal a tqdm bar counts its simulated seconds; piped, stderr stays empty;
-    both write the same bytes as the pipeline's map rules."""
-    code, shown = _on_a_terminal(["map", "--results-dir", str(tmp_path / "a")], ROOT)
+    both write the same bytes. (A map of half the config's coupling values, seconds of work still; the full map
+    through the command line is the reproducibility check's, byte for byte against the rules' and so the golden
+    files.)"""
+    small = tmp_path / "small.yaml"
+    small.write_text("maps:\n  points: 100\n")
+    args = ["map", "--configfile", str(small), "--results-dir"]
+    code, shown = _on_a_terminal([*args, str(tmp_path / "a")], ROOT)
     assert code == 0, shown
-    assert "map:" in shown and "s simulated/s" in shown and "/8332 [" in shown
+    assert "map:" in shown and "s simulated/s" in shown and re.search(r"/\d+ \[", shown), shown
     proc = subprocess.run(
-        [str(Path(sys.executable).with_name("squeal-delay")), "map", "--results-dir", str(tmp_path / "b")],
+        [str(Path(sys.executable).with_name("squeal-delay")), *args, str(tmp_path / "b")],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -739,8 +745,8 @@ def test_the_map_shows_a_progress_bar_on_a_terminal_and_none_in_a_pipe(tmp_path)
     assert proc.returncode == 0 and proc.stderr == "" and "simulated/s" not in proc.stdout
     a, b = (tmp_path / d / "maps/propensity_map.parquet" for d in ("a", "b"))
     assert a.read_bytes() == b.read_bytes()
-    summary = tmp_path / "a/maps/propensity_map.json"
-    assert _golden_compare(summary, ROOT / "tests/golden/maps/propensity_map.json") == []
+    summary = json.loads((tmp_path / "a/maps/propensity_map.json").read_text())
+    assert summary["cells"] == 100 * 200, summary.get("cells")
 
 
 def test_check_config_accepts_what_the_pipeline_accepts_and_names_the_key_it_refuses(tmp_path, capsys, monkeypatch):
