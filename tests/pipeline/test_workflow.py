@@ -27,7 +27,8 @@ def snakemake(workdir, *args):
     return subprocess.run([str(SNAKEMAKE), "--cores", "1", *args], cwd=workdir, capture_output=True, text=True)
 
 
-def write_config(workdir, overrides):
+def config_text(overrides) -> str:
+    """The bundled config with dotted keys overridden, as YAML."""
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     for dotted, value in overrides.items():
         *parents, key = dotted.split(".")
@@ -35,31 +36,13 @@ def write_config(workdir, overrides):
         for p in parents:
             node = node.setdefault(p, {})
         node[key] = value
-    path = workdir / "bad.yaml"
-    path.write_text(yaml.safe_dump(config))
+    return yaml.safe_dump(config)
+
+
+def write_config(workdir, overrides, name="bad.yaml"):
+    path = workdir / name
+    path.write_text(config_text(overrides))
     return path
-
-
-@pytest.mark.parametrize(
-    "overrides, expected",
-    [
-        ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "1e-3 <= value"]),
-        ({"mode.damping_ratio": -0.01}, ["mode.damping_ratio", "0 <= value"]),
-        ({"mode.coupling_per_s2": "fast"}, ["mode.coupling_per_s2", "'fast' is not of type 'number'"]),
-        ({"stability.tau_max_s": "long"}, ["stability.tau_max_s", "not of type 'number'"]),
-        ({"stability.scan_points": 1}, ["stability.scan_points", "2..100000"]),
-        ({"mode.natural_frequency": 1500.0}, ["'natural_frequency'", "under 'mode'", "natural_frequency_hz"]),
-        ({"plots": {}}, ["'plots'", "allowed keys"]),
-    ],
-)
-def test_bad_config_stops_before_any_job(workdir, overrides, expected):
-    config = write_config(workdir, overrides)
-    proc = snakemake(workdir, "--configfile", str(config))
-    assert proc.returncode != 0
-    message = proc.stdout + proc.stderr
-    for fragment in expected:
-        assert fragment in message, message[-2000:]
-    assert not (workdir / "results").exists()
 
 
 def test_a_number_yaml_reads_as_text_is_taken_as_the_number(workdir):
@@ -95,14 +78,6 @@ def test_defaults_fill_a_partial_config(workdir):
     (workdir / "config" / "config.yaml").write_text("mode:\n  natural_frequency_hz: 1800.0\n")
     proc = snakemake(workdir, "-n", "table1")
     assert proc.returncode == 0, proc.stderr[-2000:]
-
-
-def test_table1_target_builds_only_what_it_needs(workdir):
-    proc = snakemake(workdir, "-n", "table1")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    jobs = proc.stdout + proc.stderr
-    assert "stability_table" in jobs and "table1_vs_paper" in jobs
-    assert "notebook_stability" not in jobs and "stability_scan" not in jobs
 
 
 def test_table1_target_runs(workdir):
@@ -175,20 +150,34 @@ def planned_rules(output: str) -> set[str]:
     return rules
 
 
+def dry_runs(folder, runs: list[list[str]]) -> list[dict]:
+    """Dry runs all in one process (tests/dry_runs.py: Snakemake's own parser and API call, as ``snakemake -n``
+    runs them; a dry run writes only .snakemake/): for each, {"ok": it succeeded, "text": what it printed}."""
+    proc = subprocess.run([sys.executable, str(ROOT / "tests" / "dry_runs.py")], cwd=folder,
+                          input=json.dumps(runs), capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout)
+
+
 @pytest.fixture(scope="module")
 def plans(tmp_path_factory):
-    """The dry run of every figure target in one copy, all in one process (tests/dry_runs.py: Snakemake's own
-    parser and API call; a dry run writes only .snakemake/)."""
+    """Every dry run of this module in one copy and one process: the figure targets', the full build's, the
+    coupled stage's (:data:`COUPLED_PLANS`), the other plans (:data:`PLANS`) and the refusals (:data:`REFUSALS`,
+    each with the files it reads), by name."""
     d = tmp_path_factory.mktemp("plans")
     for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
-    targets = sorted(FIGURE_TARGETS) + ["all"]
-    proc = subprocess.run([sys.executable, str(ROOT / "tests" / "dry_runs.py")], cwd=d,
-                          input=json.dumps([[t] for t in targets]), capture_output=True, text=True,
-                          timeout=600)  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    return dict(zip(targets, json.loads(proc.stdout)))
+    runs = {t: [t] for t in [*sorted(FIGURE_TARGETS), "all"]} | COUPLED_PLANS
+    for name, (files, args, _) in (PLANS | REFUSALS).items():
+        for rel, text in files.items():
+            (d / rel).parent.mkdir(parents=True, exist_ok=True)
+            (d / rel).write_text(text)
+        runs[name] = args
+    assert not (d / "results").exists()
+    made = dict(zip(runs, dry_runs(d, list(runs.values()))))
+    assert not (d / "results").exists()  # no refusal ran a job, and no plan either
+    return made
 
 
 def planned_jobs(output: str) -> list[tuple[str, dict]]:
@@ -240,43 +229,6 @@ def test_sweep_file_columns(workdir):
     assert len(lines) == 2002
 
 
-@pytest.mark.parametrize(
-    "overrides, fragment",
-    [
-        ({"sweeps.coupling": {"start": 2.0, "stop": 1.0, "points": 10}}, "'sweeps.coupling': start must be < stop"),
-        ({"sweeps.coupling": {"start": 0.0, "stop": 1.0, "points": 10, "spacing": "log"}}, "log spacing"),
-        ({"sweeps.coupling": {"start": 1.0, "stop": 2.0, "points": 10, "spacing": "cubic"}}, "sweeps.coupling.spacing"),
-        ({"onset_vs_delay.stop_s": 0.0001}, "'onset_vs_delay': start_s must be < stop_s"),
-    ],
-)
-def test_bad_sweep_config_stops_before_any_job(workdir, overrides, fragment):
-    proc = snakemake(workdir, "--configfile", str(write_config(workdir, overrides)))
-    assert proc.returncode != 0 and fragment in proc.stdout + proc.stderr
-    assert not (workdir / "results").exists()
-
-
-@pytest.mark.parametrize(
-    "content, problem",
-    [(None, "file not found"), ("t_s,v\n0,1\n0.001,nan\n", "NaN"), ("t_s,v\n0,1\n0.001,2\n", "shorter")],
-)
-def test_a_bad_signal_file_stops_before_any_job(workdir, content, problem):
-    path = workdir / "my_signal.csv"
-    if content is not None:
-        path.write_text(content)
-    config = write_config(workdir, {"timefreq.signal.path": str(path), "timefreq.signal.column": "v"})
-    proc = snakemake(workdir, "--configfile", str(config))
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "my_signal.csv" in message and problem in message
-    assert not (workdir / "results").exists()
-
-
-def test_the_map_is_split_into_the_configured_shards(workdir):
-    config = write_config(workdir, {"maps.shards": 7})
-    proc = snakemake(workdir, "map_amplitude", "-n", "--quiet", "rules", "--configfile", str(config))
-    lines = [line.split() for line in (proc.stdout + proc.stderr).splitlines()]
-    assert ["map_shard", "7"] in lines
-
-
 # --- overrides on the command line (README: "Your own parameters") -------------------------------------------
 
 README_OVERRIDE = "mode={natural_frequency_hz: 1800.0, damping_ratio: 0.01, coupling_per_s2: 5.0e+7}"
@@ -301,20 +253,6 @@ def test_the_readme_override_builds_table1_for_that_mode(workdir):
             crossing.unstable_before,
             crossing.unstable_after,
         )
-
-
-def test_nested_and_list_overrides_are_typed(workdir):
-    proc = snakemake(
-        workdir,
-        "-n",
-        "fig12",
-        "--config",
-        "simulation={linear: {unstable_delays_s: [0.0003, 0.00031]}, dt_s: 1.0e-5}",
-        "stability={scan_points: 11}",
-    )
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    out = proc.stdout + proc.stderr
-    assert "linear_unstable_1.parquet" in out and "linear_unstable_2.parquet" in out
 
 
 def test_a_delay_of_eleven_digits_is_simulated_at_exactly_that_delay(workdir):
@@ -363,20 +301,6 @@ def test_a_preload_of_1e_5_newton_builds_and_is_used(workdir):
     assert normal[0] == 1e-5  # at rest, N = N0 exactly
 
 
-def test_a_wrong_override_names_the_key_without_the_old_hint(workdir):
-    proc = snakemake(workdir, "-n", "table1", "--config", "mode={natural_frequency_hz: fast}")
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0
-    assert "mode.natural_frequency_hz" in message and "'fast' is not of type 'number'" in message
-    assert "write 3.0e+7" not in message
-
-
-def test_an_override_out_of_range_names_the_key(workdir):
-    proc = snakemake(workdir, "-n", "table1", "--config", "stability={tau_max_s: -1}")
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "stability.tau_max_s" in message and "0 < value <= 1" in message
-
-
 # --- the mode sheet ----------------------------------------------------------------------------------------------
 
 SHEET_HEADER = "mode\tnatural_frequency_hz\tdamping_ratio\tcoupling_per_s2\tlabel\n"
@@ -399,22 +323,6 @@ def test_the_modes_target_builds_every_mode(workdir):
         header = (workdir / f"results/modes/{mode}/stability.csv").read_text().splitlines()[0]
         assert header == "tau_s,omega_rad_s,freq_hz,rekasius_T,root_tendency,unstable_before,unstable_after"
     assert not (workdir / "results/report").exists()
-
-
-def test_a_per_mode_file_is_a_target_of_its_own(workdir):
-    proc = snakemake(workdir, "-n", "results/modes/paper/chart.png")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned_rules(proc.stdout + proc.stderr) == {"mode_chart_data", "mode_chart"}
-
-
-def test_a_bad_mode_sheet_stops_before_any_job(workdir):
-    sheet = workdir / "brake.tsv"
-    sheet.write_text(SHEET_HEADER + "m1\t2100.0\t-0.1\t4.0e+7\t\n")
-    proc = snakemake(workdir, "--config", f"mode_sheet={sheet}")
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0
-    assert "brake.tsv" in message and "row 1" in message and "'damping_ratio'" in message
-    assert not (workdir / "results").exists()
 
 
 HOSTILE_LABEL = "<script>alert(1)</script> <img src=x onerror=alert(1)> $\\frac{1$ **bold**"
@@ -503,17 +411,6 @@ def test_the_stand_in_noise_test_builds_its_applications_and_occurrence(workdir)
         overall = next(csv.DictReader(handle))
     assert (overall["scope"], overall["applications"], overall["squeals"]) == ("overall", "16", "7")
     assert float(overall["occurrence_percent"]) == 43.75
-
-
-def test_a_bad_recording_sheet_stops_before_any_job(workdir):
-    (workdir / "rec.tsv").write_text("recording\tpath\na\tnowhere.wav\n")
-    proc = snakemake(workdir, "-n", "--config", "campaign={sheet: rec.tsv}")
-    message = proc.stdout + proc.stderr
-    assert proc.returncode != 0 and "campaign.sheet" in message and "nowhere.wav: file not found" in message
-    (workdir / "rec.tsv").write_text("recording\tpath\tmode\na\tconfig/config.yaml\tm9\n")
-    proc = snakemake(workdir, "-n", "--config", "campaign={sheet: rec.tsv}")
-    assert proc.returncode != 0 and "'m9' is not a mode of the mode sheet" in proc.stdout + proc.stderr
-    assert not (workdir / "results").exists()
 
 
 def test_the_workflow_catalog_finds_its_usage_files():
@@ -642,19 +539,135 @@ def test_a_coupled_models_limit_cycles_are_the_command_lines_and_its_runs(workdi
     assert (workdir / "results/coupled/hoffmann_2dof/orbit_branch.png").stat().st_size > 10_000
 
 
-def test_a_coupled_figure_is_a_target_of_its_own(workdir):
-    proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/cea.png")
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert planned_rules(proc.stdout + proc.stderr) == {"coupled_cea_data", "coupled_cea"}
-    proc = snakemake(workdir, "-n", "results/coupled/paper_mode/runs.png")
-    assert planned_rules(proc.stdout + proc.stderr) == {"coupled_run", "coupled_run_summary", "coupled_runs"}
-    proc = snakemake(workdir, "-n", "results/coupled/hoffmann_2dof/map_preload.png")
-    assert planned_rules(proc.stdout + proc.stderr) == {
+#: Dry runs of the coupled stage's per-model figures (in :func:`plans`), and the rules each plans.
+COUPLED_PLANS = {
+    "coupled cea": ["results/coupled/hoffmann_2dof/cea.png"],
+    "coupled runs": ["results/coupled/paper_mode/runs.png"],
+    "coupled map": ["results/coupled/hoffmann_2dof/map_preload.png"],
+    "coupled orbit": ["results/coupled/hoffmann_2dof/orbit_branch.png", "--forcerun", "coupled_orbit_branch_data"],
+}
+
+
+def test_a_coupled_figure_is_a_target_of_its_own(plans):
+    for name in COUPLED_PLANS:
+        assert plans[name]["ok"], (name, plans[name]["text"][-2000:])
+    assert planned_rules(plans["coupled cea"]["text"]) == {"coupled_cea_data", "coupled_cea"}
+    assert planned_rules(plans["coupled runs"]["text"]) == {"coupled_run", "coupled_run_summary", "coupled_runs"}
+    assert planned_rules(plans["coupled map"]["text"]) == {
         "coupled_map_plan", "coupled_map_shard", "coupled_map_gather", "coupled_map"
     }  # fmt: skip
-    proc = snakemake(
-        workdir, "-n", "results/coupled/hoffmann_2dof/orbit_branch.png", "--forcerun", "coupled_orbit_branch_data"
-    )
-    assert {"coupled_orbit_branch_data", "coupled_orbit_branch"} <= planned_rules(proc.stdout + proc.stderr) <= {
+    assert {"coupled_orbit_branch_data", "coupled_orbit_branch"} <= planned_rules(plans["coupled orbit"]["text"]) <= {
         "coupled_run", "coupled_run_summary", "coupled_orbit_branch_data", "coupled_orbit_branch"
     }  # fmt: skip
+
+
+# --- other plans, and the refusals before any job: dry runs in :func:`plans` ---------------------------------
+
+#: name: (files written first, relative to the copy, arguments of the dry run, fragments its output holds)
+PLANS = {
+    "table1": ({}, ["table1"], ["stability_table", "table1_vs_paper"]),
+    "mode chart": ({}, ["results/modes/paper/chart.png"], []),
+    "shards": ({"shards.yaml": config_text({"maps.shards": 7})}, ["map_amplitude", "--configfile", "shards.yaml"], []),
+    "nested overrides": (
+        {},
+        ["fig12", "--config", "simulation={linear: {unstable_delays_s: [0.0003, 0.00031]}, dt_s: 1.0e-5}",
+         "stability={scan_points: 11}"],
+        ["linear_unstable_1.parquet", "linear_unstable_2.parquet"],
+    ),
+}  # fmt: skip
+
+
+def test_the_table1_target_plans_only_what_it_needs(plans):
+    text = plans["table1"]["text"]
+    assert plans["table1"]["ok"] and "stability_table" in text and "table1_vs_paper" in text, text[-2000:]
+    assert "notebook_stability" not in text and "stability_scan" not in text
+
+
+def test_a_per_mode_file_is_a_target_of_its_own(plans):
+    assert plans["mode chart"]["ok"], plans["mode chart"]["text"][-2000:]
+    assert planned_rules(plans["mode chart"]["text"]) == {"mode_chart_data", "mode_chart"}
+
+
+def test_the_map_is_split_into_the_configured_shards(plans):
+    assert plans["shards"]["ok"], plans["shards"]["text"][-2000:]
+    assert [rule for rule, _ in planned_jobs(plans["shards"]["text"])].count("map_shard") == 7
+
+
+def test_nested_and_list_overrides_are_typed(plans):
+    result = plans["nested overrides"]
+    assert result["ok"], result["text"][-3000:]
+    assert "linear_unstable_1.parquet" in result["text"] and "linear_unstable_2.parquet" in result["text"]
+
+
+def _bad_configs() -> dict:
+    cases = [
+        ({"mode.natural_frequency_hz": -5.0}, ["mode.natural_frequency_hz", "1e-3 <= value"]),
+        ({"mode.damping_ratio": -0.01}, ["mode.damping_ratio", "0 <= value"]),
+        ({"mode.coupling_per_s2": "fast"}, ["mode.coupling_per_s2", "'fast' is not of type 'number'"]),
+        ({"stability.tau_max_s": "long"}, ["stability.tau_max_s", "not of type 'number'"]),
+        ({"stability.scan_points": 1}, ["stability.scan_points", "2..100000"]),
+        ({"mode.natural_frequency": 1500.0}, ["'natural_frequency'", "under 'mode'", "natural_frequency_hz"]),
+        ({"plots": {}}, ["'plots'", "allowed keys"]),
+        # the sweeps' own checks
+        ({"sweeps.coupling": {"start": 2.0, "stop": 1.0, "points": 10}}, ["'sweeps.coupling': start must be < stop"]),
+        ({"sweeps.coupling": {"start": 0.0, "stop": 1.0, "points": 10, "spacing": "log"}}, ["log spacing"]),
+        ({"sweeps.coupling": {"start": 1.0, "stop": 2.0, "points": 10, "spacing": "cubic"}},
+         ["sweeps.coupling.spacing"]),
+        ({"onset_vs_delay.stop_s": 0.0001}, ["'onset_vs_delay': start_s must be < stop_s"]),
+    ]  # fmt: skip
+    out = {}
+    for i, (overrides, fragments) in enumerate(cases):
+        name = f"bad_{i}.yaml"
+        out[f"config {i}"] = ({name: config_text(overrides)}, ["--configfile", name], fragments)
+    signals = [(None, "file not found"), ("t_s,v\n0,1\n0.001,nan\n", "NaN"), ("t_s,v\n0,1\n0.001,2\n", "shorter")]
+    for i, (content, problem) in enumerate(signals):
+        path = f"signal_{i}/my_signal.csv"
+        files = {f"signal_{i}.yaml": config_text({"timefreq.signal.path": path, "timefreq.signal.column": "v"})}
+        if content is not None:
+            files[path] = content
+        out[f"signal {i}"] = (files, ["--configfile", f"signal_{i}.yaml"], ["my_signal.csv", problem])
+    return out
+
+
+#: name: (files written first, arguments of the dry run, fragments its refusal names)
+REFUSALS = _bad_configs() | {
+    "override of text": (
+        {},
+        ["table1", "--config", "mode={natural_frequency_hz: fast}"],
+        ["mode.natural_frequency_hz", "'fast' is not of type 'number'"],
+    ),
+    "override out of range": (
+        {},
+        ["table1", "--config", "stability={tau_max_s: -1}"],
+        ["stability.tau_max_s", "0 < value <= 1"],
+    ),
+    "mode sheet": (
+        {"brake.tsv": SHEET_HEADER + "m1\t2100.0\t-0.1\t4.0e+7\t\n"},
+        ["--config", "mode_sheet=brake.tsv"],
+        ["brake.tsv", "row 1", "'damping_ratio'"],
+    ),
+    "recording sheet, missing file": (
+        {"rec_a.tsv": "recording\tpath\na\tnowhere.wav\n"},
+        ["--config", "campaign={sheet: rec_a.tsv}"],
+        ["campaign.sheet", "nowhere.wav: file not found"],
+    ),
+    "recording sheet, unknown mode": (
+        {"rec_b.tsv": "recording\tpath\tmode\na\tconfig/config.yaml\tm9\n"},
+        ["--config", "campaign={sheet: rec_b.tsv}"],
+        ["'m9' is not a mode of the mode sheet"],
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(REFUSALS))
+def test_a_bad_config_or_sheet_stops_before_any_job_naming_it(plans, name):
+    """Each is refused when the Snakefile is read, so before any job (the fixture checks no results/ was made;
+    tests/test_hostile_input.py runs cases through the snakemake process itself, its exit status)."""
+    result, (_, _, fragments) = plans[name], REFUSALS[name]
+    message = result["text"]
+    assert not result["ok"], message[-2000:]
+    for fragment in fragments:
+        assert fragment in message, (fragment, message[-2000:])
+    assert "Traceback" not in message
+    if name == "override of text":
+        assert "write 3.0e+7" not in message  # the old hint for YAML's 3e7 read as text
