@@ -6,6 +6,7 @@ The installed command is checked against the paper: its first crossing of Table 
 
 import csv
 import io
+import os
 import shutil
 import subprocess
 import sys
@@ -80,16 +81,19 @@ def test_the_sdist_holds_the_sources_licence_and_citation(dist):
 def test_the_wheel_installs_into_a_clean_venv_and_computes_table1(dist, tmp_path):
     wheel, _ = dist
     env = tmp_path / "venv"
-    venv.EnvBuilder(with_pip=True, clear=True).create(env)
+    venv.EnvBuilder(with_pip=False, clear=True).create(env)
     py = env / "bin" / "python"
     subprocess.run(
         [
-            py,
+            sys.executable,
             "-m",
             "pip",
+            "--python",  # this pip installs into the clean venv (which ensurepip would give a pip of its own)
+            str(py),
             "install",
             "--quiet",
             "--disable-pip-version-check",
+            "--no-compile",  # no .pyc of every dependency: a third of the install, and no part of what is tested
             str(wheel),
             "-c",
             str(ROOT / "envs" / "constraints.txt"),
@@ -98,7 +102,8 @@ def test_the_wheel_installs_into_a_clean_venv_and_computes_table1(dist, tmp_path
         check=True,
     )
     exe = env / "bin" / "squeal-delay"
-    version = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True, cwd=tmp_path)
+    clean = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # the venv's own packages, not a checkout's
+    version = subprocess.run([exe, "--version"], capture_output=True, text=True, check=True, cwd=tmp_path, env=clean)
     assert (
         version.stdout.strip()
         == "squeal-delay " + tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
@@ -122,6 +127,7 @@ def test_the_wheel_installs_into_a_clean_venv_and_computes_table1(dist, tmp_path
         text=True,
         check=True,
         cwd=tmp_path,
+        env=clean,
     )
     first = next(csv.DictReader(io.StringIO(run.stdout)))
     assert round(float(first["tau_s"]), 6) == 0.000291 and round(float(first["freq_hz"]), 2) == 1734.78
@@ -132,6 +138,7 @@ def test_the_wheel_installs_into_a_clean_venv_and_computes_table1(dist, tmp_path
         text=True,
         check=True,
         cwd=tmp_path,
+        env=clean,
     ).stdout
     assert str(env) in where  # the installed copy, not the checkout's sources
 
