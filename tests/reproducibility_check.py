@@ -135,12 +135,18 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
 def cli_check(copy: Path, out: Path, numba_cache: Path | None = None) -> list[str]:
     """`squeal-delay sweep`, `chart` and `map` with --figures, run in the clean build's folder, write the same
     bytes as the rules did, data and figures (the promise that a user without Snakemake gets the same results)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     exe = Path(sys.executable).with_name("squeal-delay")
     problems = []
-    for command in ("sweep", "chart", "map"):
-        proc = run([str(exe), command, "--figures", "--results-dir", str(out)], copy, numba_cache)
-        if proc.returncode != 0:
-            problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
+    commands = ("sweep", "chart", "map")
+    with ThreadPoolExecutor(len(commands)) as pool:  # side by side: each writes folders of its own under out
+        procs = pool.map(
+            lambda c: run([str(exe), c, "--figures", "--results-dir", str(out)], copy, numba_cache), commands
+        )
+        for command, proc in zip(commands, procs):
+            if proc.returncode != 0:
+                problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
     made = sorted(p for p in out.rglob("*") if p.is_file())
     if len(made) < 30:
         problems.append(f"the command line wrote only {len(made)} files")
@@ -182,10 +188,14 @@ def main() -> int:
                 print(dry.stdout[-3000:], dry.stderr[-3000:], sep="\n")
                 print(f"FAIL: `snakemake -n` after build {k} still has jobs to run")
                 return 1
-            if k == 1:
-                browser_problems = browser_check(copy)
-                browser_problems += snakemake_report_check(copy, Path(tmp) / "provenance.html")
-                browser_problems += cli_check(copy, Path(tmp) / "cli-results", numba_cache)
+            if k == 1:  # the three checks of the clean build side by side (they only read it)
+                from concurrent.futures import ThreadPoolExecutor
+
+                with ThreadPoolExecutor(2) as pool:
+                    cli = pool.submit(cli_check, copy, Path(tmp) / "cli-results", numba_cache)
+                    report = pool.submit(snakemake_report_check, copy, Path(tmp) / "provenance.html")
+                    browser_problems = browser_check(copy)
+                    browser_problems += report.result() + cli.result()
                 sys.path.insert(0, str(ROOT / "tests"))
                 from golden_check import compare
 
