@@ -54,7 +54,7 @@ docs: setup ## the documentation site (docs/*.md and the API from the docstrings
 
 test-fast: setup ## the edit-test loop: ruff, then the tests not marked slow (under a minute); make test runs all
 	$(BIN)/ruff check src tests workflow benchmarks
-	$(BIN)/python -m pytest -q -m "not slow and not slurm" -p no:cacheprovider
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -q -m "not slow and not slurm" -p no:cacheprovider -n $(TEST_WORKERS) --dist loadfile
 
 bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench.txt); results/benchmarks/
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements-bench.txt -c envs/constraints.txt

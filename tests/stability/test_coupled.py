@@ -371,7 +371,10 @@ def test_the_delayed_cea_picture_lists_roots_of_the_delay_equation():
     assert table["real_1_s"][zero & (table["rank"] == 1)] == pytest.approx([-n, -n], rel=1e-12)
 
 
-@pytest.mark.parametrize("n, rank_one, seed", [(2, True, 0), (3, False, 1), (3, True, 5)])
+@pytest.mark.parametrize(
+    "n, rank_one, seed",
+    [(2, True, 0), pytest.param(3, False, 1, marks=pytest.mark.slow), pytest.param(3, True, 5, marks=pytest.mark.slow)],
+)
 def test_unstable_only_lists_exactly_the_roots_the_exact_count_has(n, rank_one, seed):
     """``unstable_only`` (a collocation of half the reach): at delays across the model's crossings, the roots it
     lists in Re s > 0, conjugates and multiplicity counted, are as many as the exact method counts; the first
