@@ -7,6 +7,7 @@ import contextlib
 import io
 import json
 import os
+import subprocess
 import sys
 
 from squeal_delay.cli.main import main
@@ -25,6 +26,14 @@ def cli_run(args: list[str], cwd: str) -> dict:
     finally:
         os.chdir(here)
     return {"code": code, "stdout": out.getvalue(), "stderr": err.getvalue()}
+
+
+def in_process(args, cwd) -> subprocess.CompletedProcess:
+    """One command line in this process (:func:`cli_run`), as the process's result: for the tests where what the
+    command does is the point, not that it starts (each module keeps a case through the real console script)."""
+    args = [str(a) for a in args]
+    result = cli_run(args, str(cwd))
+    return subprocess.CompletedProcess(["squeal-delay", *args], result["code"], result["stdout"], result["stderr"])
 
 
 if __name__ == "__main__":

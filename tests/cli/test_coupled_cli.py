@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.io
+from cli_runs import in_process
 
 from squeal_delay.model.mode import PAPER_MODE
 from squeal_delay.stability.direct import analyse
@@ -23,7 +24,10 @@ HOFFMANN = {
 }
 
 
-def run(*args, cwd):
+def run(*args, cwd, real=False):
+    """The command through the console script (``real``) or its main in this process (tests/cli_runs.py)."""
+    if not real:
+        return in_process(args, cwd)
     return subprocess.run([str(BIN), *args], cwd=cwd, capture_output=True, text=True, timeout=60)
 
 
@@ -36,7 +40,7 @@ def test_the_paper_mode_as_a_model_file_gives_table_1(tmp_path):
         "delayed_stiffness_N_per_m": [[PAPER_MODE.coupling_per_s2]],
     }
     (tmp_path / "paper.json").write_text(json.dumps(model))
-    proc = run("coupled-stability", "paper.json", "--tau-max-s", "0.005", "--format", "json", cwd=tmp_path)
+    proc = run("coupled-stability", "paper.json", "--tau-max-s", "0.005", "--format", "json", cwd=tmp_path, real=True)
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     table = analyse(PAPER_MODE, 0.005)

@@ -13,13 +13,17 @@ import pandas as pd
 import pytest
 import scipy.io
 import yaml
+from cli_runs import in_process
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent / "squeal-delay"
 HOFFMANN = ROOT / "config" / "coupled" / "hoffmann_2dof.yaml"
 
 
-def run(*args, cwd):
+def run(*args, cwd, real=False):
+    """The command through the console script (``real``) or its main in this process (tests/cli_runs.py)."""
+    if not real:
+        return in_process(args, cwd)
     return subprocess.run([str(BIN), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=600)
 
 
@@ -43,7 +47,7 @@ def pad3(tmp_path_factory):
 
 def test_a_users_three_dof_orbit_is_the_cycle_coupled_simulate_settles_on(pad3):
     orbit = run("coupled-orbit", "pad3.yaml", "--delay-s", "1.2e-4", "--format", "json", "--waveform", "wave.csv",
-                cwd=pad3)  # fmt: skip
+                cwd=pad3, real=True)  # fmt: skip
     assert orbit.returncode == 0, orbit.stderr
     o = json.loads(orbit.stdout)
     assert o["status"] == "orbit" and o["stable"] and o["trivial_multiplier_error"] < 1e-6

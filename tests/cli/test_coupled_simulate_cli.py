@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from cli_runs import in_process
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -25,7 +26,10 @@ BIN = Path(sys.executable).parent / "squeal-delay"
 HOFFMANN = ROOT / "config" / "coupled" / "hoffmann_2dof.yaml"
 
 
-def run(*args, cwd):
+def run(*args, cwd, real=False):
+    """The command through the console script (``real``) or its main in this process (tests/cli_runs.py)."""
+    if not real:
+        return in_process(args, cwd)
     return subprocess.run([str(BIN), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300)
 
 
@@ -37,7 +41,7 @@ def test_one_degree_of_freedom_writes_what_simulate_writes(tmp_path):
     paper = ["--natural-frequency-hz", "1500", "--damping-ratio", "0.005", "--coupling-per-s2", "3e7"]
     one = run("simulate", *paper, "--delay-s", "3e-4", "--duration-s", "0.2", "--out", "one.csv", cwd=tmp_path)
     many = run("coupled-simulate", "paper.yaml", "--delay-s", "3e-4", "--duration-s", "0.2", "--out", "many.csv",
-               cwd=tmp_path)  # fmt: skip
+               cwd=tmp_path, real=True)  # fmt: skip
     assert one.returncode == 0 and many.returncode == 0, one.stderr + many.stderr
     a, b = pd.read_csv(tmp_path / "one.csv"), pd.read_csv(tmp_path / "many.csv")
     assert list(b.columns) == ["t_s", "x_x_m", "v_x_m_s"]

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_runs import in_process
 
 from squeal_delay.signals.levels import a_weighting_db
 
@@ -17,7 +18,10 @@ BIN = Path(sys.executable).parent / "squeal-delay"
 RATE = 51200
 
 
-def run(*args, cwd):
+def run(*args, cwd, real=False):
+    """``noise`` through the console script (``real``) or its main in this process (tests/cli_runs.py)."""
+    if not real:
+        return in_process(["noise", *args], cwd)
     return subprocess.run([str(BIN), "noise", *args], cwd=cwd, capture_output=True, text=True, timeout=120)
 
 
@@ -63,7 +67,7 @@ def rig(tmp_path_factory):
 def test_a_tdms_record_gives_its_applications_and_occurrence(rig):
     proc = run(
         "dyno.tdms", "--channel", "rig/mic", "--sensitivity-V-per-Pa", "0.05", "--trigger-channel", "rig/pressure",
-        "--trigger-above", "5", "--format", "json", cwd=rig,
+        "--trigger-above", "5", "--format", "json", cwd=rig, real=True,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
