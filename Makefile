@@ -4,6 +4,7 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+REQUIREMENTS := -r envs/requirements.txt -r envs/requirements-test.txt -c envs/constraints.txt
 CORES ?= all
 # pytest workers of make test (pytest-xdist; each test module stays on one worker, so its fixtures are made once;
 # one BLAS thread each, so that two workers do not run four threads on two cores)
@@ -21,8 +22,11 @@ setup: $(STAMP) ## create .venv with the pinned environment and install the pack
 $(STAMP): envs/requirements.txt envs/requirements-test.txt envs/constraints.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] >= (3, 11) else "Python >= 3.11 is needed; set PYTHON=/path/to/python3.11")'
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check pip==25.3 setuptools==80.9.0
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r envs/requirements.txt -r envs/requirements-test.txt -c envs/constraints.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check pip==25.3 setuptools==80.9.0 uv==0.13.15
+	@# uv installs the same pinned set as pip in a third of the time (with .pyc, as pip writes them); pip where uv
+	@# cannot (its own index settings: uv reads PyPI, not pip.conf)
+	$(BIN)/uv pip install --quiet --compile-bytecode --python $(BIN)/python $(REQUIREMENTS) \
+	  || { echo "uv could not install the environment; pip installs it"; $(BIN)/python -m pip install --quiet --disable-pip-version-check $(REQUIREMENTS); }
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	@touch $(STAMP)
 
