@@ -48,7 +48,7 @@ format: setup
 	$(BIN)/snakefmt Snakefile workflow/rules
 
 test: setup lint docs ## lint, the documentation site, the test suite, then two clean pipeline builds compared byte for byte
-	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile --durations=15
 	$(BIN)/python tests/reproducibility_check.py
 
 docs: setup ## the documentation site (docs/*.md and the API from the docstrings) into results/docs; warnings fail
