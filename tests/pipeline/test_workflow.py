@@ -374,27 +374,41 @@ def test_a_damaged_intermediate_is_rebuilt_not_trusted(workdir):
     assert (table / "mine.txt").read_text() == "keep me"
 
 
-def test_the_stand_in_campaign_builds_with_its_events(workdir):
-    proc = snakemake(workdir, "results/recordings/events.csv")
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    """A copy with the stand-in campaign's events and the stand-in noise test's occurrence built, in one run (they
+    share the stand-in files)."""
+    d = tmp_path_factory.mktemp("campaign")
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    proc = snakemake(d, "results/recordings/events.csv", "results/campaign/occurrence.csv")
     assert proc.returncode == 0, proc.stderr[-2000:]
+    return d
+
+
+def test_the_stand_in_campaign_builds_with_its_events(campaign):
+    """Each record's events are the ones its recipe states (at their bounded frequencies), in record order."""
     import csv
 
-    with open(workdir / "results/recordings/events.csv", newline="") as handle:
+    from squeal_delay.campaign.recordings import STAND_IN_CAMPAIGN
+
+    with open(campaign / "results/recordings/events.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
     found = [(r["recording"], round(float(r["center_freq_hz"]))) for r in rows]
-    assert found == [("dyno_01", 1690), ("dyno_02", 1695), ("dyno_02", 3100), ("dyno_03", 1700), ("vehicle_02", 2450)]
+    stated = [(name, round(e.f_bounded_hz)) for name, *_, spec in STAND_IN_CAMPAIGN for e in spec.events]
+    assert found == stated and len(found) == 5
     assert all(r["mode"] for r in rows)  # each matched to a mode of the bundled mode sheet
 
 
-def test_the_stand_in_noise_test_builds_its_applications_and_occurrence(workdir):
+def test_the_stand_in_noise_test_builds_its_applications_and_occurrence(campaign):
     """The three J2521-like sections through the pipeline: every application of the recipe, its class, and the
     occurrence; each squeal matched to a mode or not by the 10 % tolerance of the config."""
     import csv
 
     from squeal_delay.campaign.j2521 import SECTIONS
 
-    proc = snakemake(workdir, "results/campaign/occurrence.csv")
-    assert proc.returncode == 0, proc.stderr[-2000:]
+    workdir = campaign
     with open(workdir / "results/campaign/applications.csv", newline="") as handle:
         rows = list(csv.DictReader(handle))
     assert [r["recording"] for r in rows] == [s[0] for s in SECTIONS for _ in s[6]]
@@ -483,14 +497,26 @@ def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in notebook and "<script>alert" not in notebook
 
 
-def test_a_coupled_models_runs_grow_at_its_root_and_its_contact_bounds_them(workdir):
+@pytest.fixture(scope="module")
+def hoffmann(tmp_path_factory):
+    """A copy with the bundled Hoffmann model's runs and orbit branch built, in one run (the branch checks itself
+    against the runs)."""
+    d = tmp_path_factory.mktemp("hoffmann")
+    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    proc = snakemake(d, "results/coupled/hoffmann_2dof/runs.png", "results/coupled/hoffmann_2dof/orbit_branch.png")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return d
+
+
+def test_a_coupled_models_runs_grow_at_its_root_and_its_contact_bounds_them(hoffmann):
     """The bundled Hoffmann model's runs: the linear run's growth and pitch, fitted here, are the rightmost root that
     `squeal-delay coupled-roots` prints; with its belt contact the cycle settles and the contact opens."""
     from squeal_delay.io import read_columns
     from squeal_delay.signals.timefreq import fit_damped_sinusoid
 
-    proc = snakemake(workdir, "results/coupled/hoffmann_2dof/runs.png")
-    assert proc.returncode == 0, proc.stderr[-3000:]
+    workdir = hoffmann
     roots = subprocess.run(
         [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-roots", "config/coupled/hoffmann_2dof.yaml", "--delay-s",
          "1e-4", "--count", "1", "--format", "json"], cwd=workdir, capture_output=True, text=True,
@@ -511,12 +537,11 @@ def test_a_coupled_models_runs_grow_at_its_root_and_its_contact_bounds_them(work
     assert summary["contact"]["settled"] and summary["contact"]["amplitude_m"]["normal"] == pytest.approx(last)
 
 
-def test_a_coupled_models_limit_cycles_are_the_command_lines_and_its_runs(workdir):
+def test_a_coupled_models_limit_cycles_are_the_command_lines_and_its_runs(hoffmann):
     """The bundled Hoffmann model's orbit branch: its orbit at the run delay is the one `squeal-delay coupled-orbit`
     prints, the pipeline's own run with contact separation settles on it, and the branch through it is stable up to
     its band edge."""
-    proc = snakemake(workdir, "results/coupled/hoffmann_2dof/orbit_branch.png")
-    assert proc.returncode == 0, proc.stderr[-3000:]
+    workdir = hoffmann
     cli = subprocess.run(
         [str(SNAKEMAKE.parent / "squeal-delay"), "coupled-orbit", "config/coupled/hoffmann_2dof.yaml", "--delay-s",
          "1e-4", "--format", "json"], cwd=workdir, capture_output=True, text=True,
