@@ -282,25 +282,44 @@ def rightmost_roots(
             f"{MAX_ROOT_COUNT}",
             parameter="count",
         )
-    while True:
-        if order > MAX_COLLOCATION_POINTS:
-            raise InputError(
-                f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {order} > "
-                f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(order)}); reduce the count (the far-left roots of a "
-                "short delay need the largest collocations)",
-                parameter="count",
-            )
+
+    def refuse(order):
+        return InputError(
+            f"delay_s * |s| is too large for the dense collocation: {count} roots need N = {order} > "
+            f"{MAX_COLLOCATION_POINTS} points ({_solve_cost(order)}); reduce the count (the far-left roots of a "
+            "short delay need the largest collocations)",
+            parameter="count",
+        )
+
+    def solve(order):
         if progress is not None:
             progress(order)
-        roots = _collocated_roots(mode, delay_s, order, count)
-        if len(roots) < count:
+        return _collocated_roots(mode, delay_s, order, count)
+
+    def last(roots):
+        return roots[count - 1].real if len(roots) >= count else None
+
+    roots = _until_resolved(mode, delay_s, order, int(math.ceil(1.5 * count)), solve, last, refuse)
+    return roots[:count]
+
+
+def _until_resolved(mode, delay_s, order, margin, solve, last, refuse) -> list[RefinedRoot]:
+    """The roots of ``solve(order)`` once the collocation of that order resolves R(sigma), sigma being
+    ``last(roots)``, the real part of the leftmost root the caller needs: the order grows by half while that root
+    is not found yet (``last`` gives None), and to the size R(sigma) needs (plus ``margin``) while it does not
+    resolve it. ``refuse(order)`` is the error past :data:`MAX_COLLOCATION_POINTS`."""
+    while True:
+        if order > MAX_COLLOCATION_POINTS:
+            raise refuse(order)
+        roots = solve(order)
+        sigma = last(roots)
+        if sigma is None:
             order = int(order * 1.5) + 8
             continue
-        sigma_min = roots[count - 1].real
-        needed = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, min(sigma_min, 0.0)))
+        needed = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, min(sigma, 0.0)))
         if needed <= order:
-            return roots[:count]
-        order = needed + int(math.ceil(1.5 * count))
+            return roots
+        order = needed + margin
 
 
 def roots_right_of(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0) -> list[RefinedRoot]:
@@ -317,24 +336,22 @@ def roots_right_of(mode: ModeParameters, delay_s: float, sigma_1_s: float = 0.0)
     delay_s = float(delay_s)
     if not delay_s >= MIN_DELAY_S:  # tau = 0 (two roots), or a delay that rightmost_roots refuses by name
         roots = rightmost_roots(mode, delay_s, 2)
-        return [r for r in roots if r.real > sigma_1_s] + [r for r in roots if r.real <= sigma_1_s][:1]
-    order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + 3
-    while True:
-        if order > MAX_COLLOCATION_POINTS:
-            raise InputError(
+    else:
+
+        def refuse(order):
+            return InputError(
                 f"delay_s * |s| is too large for the dense collocation: the roots right of Re s = {sigma_1_s:g} "
                 f"need N = {order} > {MAX_COLLOCATION_POINTS} points ({_solve_cost(order)})",
                 parameter="delay_s",
             )
-        roots = _collocated_roots(mode, delay_s, order, right_of=sigma_1_s)
-        left = [r for r in roots if r.real <= sigma_1_s]
-        if not left:
-            order = int(order * 1.5) + 8
-            continue
-        needed = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, min(left[0].real, 0.0)))
-        if needed <= order:
-            return [r for r in roots if r.real > sigma_1_s] + left[:1]
-        order = needed + 3
+
+        def last(roots):
+            return next((r.real for r in roots if r.real <= sigma_1_s), None)
+
+        order = collocation_size(mode, delay_s, root_radius_bound(mode, delay_s, 0.0)) + 3
+        solve = lambda n: _collocated_roots(mode, delay_s, n, right_of=sigma_1_s)  # noqa: E731
+        roots = _until_resolved(mode, delay_s, order, 3, solve, last, refuse)
+    return [r for r in roots if r.real > sigma_1_s] + [r for r in roots if r.real <= sigma_1_s][:1]
 
 
 def unstable_root_count(mode: ModeParameters, delay_s: float, tol_1_s: float = 0.0) -> int:
