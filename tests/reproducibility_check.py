@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -135,8 +136,6 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
 def cli_check(copy: Path, out: Path, numba_cache: Path | None = None) -> list[str]:
     """`squeal-delay sweep`, `chart` and `map` with --figures, run in the clean build's folder, write the same
     bytes as the rules did, data and figures (the promise that a user without Snakemake gets the same results)."""
-    from concurrent.futures import ThreadPoolExecutor
-
     exe = Path(sys.executable).with_name("squeal-delay")
     problems = []
     commands = ("sweep", "chart", "map")
@@ -189,8 +188,6 @@ def main() -> int:
                 print(f"FAIL: `snakemake -n` after build {k} still has jobs to run")
                 return 1
             if k == 1:  # the three checks of the clean build side by side (they only read it)
-                from concurrent.futures import ThreadPoolExecutor
-
                 with ThreadPoolExecutor(2) as pool:
                     cli = pool.submit(cli_check, copy, Path(tmp) / "cli-results", numba_cache)
                     report = pool.submit(snakemake_report_check, copy, Path(tmp) / "provenance.html")

@@ -14,13 +14,17 @@ ROOT = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 
 
-@pytest.fixture
-def workdir(tmp_path):
-    """A copy of what the workflow needs, so nothing is written into the checkout."""
+def copy_workflow(dest: Path) -> Path:
+    """A copy in ``dest`` of what the workflow needs, so nothing is written into the checkout."""
     for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
         src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy2)(src, tmp_path / name)
-    return tmp_path
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, dest / name)
+    return dest
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    return copy_workflow(tmp_path)
 
 
 def snakemake(workdir, *args):
@@ -164,10 +168,7 @@ def plans(tmp_path_factory):
     """Every dry run of this module in one copy and one process: the figure targets', the full build's, the
     coupled stage's (:data:`COUPLED_PLANS`), the other plans (:data:`PLANS`) and the refusals (:data:`REFUSALS`,
     each with the files it reads), by name."""
-    d = tmp_path_factory.mktemp("plans")
-    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    d = copy_workflow(tmp_path_factory.mktemp("plans"))
     runs = {t: [t] for t in [*sorted(FIGURE_TARGETS), "all"]} | COUPLED_PLANS
     for name, (files, args, _) in (PLANS | REFUSALS).items():
         for rel, text in files.items():
@@ -378,10 +379,7 @@ def test_a_damaged_intermediate_is_rebuilt_not_trusted(workdir):
 def campaign(tmp_path_factory):
     """A copy with the stand-in campaign's events and the stand-in noise test's occurrence built, in one run (they
     share the stand-in files)."""
-    d = tmp_path_factory.mktemp("campaign")
-    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    d = copy_workflow(tmp_path_factory.mktemp("campaign"))
     proc = snakemake(d, "results/recordings/events.csv", "results/campaign/occurrence.csv")
     assert proc.returncode == 0, proc.stderr[-2000:]
     return d
@@ -501,10 +499,7 @@ def test_the_coupled_target_builds_a_users_model_as_the_command_line_analyses_it
 def hoffmann(tmp_path_factory):
     """A copy with the bundled Hoffmann model's runs and orbit branch built, in one run (the branch checks itself
     against the runs)."""
-    d = tmp_path_factory.mktemp("hoffmann")
-    for name in ("Snakefile", "workflow", "config", "data", "notebooks", "envs"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy2)(src, d / name)
+    d = copy_workflow(tmp_path_factory.mktemp("hoffmann"))
     proc = snakemake(d, "results/coupled/hoffmann_2dof/runs.png", "results/coupled/hoffmann_2dof/orbit_branch.png")
     assert proc.returncode == 0, proc.stderr[-3000:]
     return d
