@@ -39,8 +39,8 @@ def make_copy(dest: Path) -> None:
         shutil.copy2(ROOT / rel, target)
 
 
-def run(cmd: list[str], cwd: Path, numba_cache: Path | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(cwd / "src"))  # the copy's library, not the installed one
+def run(cmd: list[str], cwd: Path, numba_cache: Path | None = None, **env_changes) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(cwd / "src"), **env_changes)  # the copy's library, not the installed one
     if numba_cache is not None:
         env["NUMBA_CACHE_DIR"] = str(numba_cache)
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
@@ -165,19 +165,25 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="squeal-repro-") as tmp:
         # Both builds run at the same path, the first moved aside when it is done, and share one numba cache
         # (keyed by the source's path): build 1 compiles every kernel, as on a new machine; build 2 finds them
-        # compiled, as every rebuild after the first does. Their outputs must agree all the same.
+        # compiled, as every rebuild after the first does. Build 1 runs every job in a process of its own, build 2
+        # in warm workers (squeal_delay.pipeline.warm). Their outputs must agree all the same.
         numba_cache = Path(tmp) / "numba-cache"
         for k in (1, 2):
             copy = Path(tmp) / "build"
             make_copy(copy)
             start = time.perf_counter()
-            proc = run([str(SNAKEMAKE), "--cores", cores], copy, numba_cache)  # (its log times the jobs)
+            warm = {"SQUEAL_DELAY_WARM": "0" if k == 1 else "1"}
+            proc = run([str(SNAKEMAKE), "--cores", cores], copy, numba_cache, **warm)  # (its log times the jobs)
             elapsed = time.perf_counter() - start
             if proc.returncode != 0:
                 print(proc.stdout[-3000:], proc.stderr[-3000:], sep="\n")
                 print(f"FAIL: build {k} failed")
                 return 1
-            cache = "a cold numba cache (every kernel compiled)" if k == 1 else "the numba cache build 1 left"
+            cache = (
+                "a cold numba cache (every kernel compiled), each job in a process of its own"
+                if k == 1
+                else "the numba cache build 1 left, the jobs in warm workers"
+            )
             print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores, with {cache}")
             total, ranked = job_times(copy)
             longest = ", ".join(f"{r} {n} x {t / n:.0f} s" if n > 1 else f"{r} {t:.0f} s" for r, n, t in ranked[:6])

@@ -147,8 +147,9 @@ def test_no_module_is_over_600_lines():
 #: Third-party libraries whose import is worth deferring (each costs 0.1-0.5 s of a job's or a command's start).
 HEAVY = {"numba", "llvmlite", "scipy", "matplotlib", "jsonschema", "pandas", "pyarrow"}
 #: Modules that defer the stages they use: a command loads only what its subcommand needs, and a job that
-#: unpickles its specs only the stages those specs hold (the start-up each saves is in docs/architecture.md).
-DEFERRING = {"squeal_delay.pipeline.specs", "squeal_delay.pipeline.config"}
+#: unpickles its specs only the stages those specs hold (the start-up each saves is in docs/architecture.md);
+#: the package itself defers its mode (and NumPy), so that a rule script hands its job to a warm worker without it.
+DEFERRING = {"squeal_delay", "squeal_delay.pipeline.specs", "squeal_delay.pipeline.config"}
 
 
 def top_level_imports(path: Path, modules: set[str]) -> set[str]:

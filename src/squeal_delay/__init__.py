@@ -16,7 +16,15 @@ and the base modules every stage may use: :mod:`~squeal_delay.errors`, :mod:`~sq
 :mod:`~squeal_delay.progress`, :mod:`~squeal_delay.sheets`, :mod:`~squeal_delay.schemas`.
 """
 
-from squeal_delay.model.mode import PAPER_MODE, ModeParameters
-
 __all__ = ["PAPER_MODE", "ModeParameters", "__version__"]
 __version__ = "0.1.0"
+
+
+def __getattr__(name):
+    """``PAPER_MODE`` and ``ModeParameters`` from :mod:`squeal_delay.model.mode`, imported when first asked for:
+    importing the package alone (a rule script's :func:`~squeal_delay.pipeline.warm.hand_over`) needs no NumPy."""
+    if name in ("PAPER_MODE", "ModeParameters"):
+        from squeal_delay.model import mode
+
+        return getattr(mode, name)
+    raise AttributeError(f"module 'squeal_delay' has no attribute {name!r}")

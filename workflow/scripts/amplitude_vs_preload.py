@@ -1,5 +1,9 @@
 """Rule amplitude_vs_preload: the limit-cycle amplitude against the preload N0 (paper Fig. 17)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import AMPLITUDE_COLUMNS, amplitude_vs_preload

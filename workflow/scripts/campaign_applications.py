@@ -1,6 +1,10 @@
 """Rule campaign_applications: every sound-pressure recording's applications, gathered (the small tables only)
 and each squeal matched to the mode sheet's onset frequencies within the stated tolerance."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.campaign.noise_test import (
     APPLICATION_TABLE_COLUMNS,
     MATCH_COLUMNS,

@@ -1,5 +1,9 @@
 """Rule campaign_stand_in: the bundled stand-in campaign's recordings and their recording sheet."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from pathlib import Path
 
 from squeal_delay.campaign.recordings import write_stand_in_campaign

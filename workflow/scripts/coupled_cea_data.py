@@ -1,6 +1,10 @@
 """Rule coupled_cea_data: the CEA picture of one model of the models sheet (its rightmost roots against the
 friction coefficient at tau = 0 and at the sheet's delays), its flutter boundary and flutter pair."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns, write_json
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.coupled_models import cea_picture

@@ -1,5 +1,9 @@
 """Rule coupled_map_gather: a coupled map's shards joined, and what it shows (the stable cells' decay check)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns, write_json
 from squeal_delay.pipeline.jobs import job, made_with
 from squeal_delay.simulation.coupled_maps import coupled_map_summary

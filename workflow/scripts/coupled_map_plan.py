@@ -1,5 +1,9 @@
 """Rule coupled_map_plan: a coupled map's cells (exact counts, growth rates, run lengths, shards) and crossings."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns, write_csv
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.coupled_maps import CROSSING_COLUMNS, coupled_map_plan

@@ -1,5 +1,9 @@
 """Rule coupled_map_shard: the contact-separation runs of one shard of a coupled map, in one compiled call."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import read_columns, write_columns
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.coupled_maps import simulate_coupled_plan

@@ -1,6 +1,10 @@
 """Rule coupled_orbit_branch_data: a coupled model's branches of limit cycles over the delay, their edges and
 stability, and the orbit at the run delay beside the run with contact separation there."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,5 +1,9 @@
 """Rule coupled_run: one time run of a coupled model (linear, or with contact separation at its contacts)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns
 from squeal_delay.pipeline.jobs import job, made_with
 from squeal_delay.simulation.coupled_studies import model_run

@@ -1,6 +1,10 @@
 """Rule coupled_run_summary: what a coupled model's runs show, as numbers (growth against the rightmost root, the
 bounded cycle)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import read_columns, write_json
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.coupled_studies import result_from_columns, run_summary

@@ -1,6 +1,10 @@
 """Rule coupled_stability: the exact crossing table and stability facts of one model of the models sheet, at its
 own friction coefficient."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv, write_json
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.coupled import CROSSING_COLUMNS, analyse_coupled, crossing_rows, stability_summary

@@ -1,5 +1,9 @@
 """Rule coupled_table: one row per model of the models sheet (delay margin, onset, flutter boundary)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,5 +1,9 @@
 """Rule disappearance_prediction: the fading envelope predicted from the frozen-delay growth rate (Sec. 4.2.2)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import numpy as np
 
 from squeal_delay.io import read_columns, write_columns, write_csv, write_json

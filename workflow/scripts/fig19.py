@@ -1,5 +1,9 @@
 """Rule fig19: the delay over time, falling through the threshold (and the reverse case) (paper Fig. 19)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import numpy as np
 
 from squeal_delay.pipeline.jobs import job

@@ -1,5 +1,9 @@
 """Rule coupled_runs: a coupled model's linear run against its rightmost root, and its bounded cycle."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import read_columns
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.coupled import plot_coupled_runs

@@ -1,5 +1,9 @@
 """Rules map_amplitude, map_frequency: a propensity map with the exact stability boundaries drawn over it."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.simulation import plot_map
 from squeal_delay.plotting.style import save_figure

@@ -1,6 +1,10 @@
 """Rules fig_noise_matrix, fig_occurrence: the noise test's noise matrix with the modes' onset frequencies, and
 its occurrence by recording and by the test's conditions."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.campaign.noise_test import gather_application_tables, read_occurrence_table, test_band_hz
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.plotting.noise import plot_noise_matrix, plot_occurrence

@@ -1,5 +1,9 @@
 """Rules fig22, fig23: spectrogram with its ridge, and the instantaneous frequency around the bounding time."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,5 +1,9 @@
 """Rule map_band_edges: the exact edge of every bounded band over the map's k_n axis."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv
 from squeal_delay.orbits.bands import AXIS_EDGE_COLUMNS, band_edges_over_coupling
 from squeal_delay.pipeline.jobs import job

@@ -1,5 +1,9 @@
 """Rule map_orbit_shard: the periodic orbit of every cell of one shard of the propensity map."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns
 from squeal_delay.orbits.maps import map_orbit_cells
 from squeal_delay.pipeline.jobs import job

@@ -1,5 +1,9 @@
 """Rule map_orbits: join the orbit shards, and set the orbits and the exact band edges beside the simulations."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import read_columns, write_columns, write_json
 from squeal_delay.orbits.bands import read_axis_edges
 from squeal_delay.orbits.maps import band_edges_vs_map, orbit_map_summary

@@ -1,5 +1,9 @@
 """Rule map_plan: every cell's exact counts, growth rate and run length, and its shard (dealt by run length)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.maps import map_plan

@@ -1,5 +1,9 @@
 """Rule map_shard: the contact-separation runs of one shard of the propensity map, in one compiled call."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import numba
 
 from squeal_delay.io import read_columns, write_columns

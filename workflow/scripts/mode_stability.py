@@ -1,5 +1,9 @@
 """Rule mode_stability: the crossing table (Table 1's columns) of one mode of the mode sheet."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.direct import analyse

@@ -1,5 +1,9 @@
 """Rule onset_frequency_vs_delay: the rightmost root followed over the delay (paper Sec. 4.1, Fig. 14)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv, write_json
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.sensitivity import linear_fit, rightmost_root_along_delay

@@ -1,5 +1,9 @@
 """Rule orbit_band_edges: where each bounded band ends, exactly (continuation) and by the describing function."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,6 +1,10 @@
 """Rules orbit_branch_delay, orbit_branch_coupling: the branches of periodic orbits at the configured mode and
 contact, as evenly spaced orbits (CSV) and a description of each branch (JSON)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.errors import InputError
 from squeal_delay.io import write_csv, write_json
 from squeal_delay.orbits.bands import branch_meta, branch_rows

@@ -1,6 +1,10 @@
 """Rules orbit_checks_delay, orbit_checks_coupling: long simulations inside each bounded band, beside the orbits
 (the dots of the branch figures)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,5 +1,9 @@
 """Rule report: the executed notebooks as one self-contained HTML page."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.pipeline.notebooks import build_report
 

@@ -1,5 +1,9 @@
 """Rule sim_vs_roots: simulated frequency (PSD peak, fit) of linear runs beside the rightmost root (Sec. 4.1)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.studies import SIM_VS_ROOTS_COLUMNS, sim_vs_roots

@@ -4,6 +4,10 @@ The run's values come in its spec (``params.specs["run"]``), never from its file
 metadata.
 """
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.simulate import simulate

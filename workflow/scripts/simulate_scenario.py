@@ -1,5 +1,9 @@
 """Rules simulate_disappearance, simulate_delay_rising: a run with a ramped delay and contact separation."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_columns
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.simulation.simulate import simulate

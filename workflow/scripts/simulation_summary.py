@@ -1,5 +1,9 @@
 """Rule simulation_summary: the verdicts the report states about the runs of Figs 12, 13, 16 and 17."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import pandas as pd
 
 from squeal_delay.io import read_columns, write_json

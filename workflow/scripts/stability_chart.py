@@ -1,6 +1,10 @@
 """Rules stability_chart, mode_chart_data: exact unstable-root counts over (delay, parameter) with the crossing
 curves, stored as .npy (counts), JSON (axes) and Parquet (curves)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.sensitivity import chart_for_mode, chart_from_spec, write_chart
 

@@ -1,5 +1,9 @@
 """Rule stability_scan: unstable-root counts over the delay by both methods, and the rightmost root."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import sys
 from functools import partial
 

@@ -1,5 +1,9 @@
 """Rule stability_table: the paper's Table 1 (Sec. 3.1) for the configured mode, by the direct method."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv, write_json, write_text
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.stability.direct import analyse

@@ -1,5 +1,9 @@
 """Rule table1_vs_paper: the computed Table 1 and (omega, T) pairs beside the paper's printed values."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_csv
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.pipeline.paper import (

@@ -1,5 +1,9 @@
 """Rule tf_comparison: each metric for the simulation and for the measured (stand-in) signal, and the difference."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 import json
 from pathlib import Path
 

@@ -1,5 +1,9 @@
 """Rules tf_metrics_simulation, tf_metrics_signal: the time-frequency metrics of one signal (Sec. 5)."""
 
+from squeal_delay.pipeline.warm import hand_over
+
+hand_over()  # the job goes on in a warm worker, which has made the imports below already
+
 from squeal_delay.io import write_json
 from squeal_delay.pipeline.jobs import job
 from squeal_delay.signals.events import tf_metrics
