@@ -43,6 +43,8 @@ if mode == "raise":
     raise ValueError("boom")
 if mode == "stdin":
     print(sys.stdin.read().upper())
+if mode == "nap":
+    time.sleep(1.5)
 if mode == "sleep":
     open(sys.argv[2], "w").write(str(os.getpid()))
     time.sleep(60)
@@ -189,3 +191,20 @@ def test_a_job_process_killed_outright_takes_its_child_with_it(job, tmp_path):
     proc.kill()
     proc.wait(timeout=30)
     assert gone(child)
+
+
+def test_a_signal_the_job_ignores_its_child_ignores_too(job, tmp_path):
+    # as under a non-interactive shell's `&`, where SIGINT is ignored
+    proc = subprocess.Popen(
+        [sys.executable, str(job.script), "nap"],
+        env=job.env,
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    assert json.loads(out.splitlines()[0])["warm"]

@@ -81,6 +81,9 @@ _NOT_IN_NAME = ("PYTEST_CURRENT_TEST",)
 #: The resource limits a worker shares with its jobs (part of its name).
 _LIMITS = ("RLIMIT_AS", "RLIMIT_DATA", "RLIMIT_CPU", "RLIMIT_FSIZE", "RLIMIT_NOFILE", "RLIMIT_STACK")
 
+#: The signals a job's process passes on to its child (unless it ignores them, and then the child does too).
+_PASSED_ON = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)
+
 _in_worker = False  # True in a warm worker's child, where hand_over returns
 
 
@@ -198,9 +201,9 @@ def _try_connect(address: bytes):
 
 def _run_remote(conn, script: str) -> int | None:
     """Send the job, pass on signals to its child, and return its exit status (None if it never started)."""
-    request = json.dumps(
-        {"script": script, "cwd": os.getcwd(), "argv": sys.argv, "path": sys.path, "environment": dict(os.environ)}
-    ).encode()
+    ignored = [int(sig) for sig in _PASSED_ON if signal.getsignal(sig) is signal.SIG_IGN]
+    request = {"script": script, "cwd": os.getcwd(), "argv": sys.argv, "path": sys.path, "ignored": ignored}
+    request = json.dumps({**request, "environment": dict(os.environ)}).encode()
     try:
         socket.send_fds(conn, [struct.pack("!I", len(request)) + request], [0, 1, 2])
         pid = _read_int(conn)
@@ -219,8 +222,9 @@ def _run_remote(conn, script: str) -> int | None:
         except ProcessLookupError:
             pass
 
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
-        signal.signal(sig, forward)
+    for sig in _PASSED_ON:
+        if int(sig) not in ignored:  # as a fresh process would, the child ignores what this one ignores
+            signal.signal(sig, forward)
     status = _read_int(conn)
     if status is None and forwarded:  # the child ended on a signal sent to this process: end on it too
         signal.signal(forwarded[-1], signal.SIG_DFL)
@@ -346,6 +350,9 @@ def _child(conn) -> None:
         _fresh_stdio()
         os.chdir(request["cwd"])
         sys.path[:] = request["path"]
+        for sig in _PASSED_ON:
+            default = signal.default_int_handler if sig == signal.SIGINT else signal.SIG_DFL
+            signal.signal(sig, signal.SIG_IGN if int(sig) in request["ignored"] else default)
         os.environ.clear()
         os.environ.update(request["environment"])
         sys.argv = list(request["argv"])
