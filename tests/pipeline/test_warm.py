@@ -101,7 +101,6 @@ def test_a_job_runs_in_a_forked_child_of_one_worker_with_its_own_streams_and_dir
         assert proc.returncode == 0, proc.stderr
         assert proc.stderr == "to stderr\n"
     assert facts1["warm"] and facts2["warm"]
-    assert facts1["numpy"], "the worker has made the imports before the job"
     assert facts1["ppid"] == facts2["ppid"], "the second job reuses the first one's worker"
     assert facts1["pid"] != facts2["pid"], "each job is a child of its own"
     assert facts1["cwd"] == str(tmp_path / "here") and facts2["cwd"] == str(tmp_path)
@@ -109,6 +108,19 @@ def test_a_job_runs_in_a_forked_child_of_one_worker_with_its_own_streams_and_dir
     assert facts1["tag"] == job.env["TAG"]
     # left out of the worker's name, but the job's own value reaches the job
     assert facts2["test"] == job.env["PYTEST_CURRENT_TEST"]
+
+
+def test_the_worker_makes_its_imports_once_it_has_served_two_jobs(job):
+    _, first = job("ok", env_changes={"TAG": TAG + "-imports"})
+    assert first["warm"] and not first["numpy"], "a bare worker: the first job imports what it needs itself"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        _, later = job("ok", env_changes={"TAG": TAG + "-imports"})
+        assert later["ppid"] == first["ppid"]
+        if later["numpy"]:
+            break
+        time.sleep(0.2)
+    assert later["numpy"], "the worker has imported NumPy (and the rest) for the jobs after the second"
 
 
 def test_exit_status_and_errors_are_those_of_a_process_of_its_own(job):

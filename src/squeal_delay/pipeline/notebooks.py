@@ -67,10 +67,13 @@ def show_figure(svg_path, caption: str | None = None) -> None:
 def execute_notebook(source, output, parameters: dict) -> Path:
     """Run ``source`` with papermill, injecting ``parameters``; write the normalized result to ``output``.
 
-    The kernel is this interpreter's ``python3``. Nothing is left at ``output`` if execution fails.
+    The kernel is this interpreter's ``python3``, started in a warm worker (:mod:`squeal_delay.pipeline.kernel`).
+    Nothing is left at ``output`` if execution fails.
     """
     import nbformat
     import papermill
+
+    from squeal_delay.pipeline.kernel import warm_kernel_manager
 
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
@@ -86,6 +89,7 @@ def execute_notebook(source, output, parameters: dict) -> Path:
             progress_bar=False,
             log_output=True,
             request_save_on_cell_execute=False,  # written once, when done: a save after every cell took 0.1 s
+            kernel_manager_class=warm_kernel_manager(),  # the kernel in a warm worker, its imports made
         )
         nb = normalize_notebook(nbformat.read(tmp, as_version=4))
         write_text(output, nbformat.writes(nb) + "\n")

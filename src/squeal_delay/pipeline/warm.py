@@ -29,7 +29,9 @@ process, as without this module:
 The child is a fork of a process that has only imported modules (and compiled one trivial numba function, to set
 up the compiler), so a job's outputs are the same, byte for byte, as from a fresh process: the reproducibility
 check builds the pipeline once with every job in a process of its own and once in warm workers, and compares
-every output. A job that comes while its worker is still importing starts at once with what is imported so far.
+every output. A worker makes its imports once it has served two jobs, so that a build of one or two jobs pays
+for none it does not use; a job that comes while its worker is still importing starts at once with what is
+imported so far.
 """
 
 from __future__ import annotations
@@ -43,10 +45,12 @@ import struct
 import sys
 import time
 
-__all__ = ["hand_over", "IDLE_S", "START_TIMEOUT_S"]
+__all__ = ["hand_over", "IDLE_S", "PRELOAD_AFTER", "START_TIMEOUT_S"]
 
 #: Seconds a warm worker waits for a job before it stops.
 IDLE_S = 20.0
+#: Jobs a warm worker serves before it makes its imports (:data:`PRELOAD`).
+PRELOAD_AFTER = 2
 #: Seconds a job waits for a warm worker to start before it runs in its own process.
 START_TIMEOUT_S = 20.0
 #: The environment variable that turns warm workers off (``0``).
@@ -73,11 +77,14 @@ PRELOAD = (
     "PIL.PngImagePlugin",
     "papermill",
     "nbclient",
+    "jupyter_client.manager",
+    "ipykernel.kernelapp",
+    "matplotlib_inline.backend_inline",
     "snakemake.script",
 )
 #: Environment variables left out of a worker's name (the job's child still gets them): pytest's, which names the
-#: test running.
-_NOT_IN_NAME = ("PYTEST_CURRENT_TEST",)
+#: test running, and Jupyter's, which names a kernel's parent (:mod:`squeal_delay.pipeline.kernel`).
+_NOT_IN_NAME = ("PYTEST_CURRENT_TEST", "JPY_PARENT_PID")
 #: The resource limits a worker shares with its jobs (part of its name).
 _LIMITS = ("RLIMIT_AS", "RLIMIT_DATA", "RLIMIT_CPU", "RLIMIT_FSIZE", "RLIMIT_NOFILE", "RLIMIT_STACK")
 
@@ -251,9 +258,10 @@ def _read_int(conn) -> int | None:
 def serve(address: bytes, root: str) -> int:
     """Listen at ``address``, fork a child for each job, and stop after :data:`IDLE_S` idle seconds.
 
-    Jobs are served from the start: one that comes while the worker is still importing gets a child with what is
-    imported so far, and imports the rest itself. Returns the worker's exit status: 0 if another worker of the
-    same name was first, 1 if this one imports the library from elsewhere than ``root``.
+    The worker starts bare and makes its imports once it has served :data:`PRELOAD_AFTER` jobs (a build of one
+    or two jobs costs no imports that no job uses); jobs are served all the while, one that comes during the
+    imports getting a child with what is imported so far. Returns the worker's exit status: 0 if another worker
+    of the same name was first, 1 if this one imports the library from elsewhere than ``root``.
     """
     server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
@@ -264,26 +272,31 @@ def serve(address: bytes, root: str) -> int:
         return 1
     server.listen(64)
     signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # children are reaped by the system
-    server.setblocking(False)
-    for step in _preload():
-        step()
-        _serve(server)
-    server.setblocking(True)
-    server.settimeout(IDLE_S)
+    served, steps = 0, None
     while True:
+        if steps is None and served >= PRELOAD_AFTER:
+            steps = _preload()
+        step = next(steps, None) if steps is not None else None
+        if step is not None:  # an import, then whatever jobs have come meanwhile
+            step()
+            server.setblocking(False)
+            served += _serve(server)
+            continue
+        server.settimeout(IDLE_S)
         try:
-            _serve(server)
+            served += _serve(server)  # the next job
         except TimeoutError:
             return 0
 
 
-def _serve(server) -> None:
-    """Fork a child for each job waiting (blocking: for the next job, up to the socket's timeout)."""
+def _serve(server) -> int:
+    """Fork a child for each job waiting, or (a socket with a timeout) for the next job; how many were served."""
+    served = 0
     while True:
         try:
             conn, _ = server.accept()
         except BlockingIOError:
-            return
+            return served
         conn.setblocking(True)
         creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
         if struct.unpack("3i", creds)[1] != os.getuid():
@@ -295,8 +308,9 @@ def _serve(server) -> None:
             server.close()
             _child(conn)  # never returns
         conn.close()
-        if server.gettimeout() is not None and server.gettimeout() > 0:  # blocking: one job, then back
-            return
+        served += 1
+        if server.gettimeout():  # waiting for one job: it has come
+            return served
 
 
 def _preload():
