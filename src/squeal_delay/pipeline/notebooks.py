@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from squeal_delay.io import json_text, write_text
+from squeal_delay.pipeline.kernel import warm_kernel_manager
 from squeal_delay.pipeline.scorecard import scorecard_css
 
 __all__ = [
@@ -72,8 +73,6 @@ def execute_notebook(source, output, parameters: dict) -> Path:
     """
     import nbformat
     import papermill
-
-    from squeal_delay.pipeline.kernel import warm_kernel_manager
 
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
