@@ -33,7 +33,8 @@ warm.hand_over()
 mode = sys.argv[1]
 print(json.dumps({"pid": os.getpid(), "ppid": os.getppid(), "cwd": os.getcwd(), "tag": os.environ.get("TAG"),
                   "test": os.environ.get("PYTEST_CURRENT_TEST"),
-                  "warm": warm._in_worker, "argv": sys.argv[1:], "numpy": "numpy" in sys.modules}))
+                  "warm": warm._in_worker, "dev": sys.flags.dev_mode, "warnings": sys.warnoptions, "argv": sys.argv[1:],
+                  "numpy": "numpy" in sys.modules}))
 print("to stderr", file=sys.stderr)
 if mode == "exit3":
     sys.exit(3)
@@ -43,6 +44,9 @@ if mode == "raise":
     raise ValueError("boom")
 if mode == "stdin":
     print(sys.stdin.read().upper())
+if mode == "thread":
+    import threading
+    threading.Thread(target=lambda: (time.sleep(0.5), print("the thread's last word"))).start()
 if mode == "nap":
     time.sleep(1.5)
 if mode == "sleep":
@@ -64,9 +68,9 @@ def job(script, tmp_path):
     """Run the script as a job: (mode, extra args, env changes, input) -> (completed process, its facts)."""
     env = {**os.environ, "PYTHONPATH": str(SRC), "TAG": TAG}
 
-    def run(mode, *args, env_changes=None, input=None, cwd=tmp_path):
+    def run(mode, *args, env_changes=None, input=None, cwd=tmp_path, options=()):
         proc = subprocess.run(
-            [sys.executable, str(script), mode, *args],
+            [sys.executable, *options, str(script), mode, *args],
             env={**env, **(env_changes or {})},
             cwd=cwd,
             capture_output=True,
@@ -132,6 +136,25 @@ def test_exit_status_and_errors_are_those_of_a_process_of_its_own(job):
     assert facts["warm"]
     assert proc.returncode == 1
     assert "Traceback (most recent call last)" in proc.stderr and proc.stderr.endswith("ValueError: boom\n")
+
+
+def test_the_interpreters_options_are_the_workers(job):
+    options = ("-X", "dev", "-W", "error::UserWarning")
+    _, plain = job("ok")
+    proc, dev = job("ok", options=options)
+    _, own = job("ok", options=options, env_changes={warm.SWITCH: "0"})
+    assert proc.returncode == 0, proc.stderr
+    assert plain["warm"] and dev["warm"] and not own["warm"]
+    assert dev["dev"] and "error::UserWarning" in dev["warnings"]
+    assert (dev["dev"], dev["warnings"]) == (own["dev"], own["warnings"])
+    assert not plain["dev"] and plain["warnings"] == []
+    assert plain["ppid"] != dev["ppid"]
+
+
+def test_the_interpreter_waits_for_the_jobs_threads_as_a_process_of_its_own_would(job):
+    proc, facts = job("thread")
+    assert facts["warm"] and proc.returncode == 0
+    assert proc.stdout.splitlines()[-1] == "the thread's last word"
 
 
 def test_the_job_reads_its_own_standard_input(job):

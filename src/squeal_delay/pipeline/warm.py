@@ -150,6 +150,7 @@ def _address() -> bytes:
     identity = {
         "uid": os.getuid(),
         "python": sys.executable,  # with the environment (PYTHONPATH), where its imports come from
+        "flags": _interpreter_flags(),
         "root": _library_root(),
         "environment": sorted((k, v) for k, v in os.environ.items() if k not in _NOT_IN_NAME),
         "limits": [resource.getrlimit(getattr(resource, n)) for n in _LIMITS],
@@ -158,6 +159,13 @@ def _address() -> bytes:
     }
     digest = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:32]
     return b"\0squeal-delay-warm-" + digest.encode()
+
+
+def _interpreter_flags() -> list[str]:
+    """The command-line options of this interpreter (``-X dev``, ``-W error``, ``-O``, ...), for its worker's."""
+    import subprocess
+
+    return subprocess._args_from_interpreter_flags()  # what multiprocessing starts its processes with
 
 
 def _umask() -> int:
@@ -175,7 +183,14 @@ def _connect(address: bytes):
 
     try:
         worker = subprocess.Popen(
-            [sys.executable, "-m", "squeal_delay.pipeline.warm", address[1:].decode(), _library_root()],
+            [
+                sys.executable,
+                *_interpreter_flags(),
+                "-m",
+                "squeal_delay.pipeline.warm",
+                address[1:].decode(),
+                _library_root(),
+            ],
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -447,6 +462,9 @@ def _run_script(script: str) -> int:
 
         traceback.print_exc()
         status = 1
+    import threading
+
+    threading._shutdown()  # as the interpreter ends: wait for the job's threads, then its exit functions
     atexit._run_exitfuncs()
     return status & 0xFF
 
