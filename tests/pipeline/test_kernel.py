@@ -41,3 +41,23 @@ def test_a_notebook_runs_in_a_warm_kernel_as_in_ipykernels_own(notebook, tmp_pat
     assert got_warm[3][0]["data"]["text/plain"] == "array([0, 3, 6, 9])"
     # apart from the one line that says where the kernel ran, the two notebooks are the same, byte for byte
     assert warm.read_text().replace("warm: True", "warm: False") == cold.read_text()
+
+
+@pytest.mark.parametrize(
+    ("argv", "module"),
+    [
+        (["python", "-m", "ipykernel_launcher", "-f", "{connection_file}"], "squeal_delay.pipeline.kernel"),
+        (["/usr/bin/python3", "-m", "ipykernel_launcher", "-f", "{connection_file}"], "ipykernel_launcher"),
+        (["python", "-m", "other_kernel", "-f", "{connection_file}"], "other_kernel"),
+    ],
+)
+def test_only_this_interpreters_ipykernel_is_started_warm(argv, module):
+    from jupyter_client.kernelspec import KernelSpec
+
+    from squeal_delay.pipeline.kernel import warm_kernel_manager
+
+    km = warm_kernel_manager()(kernel_name="python3")
+    km._kernel_spec = KernelSpec(argv=argv, display_name="Python 3", language="python")
+    cmd = km.format_kernel_cmd()
+    assert cmd[1:3] == ["-m", module]
+    assert cmd[0] == (sys.executable if argv[0] == "python" else argv[0])

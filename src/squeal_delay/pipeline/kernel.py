@@ -31,7 +31,8 @@ def warm_kernel_manager() -> type:
 
         def format_kernel_cmd(self, extra_arguments=None):
             cmd = super().format_kernel_cmd(extra_arguments)
-            if cmd[1:3] == ["-m", "ipykernel_launcher"]:
+            # ipykernel's kernel of this interpreter (jupyter_client writes it for "python"), not another's
+            if cmd[:3] == [sys.executable, "-m", "ipykernel_launcher"]:
                 cmd = [cmd[0], "-m", "squeal_delay.pipeline.kernel", *cmd[3:]]
             return cmd
 
