@@ -70,6 +70,7 @@ bench: setup ## benchmarks (installs the pinned peers of envs/requirements-bench
 	$(BIN)/python benchmarks/bench_orbits.py
 	$(BIN)/python benchmarks/bench_coupled_engine.py
 	$(BIN)/python benchmarks/bench_noise.py
+	$(BIN)/python benchmarks/bench_rebuild.py
 
 test-slurm: setup ## the map through a single-node SLURM cluster started (and stopped) here; needs root
 	tests/slurm/cluster.sh start
