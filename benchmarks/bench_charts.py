@@ -41,6 +41,16 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
+def machine() -> dict:
+    """The machine a benchmark ran on: processor, CPUs, Python."""
+    return {"processor": cpu_model(), "cpus": os.cpu_count(), "python": sys.version.split()[0]}
+
+
+def machine_text(m: dict) -> str:
+    """:func:`machine` as the line a benchmark's table begins with."""
+    return f"Machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}"
+
+
 def best_time(fn, repeats: int, warm_up: bool = False) -> float:
     """The shortest of ``repeats`` timed calls of ``fn`` (after one untimed call if ``warm_up``)."""
     if warm_up:

@@ -22,7 +22,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_charts import cpu_model  # noqa: E402
+from bench_charts import machine, machine_text  # noqa: E402
 
 from squeal_delay.io import write_json, write_text  # noqa: E402
 from squeal_delay.pipeline.warm import IDLE_S  # noqa: E402
@@ -81,16 +81,14 @@ def main() -> int:
                     times[warm].append(seconds)
                     print(f"{name}, round {k + 1}, warm workers {warm}: {seconds:.1f} s", flush=True)
             rows.append({"case": name, "warm_s": times[True], "own_process_s": times[False]})
-    result = {"machine": {"processor": cpu_model(), "cpus": os.cpu_count(), "python": sys.version.split()[0]}}
-    result |= {"cores": args.cores, "rounds": args.rounds, "cases": rows}
+    result = {"machine": machine(), "cores": args.cores, "rounds": args.rounds, "cases": rows}
     OUT.mkdir(parents=True, exist_ok=True)
     write_json(OUT / "rebuild.json", result)
-    m = result["machine"]
+    setting = f"`snakemake --cores {args.cores}`, warm numba cache, {args.rounds} rounds interleaved"
     lines = [
         "# Rebuild benchmark",
         "",
-        f"Machine: {m['processor']}, {m['cpus']} CPUs, Python {m['python']}; `snakemake --cores {args.cores}`, "
-        f"warm numba cache, {args.rounds} rounds interleaved",
+        f"{machine_text(result['machine'])}; {setting}",
         "",
         "| case | warm workers, best (s) | a process per job, best (s) | ratio | all rounds, warm / own (s) |",
         "|---|---:|---:|---:|---|",
