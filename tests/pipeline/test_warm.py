@@ -243,3 +243,23 @@ def test_a_signal_the_job_ignores_its_child_ignores_too(job, tmp_path):
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 0, err
     assert json.loads(out.splitlines()[0])["warm"]
+
+
+def test_a_job_whose_working_directory_is_gone_runs_in_its_own_process(job, tmp_path):
+    script = tmp_path / "no_cwd.py"
+    script.write_text(
+        "from squeal_delay.pipeline import warm\nwarm.hand_over()\nprint('ran, warm:', warm._in_worker)\n"
+    )
+    gone_dir = tmp_path / "gone"
+    gone_dir.mkdir()
+    proc = subprocess.run(
+        [sys.executable, str(script)],
+        env=job.env,
+        cwd=gone_dir,
+        preexec_fn=lambda: os.rmdir(gone_dir),  # after the child's chdir: it starts in a removed folder
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "ran, warm: False\n"

@@ -103,13 +103,16 @@ def hand_over() -> None:
     """
     if _in_worker or not _usable():
         return
-    script = os.path.abspath(sys.argv[0])
+    try:
+        script, cwd = os.path.abspath(sys.argv[0]), os.getcwd()
+    except OSError:  # a working directory removed under the job: it runs here, as it would without workers
+        return
     if not os.path.isfile(script):
         return
     conn = _connect(_address())
     if conn is None:
         return
-    status = _run_remote(conn, script)
+    status = _run_remote(conn, script, cwd)
     if status is None:  # the worker went away before the job began: run it here
         return
     sys.stdout.flush()
@@ -221,10 +224,10 @@ def _try_connect(address: bytes):
     return conn
 
 
-def _run_remote(conn, script: str) -> int | None:
+def _run_remote(conn, script: str, cwd: str) -> int | None:
     """Send the job, pass on signals to its child, and return its exit status (None if it never started)."""
     ignored = [int(sig) for sig in _PASSED_ON if signal.getsignal(sig) is signal.SIG_IGN]
-    request = {"script": script, "cwd": os.getcwd(), "argv": sys.argv, "path": sys.path, "ignored": ignored}
+    request = {"script": script, "cwd": cwd, "argv": sys.argv, "path": sys.path, "ignored": ignored}
     request = json.dumps({**request, "environment": dict(os.environ)}).encode()
     try:
         socket.send_fds(conn, [struct.pack("!I", len(request)) + request], [0, 1, 2])
@@ -362,8 +365,10 @@ def _preload():
 
 
 def _child(conn) -> None:
+    """Set up the job's process state, tell the job the child's pid, run the script and report its status. A child
+    that fails before it has told its pid ends without a word, and the job runs in its own process."""
     global _in_worker
-    status = 1
+    status, started = 1, False
     try:
         signal.signal(signal.SIGCHLD, signal.SIG_DFL)
         conn.settimeout(None)
@@ -386,18 +391,21 @@ def _child(conn) -> None:
         os.environ.update(request["environment"])
         sys.argv = list(request["argv"])
         conn.sendall(struct.pack("!i", os.getpid()))
+        started = True
         _watch(conn)
         _in_worker = True
         status = _run_script(request["script"])
     except BaseException:
-        import traceback
+        if started:
+            import traceback
 
-        traceback.print_exc()
+            traceback.print_exc()
     finally:
         try:
             sys.stdout.flush()
             sys.stderr.flush()
-            conn.sendall(struct.pack("!i", status))
+            if started:
+                conn.sendall(struct.pack("!i", status))
         except BaseException:
             pass
         os._exit(status)
