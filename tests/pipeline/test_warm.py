@@ -199,6 +199,8 @@ def test_a_signal_to_the_job_ends_its_child(job, tmp_path, sig):
         cwd=tmp_path,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
+        # the job handles the signal even where this suite was started with it ignored (a shell's `&`)
+        preexec_fn=lambda: signal.signal(sig, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 60
     while not (pid_file.exists() and pid_file.read_text()) and time.monotonic() < deadline:
