@@ -10,8 +10,14 @@ from squeal_delay.errors import InputError
 from squeal_delay.model.coupled import CoupledModel
 from squeal_delay.model.mode import PAPER_MODE, ModeParameters
 from squeal_delay.stability.coupled import analyse_coupled, delay_free_roots
-from squeal_delay.stability.coupled_spectrum import coupled_rightmost_roots, coupled_unstable_count
+from squeal_delay.stability.coupled_spectrum import (
+    coupled_collocation_matrix,
+    coupled_collocation_reduced,
+    coupled_rightmost_roots,
+    coupled_unstable_count,
+)
 from squeal_delay.stability.direct import analyse
+from squeal_delay.stability.spectrum import chebyshev_differentiation
 
 
 @pytest.mark.parametrize(
@@ -332,6 +338,45 @@ def test_without_delayed_stiffness_only_the_2n_roots_are_listed():
     assert [r.multiplicity for r in roots] == [1, 1]
     for r, s in zip(roots, truth):
         assert abs(r.value - s) <= 1e-12 * abs(s) and r.residual < 1e-14
+
+
+@pytest.mark.parametrize("n, rank_one, seed", [(2, True, 0), (3, False, 1), (4, True, 2)])
+def test_the_reduced_collocation_is_the_full_one_less_its_differentiation_blocks_eigenvalues(n, rank_one, seed):
+    """The full 2n (N + 1) collocation's eigenvalues are the reduced one's (2n + r N, r = rank D) and, 2n - r times
+    over, those of the differentiation block (2 / tau) D[1:, 1:] alone: matched one to one, at a small N where
+    every eigenvalue is well conditioned."""
+    model, delay, order = _random_model(n, rank_one, seed), 4e-4, 8
+    rank = 1 if rank_one else n
+    reduced = coupled_collocation_reduced(model, delay, order)
+    assert reduced.shape == (2 * n + rank * order,) * 2
+    _, diff = chebyshev_differentiation(order)
+    block = np.linalg.eigvals(2.0 / delay * diff[1:, 1:])
+    expected = list(np.linalg.eigvals(reduced)) + list(np.repeat(block, 2 * n - rank))
+    full = list(np.linalg.eigvals(coupled_collocation_matrix(model, delay, order)))
+    assert len(full) == len(expected)
+    scale = max(abs(e) for e in full)
+    for e in sorted(expected, key=abs):  # each expected eigenvalue takes its nearest full one
+        k = int(np.argmin([abs(f - e) for f in full]))
+        assert abs(full.pop(k) - e) <= 1e-7 * scale, e
+
+
+def test_the_reduced_collocation_without_delayed_stiffness_is_a0():
+    """D = 0 delays nothing: the reduced collocation is the delay-free first-order matrix A0 itself."""
+    model = CoupledModel(np.eye(2), np.diag([30.0, 40.0]), np.diag([9e7, 2e8]), np.zeros((2, 2)))
+    np.testing.assert_array_equal(coupled_collocation_reduced(model, 1e-3, 40), model.first_order()[0])
+
+
+@pytest.mark.parametrize("delay", [0.00196875, 0.0030625])
+def test_a_mode_without_friction_has_its_one_root_at_every_delay(delay):
+    """The paper's mode at mu = 0 (no delayed stiffness): the one root in Im s >= 0 is -c/2 + i sqrt(k - c^2/4)
+    (m = 1). The full collocation's spurious eigenvalues sent Newton's method to an overflow at these delays,
+    and the roots failed with LinAlgError ('SVD did not converge')."""
+    c, k = 2 * PAPER_MODE.damping_rate_1_s, PAPER_MODE.natural_frequency_rad_s**2
+    model = CoupledModel(np.eye(1), np.array([[c]]), np.array([[k]]), np.zeros((1, 1)))
+    roots = coupled_rightmost_roots(model, delay, 6)
+    truth = complex(-c / 2, math.sqrt(k - c * c / 4))
+    assert len(roots) == 1 and roots[0].multiplicity == 1
+    assert abs(roots[0].value - truth) <= 1e-12 * abs(truth)
 
 
 def test_the_flutter_pair_is_the_coalesced_mode_of_the_closed_form():

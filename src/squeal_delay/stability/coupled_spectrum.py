@@ -11,6 +11,12 @@ spectrally to the rightmost roots. Each is refined by Newton's method on the bor
 ``T(s, tau) v = 0, c^H v = 1`` (least-squares steps, which converge at a semisimple multiple root too), and
 eigenvalues that refine to one root are counted as its multiplicity.
 
+Only rank(A1) = rank(M^-1 D) = r of the 2n state components are delayed, so the eigenproblem is solved on the
+reduced collocation (:func:`coupled_collocation_reduced`): the 2n states at theta = 0 and the r delayed
+combinations V^T y at the other N points, 2n + r N unknowns. Its eigenvalues are those of the full matrix but for
+the eigenvalues of the differentiation block alone, which the full matrix has 2n - r times over and which are no
+roots of the model (a 4-DOF model with one contact: 8 + N unknowns, not 8 (N + 1)).
+
 Choice of N. A root with Re s >= sigma and null vector v has ``s^2 v = -M^-1 (s C + K - exp(-s tau) D) v``, so
 ``|s|^2 <= a |s| + b + c exp(-tau sigma)`` with a, b, c the 2-norms of M^-1 C, M^-1 K and M^-1 D: |s| is at most
 ``R = (a + sqrt(a^2 + 4 (b + c exp(-tau sigma)))) / 2``. N grows like tau R.
@@ -34,6 +40,7 @@ __all__ = [
     "CoupledRoot",
     "collocation_order",
     "coupled_collocation_matrix",
+    "coupled_collocation_reduced",
     "coupled_rightmost_roots",
     "coupled_unstable_count",
     "root_radius",
@@ -93,6 +100,30 @@ def coupled_collocation_matrix(model: CoupledModel, delay_s: float, order: int) 
     return out
 
 
+def coupled_collocation_reduced(model: CoupledModel, delay_s: float, order: int) -> np.ndarray:
+    """The collocation of :func:`coupled_collocation_matrix` on the delayed combinations only (module doc).
+
+    With A1 = U V^T (U, V of 2n x r, r = rank A1 from its singular values), the unknowns are y(0) (2n) and
+    w_j = V^T y(theta_j) at the Chebyshev points j = 1..N (r each): ``w_j' = V^T y'`` collocated, and
+    ``y'(0) = A0 y(0) + U w_N``. A square matrix of side 2n + r N whose eigenvalues are the full collocation's but
+    for the spurious eigenvalues of its differentiation block (their 2n - r copies); for D = 0 it is A0."""
+    if not delay_s > 0.0:
+        raise InputError(f"delay_s must be > 0 for the collocation, got {delay_s!r}", parameter="delay_s")
+    a0, a1 = model.first_order()
+    q = a0.shape[0]
+    u, sv, vt = np.linalg.svd(a1)
+    rank = int(np.sum(sv > sv[0] * q * np.finfo(float).eps)) if sv[0] > 0.0 else 0
+    _, diff = chebyshev_differentiation(order)
+    diff = diff * (2.0 / delay_s)
+    out = np.zeros((q + rank * order, q + rank * order))
+    out[:q, :q] = a0
+    if rank:
+        out[:q, q + rank * (order - 1) :] = u[:, :rank] * sv[:rank]
+        out[q:, :q] = np.kron(diff[1:, :1], vt[:rank])
+        out[q:, q:] = np.kron(diff[1:, 1:], np.eye(rank))
+    return out
+
+
 def _residual(model: CoupledModel, s: complex, delay_s: float) -> float:
     with np.errstate(over="ignore", invalid="ignore"):
         t = model.characteristic_matrix(s, delay_s)
@@ -104,29 +135,36 @@ def _residual(model: CoupledModel, s: complex, delay_s: float) -> float:
 def _refine(model: CoupledModel, s0: complex, delay_s: float, iterations: int = 40) -> complex:
     """A root near s0, by Newton's method on the bordered system (least-squares steps)."""
     s = complex(s0)
-    _, _, vh = np.linalg.svd(model.characteristic_matrix(s, delay_s))
+    with np.errstate(over="ignore", invalid="ignore"):
+        t0 = model.characteristic_matrix(s, delay_s)
+    if not np.all(np.isfinite(t0)):
+        return complex(math.nan, math.nan)
+    _, _, vh = np.linalg.svd(t0)
     v = vh[-1].conj()
     c = v / np.vdot(v, v)
     n = model.dof
-    for _ in range(iterations):
-        t = model.characteristic_matrix(s, delay_s)
-        jac = np.zeros((n + 1, n + 1), dtype=complex)
-        jac[:n, :n] = t
-        jac[:n, n] = model.derivative_s(s, delay_s) @ v
-        jac[n, :n] = c.conj()
-        r = np.concatenate([t @ v, [np.vdot(c, v) - 1.0]])
-        step = np.linalg.lstsq(jac, -r, rcond=None)[0]
-        v = v + step[:n]
-        s += step[n]
-        if not (math.isfinite(s.real) and math.isfinite(s.imag)):
-            return s
-        if abs(step[n]) <= 4e-16 * max(abs(s), 1.0):
-            break
+    with np.errstate(over="ignore", invalid="ignore"):
+        for _ in range(iterations):
+            t = model.characteristic_matrix(s, delay_s)
+            jac = np.zeros((n + 1, n + 1), dtype=complex)
+            jac[:n, :n] = t
+            jac[:n, n] = model.derivative_s(s, delay_s) @ v
+            jac[n, :n] = c.conj()
+            r = np.concatenate([t @ v, [np.vdot(c, v) - 1.0]])
+            if not (np.all(np.isfinite(jac)) and np.all(np.isfinite(r))):
+                return complex(math.nan, math.nan)  # exp(-s tau) overflowed: s went far from any root
+            step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+            v = v + step[:n]
+            s += step[n]
+            if not (math.isfinite(s.real) and math.isfinite(s.imag)):
+                return s
+            if abs(step[n]) <= 4e-16 * max(abs(s), 1.0):
+                break
     return s
 
 
 def _collocated(model: CoupledModel, delay_s: float, order: int) -> np.ndarray:
-    eig = scipy.linalg.eigvals(coupled_collocation_matrix(model, delay_s, order), overwrite_a=True, check_finite=False)
+    eig = scipy.linalg.eigvals(coupled_collocation_reduced(model, delay_s, order), overwrite_a=True, check_finite=False)
     eig = eig[np.isfinite(eig)]
     return eig[np.argsort(-eig.real, kind="stable")]
 
@@ -193,5 +231,8 @@ def coupled_rightmost_roots(
         if len(found) >= count and s.real < min(f[0].real for f in found):
             break
         found.append([s, 1])
-    found.sort(key=lambda f: (-f[0].real, -f[0].imag))
+    # real parts that agree to Newton's accuracy are a tie (the 2n roots of a model with D = 0 can share theirs),
+    # which the higher frequency leads, whatever the last bits of the two
+    scale = max((abs(f[0]) for f in found), default=1.0)
+    found.sort(key=lambda f: (-round(f[0].real / scale, 12), -f[0].imag))
     return [CoupledRoot(s, m, _residual(model, s, delay_s)) for s, m in found[:count]]
