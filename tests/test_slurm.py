@@ -20,7 +20,6 @@ pytestmark = [
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
-SMALL = "maps: {points: 16, tau_points: 16, shards: 3, threads_per_shard: 1, mem_mb_per_shard: 500}\n"
 # big enough that a shard job runs for a few seconds, so that it can be killed mid-run
 LARGER = "maps: {points: 100, tau_points: 100, shards: 4, threads_per_shard: 1, mem_mb_per_shard: 500}\n"
 SLURM_ARGS = [
@@ -60,18 +59,6 @@ def snakemake(cwd: Path, *args, **kwargs):
     )
 
 
-def test_the_map_through_slurm_equals_the_local_map(tmp_path):
-    local = copy_tree(tmp_path / "local", SMALL)
-    proc = snakemake(local, "--cores", "2")
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    cluster = copy_tree(tmp_path / "slurm", SMALL)
-    proc = snakemake(cluster, *SLURM_ARGS, timeout=600)
-    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
-    assert "slurm" in (proc.stdout + proc.stderr).lower()
-    for name in ("propensity_map.parquet", "propensity_map.json"):
-        assert (cluster / "results/maps" / name).read_bytes() == (local / "results/maps" / name).read_bytes(), name
-
-
 def _running_shard_job() -> str | None:
     # the executor names jobs by run and puts the rule into the comment (%k)
     out = subprocess.run(["squeue", "-h", "-t", "R", "-o", "%i %k"], capture_output=True, text=True).stdout
@@ -82,7 +69,9 @@ def _running_shard_job() -> str | None:
     return None
 
 
-def test_a_killed_shard_job_is_rerun_alone_and_nothing_is_half_written(tmp_path):
+def test_a_killed_shard_job_is_rerun_alone_and_the_map_equals_the_local_one(tmp_path):
+    """A shard job killed mid-run leaves no output and no half-written file; the next run reruns the missing
+    shards alone, through SLURM, and the map (table and summary) is the local run's, byte for byte."""
     work = copy_tree(tmp_path / "kill", LARGER)
     env = dict(os.environ, PATH=f"{SNAKEMAKE.parent}{os.pathsep}{os.environ['PATH']}")
     run = subprocess.Popen(
@@ -109,15 +98,15 @@ def test_a_killed_shard_job_is_rerun_alone_and_nothing_is_half_written(tmp_path)
     proc = snakemake(work, *SLURM_ARGS, timeout=600)
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     text = proc.stdout + proc.stderr
+    assert "slurm" in text.lower()
     reran = text.count("rule map_shard:")
     assert reran == 4 - len(done), text[-3000:]  # only the missing shards ran again
     for name, content in done.items():  # what was already there is untouched
         assert (work / "results/maps/shards" / name).read_bytes() == content
     local = copy_tree(tmp_path / "kill_local", LARGER)
     assert snakemake(local, "--cores", "2").returncode == 0
-    assert (work / "results/maps/propensity_map.parquet").read_bytes() == (
-        local / "results/maps/propensity_map.parquet"
-    ).read_bytes()
+    for name in ("propensity_map.parquet", "propensity_map.json"):
+        assert (work / "results/maps" / name).read_bytes() == (local / "results/maps" / name).read_bytes(), name
 
 
 def test_the_campaign_through_slurm_equals_the_local_campaign(tmp_path):
