@@ -1,6 +1,7 @@
 """Config files read strictly: what YAML would get silently wrong is refused, naming the key and the lines."""
 
 import os
+from pathlib import Path
 
 import pytest
 import yaml
@@ -54,6 +55,19 @@ def test_a_clean_file_reads_as_yaml_does(text, expected):
     assert data == (yaml.safe_load(text) or {})
     if expected is not None:
         assert data["mode"]["natural_frequency_hz"] == expected["natural_frequency_hz"]
+
+
+def test_the_bundled_config_reads_as_pure_python_yaml_reads_it():
+    """libyaml's loader (used where PyYAML has it) gives the values PyYAML's own parser gives, for every key."""
+    path = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+    assert read_config_file(path) == yaml.load(path.read_text(), Loader=yaml.SafeLoader)
+
+
+def test_a_date_that_does_not_exist_is_refused_by_name():
+    """YAML reads 2001-02-30 as a date and fails (a ValueError, a traceback before): refused, naming the file."""
+    with pytest.raises(ConfigError, match=r"^c\.yaml: a value YAML cannot read \(day is out of range for month\)"):
+        check_config_text("report:\n  title: 2001-02-30\n", "c.yaml")
+    assert check_config_text("report:\n  title: '2001-02-30'\n", "c.yaml") == {"report": {"title": "2001-02-30"}}
 
 
 @pytest.mark.parametrize("text", ["42\n", "~\n", "- a\n- b\n"])

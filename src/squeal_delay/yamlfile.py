@@ -22,6 +22,10 @@ __all__ = ["MAX_CONFIG_BYTES", "check_config_text", "read_config_file"]
 #: The largest config file read (a config of every key is about 5 kB).
 MAX_CONFIG_BYTES = 1_000_000
 
+#: libyaml's loader where PyYAML has it (twenty times faster than the pure-Python one on a config file), the same
+#: nodes, lines and values; its plain scalars have style '' where the pure-Python parser gives None.
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 _LEADING_ZERO = re.compile(r"^[-+]?0[0-9_]+$")  # 01500, 0700, -007 (YAML 1.1 octal, or decimal if it has an 8 or 9)
 
 #: YAML 1.1's base-60 numbers: 15:00 is 900, 1:30.5 is 90.5 (what a clock or a ratio written by hand looks like).
@@ -49,12 +53,12 @@ def _walk(node, path: tuple, problems: list, seen_nodes: set, noun: str = "confi
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
             _walk(item, (*path[:-1], f"{path[-1] if path else ''}[{index}]"), problems, seen_nodes, noun)
-    elif isinstance(node, yaml.ScalarNode) and node.style is None and _SEXAGESIMAL.match(node.value):
+    elif isinstance(node, yaml.ScalarNode) and not node.style and _SEXAGESIMAL.match(node.value):
         problems.append(
             f"{noun} '{'.'.join(path)}' = {node.value} (line {node.start_mark.line + 1}) is a base-60 number "
             f"to YAML 1.1 ({node.value} would be read as {yaml.safe_load(node.value)!r}); write the number itself"
         )
-    elif isinstance(node, yaml.ScalarNode) and node.style is None and _LEADING_ZERO.match(node.value):
+    elif isinstance(node, yaml.ScalarNode) and not node.style and _LEADING_ZERO.match(node.value):
         dotted = ".".join(path)
         problems.append(
             f"{noun} '{dotted}' = {node.value} (line {node.start_mark.line + 1}) has a leading zero, which YAML "
@@ -86,18 +90,27 @@ def check_config_text(text: str, name: str, kind: str = "config") -> dict:
     squeal_delay.errors.ConfigError
         Naming the file, and the key and lines where there are some.
     """
+    loader = _LOADER(text)  # parsed once: the nodes are checked, then made into values
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as err:
-        raise ConfigError("", f"{name}: not valid YAML ({err})".replace("\n", " ")) from None
-    if node is None:
-        return {}
-    key = "config key" if kind == "config" else "key"
-    problems: list = []
-    _walk(node, (), problems, set(), key)
-    if problems:
-        raise ConfigError("", f"{name}: " + "; ".join(problems[:5]))
-    data = yaml.safe_load(text)
+        try:
+            node = loader.get_single_node()
+        except yaml.YAMLError as err:
+            raise ConfigError("", f"{name}: not valid YAML ({err})".replace("\n", " ")) from None
+        if node is None:
+            return {}
+        key = "config key" if kind == "config" else "key"
+        problems: list = []
+        _walk(node, (), problems, set(), key)
+        if problems:
+            raise ConfigError("", f"{name}: " + "; ".join(problems[:5]))
+        try:
+            data = loader.construct_document(node)
+        except yaml.YAMLError as err:
+            raise ConfigError("", f"{name}: not valid YAML ({err})".replace("\n", " ")) from None
+        except ValueError as err:  # a date YAML reads as one that does not exist: 2001-02-30
+            raise ConfigError("", f"{name}: a value YAML cannot read ({err}); quote it to give it as text") from None
+    finally:
+        loader.dispose()
     if not isinstance(data, dict):
         held = "null" if data is None else f"{type(data).__name__} {data!r:.40}"
         raise ConfigError("", f"{name}: a {kind} file holds a mapping of {key}s; this one holds {held}")
