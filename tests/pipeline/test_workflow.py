@@ -12,6 +12,11 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+sys.path.insert(0, str(ROOT / "tests"))
+
+from snakemake_runs import SnakemakeRuns  # noqa: E402
+
+_RUNS: SnakemakeRuns | None = None
 
 
 def copy_workflow(dest: Path) -> Path:
@@ -27,8 +32,18 @@ def workdir(tmp_path):
     return copy_workflow(tmp_path)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def snakemake_runs():
+    """The module's Snakemake runs, in one process (tests/snakemake_runs.py)."""
+    global _RUNS
+    _RUNS = SnakemakeRuns()
+    yield _RUNS
+    _RUNS.close()
+
+
 def snakemake(workdir, *args):
-    return subprocess.run([str(SNAKEMAKE), "--cores", "1", *args], cwd=workdir, capture_output=True, text=True)
+    """``snakemake --cores 1 ARGS`` in ``workdir``: its exit status, and all it printed as ``stderr``."""
+    return _RUNS.run(workdir, *args)
 
 
 def config_text(overrides) -> str:
