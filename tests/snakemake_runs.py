@@ -41,9 +41,10 @@ class SnakemakeRuns:
             bufsize=1,
         )
 
-    def run(self, cwd: Path, *args: str) -> Run:
-        """``snakemake --cores 1 ARGS`` in ``cwd``."""
-        self._proc.stdin.write(json.dumps({"cwd": str(cwd), "args": ["--cores", "1", *args]}) + "\n")
+    def run(self, cwd: Path, *args: str, env: dict[str, str] | None = None) -> Run:
+        """``snakemake --cores 1 ARGS`` in ``cwd``, with the environment variables ``env`` set for the run."""
+        request = {"cwd": str(cwd), "args": ["--cores", "1", *args], "env": env or {}}
+        self._proc.stdin.write(json.dumps(request) + "\n")
         self._proc.stdin.flush()
         line = self._proc.stdout.readline()
         if not line:
@@ -70,6 +71,8 @@ def _serve() -> None:
             sys.stderr.flush()
             os.dup2(out.fileno(), 1)
             os.dup2(out.fileno(), 2)
+            before = {k: os.environ.get(k) for k in request["env"]}
+            os.environ.update(request["env"])  # what the run's jobs start with
             try:
                 os.chdir(request["cwd"])
                 parser, parsed = parse_args(request["args"])
@@ -82,6 +85,11 @@ def _serve() -> None:
                 traceback.print_exc()
                 status = 1
             finally:
+                for k, v in before.items():
+                    if v is None:
+                        os.environ.pop(k, None)
+                    else:
+                        os.environ[k] = v
                 sys.stdout.flush()
                 sys.stderr.flush()
                 os.dup2(saved[0], 1)

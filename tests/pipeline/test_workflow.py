@@ -41,9 +41,9 @@ def snakemake_runs():
     _RUNS.close()
 
 
-def snakemake(workdir, *args):
+def snakemake(workdir, *args, env=None):
     """``snakemake --cores 1 ARGS`` in ``workdir``: its exit status, and all it printed as ``stderr``."""
-    return _RUNS.run(workdir, *args)
+    return _RUNS.run(workdir, *args, env=env)
 
 
 def config_text(overrides) -> str:
@@ -232,6 +232,29 @@ def test_a_figure_target_builds_alone_from_a_clean_tree(workdir, target):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert (workdir / f"results/figures/{target}.png").stat().st_size > 10_000
     assert not (workdir / "results/report").exists()
+
+
+def test_jobs_in_warm_workers_write_what_jobs_in_processes_of_their_own_write(tmp_path):
+    """Tables, figures and a notebook, built once with every job in a process of its own and once in warm workers
+    (squeal_delay.pipeline.warm; its kernels too, pipeline.kernel), more jobs than a worker serves before it makes
+    its imports: the same files, byte for byte. (The reproducibility check builds everything twice in warm
+    workers; the SLURM tests and its command-line check compare the maps, the campaign's events and the sweep,
+    chart and map figures with processes of their own.)"""
+    targets = ["results/notebooks/stability.ipynb", "results/modes/paper/chart.png"]
+    built = {}
+    for switch in ("0", "1"):
+        (work := tmp_path / f"warm_{switch}").mkdir()
+        copy_workflow(work)
+        proc = snakemake(work, *targets, env={"SQUEAL_DELAY_WARM": switch})
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        results = work / "results"
+        built[switch] = {
+            p.relative_to(results).as_posix(): p.read_bytes()
+            for p in sorted(results.rglob("*"))
+            if p.is_file() and "logs" not in p.relative_to(results).parts
+        }
+    assert built["0"] == built["1"]
+    assert len(built["1"]) >= 20 and any(name.endswith(".ipynb") for name in built["1"])
 
 
 def test_sweep_file_columns(workdir):
