@@ -39,10 +39,10 @@ def make_copy(dest: Path) -> None:
         shutil.copy2(ROOT / rel, target)
 
 
-def run(cmd: list[str], cwd: Path, numba_cache: Path | None = None, **env_changes) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(cwd / "src"), **env_changes)  # the copy's library, not the installed one
-    if numba_cache is not None:
-        env["NUMBA_CACHE_DIR"] = str(numba_cache)
+def run(cmd: list[str], cwd: Path, **env_changes) -> subprocess.CompletedProcess:
+    # the checkout's library (the copy holds the same files), not whatever is installed: so its compiled kernels,
+    # which numba caches beside the library's files, are the ones the test suite compiled before the builds
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), **env_changes)
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
 
 
@@ -133,16 +133,14 @@ def snakemake_report_check(copy: Path, out: Path) -> list[str]:
     return problems
 
 
-def cli_check(copy: Path, out: Path, numba_cache: Path | None = None) -> list[str]:
+def cli_check(copy: Path, out: Path) -> list[str]:
     """`squeal-delay sweep`, `chart` and `map` with --figures, run in the clean build's folder, write the same
     bytes as the rules did, data and figures (the promise that a user without Snakemake gets the same results)."""
     exe = Path(sys.executable).with_name("squeal-delay")
     problems = []
     commands = ("sweep", "chart", "map")
     with ThreadPoolExecutor(len(commands)) as pool:  # side by side: each writes folders of its own under out
-        procs = pool.map(
-            lambda c: run([str(exe), c, "--figures", "--results-dir", str(out)], copy, numba_cache), commands
-        )
+        procs = pool.map(lambda c: run([str(exe), c, "--figures", "--results-dir", str(out)], copy), commands)
         for command, proc in zip(commands, procs):
             if proc.returncode != 0:
                 problems.append(f"squeal-delay {command} failed: {proc.stderr[-800:]}")
@@ -163,28 +161,24 @@ def main() -> int:
     cores = os.environ.get("REPRO_CORES", "2")
     builds = []
     with tempfile.TemporaryDirectory(prefix="squeal-repro-") as tmp:
-        # Both builds run at the same path, the first moved aside when it is done, and share one numba cache
-        # (keyed by the source's path): build 1 compiles every kernel, as on a new machine; build 2 finds them
-        # compiled, as every rebuild after the first does. Build 1 runs every job in a process of its own, build 2
-        # in warm workers (squeal_delay.pipeline.warm). Their outputs must agree all the same.
-        numba_cache = Path(tmp) / "numba-cache"
+        # Both builds run at the same path, the first moved aside when it is done, with the checkout's library and
+        # so its numba cache: the kernels that `make test` compiled in the test suite (on a new machine, as in CI,
+        # every kernel is compiled there, in the suite's two workers at once), and any the suite did not use,
+        # compiled by build 1's jobs. Both run their jobs in warm workers (squeal_delay.pipeline.warm), as a user's
+        # build does; that a job in a process of its own writes the same bytes is test_workflow's test (tables,
+        # figures and a notebook), the SLURM tests' (the map and the campaign's events) and cli_check's (the
+        # sweep, chart and map with their figures).
         for k in (1, 2):
             copy = Path(tmp) / "build"
             make_copy(copy)
             start = time.perf_counter()
-            warm = {"SQUEAL_DELAY_WARM": "0" if k == 1 else "1"}
-            proc = run([str(SNAKEMAKE), "--cores", cores], copy, numba_cache, **warm)  # (its log times the jobs)
+            proc = run([str(SNAKEMAKE), "--cores", cores], copy)  # (its log times the jobs)
             elapsed = time.perf_counter() - start
             if proc.returncode != 0:
                 print(proc.stdout[-3000:], proc.stderr[-3000:], sep="\n")
                 print(f"FAIL: build {k} failed")
                 return 1
-            cache = (
-                "a cold numba cache (every kernel compiled), each job in a process of its own"
-                if k == 1
-                else "the numba cache build 1 left, the jobs in warm workers"
-            )
-            print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores, with {cache}")
+            print(f"build {k}: full pipeline in {elapsed:.1f} s on {cores} cores")
             total, ranked = job_times(copy)
             longest = ", ".join(f"{r} {n} x {t / n:.0f} s" if n > 1 else f"{r} {t:.0f} s" for r, n, t in ranked[:6])
             print(f"  {sum(n for _, n, _ in ranked)} jobs, {total:.0f} s of job time; the longest: {longest}")
@@ -195,7 +189,7 @@ def main() -> int:
                 return 1
             if k == 1:  # the three checks of the clean build side by side (they only read it)
                 with ThreadPoolExecutor(2) as pool:
-                    cli = pool.submit(cli_check, copy, Path(tmp) / "cli-results", numba_cache)
+                    cli = pool.submit(cli_check, copy, Path(tmp) / "cli-results")
                     report = pool.submit(snakemake_report_check, copy, Path(tmp) / "provenance.html")
                     browser_problems = browser_check(copy)
                     browser_problems += report.result() + cli.result()

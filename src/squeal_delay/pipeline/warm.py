@@ -27,11 +27,11 @@ process, as without this module:
   tight memory limit).
 
 The child is a fork of a process that has only imported modules (and compiled one trivial numba function, to set
-up the compiler), so a job's outputs are the same, byte for byte, as from a fresh process: the reproducibility
-check builds the pipeline once with every job in a process of its own and once in warm workers, and compares
-every output. A worker makes its imports once it has served two jobs, so that a build of one or two jobs pays
-for none it does not use; a job that comes while its worker is still importing starts at once with what is
-imported so far.
+up the compiler), so a job's outputs are the same, byte for byte, as from a fresh process: a test of the workflow
+builds tables, figures and a notebook both ways and compares every file, and the SLURM tests (whose jobs run in
+processes of their own) compare the map and the campaign's events with a local build's. A worker makes its
+imports once it has served two jobs, so that a build of one or two jobs pays for none it does not use; a job
+that comes while its worker is still importing starts at once with what is imported so far.
 """
 
 from __future__ import annotations
