@@ -243,7 +243,7 @@ def test_a_delay_of_one_step_reads_the_steps_own_start(scheme, history):
     "dof, contact, scheme, history, shape",
     [(2, True, "rk4", "hermite", "rect"), (2, True, "rk6", "quintic", "smooth"),
      (2, False, "rk4", "linear", "rect"), (3, False, "rk6", "quintic", "rect"),
-     (5, False, "rk4", "hermite", "smooth"), (1, False, "rk4", "hermite", "rect")],
+     (6, False, "rk4", "hermite", "smooth"), (1, False, "rk4", "hermite", "rect")],
 )  # fmt: skip
 def test_the_generated_kernel_is_the_loop_kernel_bit_for_bit(dof, contact, scheme, history, shape):
     """The kernel written out per size (coupled_unrolled) does the loop kernel's operations in its order."""
