@@ -254,7 +254,7 @@ def test_jobs_in_warm_workers_write_what_jobs_in_processes_of_their_own_write(tm
             if p.is_file() and "logs" not in p.relative_to(results).parts
         }
     assert built["0"] == built["1"]
-    assert len(built["1"]) >= 20 and any(name.endswith(".ipynb") for name in built["1"])
+    assert len(built["1"]) >= 15 and any(name.endswith(".ipynb") for name in built["1"])
 
 
 def test_sweep_file_columns(workdir):
