@@ -154,3 +154,42 @@ def test_spectrogram_frames_lie_inside_the_signal_and_the_track_is_the_whole_spe
     assert np.array_equal(track.t_s, spec.t_s) and np.array_equal(track.f_hz, f_ridge)
     assert np.array_equal(track.power, p_ridge)
     assert np.array_equal(track.band_median, np.median(spec.power[inside], axis=0))
+
+
+@pytest.mark.parametrize(
+    "rate_hz, window, hop, zero_pad, samples",
+    [(25600, 400, 100, 4, 25600), (51200, 1024, 256, 2, 100000), (20000, 333, 77, 4, 30001), (25600, 64, 1, 4, 5000),
+     (44100, 2205, 441, 1, 200000), (25600, 257, 64, 3, 20000)],
+)  # fmt: skip
+def test_the_batched_frames_are_scipys_spectrogram_byte_for_byte(rate_hz, window, hop, zero_pad, samples):
+    """ridge_track's frames (timefreq._frame_power, the FFTs of a batch of frames at once) against scipy's
+    ShortTimeFFT.spectrogram, which takes them a frame at a time: the frames inside the signal, a block of them,
+    frames that reach past either end (zero-padded), and more frames than one batch."""
+    from scipy import signal
+
+    from squeal_delay.signals.timefreq import _FFT_BATCH, _frame_power
+
+    x = np.random.default_rng(window).standard_normal(samples)
+    sft = signal.ShortTimeFFT(
+        signal.windows.hann(window, sym=False), hop=hop, fs=rate_hz, mfft=zero_pad * window, scale_to="psd"
+    )
+    first, last = sft.lower_border_end[1], sft.upper_border_begin(samples)[1]
+    ranges = [(first, last), (first, min(first + 37, last)), (sft.p_min, sft.p_max(samples))]
+    assert max(p1 - p0 for p0, p1 in ranges) > _FFT_BATCH
+    for p0, p1 in ranges:
+        assert np.array_equal(
+            _frame_power(x, sft.win, hop, zero_pad * window, p0, p1), sft.spectrogram(x, p0=p0, p1=p1)
+        )
+
+
+def test_a_cached_butterworth_design_is_scipys_and_a_copy():
+    from scipy import signal
+
+    from squeal_delay.signals.timefreq import butter_sos
+
+    for args in ((4, (1200.0, 2400.0), "bandpass", 25600.0), (4, 35.0, "highpass", 51200.0)):
+        want = signal.butter(args[0], args[1], btype=args[2], fs=args[3], output="sos")
+        first = butter_sos(*args)
+        assert np.array_equal(first, want)
+        first[:] = 0.0  # what a caller does to its copy does not reach the next one
+        assert np.array_equal(butter_sos(*args), want)

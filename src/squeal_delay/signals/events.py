@@ -52,6 +52,7 @@ from squeal_delay.signals.timefreq import (
     TFMetrics,
     _power_of_two_scale,
     bandpass,
+    butter_sos,
     check_window,
     ridge_track,
 )
@@ -243,7 +244,7 @@ def burst_metrics(
 
     # low-passed at 3.5 f_c (the waveform's harmonics kept, the broadband noise not); not at all where that
     # would reach Nyquist, since a cut just above the second harmonic would already bend it
-    sos = signal.butter(4, 3.5 * f_c, btype="lowpass", fs=fs, output="sos") if 3.5 * f_c < 0.45 * fs else None
+    sos = butter_sos(4, float(3.5 * f_c), "lowpass", float(fs)) if 3.5 * f_c < 0.45 * fs else None
     k = np.nonzero((band[:-1] < 0) & (band[1:] >= 0))[0]
     k = k[(k >= mid.start) & (k < mid.stop)]
     quiet = np.nan_to_num(env, nan=np.inf) < max(3.0 * eta, 0.01 * a_b)
@@ -341,7 +342,7 @@ def squeal_events(
         )
     # high-passed at half the lowest frequency searched (4th-order Butterworth, both ways): trends and slow
     # vibration leak through a window into every bin and would stand out of the noise like a tone
-    sos = signal.butter(4, 0.5 * MIN_FREQUENCY_HZ, btype="highpass", fs=fs, output="sos")
+    sos = butter_sos(4, float(0.5 * MIN_FREQUENCY_HZ), "highpass", float(fs))
     track = ridge_track(signal.sosfiltfilt(sos, x), fs, window_s, hop_s, f_lo, f_hi, zero_pad=2)
     f_ridge, p_ridge = track.f_hz, track.power
     floor_psd = float(np.median(track.band_median))

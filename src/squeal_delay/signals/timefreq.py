@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -211,6 +212,49 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
     return Spectrogram(sft.t(len(x), p0=first, p1=last), sft.f, power)
 
 
+#: Frames whose FFTs :func:`_frame_power` takes at once.
+_FFT_BATCH = 256
+
+
+def _frame_power(x: np.ndarray, win: np.ndarray, hop: int, mfft: int, p0: int, p1: int) -> np.ndarray:
+    """``ShortTimeFFT(win, hop, mfft=mfft).spectrogram(x, p0=p0, p1=p1)`` (one-sided FFT, no phase shift), byte for
+    byte, with the frames' FFTs taken as one batch where scipy takes them one frame at a time in Python: the same
+    slices (zero-padded past the signal's ends), windowed, padded to ``mfft``, rotated by half the window and
+    transformed along the last axis (``tests/signals/test_timefreq.py`` compares the two)."""
+    from numpy.lib.stride_tricks import sliding_window_view
+    from scipy import fft
+
+    m, count = len(win), p1 - p0
+    mid = m // 2
+    k0 = p0 * hop - mid
+    k1 = k0 + count * hop + m
+    x1 = np.pad(x[max(k0, 0) : min(k1, len(x))], (-min(k0, 0), max(k1 - len(x), 0)))
+    frames = sliding_window_view(x1, m)[::hop][:count]
+    power = np.empty((mfft // 2 + 1, count))
+    buf = np.zeros((min(count, _FFT_BATCH), mfft))  # a batch of frames at a time: memory for one batch
+    for a in range(0, count, _FFT_BATCH):
+        b = min(a + _FFT_BATCH, count)
+        windowed = frames[a:b] * win
+        buf[: b - a, : m - mid] = windowed[:, mid:]  # the window rotated by half its length, as scipy rolls it
+        buf[: b - a, mfft - mid :] = windowed[:, :mid]
+        spectra = fft.rfft(buf[: b - a], n=mfft, axis=-1).T
+        power[:, a:b] = spectra.real**2 + spectra.imag**2
+    return power
+
+
+def butter_sos(order: int, cutoff_hz: float | tuple[float, float], btype: str, sampling_rate_hz: float) -> np.ndarray:
+    """``scipy.signal.butter(order, cutoff_hz, btype, fs=sampling_rate_hz, output="sos")``, designed once per
+    argument set (an event search designs the same band-pass for every candidate it looks at); a copy each call."""
+    return _butter_sos(order, cutoff_hz, btype, sampling_rate_hz).copy()
+
+
+@lru_cache(maxsize=256)
+def _butter_sos(order, cutoff_hz, btype, sampling_rate_hz) -> np.ndarray:
+    from scipy import signal
+
+    return signal.butter(order, cutoff_hz, btype=btype, fs=sampling_rate_hz, output="sos")
+
+
 def ridge(spec: Spectrogram, f_min_hz: float = 0.0, f_max_hz: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
     """Peak frequency (Hz, parabola-refined) and its power, frame by frame, within [f_min_hz, f_max_hz]."""
     band = np.nonzero((spec.f_hz >= f_min_hz) & (spec.f_hz <= f_max_hz))[0]
@@ -245,7 +289,8 @@ def ridge_track(
 
     The spectrogram is computed a block of frames at a time and only these four numbers per frame are kept, so a
     record of any length needs memory for its samples and one block (the frames are those :func:`spectrogram`
-    keeps, each computed as it computes them).
+    keeps, each the same bytes as its: :func:`_frame_power` takes their FFTs in batches, where scipy takes them one
+    at a time).
     """
     from scipy import signal
 
@@ -268,7 +313,7 @@ def ridge_track(
     step = max(_TRACK_BLOCK_VALUES // len(f_hz), 1)
     frequency, power, median = [], [], []
     for p0 in range(first, last, step):
-        block = sft.spectrogram(x, p0=p0, p1=min(p0 + step, last))
+        block = _frame_power(x, sft.win, hop, zero_pad * n, p0, min(p0 + step, last))
         k = np.argmax(block[lo : hi + 1], axis=0) + lo
         cols = np.arange(block.shape[1])
         offsets = np.array([_parabola_offset(block[kk - 1 : kk + 2, j]) for kk, j in zip(k, cols)])
@@ -291,7 +336,7 @@ def bandpass(x, sampling_rate_hz: float, f_lo_hz: float, f_hi_hz: float, order: 
     from scipy import signal
 
     x = np.asarray(x, dtype=float)
-    sos = signal.butter(order, [f_lo_hz, f_hi_hz], btype="bandpass", fs=sampling_rate_hz, output="sos")
+    sos = butter_sos(order, (float(f_lo_hz), float(f_hi_hz)), "bandpass", float(sampling_rate_hz))
     return signal.sosfiltfilt(sos, x, padtype="odd", padlen=min(len(x) - 1, int(0.02 * sampling_rate_hz)))
 
 
