@@ -208,7 +208,7 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
         signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
     )
     first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]  # slice indices, not columns
-    power = sft.spectrogram(x, p0=first, p1=last)
+    power = _frame_power(x, sft.win, hop, zero_pad * n, first, last)  # sft.spectrogram's, byte for byte
     return Spectrogram(sft.t(len(x), p0=first, p1=last), sft.f, power)
 
 
