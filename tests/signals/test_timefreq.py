@@ -193,3 +193,16 @@ def test_a_cached_butterworth_design_is_scipys_and_a_copy():
         assert np.array_equal(first, want)
         first[:] = 0.0  # what a caller does to its copy does not reach the next one
         assert np.array_equal(butter_sos(*args), want)
+
+
+def test_a_spectrogram_without_a_whole_window_is_refused_by_name():
+    """400 samples, a 400-sample window every 3 samples: the only frames that start inside the signal reach past
+    its end (scipy's spectrogram raised its own ValueError here)."""
+    from squeal_delay.errors import InputError
+    from squeal_delay.signals.timefreq import spectrogram
+
+    fs = 25600.0
+    with pytest.raises(InputError) as err:
+        spectrogram(np.ones(400), fs, 400 / fs, 3 / fs)
+    assert err.value.parameter == "window_s" and "wholly inside" in str(err.value)
+    assert spectrogram(np.ones(401), fs, 400 / fs, 3 / fs).power.shape[1] == 1

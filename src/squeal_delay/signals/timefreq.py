@@ -208,6 +208,12 @@ def spectrogram(x, sampling_rate_hz: float, window_s: float, hop_s: float, zero_
         signal.windows.hann(n, sym=False), hop=hop, fs=sampling_rate_hz, mfft=zero_pad * n, scale_to="psd"
     )
     first, last = sft.lower_border_end[1], sft.upper_border_begin(len(x))[1]  # slice indices, not columns
+    if last <= first:
+        raise InputError(
+            f"no {window_s:g} s window every {hop_s:g} s lies wholly inside this {len(x) / sampling_rate_hz:g} s "
+            "signal: use a longer signal or a shorter window",
+            parameter="window_s",
+        )
     power = _frame_power(x, sft.win, hop, zero_pad * n, first, last)  # sft.spectrogram's, byte for byte
     return Spectrogram(sft.t(len(x), p0=first, p1=last), sft.f, power)
 
