@@ -39,10 +39,10 @@ def make_copy(dest: Path) -> None:
         shutil.copy2(ROOT / rel, target)
 
 
-def run(cmd: list[str], cwd: Path, **env_changes) -> subprocess.CompletedProcess:
+def run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess:
     # the checkout's library (the copy holds the same files), not whatever is installed: so its compiled kernels,
     # which numba caches beside the library's files, are the ones the test suite compiled before the builds
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), **env_changes)
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
 
 

@@ -63,7 +63,7 @@ def _serve() -> None:
 
     reply = os.fdopen(os.dup(1), "w")  # the replies' channel; fds 1 and 2 are each run's output, else stderr
     os.dup2(2, 1)
-    saved = os.dup(1), os.dup(2)
+    stderr = os.dup(2)
     for line in sys.stdin:
         request = json.loads(line)
         with tempfile.TemporaryFile("w+") as out:
@@ -92,8 +92,8 @@ def _serve() -> None:
                         os.environ[k] = v
                 sys.stdout.flush()
                 sys.stderr.flush()
-                os.dup2(saved[0], 1)
-                os.dup2(saved[1], 2)
+                os.dup2(stderr, 1)
+                os.dup2(stderr, 2)
             out.seek(0)
             text = out.read()
         reply.write(json.dumps({"returncode": status, "text": text}) + "\n")

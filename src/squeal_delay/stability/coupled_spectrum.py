@@ -136,16 +136,17 @@ def _refine(model: CoupledModel, s0: complex, delay_s: float, iterations: int = 
     """A root near s0, by Newton's method on the bordered system (least-squares steps)."""
     s = complex(s0)
     with np.errstate(over="ignore", invalid="ignore"):
-        t0 = model.characteristic_matrix(s, delay_s)
-    if not np.all(np.isfinite(t0)):
+        t = model.characteristic_matrix(s, delay_s)
+    if not np.all(np.isfinite(t)):
         return complex(math.nan, math.nan)
-    _, _, vh = np.linalg.svd(t0)
+    _, _, vh = np.linalg.svd(t)
     v = vh[-1].conj()
     c = v / np.vdot(v, v)
     n = model.dof
     with np.errstate(over="ignore", invalid="ignore"):
-        for _ in range(iterations):
-            t = model.characteristic_matrix(s, delay_s)
+        for k in range(iterations):
+            if k:  # T(s0) is the one above
+                t = model.characteristic_matrix(s, delay_s)
             jac = np.zeros((n + 1, n + 1), dtype=complex)
             jac[:n, :n] = t
             jac[:n, n] = model.derivative_s(s, delay_s) @ v
